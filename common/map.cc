@@ -1,0 +1,2 @@
+// (being written: map loading)
+#include "common/map.h"

@@ -1,0 +1,2 @@
+// (being written: travel-time oracle)
+#include "common/travel_oracle.h"

@@ -1,0 +1,24 @@
+# Wire types: fastddsgen runs at build time, output stays in the build tree (never committed).
+set(COBOT_IDL_FILES Common Booking Fleet Dialog Sim)
+set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(idl_sources)
+set(gen_sources)
+foreach(idl ${COBOT_IDL_FILES})
+  list(APPEND idl_sources ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl)
+  foreach(suffix "" PubSubTypes TypeObject)
+    list(APPEND gen_sources ${gen_dir}/${idl}${suffix}.cxx)
+  endforeach()
+endforeach()
+# One command for all files: an IDL that includes another regenerates it, so two commands
+# would write the same outputs.
+add_custom_command(
+  OUTPUT ${gen_sources}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+  COMMAND ${FASTDDSGEN} -replace -cs -typeobject -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_sources}
+  DEPENDS ${idl_sources}
+  COMMENT "fastddsgen: generating wire types"
+  VERBATIM)
+add_library(cobot_idl STATIC ${gen_sources})
+target_include_directories(cobot_idl SYSTEM PUBLIC ${gen_dir})
+target_link_libraries(cobot_idl PUBLIC fastrtps fastcdr)
+set_target_properties(cobot_idl PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
