@@ -1,0 +1,118 @@
+#include "sim/world/wall_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace cobot::sim {
+
+WallGrid::WallGrid(std::vector<Segment> walls, double cell) : walls_(std::move(walls)), cell_(cell) {
+  if (!(cell_ > 0.0)) throw std::invalid_argument("WallGrid: cell size must be positive");
+  Vec2 lo(0, 0), hi(0, 0);
+  if (!walls_.empty()) {
+    lo = hi = walls_.front().a;
+    for (const auto& w : walls_) {
+      lo = lo.cwiseMin(w.a).cwiseMin(w.b);
+      hi = hi.cwiseMax(w.a).cwiseMax(w.b);
+    }
+  }
+  origin_ = lo;
+  nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / cell_ + 1e-9)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_ + 1e-9)));
+
+  // Conservative rasterization: a wall is listed in every cell whose circumscribed circle it
+  // touches. That may list a few extra cells, never miss one, which is what castRay relies on.
+  const double half_diagonal = cell_ * std::sqrt(0.5) + 1e-9;
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx_) * ny_);
+  for (std::uint32_t i = 0; i < walls_.size(); ++i) {
+    const auto& w = walls_[i];
+    const int x0 = cellX(std::min(w.a.x(), w.b.x())), x1 = cellX(std::max(w.a.x(), w.b.x()));
+    const int y0 = cellY(std::min(w.a.y(), w.b.y())), y1 = cellY(std::max(w.a.y(), w.b.y()));
+    for (int iy = y0; iy <= y1; ++iy)
+      for (int ix = x0; ix <= x1; ++ix) {
+        const Vec2 center = origin_ + Vec2((ix + 0.5) * cell_, (iy + 0.5) * cell_);
+        if (distancePointToSegment(center, w) <= half_diagonal) cells[cellIndex(ix, iy)].push_back(i);
+      }
+  }
+  offsets_.reserve(cells.size() + 1);
+  offsets_.push_back(0);
+  for (const auto& c : cells) {
+    indices_.insert(indices_.end(), c.begin(), c.end());
+    offsets_.push_back(static_cast<std::uint32_t>(indices_.size()));
+  }
+}
+
+int WallGrid::cellX(double x) const {
+  return std::clamp(static_cast<int>(std::floor((x - origin_.x()) / cell_)), 0, nx_ - 1);
+}
+
+int WallGrid::cellY(double y) const {
+  return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / cell_)), 0, ny_ - 1);
+}
+
+std::optional<double> WallGrid::castRay(const Vec2& origin, const Vec2& dir, double max_range) const {
+  if (walls_.empty()) return std::nullopt;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Clip the ray to the grid's box (slab method), so a sensor outside the walls' extent works.
+  const Vec2 lo = origin_, hi = origin_ + Vec2(nx_ * cell_, ny_ * cell_);
+  double t_enter = 0.0, t_leave = max_range;
+  for (int k = 0; k < 2; ++k) {
+    if (std::abs(dir[k]) < 1e-15) {
+      if (origin[k] < lo[k] || origin[k] > hi[k]) return std::nullopt;
+      continue;
+    }
+    double ta = (lo[k] - origin[k]) / dir[k], tb = (hi[k] - origin[k]) / dir[k];
+    if (ta > tb) std::swap(ta, tb);
+    t_enter = std::max(t_enter, ta);
+    t_leave = std::min(t_leave, tb);
+  }
+  if (t_enter > t_leave) return std::nullopt;
+
+  // Amanatides-Woo traversal from the entry point, nearest cell first.
+  const Vec2 start = origin + t_enter * dir;
+  int ix = cellX(start.x()), iy = cellY(start.y());
+  const int step_x = dir.x() > 0 ? 1 : -1, step_y = dir.y() > 0 ? 1 : -1;
+  const auto boundary = [&](int i, int step, int axis) {
+    return origin_[axis] + (i + (step > 0 ? 1 : 0)) * cell_;
+  };
+  double t_max_x = std::abs(dir.x()) < 1e-15 ? kInf : (boundary(ix, step_x, 0) - origin.x()) / dir.x();
+  double t_max_y = std::abs(dir.y()) < 1e-15 ? kInf : (boundary(iy, step_y, 1) - origin.y()) / dir.y();
+  const double t_delta_x = std::abs(dir.x()) < 1e-15 ? kInf : cell_ / std::abs(dir.x());
+  const double t_delta_y = std::abs(dir.y()) < 1e-15 ? kInf : cell_ / std::abs(dir.y());
+
+  double best = kInf;
+  while (true) {
+    const std::size_t k = cellIndex(ix, iy);
+    for (std::uint32_t j = offsets_[k]; j < offsets_[k + 1]; ++j)
+      if (auto t = rayIntersect(origin, dir, walls_[indices_[j]]); t && *t < best) best = *t;
+    const double t_exit = std::min(t_max_x, t_max_y);
+    // A hit before this cell's exit cannot be beaten by a wall in a later cell.
+    if (best <= t_exit || t_exit > t_leave) break;
+    if (t_max_x < t_max_y) {
+      ix += step_x;
+      t_max_x += t_delta_x;
+    } else {
+      iy += step_y;
+      t_max_y += t_delta_y;
+    }
+    if (ix < 0 || ix >= nx_ || iy < 0 || iy >= ny_) break;
+  }
+  if (best <= max_range) return best;
+  return std::nullopt;
+}
+
+double WallGrid::clearance(const Vec2& p, double limit) const {
+  double best = limit;
+  const int x0 = cellX(p.x() - limit), x1 = cellX(p.x() + limit);
+  const int y0 = cellY(p.y() - limit), y1 = cellY(p.y() + limit);
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const std::size_t k = cellIndex(ix, iy);
+      for (std::uint32_t j = offsets_[k]; j < offsets_[k + 1]; ++j)
+        best = std::min(best, distancePointToSegment(p, walls_[indices_[j]]));
+    }
+  return best;
+}
+
+}  // namespace cobot::sim
