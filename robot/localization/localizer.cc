@@ -1,0 +1,322 @@
+#include "robot/localization/localizer.h"
+
+#include "robot/localization/correlative_search.h"
+#include "robot/localization/distance_field.h"
+#include "robot/localization/segment_index.h"
+
+#include <cmath>
+#include <deque>
+#include <numbers>
+#include <stdexcept>
+
+namespace cobot::localization {
+
+std::string_view toString(LocalizationState state) {
+  switch (state) {
+    case LocalizationState::Ok: return "ok";
+    case LocalizationState::Uncertain: return "uncertain";
+    case LocalizationState::Lost: return "lost";
+    case LocalizationState::Recovering: return "recovering";
+  }
+  return "lost";
+}
+
+std::optional<std::string> LocalizerOptions::validate() const {
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  auto nonnegative = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  auto fraction = [](double v) { return v >= 0.0 && v <= 1.0; };
+  if (max_points < 3) return "max_points must be at least 3";
+  if (!positive(grid_cell)) return "grid_cell must be > 0";
+  if (!positive(match.point_sigma) || !positive(match.robust_scale))
+    return "match.point_sigma and match.robust_scale must be > 0";
+  if (match.gates.empty()) return "match.gates must not be empty";
+  for (double g : match.gates)
+    if (!positive(g)) return "match.gates must all be > 0";
+  if (!(match.max_incidence > 0.0 && match.max_incidence < std::numbers::pi / 2))
+    return "match.max_incidence must be in (0, pi/2)";
+  if (!positive(match.inlier_distance)) return "match.inlier_distance must be > 0";
+  if (match.max_iterations < 1) return "match.max_iterations must be >= 1";
+  if (!positive(node_distance) || !positive(node_angle)) return "node_distance and node_angle must be > 0";
+  if (window_size < 1) return "window_size must be >= 1";
+  if (!positive(window_prior_xy) || !positive(window_prior_theta) || !positive(initial_xy) ||
+      !positive(initial_theta))
+    return "window_prior_* and initial_* sigmas must be > 0";
+  if (!positive(odom_xy_min) || !positive(odom_theta_min) || !nonnegative(odom_xy_per_m) ||
+      !nonnegative(odom_theta_per_rad) || !nonnegative(odom_theta_per_m))
+    return "odometry noise: minima must be > 0 and rates >= 0";
+  if (!fraction(ok_inlier_fraction) || !fraction(poor_inlier_fraction) ||
+      !fraction(recovered_inlier_fraction))
+    return "inlier fractions must be in [0, 1]";
+  if (poor_inlier_fraction > ok_inlier_fraction) return "poor_inlier_fraction must be <= ok_inlier_fraction";
+  if (lost_after < 0) return "lost_after must be >= 0";
+  if (!positive(field_resolution) || !positive(field_max_distance))
+    return "field_resolution and field_max_distance must be > 0";
+  if (search_points < 3) return "search_points must be at least 3";
+  if (!nonnegative(min_clearance)) return "min_clearance must be >= 0";
+  if (!nonnegative(local_radius) || !nonnegative(local_angle)) return "local_radius and local_angle must be >= 0";
+  if (!positive(local_step) || !positive(local_angle_step) || !positive(local_sigma) ||
+      !positive(global_step) || !positive(global_angle_step) || !positive(global_sigma))
+    return "search steps and sigmas must be > 0";
+  if (global_budget < 1) return "global_budget must be >= 1";
+  if (refine_candidates < 1) return "refine_candidates must be >= 1";
+  return std::nullopt;
+}
+
+namespace {
+
+struct Node {
+  Pose2 pose;
+  Pose2 odom;
+  std::vector<Vec2> points;
+};
+
+// Candidates closer than this would refine to the same pose; refining both wastes the budget.
+constexpr double kCandidateSeparation = 0.5;        // metres
+constexpr double kCandidateAngleSeparation = 0.3;   // radians
+
+LocalizerOptions validated(LocalizerOptions options) {
+  if (auto reason = options.validate()) throw std::invalid_argument("LocalizerOptions: " + *reason);
+  return options;
+}
+
+}  // namespace
+
+struct Localizer::Impl {
+  explicit Impl(const Map& map, LocalizerOptions o)
+      : options(validated(std::move(o))),
+        index(map.walls(), options.grid_cell),
+        field(map.walls(), options.field_resolution, options.field_max_distance) {
+    covariance = initialCovariance();
+  }
+
+  LocalizerOptions options;
+  SegmentIndex index;
+  DistanceField field;
+
+  std::deque<std::pair<TimeMs, Pose2>> odometry;  // recent, for interpolation at scan stamps
+  std::deque<Node> window;
+  bool have_pose = false;
+  Pose2 pose;       // the estimate at the latest scan (or setPose) ...
+  Pose2 pose_odom;  // ... and the odometry pose then
+  Eigen::Matrix3d covariance;
+  MatchQuality quality;
+  LocalizationState state = LocalizationState::Lost;
+  TimeMs last_good = 0;
+  TimeMs stamp = 0;
+
+  // A whole-floor search in progress, for the scan it started with.
+  std::unique_ptr<CorrelativeSearch> global;
+  std::vector<Vec2> global_points;
+  Pose2 global_odom;
+
+  Eigen::Matrix3d initialCovariance() const {
+    return Eigen::Vector3d(options.initial_xy * options.initial_xy, options.initial_xy * options.initial_xy,
+                           options.initial_theta * options.initial_theta)
+        .asDiagonal();
+  }
+
+  Eigen::Vector3d motionSigma(const Pose2& delta) const {
+    const double d = std::hypot(delta.x, delta.y);
+    const double xy = options.odom_xy_min + options.odom_xy_per_m * d;
+    const double th = options.odom_theta_min + options.odom_theta_per_rad * std::abs(delta.theta) +
+                      options.odom_theta_per_m * d;
+    return {xy, xy, th};
+  }
+
+  Pose2 odomAt(TimeMs t) const {
+    if (odometry.empty()) return {};
+    if (t <= odometry.front().first) return odometry.front().second;
+    if (t >= odometry.back().first) return odometry.back().second;
+    auto after = std::lower_bound(odometry.begin(), odometry.end(), t,
+                                  [](const auto& e, TimeMs v) { return e.first < v; });
+    const auto before = std::prev(after);
+    const double u = static_cast<double>(t - before->first) /
+                     static_cast<double>(after->first - before->first);
+    const Pose2& a = before->second;
+    const Pose2& b = after->second;
+    return {a.x + u * (b.x - a.x), a.y + u * (b.y - a.y),
+            normalizeAngle(a.theta + u * normalizeAngle(b.theta - a.theta))};
+  }
+
+  Pose2 latestOdom() const { return odometry.empty() ? Pose2{} : odometry.back().second; }
+
+  void reset(const Pose2& p, const Pose2& odom, TimeMs now) {
+    window.clear();
+    global.reset();
+    pose = p;
+    pose_odom = odom;
+    have_pose = true;
+    last_good = now;
+  }
+
+  void addScan(const ScanData& scan, TimeMs now) {
+    stamp = std::max(stamp, scan.stamp);
+    auto points = scanPoints(scan, options.sensor, options.max_points);
+    const Pose2 odom = odomAt(scan.stamp);
+    if (points.size() < 3) return;  // nothing to match; odometry carries the estimate
+    if (!have_pose || state == LocalizationState::Lost || state == LocalizationState::Recovering) {
+      recover(std::move(points), odom, now);
+      return;
+    }
+    track(std::move(points), odom, now);
+  }
+
+  void track(std::vector<Vec2> points, const Pose2& odom, TimeMs now) {
+    const bool fresh = window.empty();
+    const Pose2& anchor = fresh ? pose : window.back().pose;
+    const Pose2& anchor_odom = fresh ? pose_odom : window.back().odom;
+    const Pose2 delta = between(anchor_odom, odom);
+    const Pose2 predicted = compose(anchor, delta);
+    Eigen::Vector3d sigma = motionSigma(delta);
+    sigma += fresh ? Eigen::Vector3d(options.initial_xy, options.initial_xy, options.initial_theta)
+                   : Eigen::Vector3d(options.window_prior_xy, options.window_prior_xy,
+                                     options.window_prior_theta);
+    const auto match =
+        matchScan(index, points, predicted, PosePrior{0, predicted, sigma}, options.sensor, options.match);
+    quality = match.quality;
+    pose_odom = odom;
+    if (quality.inlier_fraction < options.poor_inlier_fraction) {
+      pose = predicted;
+      covariance = Eigen::Vector3d(sigma.cwiseProduct(sigma)).asDiagonal();
+    } else {
+      pose = match.pose;
+      if (match.covariance) covariance = *match.covariance;
+    }
+    if (quality.inlier_fraction >= options.ok_inlier_fraction) {
+      state = LocalizationState::Ok;
+      last_good = now;
+    } else {
+      state = now - last_good >= options.lost_after ? LocalizationState::Lost : LocalizationState::Uncertain;
+      return;  // poor matches must not enter the window
+    }
+    const Pose2 moved = fresh ? Pose2{} : between(window.back().odom, odom);
+    if (fresh || std::hypot(moved.x, moved.y) >= options.node_distance ||
+        std::abs(moved.theta) >= options.node_angle)
+      addNode(Node{pose, odom, std::move(points)});
+  }
+
+  void addNode(Node node) {
+    window.push_back(std::move(node));
+    if (window.size() > options.window_size) window.pop_front();
+    if (window.size() < 2) return;
+    WindowProblem problem;
+    for (const auto& n : window) {
+      problem.poses.push_back(n.pose);
+      problem.scans.push_back(&n.points);
+    }
+    for (int i = 0; i + 1 < static_cast<int>(window.size()); ++i) {
+      const Pose2 delta = between(window[i].odom, window[i + 1].odom);
+      problem.odometry.push_back({i, i + 1, delta, motionSigma(delta)});
+    }
+    // The oldest node keeps what earlier windows made of it.
+    problem.priors.push_back({0, window.front().pose,
+                              {options.window_prior_xy, options.window_prior_xy, options.window_prior_theta}});
+    const auto solved = solveWindow(index, problem, options.sensor, options.match);
+    for (std::size_t i = 0; i < window.size(); ++i) window[i].pose = solved.poses[i];
+    pose = window.back().pose;
+    quality = solved.quality.back();
+    if (solved.covariance) covariance = *solved.covariance;
+  }
+
+  // The best of the search's candidates after refinement by the matcher, if it fits well enough.
+  std::optional<ScanMatch> refine(const CorrelativeSearch& search, const std::vector<Vec2>& points) const {
+    std::optional<ScanMatch> best;
+    for (const auto& c : search.best(options.refine_candidates, kCandidateSeparation,
+                                     kCandidateAngleSeparation)) {
+      auto m = matchScan(index, points, c.pose, std::nullopt, options.sensor, options.match);
+      if (!best || m.quality.inlier_fraction > best->quality.inlier_fraction) best = m;
+    }
+    if (best && best->quality.inlier_fraction >= options.recovered_inlier_fraction) return best;
+    return std::nullopt;
+  }
+
+  void accept(const ScanMatch& m, std::vector<Vec2> points, const Pose2& odom, TimeMs now) {
+    reset(m.pose, odom, now);
+    quality = m.quality;
+    if (m.covariance) covariance = *m.covariance;
+    state = LocalizationState::Ok;
+    addNode(Node{m.pose, odom, std::move(points)});
+  }
+
+  void recover(std::vector<Vec2> points, const Pose2& odom, TimeMs now) {
+    if (state == LocalizationState::Lost && have_pose) {
+      // Near the last good pose first: that is where a slip or a small kidnap leaves the robot.
+      const Pose2 centre = compose(pose, between(pose_odom, odom));
+      SearchRegion region;
+      region.min = centre.position() - Vec2(options.local_radius, options.local_radius);
+      region.max = centre.position() + Vec2(options.local_radius, options.local_radius);
+      region.theta_center = centre.theta;
+      region.theta_half_width = options.local_angle;
+      region.step = options.local_step;
+      region.angle_step = options.local_angle_step;
+      CorrelativeSearch local(field, thinned(points, options.search_points), region, options.local_sigma,
+                              options.min_clearance);
+      local.run(local.size());
+      if (auto found = refine(local, points)) {
+        accept(*found, std::move(points), odom, now);
+        return;
+      }
+    }
+    state = LocalizationState::Recovering;
+    if (!global) {
+      SearchRegion region;
+      region.min = field.min();
+      region.max = field.max();
+      region.theta_half_width = std::numbers::pi;
+      region.step = options.global_step;
+      region.angle_step = options.global_angle_step;
+      global_points = points;
+      global_odom = odom;
+      global = std::make_unique<CorrelativeSearch>(field, thinned(points, options.search_points), region,
+                                                   options.global_sigma, options.min_clearance);
+    }
+    if (!global->run(options.global_budget)) return;
+    auto found = refine(*global, global_points);
+    const Pose2 found_odom = global_odom;
+    global.reset();  // success or not, the next search starts from a newer scan
+    if (!found) return;
+    // The robot moved while the search ran: carry the answer forward and check it on this scan.
+    const Pose2 now_pose = compose(found->pose, between(found_odom, odom));
+    auto m = matchScan(index, points, now_pose, std::nullopt, options.sensor, options.match);
+    if (m.quality.inlier_fraction >= options.recovered_inlier_fraction) accept(m, std::move(points), odom, now);
+  }
+};
+
+Localizer::Localizer(const Map& map, LocalizerOptions options)
+    : impl_(std::make_unique<Impl>(map, std::move(options))) {}
+Localizer::~Localizer() = default;
+
+const LocalizerOptions& Localizer::options() const { return impl_->options; }
+
+void Localizer::setPose(const Pose2& pose, TimeMs now) {
+  auto& s = *impl_;
+  s.reset(pose, s.latestOdom(), now);
+  s.covariance = s.initialCovariance();
+  s.quality = {};
+  s.state = LocalizationState::Uncertain;
+  s.stamp = std::max(s.stamp, now);
+}
+
+void Localizer::addOdometry(const Pose2& odom_pose, TimeMs stamp) {
+  auto& s = *impl_;
+  if (!s.odometry.empty() && stamp <= s.odometry.back().first) return;
+  s.odometry.emplace_back(stamp, odom_pose);
+  // Scans arrive a little after their stamp; a few seconds of history is plenty.
+  while (s.odometry.size() > 2 && s.odometry.front().first < stamp - 5 * kSecondMs) s.odometry.pop_front();
+  s.stamp = std::max(s.stamp, stamp);
+}
+
+void Localizer::addScan(const ScanData& scan, TimeMs now) { impl_->addScan(scan, now); }
+
+Estimate Localizer::estimate() const {
+  const auto& s = *impl_;
+  Estimate e;
+  e.pose = compose(s.pose, between(s.pose_odom, s.latestOdom()));
+  e.covariance = s.covariance;
+  e.quality = s.quality;
+  e.state = s.state;
+  e.stamp = s.stamp;
+  return e;
+}
+
+}  // namespace cobot::localization

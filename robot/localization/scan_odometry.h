@@ -1,0 +1,55 @@
+// Scan-to-scan odometry: wheel odometry corrected by matching each laser scan point-to-line
+// against a recent keyframe scan whose points are joined into segments. Used where there is no
+// map (the MIT CSAIL log) to measure the scan matcher on real data.
+#pragma once
+
+#include "common/geometry.h"
+#include "robot/localization/scan_matcher.h"
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+namespace cobot::localization {
+
+struct ScanOdometryOptions {
+  MatchOptions match{.point_sigma = 0.03,
+                     .robust_scale = 0.05,
+                     .gates = {0.5, 0.25, 0.1},
+                     .max_incidence = 1.45,
+                     .inlier_distance = 0.05,
+                     .max_iterations = 15,
+                     .covariance = false};
+  std::size_t max_points = 180;   // points of the new scan matched
+  double max_gap = 0.25;          // metres: neighbouring returns farther apart are not joined ...
+  double max_gap_per_m = 0.03;    // ... plus this much per metre of range
+  double keyframe_distance = 0.3;  // metres moved since the keyframe before the scan becomes one
+  double keyframe_angle = 0.17;    // radians
+  double min_inlier_fraction = 0.3;  // worse matches fall back to wheel odometry
+  double odom_xy_sigma = 0.05;       // metres per metre travelled, prior from wheel odometry
+  double odom_theta_sigma = 0.05;    // radians per radian turned plus per metre
+};
+
+// Joins consecutive points (in beam order, robot frame) into segments where they are close.
+std::vector<Segment> connectScan(const std::vector<Vec2>& points, double max_gap, double max_gap_per_m);
+
+class ScanOdometry {
+ public:
+  explicit ScanOdometry(ScanOdometryOptions options = {});
+
+  // A scan (every return, robot frame, beam order) with its wheel odometry pose; returns the
+  // corrected pose in the frame of the first scan.
+  Pose2 add(const std::vector<Vec2>& points, const Pose2& odom);
+  // How the latest scan matched its keyframe (empty for the first scan or a fallback).
+  const std::optional<MatchQuality>& lastQuality() const { return last_quality_; }
+
+ private:
+  ScanOdometryOptions options_;
+  bool started_ = false;
+  Pose2 key_pose_;
+  Pose2 key_odom_;
+  std::optional<SegmentIndex> key_map_;
+  std::optional<MatchQuality> last_quality_;
+};
+
+}  // namespace cobot::localization

@@ -1,0 +1,47 @@
+// A uniform grid over wall segments, answering the localizer's two questions about a map:
+// which segments lie near a point, and which segment a ray from the sensor hits first.
+#pragma once
+
+#include "common/geometry.h"
+
+#include <optional>
+#include <vector>
+
+namespace cobot::localization {
+
+struct RayHit {
+  double range = 0.0;
+  int segment = -1;  // index into SegmentIndex::segments()
+};
+
+class SegmentIndex {
+ public:
+  // cell_size > 0 (metres); an empty segment list gives an index that finds nothing.
+  SegmentIndex(std::vector<Segment> segments, double cell_size);
+
+  const std::vector<Segment>& segments() const { return segments_; }
+
+  // Indices of the segments that may lie within `radius` of p: a sorted superset that the
+  // caller measures exactly.
+  void near(const Vec2& p, double radius, std::vector<int>& out) const;
+
+  // The first segment hit by origin + t * dir with 0 < t <= max_range (dir a unit vector).
+  std::optional<RayHit> raycast(const Vec2& origin, const Vec2& dir, double max_range) const;
+
+  // True when no segment other than `except` crosses the straight line from `from` to `to`
+  // (a centimetre short of `to`, so that walls meeting there do not hide it).
+  bool visible(const Vec2& from, const Vec2& to, int except) const;
+
+ private:
+  bool cellOf(const Vec2& p, int& ix, int& iy) const;
+  const std::vector<int>& cell(int ix, int iy) const { return cells_[iy * nx_ + ix]; }
+
+  std::vector<Segment> segments_;
+  double cell_ = 1.0;
+  Vec2 origin_{0, 0};
+  int nx_ = 0;
+  int ny_ = 0;
+  std::vector<std::vector<int>> cells_;
+};
+
+}  // namespace cobot::localization
