@@ -36,7 +36,7 @@ struct Place {
   std::vector<std::string> aliases;   // other ways people say it ("the meeting room")
   PlaceKind kind = PlaceKind::Other;
   std::string occupant;               // for offices: who works there ("Manuela Veloso"), may be empty
-  Pose2 pose;                         // where the robot stops, facing the door
+  Pose2 pose;                         // where the robot stops: just inside the door, facing in
 };
 
 struct MapBounds {
@@ -54,8 +54,8 @@ class Map {
   const std::vector<Place>& places() const { return places_; }
   MapBounds bounds() const { return bounds_; }
 
-  // Finds a place by id, display name or alias, case-insensitively and ignoring a leading
-  // "room " / "the " ("Room 7405", "7405", "the meeting room" all work). Null if none.
+  // Finds a place by id, display name, alias or (last) occupant, case-insensitively and ignoring
+  // a leading "the " / "room " ("Room 7405", "7405", "the meeting room" all work). Null if none.
   const Place* findPlace(std::string_view text) const;
   // Index of the place with canonical id `id` in places(), if any.
   std::optional<std::size_t> indexOf(std::string_view id) const;

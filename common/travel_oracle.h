@@ -2,6 +2,14 @@
 // keeping the robot's clearance from every wall, and its length divided by the robot's
 // nominal speed. All pairs of places are computed at construction. The scheduler (server)
 // and the robots (ETA) both use it, so they agree on travel times.
+//
+// Method: a visibility graph over points offset by the clearance (plus 1 mm) around the convex
+// wall ends and corners; an edge is a straight segment at least `clearance` from every wall.
+// Round corners are approximated by polygons circumscribing the clearance circle (at most 45
+// degrees per side), so a path is at most a few centimetres longer per corner than the exact
+// optimum and never closer than `clearance` to a wall. A query point that is itself closer than
+// `clearance` to a wall has no path (nullopt), as has a point in a region closed off by walls.
+// All const member functions may be called concurrently.
 #pragma once
 
 #include "common/geometry.h"
@@ -21,6 +29,7 @@ struct TravelOptions {
 
 class TravelOracle {
  public:
+  // Throws std::invalid_argument for a negative clearance or a non-positive speed.
   TravelOracle(const Map& map, TravelOptions options = {});
   ~TravelOracle();
   TravelOracle(TravelOracle&&) noexcept;
@@ -37,6 +46,15 @@ class TravelOracle {
   // Travel time at the nominal speed, rounded up to whole ms.
   std::optional<TimeMs> travelTime(const Vec2& a, const Vec2& b) const;
   std::optional<TimeMs> placeTravelTime(std::size_t from, std::size_t to) const;
+  std::optional<std::vector<Vec2>> placePath(std::size_t from, std::size_t to) const;
+
+  // Whether a point (a segment) keeps the clearance from every wall.
+  bool isFree(const Vec2& p) const;
+  bool isFree(const Vec2& a, const Vec2& b) const;
+
+  // Size of the visibility graph (for benchmarks and reports).
+  std::size_t graphNodes() const;
+  std::size_t graphEdges() const;
 
  private:
   struct Impl;
