@@ -1,0 +1,5 @@
+# Email notices: composition (RFC 5322/MIME), SMTP (libcurl) or spool delivery, outbox dispatch.
+cobot_library(cobot_notify
+  SRCS message.cc notices.cc spool.cc smtp.cc options.cc dispatcher.cc
+  DEPS cobot_store cobot_common
+  PRIVATE_DEPS CURL::libcurl)

@@ -1,0 +1,2 @@
+cobot_test(notify_test SRCS notify_test.cc
+  DEPS cobot_notify cobot_store cobot_common nlohmann_json::nlohmann_json TIMEOUT 60)
