@@ -1,1 +1,6 @@
-# robot
+# The robot process's parts; each is added once it exists.
+foreach(part navigation localization dialog executive dds)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
