@@ -1,0 +1,167 @@
+#include "server/scheduling/internal.h"
+
+#include <algorithm>
+#include <map>
+
+namespace cobot::scheduling::detail {
+namespace {
+
+std::string windowText(const Task& task) {
+  return "[" + formatIso8601(task.window_start) + ", " + formatIso8601(task.window_end) + "]";
+}
+
+std::string taskName(const Task& task) { return "task " + std::to_string(task.id); }
+
+// Earliest window start T >= the task's own at which `task`, with its window moved to
+// [T, T + its length], fits into one of the routes with their orders kept (the others may
+// move later within their windows).
+std::optional<TimeMs> earliestFit(const RouteEvaluator& ev, const Routes& routes, std::size_t task) {
+  const Problem& problem = ev.problem();
+  const Task& o = problem.tasks[task];
+  if (o.duration > o.window_end - o.window_start) return std::nullopt;
+  std::optional<TimeMs> best;
+  for (std::size_t r = 0; r < routes.size(); ++r) {
+    if (!ev.allowed(task, r)) continue;
+    const Route& route = routes[r];
+    const Robot& robot = problem.robots[r];
+    const auto planned = ev.times(r, route);
+    if (!planned) continue;
+    const std::size_t m = route.size();
+    // latest[k]: the latest start of route[k] that keeps the rest of the route feasible.
+    std::vector<TimeMs> latest(m + 1, std::numeric_limits<TimeMs>::max());
+    if (robot.end_location) latest[m] = robot.end_by;  // "start" of the return, at the depot
+    for (std::size_t k = m; k-- > 0;) {
+      const Task& t = problem.tasks[route[k]];
+      const Location next = k + 1 < m ? problem.tasks[route[k + 1]].entry : robot.end_location.value_or(t.exit);
+      const TimeMs leg = (k + 1 < m || robot.end_location) ? ev.travel(t.exit, next) : 0;
+      TimeMs by_next = latest[k + 1];
+      if (by_next != std::numeric_limits<TimeMs>::max()) by_next = leg == kNoPath ? -1 : by_next - leg - t.duration;
+      latest[k] = std::min(t.window_end - t.duration, by_next);
+    }
+    for (std::size_t p = 0; p <= m; ++p) {
+      if (o.first && p != 0) break;
+      if (p == 0 && m > 0 && problem.tasks[route[0]].first) continue;
+      const TimeMs free = p == 0 ? ev.freeAt(r) : (*planned)[p - 1].end;
+      const Location from = p == 0 ? robot.location : problem.tasks[route[p - 1]].exit;
+      const TimeMs in = ev.travel(from, o.entry);
+      if (in == kNoPath) continue;
+      const TimeMs start = std::max(free + in, o.window_start);
+      TimeMs out = 0;
+      if (p < m || robot.end_location) {
+        out = ev.travel(o.exit, p < m ? problem.tasks[route[p]].entry : *robot.end_location);
+        if (out == kNoPath) continue;
+      }
+      if (start + o.duration + out > latest[p]) continue;
+      if (!best || start < *best) best = start;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
+  const Problem& problem = ev.problem();
+  const std::size_t n = ev.taskCount();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Task& task = problem.tasks[i];
+    bool fits = false;
+    for (std::size_t r = 0; r < ev.robotCount() && !fits; ++r) {
+      const std::size_t only[] = {i};
+      fits = ev.allowed(i, r) && ev.cost(r, only) != kInfeasibleCost;
+    }
+    if (fits) continue;
+    Infeasible out;
+    out.tasks = {task.id};
+    out.proven = true;
+    if (task.duration > task.window_end - task.window_start) {
+      out.reason = taskName(task) + ": its window " + windowText(task) + " is shorter than its service time of " +
+                   std::to_string(task.duration / kSecondMs) + " s";
+      return out;
+    }
+    out.earliest_start = earliestFit(ev, Routes(ev.robotCount()), i);
+    out.reason = taskName(task) + " cannot be done in its window " + windowText(task) +
+                 " even alone: no robot" + (task.robot ? " ('" + *task.robot + "')" : std::string()) +
+                 " can reach it in time";
+    if (out.earliest_start) out.reason += "; the earliest start that fits is " + formatIso8601(*out.earliest_start);
+    return out;
+  }
+
+  // Tasks that must share one robot: a pair with neither order feasible.
+  std::map<std::size_t, std::vector<std::size_t>> on_robot;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ev.robotCount() == 1) {
+      on_robot[0].push_back(i);
+    } else if (auto r = ev.pinnedRobot(i)) {
+      on_robot[*r].push_back(i);
+    }
+  }
+  for (const auto& [r, tasks] : on_robot) {
+    for (std::size_t a = 0; a < tasks.size(); ++a) {
+      for (std::size_t b = a + 1; b < tasks.size(); ++b) {
+        const std::size_t ab[] = {tasks[a], tasks[b]};
+        const std::size_t ba[] = {tasks[b], tasks[a]};
+        if (ev.cost(r, ab) != kInfeasibleCost || ev.cost(r, ba) != kInfeasibleCost) continue;
+        std::size_t offending = tasks[b];
+        std::size_t other = tasks[a];
+        if (problem.new_task && problem.tasks[other].id == *problem.new_task) std::swap(offending, other);
+        Routes routes(ev.robotCount());
+        routes[r] = {other};
+        Infeasible out;
+        out.tasks = {problem.tasks[offending].id, problem.tasks[other].id};
+        out.proven = true;
+        out.earliest_start = earliestFit(ev, routes, offending);
+        out.reason = taskName(problem.tasks[offending]) + " " + windowText(problem.tasks[offending]) + " and " +
+                     taskName(problem.tasks[other]) + " " + windowText(problem.tasks[other]) +
+                     " conflict on robot '" + problem.robots[r].id + "': neither order fits both windows";
+        if (out.earliest_start) {
+          out.reason += "; " + taskName(problem.tasks[offending]) + " would fit from " + formatIso8601(*out.earliest_start);
+        }
+        return out;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+Infeasible explain(const RouteEvaluator& ev, const Routes& routes, const std::vector<std::size_t>& unassigned) {
+  const Problem& problem = ev.problem();
+  std::size_t offending = unassigned.front();
+  for (std::size_t i : unassigned) {
+    if (problem.new_task && problem.tasks[i].id == *problem.new_task) offending = i;
+  }
+  const Task& o = problem.tasks[offending];
+  Infeasible out;
+  out.tasks = {o.id};
+  std::string in_the_way;
+  for (std::size_t r = 0; r < routes.size(); ++r) {
+    if (!ev.allowed(offending, r)) continue;
+    const auto planned = ev.times(r, routes[r]);
+    if (!planned) continue;
+    std::string ids;
+    for (const PlannedTask& p : *planned) {
+      if (p.end <= o.window_start || p.start >= o.window_end) continue;
+      out.tasks.push_back(p.id);
+      ids += (ids.empty() ? "" : ", ") + std::to_string(p.id);
+    }
+    if (!ids.empty()) {
+      in_the_way += (in_the_way.empty() ? "" : "; ") + std::string("'") + problem.robots[r].id + "' is busy with task" +
+                    (ids.find(',') == std::string::npos ? " " : "s ") + ids;
+    }
+  }
+  out.reason = taskName(o) + " does not fit in its window " + windowText(o);
+  out.reason += in_the_way.empty() ? ": no robot can take it in time" : ": " + in_the_way;
+  out.earliest_start = earliestFit(ev, routes, offending);
+  if (out.earliest_start) out.reason += "; the earliest start that fits is " + formatIso8601(*out.earliest_start);
+  if (unassigned.size() > 1) {
+    out.reason += "; " + std::to_string(unassigned.size() - 1) + " more task(s) unplaced:";
+    for (std::size_t i : unassigned) {
+      if (i == offending) continue;
+      out.reason += " " + std::to_string(problem.tasks[i].id);
+      out.tasks.push_back(problem.tasks[i].id);
+    }
+  }
+  return out;
+}
+
+}  // namespace cobot::scheduling::detail

@@ -1,0 +1,66 @@
+// Internal to the scheduling core: the engines behind the Solver interface, in terms of
+// routes of task indices (route.h). Not for use outside server/scheduling/.
+#pragma once
+
+#include "server/scheduling/route.h"
+#include "server/scheduling/solver.h"
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cobot::scheduling::detail {
+
+using SteadyClock = std::chrono::steady_clock;
+
+struct Deadline {
+  SteadyClock::time_point at;
+  const std::atomic<bool>* stop = nullptr;
+  bool expired() const {
+    return SteadyClock::now() >= at || (stop && stop->load(std::memory_order_relaxed));
+  }
+  double remainingSeconds() const {
+    return std::chrono::duration<double>(at - SteadyClock::now()).count();
+  }
+};
+
+struct HeuristicResult {
+  Routes routes;
+  std::vector<std::size_t> unassigned;  // tasks it could not place
+  double cost = 0.0;                    // of `routes`
+};
+
+// Insertion (starting from `start` if given: its infeasible parts are re-inserted), local
+// search, then ruin-and-recreate until the deadline, the iteration cap or convergence.
+HeuristicResult runHeuristic(const RouteEvaluator& evaluator, const SolveOptions& options,
+                             const Deadline& deadline, const Routes* start);
+
+// Cheapest feasible insertion of `task` into `routes`; false if it fits nowhere.
+bool insertCheapest(const RouteEvaluator& evaluator, Routes& routes, std::size_t task);
+
+// Proven infeasibility found without search: a task that cannot fit even alone, or (on a
+// robot all of them must use) two tasks neither order of which fits.
+std::optional<Infeasible> precheck(const RouteEvaluator& evaluator);
+
+// Why `unassigned` did not fit beside `routes`: the offending task (Problem::new_task if it
+// is among them), the tasks planned in its way, and the earliest window start that fits.
+Infeasible explain(const RouteEvaluator& evaluator, const Routes& routes,
+                   const std::vector<std::size_t>& unassigned);
+
+struct MipOutcome {
+  std::optional<Routes> routes;  // best found
+  bool proven_optimal = false;
+  bool proven_infeasible = false;
+  std::optional<double> bound;  // lower bound on the objective
+};
+// Empty if the MIP models this problem; else why not.
+std::optional<std::string> mipUnsupported(const Problem& problem);
+MipOutcome solveMip(const RouteEvaluator& evaluator, const Routes* warm_start, const Deadline& deadline);
+
+// Exhaustive search over every assignment and order; nullopt: infeasible. Tiny sizes only.
+inline constexpr std::size_t kBruteForceMaxTasks = 8;
+std::optional<Routes> bruteForce(const RouteEvaluator& evaluator);
+
+}  // namespace cobot::scheduling::detail

@@ -1,0 +1,76 @@
+#include "server/scheduling/problem.h"
+
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace cobot::scheduling {
+namespace {
+
+std::string at(std::string_view list, std::size_t i, std::string_view field = {}) {
+  std::string out = std::string(list) + "[" + std::to_string(i) + "]";
+  if (!field.empty()) out += "." + std::string(field);
+  return out;
+}
+
+}  // namespace
+
+std::optional<Invalid> validateProblem(const Problem& problem) {
+  const std::size_t n = problem.travel.size();
+  if (n == 0) return Invalid{"travel", "the travel matrix is empty"};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (problem.travel.ms[i].size() != n) {
+      return Invalid{at("travel", i), "row has " + std::to_string(problem.travel.ms[i].size()) +
+                                          " entries, expected " + std::to_string(n)};
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      if (problem.travel.ms[i][j] < 0) return Invalid{at("travel", i) + "[" + std::to_string(j) + "]", "negative travel time"};
+    }
+  }
+  const Objective& o = problem.objective;
+  for (double w : {o.delay, o.travel, o.vehicle}) {
+    if (!(w >= 0.0) || !std::isfinite(w)) return Invalid{"objective", "weights must be finite and non-negative"};
+  }
+  if (problem.robots.empty()) return Invalid{"robots", "no robots"};
+  std::unordered_map<std::string, std::size_t> robots;
+  for (std::size_t r = 0; r < problem.robots.size(); ++r) {
+    const Robot& robot = problem.robots[r];
+    if (robot.id.empty()) return Invalid{at("robots", r, "id"), "empty"};
+    if (!robots.emplace(robot.id, r).second) return Invalid{at("robots", r, "id"), "duplicate robot '" + robot.id + "'"};
+    if (robot.location >= n) return Invalid{at("robots", r, "location"), "no such location " + std::to_string(robot.location)};
+    if (robot.end_location && *robot.end_location >= n) {
+      return Invalid{at("robots", r, "end_location"), "no such location " + std::to_string(*robot.end_location)};
+    }
+  }
+  std::unordered_set<TaskId> ids;
+  std::unordered_set<std::string> robots_with_first;
+  for (std::size_t i = 0; i < problem.tasks.size(); ++i) {
+    const Task& task = problem.tasks[i];
+    if (!ids.insert(task.id).second) return Invalid{at("tasks", i, "id"), "duplicate task id " + std::to_string(task.id)};
+    if (task.entry >= n) return Invalid{at("tasks", i, "entry"), "no such location " + std::to_string(task.entry)};
+    if (task.exit >= n) return Invalid{at("tasks", i, "exit"), "no such location " + std::to_string(task.exit)};
+    if (task.duration < 0) return Invalid{at("tasks", i, "duration"), "negative"};
+    if (task.window_end < task.window_start) return Invalid{at("tasks", i, "window"), "ends before it starts"};
+    if (!(task.priority >= 0.0) || !std::isfinite(task.priority)) return Invalid{at("tasks", i, "priority"), "must be finite and non-negative"};
+    if (task.robot && !robots.contains(*task.robot)) return Invalid{at("tasks", i, "robot"), "unknown robot '" + *task.robot + "'"};
+    if (task.first) {
+      if (!task.robot) return Invalid{at("tasks", i, "first"), "a first task must be pinned to a robot"};
+      if (!robots_with_first.insert(*task.robot).second) {
+        return Invalid{at("tasks", i, "first"), "robot '" + *task.robot + "' already has a first task"};
+      }
+    }
+  }
+  if (problem.new_task && !ids.contains(*problem.new_task)) {
+    return Invalid{"new_task", "no task with id " + std::to_string(*problem.new_task)};
+  }
+  return std::nullopt;
+}
+
+std::optional<std::size_t> findTask(const Problem& problem, TaskId id) {
+  for (std::size_t i = 0; i < problem.tasks.size(); ++i) {
+    if (problem.tasks[i].id == id) return i;
+  }
+  return std::nullopt;
+}
+
+}  // namespace cobot::scheduling

@@ -1,0 +1,195 @@
+#include "server/scheduling/solver.h"
+
+#include "server/scheduling/internal.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cobot::scheduling {
+namespace {
+
+using detail::Deadline;
+using detail::RouteEvaluator;
+using detail::Routes;
+using detail::SteadyClock;
+
+double millisSince(SteadyClock::time_point start) {
+  return std::chrono::duration<double, std::milli>(SteadyClock::now() - start).count();
+}
+
+Deadline deadlineOf(const SolveOptions& options, SteadyClock::time_point start) {
+  return {start + options.budget, options.stop};
+}
+
+std::optional<Routes> previousRoutes(const RouteEvaluator& ev, const SolveOptions& options) {
+  if (!options.previous) return std::nullopt;
+  std::vector<std::size_t> missing;
+  return ev.routesOf(*options.previous, missing);
+}
+
+Solution solution(const RouteEvaluator& ev, const Routes& routes, std::string solver, SteadyClock::time_point start) {
+  Solution out;
+  out.schedule = ev.schedule(routes);
+  out.objective = ev.totalCost(routes);
+  out.solver = std::move(solver);
+  out.elapsed_ms = millisSince(start);
+  return out;
+}
+
+SolveResult finish(Infeasible infeasible, std::string_view solver, SteadyClock::time_point start) {
+  infeasible.solver = solver;
+  infeasible.elapsed_ms = millisSince(start);
+  return infeasible;
+}
+
+// Sizes CBC proved optimal well inside a second or two here (SCHEDULING.md).
+bool mipFits(std::size_t robots, std::size_t tasks) {
+  switch (robots) {
+    case 1: return tasks <= 22;
+    case 2: return tasks <= 9;
+    case 3: return tasks <= 8;
+    default: return tasks <= 4;
+  }
+}
+
+class HeuristicSolver final : public Solver {
+ public:
+  std::string_view name() const override { return "heuristic"; }
+  SolveResult solve(const Problem& problem, const SolveOptions& options) const override {
+    const auto start = SteadyClock::now();
+    const RouteEvaluator ev(problem);
+    if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
+    const auto previous = previousRoutes(ev, options);
+    const auto found = detail::runHeuristic(ev, options, deadlineOf(options, start), previous ? &*previous : nullptr);
+    if (!found.unassigned.empty()) return finish(detail::explain(ev, found.routes, found.unassigned), name(), start);
+    return solution(ev, found.routes, std::string(name()), start);
+  }
+};
+
+class MipSolver final : public Solver {
+ public:
+  std::string_view name() const override { return "mip"; }
+  SolveResult solve(const Problem& problem, const SolveOptions& options) const override {
+    const auto start = SteadyClock::now();
+    const RouteEvaluator ev(problem);
+    if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
+    const Deadline deadline = deadlineOf(options, start);
+    // The warm start gets a fifth of the budget; it usually converges much sooner.
+    const Deadline warm_deadline{start + options.budget / 5, options.stop};
+    const auto previous = previousRoutes(ev, options);
+    const auto warm = detail::runHeuristic(ev, options, warm_deadline, previous ? &*previous : nullptr);
+    const bool warm_ok = warm.unassigned.empty();
+    if (auto why = detail::mipUnsupported(problem)) {
+      if (!warm_ok) return finish(detail::explain(ev, warm.routes, warm.unassigned), "heuristic", start);
+      return solution(ev, warm.routes, "heuristic", start);
+    }
+    const auto mip = detail::solveMip(ev, warm_ok ? &warm.routes : nullptr, deadline);
+    if (!mip.routes && warm_ok) return solution(ev, warm.routes, "heuristic", start);
+    if (!mip.routes) {
+      // No schedule: explain with what the heuristic could place.
+      Infeasible out = detail::explain(ev, warm.routes, warm.unassigned);
+      out.proven = mip.proven_infeasible;
+      return finish(std::move(out), name(), start);
+    }
+    Solution out = solution(ev, *mip.routes, std::string(name()), start);
+    out.proven_optimal = mip.proven_optimal;
+    if (mip.bound) {
+      const double gap = (out.objective - *mip.bound) / std::max(std::abs(out.objective), 1e-9);
+      out.gap = std::max(0.0, gap);
+    }
+    return out;
+  }
+};
+
+class BruteForceSolver final : public Solver {
+ public:
+  std::string_view name() const override { return "brute-force"; }
+  SolveResult solve(const Problem& problem, const SolveOptions&) const override {
+    const auto start = SteadyClock::now();
+    if (problem.tasks.size() > detail::kBruteForceMaxTasks) {
+      return Invalid{"tasks", "brute force handles at most " + std::to_string(detail::kBruteForceMaxTasks) + " tasks"};
+    }
+    const RouteEvaluator ev(problem);
+    if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
+    const auto best = detail::bruteForce(ev);
+    if (!best) {
+      Infeasible out{"no assignment and order of the tasks fits every window", {}, std::nullopt, true, {}, 0.0};
+      for (const Task& task : problem.tasks) out.tasks.push_back(task.id);
+      return finish(std::move(out), name(), start);
+    }
+    Solution out = solution(ev, *best, std::string(name()), start);
+    out.proven_optimal = true;
+    out.gap = 0.0;
+    return out;
+  }
+};
+
+class AutoSolver final : public Solver {
+ public:
+  std::string_view name() const override { return "auto"; }
+  SolveResult solve(const Problem& problem, const SolveOptions& options) const override {
+    const bool exact = mipFits(problem.robots.size(), problem.tasks.size()) &&
+                       options.budget >= std::chrono::milliseconds(100);
+    if (exact) return MipSolver().solve(problem, options);
+    return HeuristicSolver().solve(problem, options);
+  }
+};
+
+}  // namespace
+
+std::string_view toString(SolverKind kind) {
+  switch (kind) {
+    case SolverKind::Auto: return "auto";
+    case SolverKind::Heuristic: return "heuristic";
+    case SolverKind::Mip: return "mip";
+    case SolverKind::BruteForce: return "brute-force";
+  }
+  return "?";
+}
+
+std::optional<SolverKind> parseSolverKind(std::string_view text) {
+  for (SolverKind kind : {SolverKind::Auto, SolverKind::Heuristic, SolverKind::Mip, SolverKind::BruteForce}) {
+    if (text == toString(kind)) return kind;
+  }
+  return std::nullopt;
+}
+
+std::unique_ptr<Solver> makeSolver(SolverKind kind) {
+  switch (kind) {
+    case SolverKind::Heuristic: return std::make_unique<HeuristicSolver>();
+    case SolverKind::Mip: return std::make_unique<MipSolver>();
+    case SolverKind::BruteForce: return std::make_unique<BruteForceSolver>();
+    case SolverKind::Auto: break;
+  }
+  return std::make_unique<AutoSolver>();
+}
+
+SolveResult solve(const Problem& problem, const SolveOptions& options) {
+  if (auto invalid = validateProblem(problem)) return *invalid;
+  return makeSolver(options.solver)->solve(problem, options);
+}
+
+SolveResult insertTask(const Problem& problem, const Schedule& current, TaskId new_task, const SolveOptions& options) {
+  if (auto invalid = validateProblem(problem)) return *invalid;
+  if (!findTask(problem, new_task)) return Invalid{"new_task", "no task with id " + std::to_string(new_task)};
+  const auto start = SteadyClock::now();
+  Problem focused = problem;
+  focused.new_task = new_task;
+  const RouteEvaluator ev(focused);
+  std::vector<std::size_t> missing;
+  Routes routes = ev.routesOf(current, missing);
+  // First tasks claim the front of their robots before the others are placed.
+  std::stable_partition(missing.begin(), missing.end(), [&](std::size_t i) { return focused.tasks[i].first; });
+  bool placed = ev.totalCost(routes) != detail::kInfeasibleCost;
+  for (std::size_t i = 0; placed && i < missing.size(); ++i) placed = detail::insertCheapest(ev, routes, missing[i]);
+  if (placed) return solution(ev, routes, "insertion", start);
+
+  if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), "insertion", start);
+  std::vector<std::size_t> dropped;
+  const Routes kept = ev.routesOf(current, dropped);
+  const auto found = detail::runHeuristic(ev, options, deadlineOf(options, start), &kept);
+  if (!found.unassigned.empty()) return finish(detail::explain(ev, found.routes, found.unassigned), "heuristic", start);
+  return solution(ev, found.routes, "heuristic", start);
+}
+
+}  // namespace cobot::scheduling
