@@ -118,7 +118,8 @@ class TaskStore {
   int schemaVersion() const;
 
   // Runs `body` as one transaction: all of its writes commit together (durably) when it returns,
-  // none of them if it throws (the exception propagates). Nested calls join the outer one.
+  // none of them if it throws (the exception propagates). A nested call is a savepoint: if it
+  // throws, only its own writes are undone, and they commit with the outermost transaction.
   void transaction(const std::function<void()>& body);
 
   // Tasks. insertTask ignores task.id and returns the new one; created = updated = now.

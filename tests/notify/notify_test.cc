@@ -590,5 +590,22 @@ TEST_F(SmtpTest, ANoticeWaitsInTheOutboxWhileTheServerIsDown) {
   EXPECT_EQ(parsed["headers"]["Subject"], "CoBot task #12 failed");
 }
 
+TEST_F(SmtpTest, RequiredTlsIsNeverDroppedSilently) {
+  const auto server = startServer();  // offers no STARTTLS
+  options_.smtp.tls = TlsMode::Required;
+  const auto id = store_.enqueueNotice(*cancelNotice(sampleTask(), "Bob", kT0), kT0);
+  const auto transport = makeTransport(options_);
+  NoticeDispatcher dispatcher(store_, *transport, options_.from, backoff_);
+  EXPECT_EQ(dispatcher.dispatchDue(kT0).failed, 1u);
+  EXPECT_EQ(store_.getNotice(id)->attempts, 1);
+  EXPECT_TRUE(server->messages().empty());
+
+  options_.smtp.tls = TlsMode::Try;  // falls back to plain text when STARTTLS is not offered
+  const auto relaxed = makeTransport(options_);
+  NoticeDispatcher retry(store_, *relaxed, options_.from, backoff_);
+  EXPECT_EQ(retry.dispatchDue(kT0 + kHourMs).delivered, 1u) << store_.getNotice(id)->last_error;
+  EXPECT_EQ(server->messages().size(), 1u);
+}
+
 }  // namespace
 }  // namespace cobot
