@@ -2,6 +2,9 @@
 // determinism, on small synthetic maps.
 #include "sim/world/world.h"
 
+#include "common/travel_oracle.h"
+#include "sim/world/picture.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,6 +77,30 @@ TEST(WallGrid, AgreesWithBruteForceOnRandomWalls) {
     EXPECT_NEAR(grid.clearance(o, 3.0), nearest, 1e-12);
   }
   EXPECT_GT(hits, 500);  // the comparison covered hits, not only misses
+}
+
+TEST(WallGrid, AgreesWithBruteForceOnGhc4) {
+  const auto loaded = loadVectorMap("/work/shared/data/maps/ghc4/GHC4_vector.txt");
+  if (!std::holds_alternative<Map>(loaded)) GTEST_SKIP() << "GHC4 data absent";
+  const auto& walls = std::get<Map>(loaded).walls();
+  ASSERT_EQ(walls.size(), 2509u);
+  const WallGrid grid(walls, 1.0);
+  const MapBounds b = std::get<Map>(loaded).bounds();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> ux(b.min.x(), b.max.x()), uy(b.min.y(), b.max.y()), angle(-kPi, kPi);
+  for (int i = 0; i < 300; ++i) {
+    const Vec2 o(ux(rng), uy(rng));
+    const double a = angle(rng);
+    const Vec2 dir(std::cos(a), std::sin(a));
+    std::optional<double> best;
+    for (const auto& w : walls)
+      if (auto t = rayIntersect(o, dir, w); t && *t <= 8.0 && (!best || *t < *best)) best = t;
+    const auto got = grid.castRay(o, dir, 8.0);
+    ASSERT_EQ(got.has_value(), best.has_value()) << i;
+    if (best) {
+      EXPECT_NEAR(*got, *best, 1e-9);
+    }
+  }
 }
 
 TEST(Laser, WallAtKnownDistance) {
@@ -591,6 +618,44 @@ TEST(Passerby, WanderingIsSeededAndGoesToPlaces) {
   EXPECT_EQ(a, where(1));
   ASSERT_GE(a.size(), 3u);
   for (std::size_t i = 1; i < a.size(); ++i) EXPECT_NEAR(std::abs(a[i].x()), 8.0, 1e-9);
+}
+
+TEST(Passerby, WalksAroundWallsAlongTheTravelOraclesRoute) {
+  // A 10 m room split by a partition with a gap at the top; the places are on either side.
+  const std::vector<Segment> walls{seg(0, 0, 10, 0), seg(10, 0, 10, 10), seg(10, 10, 0, 10), seg(0, 10, 0, 0),
+                                   seg(5, 0, 5, 7)};
+  const Map map("partition", walls, {place("a", "A", {2, 2, 0}), place("b", "B", {8, 2, 0})});
+  const TravelOracle oracle(map);
+  World world(map, {}, [&](const Vec2& from, const Vec2& to) { return oracle.path(from, to); });
+  ASSERT_FALSE(world.addPerson({.id = "p", .start = {2, 2, 0}}));
+  ASSERT_FALSE(world.walkTo("p", "b"));
+  Vec2 previous(2, 2);
+  double highest = 0;
+  for (int i = 0; i < 300 && world.people()[0].activity == Activity::Walking; ++i) {
+    world.step(100);
+    const Vec2 now = world.people()[0].pose.position();
+    for (const auto& w : walls) ASSERT_FALSE(segmentsIntersect({previous, now}, w)) << i;
+    highest = std::max(highest, now.y());
+    previous = now;
+  }
+  EXPECT_EQ(world.people()[0].activity, Activity::Standing);
+  EXPECT_NEAR((previous - Vec2(8, 2)).norm(), 0.0, 1e-9);
+  EXPECT_GT(highest, 7.0);  // went round the partition's end
+}
+
+TEST(Picture, ShowsRobotsAndPeople) {
+  World world(corridor());
+  ASSERT_FALSE(world.addRobot(robotAt("r1", {-5, 0, 0.5})));
+  ASSERT_FALSE(world.addPerson({.id = "ana", .start = {2, 1, 0}}));
+  ASSERT_FALSE(world.stopRobot("r1"));
+  const SvgLayers layers = worldLayers(world, "t");
+  ASSERT_EQ(layers.circles.size(), 2u);
+  EXPECT_EQ(layers.circles[0].label, "r1");
+  EXPECT_EQ(layers.circles[0].heading, 0.5);
+  EXPECT_EQ(layers.circles[0].colour, "#7f7f7f");
+  EXPECT_EQ(layers.circles[1].label, "ana (standing)");
+  const std::string svg = renderSvg(world.map(), layers);
+  EXPECT_NE(svg.find("ana (standing)"), std::string::npos);
 }
 
 }  // namespace
