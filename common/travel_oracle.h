@@ -5,9 +5,10 @@
 //
 // Method: a visibility graph over points offset by the clearance (plus 1 mm) around the convex
 // wall ends and corners; an edge is a straight segment at least `clearance` from every wall.
-// Round corners are approximated by polygons circumscribing the clearance circle (at most 45
-// degrees per side), so a path is at most a few centimetres longer per corner than the exact
-// optimum and never closer than `clearance` to a wall. A query point that is itself closer than
+// Round corners are approximated by polygons circumscribing the clearance circle (at most 11.25
+// degrees per side), so a path is a little longer than the exact optimum (on the default map at
+// most 0.06%, 0.02% on average, against 2.8-degree polygons) and never closer than `clearance`
+// to a wall. A query point that is itself closer than
 // `clearance` to a wall has no path (nullopt), as has a point in a region closed off by walls.
 // All const member functions may be called concurrently.
 #pragma once

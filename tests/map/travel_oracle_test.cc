@@ -87,7 +87,7 @@ TEST(TravelOracle, AroundAWallEndNearTheExactOptimum) {
   const double exact = 2 * tangent + c * arc;
   const double got = *oracle.distance(a, b);
   EXPECT_GE(got, exact - 1e-9);
-  EXPECT_LE(got, exact * 1.01);
+  EXPECT_LE(got, exact * 1.002);  // corner polygons of at most 11.25 degrees per side
   EXPECT_NEAR(got, length(*path), 1e-12);
 }
 
