@@ -25,7 +25,7 @@ constexpr double kCellSize = 1.0;
 // only needs the cells it passes through.
 class WallGrid {
  public:
-  WallGrid(const std::vector<Segment>& walls, double reach) : walls_(walls) {
+  WallGrid(const std::vector<Segment>& walls, double reach) {
     if (walls.empty()) return;
     const double grow = reach + 0.01 * kCellSize;
     Vec2 lo = walls[0].a, hi = walls[0].a;
@@ -116,7 +116,6 @@ class WallGrid {
     return false;
   }
 
-  const std::vector<Segment>& walls_;
   Vec2 origin_{0, 0};
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> start_, ids_;
@@ -162,8 +161,8 @@ struct TravelOracle::Impl {
   static bool tangentAt(const Node& n, const Vec2& other) {
     if (n.normal.isZero()) return true;
     const Vec2 d = other - n.at;
-    const double len = d.norm();
-    return len < 1e-12 || std::abs(d.dot(n.normal)) <= (n.tangent + 1e-9) * len;
+    const double along = d.dot(n.normal), tolerance = n.tangent + 1e-9;
+    return along * along <= tolerance * tolerance * d.squaredNorm();
   }
 
   bool connects(const Node& u, const Vec2& p) const { return tangentAt(u, p) && segmentFree(u.at, p); }
@@ -205,12 +204,11 @@ struct TravelOracle::Impl {
     }
   }
 
-  void buildEdges(std::size_t cornerCount) {
+  void buildEdges() {
     std::vector<std::vector<std::uint32_t>> adj(nodes.size());
     for (std::uint32_t i = 0; i < nodes.size(); ++i)
       for (std::uint32_t j = i + 1; j < nodes.size(); ++j) {
-        if (j < cornerCount && !(tangentAt(nodes[i], nodes[j].at) && tangentAt(nodes[j], nodes[i].at)))
-          continue;
+        if (!tangentAt(nodes[i], nodes[j].at) || !tangentAt(nodes[j], nodes[i].at)) continue;
         if (!segmentFree(nodes[i].at, nodes[j].at)) continue;
         adj[i].push_back(j);
         adj[j].push_back(i);
@@ -225,68 +223,65 @@ struct TravelOracle::Impl {
     }
   }
 
-  std::vector<double> dijkstra(std::uint32_t source) const {
-    std::vector<double> g(nodes.size(), kInf);
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+  struct Search {
+    std::vector<double> g;              // path length from the sources
+    std::vector<std::uint32_t> parent;  // kNone at a source
+    std::uint32_t last = kNone;         // the node the best path to the goal leaves from
+  };
+
+  // Dijkstra from `sources` (node, initial length); with a goal, A* towards it, where toGoal[u]
+  // is the length of node u's direct segment to the goal (kInf if it has none).
+  Search search(const std::vector<std::pair<std::uint32_t, double>>& sources, const Vec2* goal,
+                const std::vector<double>& toGoal) const {
+    Search out{std::vector<double>(nodes.size(), kInf), std::vector<std::uint32_t>(nodes.size(), kNone)};
+    // The straight-line distance to the goal never overestimates, so A* stays exact.
+    auto h = [&](std::uint32_t u) { return goal ? (nodes[u].at - *goal).norm() : 0.0; };
     using Item = std::pair<double, std::uint32_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-    g[source] = 0;
-    open.emplace(0.0, source);
+    for (const auto& [u, d] : sources) {
+      out.g[u] = d;
+      open.emplace(d + h(u), u);
+    }
+    double best = kInf;
     while (!open.empty()) {
-      const auto [d, u] = open.top();
+      const auto [f, u] = open.top();
       open.pop();
-      if (d > g[u]) continue;
+      if (goal && f >= best) break;
+      if (f > out.g[u] + h(u) + 1e-12) continue;
+      if (goal && out.g[u] + toGoal[u] < best) {
+        best = out.g[u] + toGoal[u];
+        out.last = u;
+      }
       for (std::uint32_t e = edgeStart[u]; e < edgeStart[u + 1]; ++e) {
-        const double nd = d + edgeLength[e];
-        if (nd < g[edgeTo[e]]) {
-          g[edgeTo[e]] = nd;
-          open.emplace(nd, edgeTo[e]);
+        const std::uint32_t v = edgeTo[e];
+        const double nd = out.g[u] + edgeLength[e];
+        if (nd < out.g[v]) {
+          out.g[v] = nd;
+          out.parent[v] = u;
+          open.emplace(nd + h(v), v);
         }
       }
     }
-    return g;
+    return out;
   }
+
+  std::vector<double> distancesFrom(std::uint32_t source) const { return search({{source, 0.0}}, nullptr, {}).g; }
 
   std::optional<std::vector<Vec2>> shortest(const Vec2& a, const Vec2& b) const {
     if (!pointFree(a) || !pointFree(b)) return std::nullopt;
     if (segmentFree(a, b)) return std::vector<Vec2>{a, b};
-    constexpr std::uint32_t kFromA = std::numeric_limits<std::uint32_t>::max();
-    const std::size_t n = nodes.size();
-    std::vector<double> g(n, kInf), toB(n, kInf);
-    std::vector<std::uint32_t> parent(n, kFromA);
-    using Item = std::pair<double, std::uint32_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-    for (std::uint32_t u = 0; u < n; ++u) {
+    std::vector<std::pair<std::uint32_t, double>> sources;
+    std::vector<double> toB(nodes.size(), kInf);
+    for (std::uint32_t u = 0; u < nodes.size(); ++u) {
+      if (connects(nodes[u], a)) sources.emplace_back(u, (nodes[u].at - a).norm());
       if (connects(nodes[u], b)) toB[u] = (nodes[u].at - b).norm();
-      if (connects(nodes[u], a)) {
-        g[u] = (nodes[u].at - a).norm();
-        open.emplace(g[u] + (nodes[u].at - b).norm(), u);
-      }
     }
-    // A* with the straight-line distance to b, which never overestimates.
-    double best = kInf;
-    std::uint32_t last = kFromA;
-    while (!open.empty()) {
-      const auto [f, u] = open.top();
-      open.pop();
-      if (f >= best) break;
-      if (f > g[u] + (nodes[u].at - b).norm() + 1e-12) continue;
-      if (g[u] + toB[u] < best) {
-        best = g[u] + toB[u];
-        last = u;
-      }
-      for (std::uint32_t e = edgeStart[u]; e < edgeStart[u + 1]; ++e) {
-        const std::uint32_t v = edgeTo[e];
-        const double nd = g[u] + edgeLength[e];
-        if (nd < g[v]) {
-          g[v] = nd;
-          parent[v] = u;
-          open.emplace(nd + (nodes[v].at - b).norm(), v);
-        }
-      }
-    }
-    if (last == kFromA) return std::nullopt;
+    const Search found = search(sources, &b, toB);
+    if (found.last == kNone) return std::nullopt;
     std::vector<Vec2> path{b};
-    for (std::uint32_t u = last; u != kFromA; u = parent[u]) path.push_back(nodes[u].at);
+    for (std::uint32_t u = found.last; u != kNone; u = found.parent[u]) path.push_back(nodes[u].at);
     path.push_back(a);
     std::reverse(path.begin(), path.end());
     // A place node can coincide with an end point.
@@ -304,7 +299,6 @@ TravelOracle::TravelOracle(const Map& map, TravelOptions options) {
   impl_ = std::make_unique<Impl>(map, options);
   Impl& m = *impl_;
   m.buildNodes();
-  const std::size_t corners = m.nodes.size();
   const auto& places = m.map.places();
   for (const auto& p : places) {
     if (m.pointFree(p.pose.position())) {
@@ -314,12 +308,12 @@ TravelOracle::TravelOracle(const Map& map, TravelOptions options) {
       m.placeNode.push_back(std::nullopt);
     }
   }
-  m.buildEdges(corners);
+  m.buildEdges();
   const std::size_t n = places.size();
   m.placeDist.assign(n * n, kInf);
   for (std::size_t i = 0; i < n; ++i) {
     if (!m.placeNode[i]) continue;
-    const std::vector<double> g = m.dijkstra(*m.placeNode[i]);
+    const std::vector<double> g = m.distancesFrom(*m.placeNode[i]);
     m.placeDist[i * n + i] = 0.0;
     // One run per pair (the earlier index's), so that the table is exactly symmetric.
     for (std::size_t j = i + 1; j < n; ++j)
