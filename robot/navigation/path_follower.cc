@@ -30,6 +30,8 @@ void FollowerOptions::validate() const {
   require(max_omega > 0, "max_omega must be positive");
   require(max_alpha > 0, "max_alpha must be positive");
   require(lookahead > 0, "lookahead must be positive");
+  require(min_lookahead > 0 && min_lookahead <= lookahead, "min_lookahead must be in (0, lookahead]");
+  require(corner_tolerance > 0, "corner_tolerance must be positive");
   require(goal_tolerance > 0, "goal_tolerance must be positive");
   require(heading_tolerance > 0, "heading_tolerance must be positive");
   require(heading_gain > 0, "heading_gain must be positive");
@@ -80,8 +82,8 @@ double PathFollower::projectionAhead(const Vec2& p) {
 double PathFollower::brakingDecel() const { return 0.8 * options_.max_accel; }
 
 double PathFollower::cornerSpeed(double s) const {
-  // Through a corner of angle phi the carrot's direction turns by phi while the robot covers
-  // about one lookahead: v^2 * phi / lookahead <= braking decel.
+  // Turning the velocity by phi at speed v takes 2 v sin(phi/2) / a seconds, over which the
+  // robot drifts off the corner by about v^2 sin(phi/2) / a: keep that within the tolerance.
   const double a = brakingDecel();
   const double horizon = options_.max_speed * options_.max_speed / (2.0 * a);
   double limit = options_.max_speed;
@@ -91,7 +93,7 @@ double PathFollower::cornerSpeed(double s) const {
     if (in.norm() < 1e-9 || next.norm() < 1e-9) continue;
     const double phi = std::acos(std::clamp(in.normalized().dot(next.normalized()), -1.0, 1.0));
     if (phi < 1e-3) continue;
-    const double v_corner = std::sqrt(a * options_.lookahead / phi);
+    const double v_corner = std::sqrt(a * options_.corner_tolerance / std::max(std::sin(phi / 2), 1e-3));
     limit = std::min(limit, std::sqrt(v_corner * v_corner + 2.0 * a * (arc_[i] - s)));
   }
   return limit;
@@ -111,11 +113,17 @@ FollowerOutput PathFollower::update(const Pose2& pose, double dt) {
   // Translation: towards the carrot, at a speed that can still stop at the goal.
   Vec2 want = Vec2::Zero();
   if (to_goal > options_.goal_tolerance) {
-    const Vec2 carrot = out.remaining <= options_.lookahead ? goal : pointAt(s + options_.lookahead);
+    // The carrot comes closer as the robot slows (for a corner), so it cuts the corner less.
+    const double lookahead =
+        std::max(options_.min_lookahead, options_.lookahead * last_velocity_.norm() / options_.max_speed);
+    const Vec2 carrot = out.remaining <= lookahead ? goal : pointAt(s + lookahead);
     const Vec2 dir = carrot - p;
     const double speed = std::min({cornerSpeed(s), std::sqrt(2.0 * brakingDecel() * out.remaining),
                                    options_.position_gain * out.remaining});
     if (dir.norm() > 1e-9) want = dir.normalized() * speed;
+    // Pull back onto the path: the carrot alone corrects an overshoot only over a lookahead.
+    want += options_.position_gain * (pointAt(s) - p);
+    if (want.norm() > speed) want *= speed / want.norm();
   }
   const Vec2 v = limitChange(last_velocity_, want, options_.max_accel * dt);
   // Arrived only once the base can be stopped within one step's acceleration.

@@ -24,7 +24,9 @@ struct FollowerOptions {
   double max_accel = 0.5;         // m/s^2, also the braking used to stop at the goal
   double max_omega = 1.5;         // rad/s
   double max_alpha = 3.0;         // rad/s^2
-  double lookahead = 0.4;         // m along the path ahead of the robot's projection
+  double lookahead = 0.4;         // m along the path ahead of the robot's projection, at full speed
+  double min_lookahead = 0.1;     // m, at rest (the lookahead scales with speed in between)
+  double corner_tolerance = 0.05;  // m the robot may drift off a corner: sets the corner speed
   double goal_tolerance = 0.05;   // m
   double heading_tolerance = 0.05;  // rad
   double heading_gain = 2.0;      // 1/s: omega per radian of heading error

@@ -26,7 +26,7 @@ struct PlannerOptions {
   double margin = 0.1;         // m; plans keep robot_radius + margin from walls and obstacles
   // Uniform milestones per square metre of the map's bounding box, on top of those around wall
   // ends.
-  double milestones_per_m2 = 0.2;
+  double milestones_per_m2 = 0.3;
   double corner_offset = 0.05;   // m beyond the clearance at which wall-end milestones sit
   double corner_spacing = 0.25;  // m; wall-end milestones closer than this to one are dropped
   int connect_neighbors = 16;    // roadmap milestones a start or goal is joined to, at most

@@ -82,7 +82,7 @@ TEST(PathFollower, TakesACornerCloseToThePath) {
   const Drive run = follow(path, std::numbers::pi / 2, {0, 0, 0}, o);
   ASSERT_TRUE(run.arrived);
   EXPECT_NEAR((run.pose.position() - Vec2(4, 4)).norm(), 0.0, o.goal_tolerance);
-  EXPECT_LT(run.max_deviation, 0.3);  // the carrot cuts the corner by less than the lookahead
+  EXPECT_LT(run.max_deviation, 0.1);  // within the planner's margin beyond the robot's radius
   expectWithinLimits(run, o);
 }
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 namespace cobot::nav {
 namespace {
 
@@ -164,6 +166,34 @@ TEST(PlannerOptions, RejectsNonsense) {
   o.robot_radius = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   EXPECT_THROW(GlobalPlanner(testing::uShape(), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cobot::nav
+
+namespace cobot::nav {
+namespace {
+
+TEST(GlobalPlanner, JoinsEveryPairOfPlacesOfTheDefaultMapKeepingClearance) {
+  if (!std::filesystem::exists(defaultMapPath())) GTEST_SKIP() << "no default map";
+  auto loaded = loadMap(defaultMapPath());
+  ASSERT_TRUE(std::holds_alternative<Map>(loaded)) << std::get<MapError>(loaded).message();
+  const Map& map = std::get<Map>(loaded);
+  const PlannerOptions o;
+  GlobalPlanner planner(map, o);
+  const TravelOracle oracle(map, {o.clearance(), 0.5});
+  const auto& places = map.places();
+  ASSERT_GT(places.size(), 10u);
+  for (std::size_t i = 0; i < places.size(); ++i)
+    for (std::size_t j = i + 1; j < places.size(); ++j) {
+      SCOPED_TRACE(places[i].id + " -> " + places[j].id);
+      const Plan plan = expectPlan(planner.plan(places[i].pose, places[j].pose));
+      ASSERT_GE(plan.points.size(), 2u);
+      EXPECT_GE(minClearance(plan.points, map.walls()), o.clearance() - 1e-9);
+      const auto optimum = oracle.placeDistance(i, j);
+      ASSERT_TRUE(optimum.has_value());
+      EXPECT_LE(plan.length, 1.08 * *optimum);
+    }
 }
 
 }  // namespace
