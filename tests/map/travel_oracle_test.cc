@@ -227,6 +227,35 @@ TEST(TravelOracle, DefaultMapPictureWithPaths) {
   std::printf("wrote %s\n", file.c_str());
 }
 
+// The spatial index must not change any answer: compare with a scan of every wall.
+void expectIndexMatchesBruteForce(const Map& map, const TravelOracle& oracle, double clearance, int samples) {
+  std::mt19937 rng(5);
+  const Vec2 lo = map.bounds().min - Vec2(2, 2), hi = map.bounds().max + Vec2(2, 2);
+  std::uniform_real_distribution<double> x(lo.x(), hi.x()), y(lo.y(), hi.y()), len(0.0, 8.0), angle(-3.2, 3.2);
+  int blocked = 0;
+  for (int i = 0; i < samples; ++i) {
+    const Vec2 a(x(rng), y(rng));
+    // Mostly short segments (as edges are), some across the whole map, some axis-aligned.
+    const double l = i % 10 == 0 ? 10 * len(rng) : len(rng);
+    const double t = i % 7 == 0 ? std::round(angle(rng) / (std::numbers::pi / 2)) * std::numbers::pi / 2 : angle(rng);
+    const Vec2 b = a + l * Vec2(std::cos(t), std::sin(t));
+    bool pointFree = true, segmentFree = true;
+    for (const auto& w : map.walls()) {
+      pointFree = pointFree && distancePointToSegment(a, w) >= clearance;
+      segmentFree = segmentFree && distanceSegmentToSegment({a, b}, w) >= clearance;
+    }
+    ASSERT_EQ(oracle.isFree(a), pointFree) << a.transpose();
+    ASSERT_EQ(oracle.isFree(a, b), segmentFree) << a.transpose() << " -> " << b.transpose();
+    blocked += !segmentFree;
+  }
+  EXPECT_GT(blocked, samples / 10);  // the sample exercises both answers
+  EXPECT_LT(blocked, samples * 9 / 10);
+}
+
+TEST(TravelOracle, WallIndexAgreesWithBruteForceOnTheDefaultMap) {
+  expectIndexMatchesBruteForce(defaultMap(), defaultOracle(), kClearance, 3000);
+}
+
 TEST(TravelOracle, Ghc4BuildsAndItsPathsKeepClearance) {
   const auto path = test::ghc4VectorMap();
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
@@ -255,6 +284,7 @@ TEST(TravelOracle, Ghc4BuildsAndItsPathsKeepClearance) {
   }
   std::printf("GHC4: %d of 20 random free pairs connected\n", found);
   EXPECT_GT(found, 0);
+  expectIndexMatchesBruteForce(map, oracle, kClearance, 1000);
 }
 
 }  // namespace
