@@ -1,0 +1,151 @@
+#include "robot/dialog/text.h"
+
+#include <algorithm>
+#include <cctype>
+#include <array>
+#include <utility>
+
+namespace cobot::dialog {
+namespace {
+
+bool isWordByte(unsigned char c) { return std::isalnum(c) || c >= 0x80; }
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// Chat and recognizer spellings that stand for a plain word.
+std::string_view canonicalSpelling(std::string_view w) {
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 12> kMap{{
+      {"u", "you"}, {"r", "are"}, {"ur", "your"}, {"pls", "please"}, {"plz", "please"},
+      {"thx", "thanks"}, {"ty", "thanks"}, {"okay", "ok"}, {"k", "ok"}, {"im", "i'm"},
+      {"wanna", "want"}, {"gonna", "going"},
+  }};
+  for (const auto& [from, to] : kMap)
+    if (w == from) return to;
+  return w;
+}
+
+void push(std::vector<Word>& out, std::string text, std::string raw) {
+  if (out.size() < kMaxWords && !text.empty()) out.push_back({std::move(text), std::move(raw)});
+}
+
+// One written word with apostrophes -> one or two words.
+void expand(std::vector<Word>& out, const std::string& raw) {
+  const std::string word = std::string(canonicalSpelling(lower(raw)));
+  const auto apos = word.find('\'');
+  if (apos == std::string::npos) {
+    push(out, word, raw);
+    return;
+  }
+  const std::string base = word.substr(0, apos);
+  const std::string tail = word.substr(apos + 1);
+  const std::string raw_base = raw.substr(0, std::min(apos, raw.size()));
+  if (tail == "t" && base.size() > 1 && base.back() == 'n') {  // don't, can't, won't
+    std::string stem = base.substr(0, base.size() - 1);
+    if (stem == "wo") stem = "will";
+    if (stem == "ca") stem = "can";
+    push(out, stem, stem);
+    push(out, "not", "not");
+    return;
+  }
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kTails{
+      {{"m", "am"}, {"re", "are"}, {"ll", "will"}, {"ve", "have"}, {"d", "would"}}};
+  for (const auto& [t, full] : kTails)
+    if (tail == t) {
+      push(out, base, raw_base);
+      push(out, std::string(full), std::string(full));
+      return;
+    }
+  if (tail == "s") {
+    static constexpr std::array<std::string_view, 11> kIsWords{
+        "it", "that", "what", "where", "who", "there", "here", "he", "she", "how", "name"};
+    push(out, base, raw_base);
+    if (base == "let") push(out, "us", "us");
+    else if (std::find(kIsWords.begin(), kIsWords.end(), base) != kIsWords.end()) push(out, "is", "is");
+    // else a possessive: "manuela's office" -> "manuela office"
+    return;
+  }
+  std::string joined = base + tail;
+  push(out, joined, raw_base + raw.substr(std::min(apos + 1, raw.size())));
+}
+
+}  // namespace
+
+std::string capUtf8(std::string_view text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return std::string(text);
+  std::size_t end = max_bytes;
+  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
+  return std::string(text.substr(0, end));
+}
+
+std::vector<Word> tokenize(std::string_view input) {
+  const std::string text = capUtf8(input, kMaxUtteranceBytes);
+  std::vector<Word> out;
+  std::string current;
+  auto flush = [&] {
+    // Apostrophes only count inside a word.
+    while (!current.empty() && current.back() == '\'') current.pop_back();
+    while (!current.empty() && current.front() == '\'') current.erase(current.begin());
+    if (!current.empty()) expand(out, current);
+    current.clear();
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    // U+2019 (right single quotation mark) is how many keyboards type an apostrophe.
+    if (c == 0xE2 && i + 2 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0x80 &&
+        static_cast<unsigned char>(text[i + 2]) == 0x99) {
+      current.push_back('\'');
+      i += 2;
+    } else if (c == '\'') {
+      current.push_back('\'');
+    } else if (isWordByte(c)) {
+      current.push_back(static_cast<char>(c));
+    } else {
+      flush();
+    }
+  }
+  flush();
+  return out;
+}
+
+std::string joinText(const std::vector<Word>& words, std::size_t begin, std::size_t end) {
+  std::string out;
+  for (std::size_t i = begin; i < std::min(end, words.size()); ++i) {
+    if (!out.empty()) out.push_back(' ');
+    out += words[i].text;
+  }
+  return out;
+}
+
+std::string joinRaw(const std::vector<Word>& words, std::size_t begin, std::size_t end) {
+  std::string out;
+  for (std::size_t i = begin; i < std::min(end, words.size()); ++i) {
+    if (!out.empty()) out.push_back(' ');
+    out += words[i].raw;
+  }
+  return out;
+}
+
+bool isNumber(std::string_view word) {
+  return !word.empty() && std::all_of(word.begin(), word.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace cobot::dialog

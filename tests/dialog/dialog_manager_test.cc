@@ -1,0 +1,276 @@
+#include "robot/dialog/dialog_manager.h"
+
+#include "dialog_world.h"
+
+#include <gtest/gtest.h>
+
+namespace cobot::dialog {
+namespace {
+
+using testing::World;
+
+constexpr TimeMs kT0 = 1'800'000'000'000;
+
+bool says(const DialogStep& step, std::string_view text) {
+  for (const auto& s : step.say)
+    if (s.find(text) != std::string::npos) return true;
+  return false;
+}
+
+TEST(DialogManager, StartGreetsAndListens) {
+  World w;
+  const DialogStep s = w.dialog.start(kT0);
+  EXPECT_EQ(s.state, DialogState::Listening);
+  EXPECT_FALSE(s.say.empty());
+  EXPECT_TRUE(w.dialog.active());
+}
+
+TEST(DialogManager, EveryWaitingStateTimesOutAfterOneReprompt) {
+  DialogOptions o;
+  struct Setup {
+    DialogState state;
+    std::vector<std::string> inputs;
+    TimeMs timeout;
+  };
+  const std::vector<Setup> setups{
+      {DialogState::Listening, {}, o.listen_timeout},
+      {DialogState::Confirming, {"go to the meeting room"}, o.confirm_timeout},
+      {DialogState::Choosing, {"go to the meeting room", "no"}, o.choose_timeout},
+      {DialogState::AskingSlot, {"go"}, o.ask_timeout},
+      {DialogState::AnythingElse, {"what are you doing"}, o.anything_else_timeout},
+  };
+  for (const auto& setup : setups) {
+    World w;
+    w.dialog.start(kT0);
+    TimeMs t = kT0;
+    for (const auto& in : setup.inputs) w.dialog.hear(in, t += kSecondMs);
+    ASSERT_EQ(w.dialog.state(), setup.state) << toString(setup.state);
+    EXPECT_TRUE(w.dialog.tick(t + setup.timeout - 1).say.empty()) << toString(setup.state);
+    const DialogStep again = w.dialog.tick(t + setup.timeout);
+    EXPECT_FALSE(again.say.empty()) << toString(setup.state);  // asked once more
+    EXPECT_EQ(again.state, setup.state);
+    const DialogStep gone = w.dialog.tick(t + 2 * setup.timeout);
+    EXPECT_TRUE(gone.ended) << toString(setup.state);
+    EXPECT_EQ(gone.state, DialogState::Ended);
+    EXPECT_FALSE(w.dialog.active());
+  }
+}
+
+TEST(DialogManager, TheWholeDialogIsCapped) {
+  World w;
+  w.dialog.start(kT0);
+  TimeMs t = kT0;
+  DialogStep s;
+  for (int i = 0; i < 1000 && w.dialog.active(); ++i) s = w.dialog.hear(i % 2 ? "yes" : "what are you doing", t += 5 * kSecondMs);
+  EXPECT_FALSE(w.dialog.active());
+  EXPECT_LE(t - kT0, DialogOptions{}.max_dialog + 5 * kSecondMs);
+}
+
+TEST(DialogManager, GarbageEndsAfterTooManyMisunderstandings) {
+  World w;
+  w.dialog.start(kT0);
+  DialogStep s = w.dialog.hear("blorp zzz", kT0 + 1);
+  EXPECT_EQ(s.state, DialogState::Listening);
+  EXPECT_TRUE(says(s, "Sorry, I did not understand"));
+  w.dialog.hear("%%%###", kT0 + 2);
+  s = w.dialog.hear("\xff\xfe\xfd", kT0 + 3);
+  EXPECT_TRUE(s.ended);
+  EXPECT_TRUE(w.agent.bookings.empty());
+}
+
+TEST(DialogManager, EmptyHugeAndNonAsciiInputsInEveryState) {
+  std::string huge;
+  while (huge.size() < 100 * 1024) huge += "zq\xc3\xa9 ";
+  const std::vector<std::string> nasty{"", huge, "日本語", std::string(100 * 1024, '\0'), "\xc3"};
+  const std::vector<std::vector<std::string>> reach{
+      {}, {"go to the meeting room"}, {"go to the meeting room", "no"}, {"go"}, {"what are you doing"}, {"cancel"}};
+  for (const auto& path : reach)
+    for (const auto& input : nasty) {
+      World w;
+      w.dialog.start(kT0);
+      TimeMs t = kT0;
+      for (const auto& in : path) w.dialog.hear(in, t += 1);
+      const DialogState before = w.dialog.state();
+      const DialogStep s = w.dialog.hear(input, t += 1);
+      EXPECT_TRUE(s.ended || s.state == before) << toString(before);
+      for (const auto& said : s.say) EXPECT_LT(said.size(), 2000u);
+      EXPECT_TRUE(w.agent.bookings.empty());
+      // However it went, time always gets the robot out.
+      for (int i = 0; i < 4 && w.dialog.active(); ++i) w.dialog.tick(t += 60 * kSecondMs);
+      EXPECT_FALSE(w.dialog.active());
+    }
+}
+
+TEST(DialogManager, HearingWithoutStartStartsADialog) {
+  World w;
+  const DialogStep s = w.dialog.hear("go to room 7412", kT0);
+  EXPECT_TRUE(says(s, "Going to Room 7412."));
+  EXPECT_EQ(s.state, DialogState::AnythingElse);
+  EXPECT_EQ(w.agent.bookings.size(), 1u);
+}
+
+TEST(DialogManager, PathPassesThroughUnderstandingActingReplying) {
+  World w;
+  w.dialog.start(kT0);
+  const DialogStep s = w.dialog.hear("go to 7412", kT0 + 1);
+  EXPECT_EQ(s.path, (std::vector<DialogState>{DialogState::Understanding, DialogState::Acting, DialogState::Replying,
+                                              DialogState::AnythingElse}));
+  EXPECT_EQ(s.say, (std::vector<std::string>{"Going to Room 7412.", "Anything else I can do for you?"}));
+}
+
+TEST(DialogManager, AsksForAMissingDestinationAndObject) {
+  World w;
+  w.dialog.start(kT0);
+  DialogStep s = w.dialog.hear("go", kT0 + 1);
+  EXPECT_EQ(s.state, DialogState::AskingSlot);
+  EXPECT_EQ(w.dialog.question().slot, Slot::Destination);
+  s = w.dialog.hear("to room 7412 please", kT0 + 2);
+  EXPECT_TRUE(says(s, "Going to Room 7412."));
+
+  w.dialog.hear("bring something from 7401 to 7402", kT0 + 3);
+  ASSERT_EQ(w.agent.bookings.size(), 2u);  // "something" is the object
+  w.dialog.hear("bring from room 7401 to room 7402", kT0 + 4);
+  EXPECT_EQ(w.dialog.question().slot, Slot::Object);
+  s = w.dialog.hear("the stapler", kT0 + 5);
+  ASSERT_EQ(w.agent.bookings.size(), 3u);
+  EXPECT_EQ(w.agent.bookings[2].task.object, "stapler");
+  EXPECT_EQ(w.agent.bookings[2].task.start_location, "7401");
+  EXPECT_TRUE(says(s, "Bringing the stapler from Room 7401 to Room 7402."));
+}
+
+TEST(DialogManager, MessageToAPersonGoesToTheirOffice) {
+  World w;
+  w.dialog.start(kT0);
+  DialogStep s = w.dialog.hear("tell Manuela Veloso that the meeting moved", kT0 + 1);
+  ASSERT_EQ(w.agent.bookings.size(), 1u);
+  EXPECT_EQ(w.agent.bookings[0].task.type, TaskType::DeliverMessage);
+  EXPECT_EQ(w.agent.bookings[0].task.destination, "7401");
+  EXPECT_EQ(w.agent.bookings[0].task.message, "the meeting moved");
+  s = w.dialog.hear("tell brian", kT0 + 2);
+  EXPECT_EQ(w.dialog.question().slot, Slot::Message);
+  s = w.dialog.hear("Lunch is ready", kT0 + 3);
+  EXPECT_EQ(s.state, DialogState::Confirming);  // "brian" alone is only probably Brian Coltin
+  EXPECT_TRUE(says(s, "The message is for Brian Coltin, Room 7402, is that correct?"));
+  w.dialog.hear("yes", kT0 + 4);
+  ASSERT_EQ(w.agent.bookings.size(), 2u);
+  EXPECT_EQ(w.agent.bookings[1].task.message, "Lunch is ready");
+}
+
+TEST(DialogManager, EscortStartsWhereTheRobotIs) {
+  World w;
+  w.dialog.start(kT0);
+  w.dialog.hear("take me to room 7401", kT0 + 1);
+  ASSERT_EQ(w.agent.bookings.size(), 1u);
+  const Task& t = w.agent.bookings[0].task;
+  EXPECT_EQ(t.type, TaskType::DeliverObject);
+  EXPECT_EQ(t.start_location, "7420");
+  EXPECT_EQ(t.destination, "7401");
+  EXPECT_EQ(t.object, kEscortObject);
+}
+
+TEST(DialogManager, MultiObjectDeliverBooksStops) {
+  World w;
+  w.dialog.start(kT0);
+  const DialogStep s = w.dialog.hear("take the stapler to 7401 and the mug to 7402", kT0 + 1);
+  ASSERT_EQ(w.agent.bookings.size(), 1u);
+  const Task& t = w.agent.bookings[0].task;
+  EXPECT_EQ(t.type, TaskType::MultiObjectDeliver);
+  ASSERT_EQ(t.stops.size(), 4u);
+  EXPECT_EQ(t.stops[0], (TaskStop{"7420", StopAction::Pickup, "stapler"}));
+  EXPECT_EQ(t.stops[3], (TaskStop{"7402", StopAction::Dropoff, "mug"}));
+  EXPECT_TRUE(says(s, "Delivering the stapler to Room 7401 and the mug to Room 7402."));
+}
+
+TEST(DialogManager, RejectedConfirmationOffersOtherCandidatesThenLearns) {
+  World w;
+  w.dialog.start(kT0);
+  w.dialog.hear("go to the meeting room", kT0 + 1);
+  ASSERT_EQ(w.dialog.state(), DialogState::Confirming);
+  DialogStep s = w.dialog.hear("no", kT0 + 2);
+  ASSERT_EQ(s.state, DialogState::Choosing);
+  EXPECT_EQ(w.dialog.question().options.front(), "7410");
+  s = w.dialog.hear("yes", kT0 + 3);
+  ASSERT_EQ(w.agent.bookings.size(), 1u);
+  EXPECT_EQ(w.agent.bookings[0].task.destination, "7410");
+}
+
+TEST(DialogManager, UnknownPlaceIsAskedForAndLearnedForNextTime) {
+  World w;
+  w.dialog.start(kT0);
+  DialogStep s = w.dialog.hear("go to the lounge", kT0 + 1);
+  ASSERT_EQ(w.dialog.question().slot, Slot::PlaceOf);
+  EXPECT_TRUE(says(s, "I do not know where \u201Cthe lounge\u201D is."));
+  s = w.dialog.hear("it is room 7404", kT0 + 2);
+  ASSERT_EQ(w.agent.bookings.size(), 1u);
+  EXPECT_EQ(w.agent.bookings[0].task.destination, "7404");
+  EXPECT_TRUE(says(s, "Going to \u201Cthe lounge\u201D, Room 7404."));
+  // Learned: a new dialog books it without a question.
+  w.dialog.hear("no", kT0 + 3);
+  s = w.dialog.hear("go to the lounge", kT0 + 10 * kSecondMs);
+  EXPECT_EQ(w.agent.bookings.size(), 2u);
+  EXPECT_EQ(s.path.front(), DialogState::Listening);
+}
+
+TEST(DialogManager, ConfirmedPhraseIsNotAskedAgain) {
+  World w;
+  w.dialog.start(kT0);
+  EXPECT_EQ(w.dialog.hear("go to the meeting room", kT0 + 1).state, DialogState::Confirming);
+  w.dialog.hear("yes", kT0 + 2);
+  const DialogStep s = w.dialog.hear("go to the meeting room", kT0 + 3);
+  EXPECT_EQ(s.state, DialogState::AnythingElse);
+  EXPECT_EQ(w.agent.bookings.size(), 2u);
+}
+
+TEST(DialogManager, ANewRequestIsHeardWhateverIsPending) {
+  World w;
+  w.dialog.start(kT0);
+  w.dialog.hear("go to the meeting room", kT0 + 1);
+  ASSERT_EQ(w.dialog.state(), DialogState::Confirming);
+  DialogStep s = w.dialog.hear("what are you doing", kT0 + 2);
+  EXPECT_TRUE(says(s, "I am free."));
+  w.dialog.hear("cancel", kT0 + 3);
+  w.agent.robot.current = testing::goTo("7405", "Manuela Veloso", kT0);
+  w.dialog.hear("cancel your task", kT0 + 4);
+  ASSERT_EQ(w.dialog.question().slot, Slot::UserName);
+  s = w.dialog.hear("go to 7412", kT0 + 5);
+  EXPECT_EQ(w.agent.bookings.size(), 1u);
+  EXPECT_TRUE(says(s, "Going to Room 7412."));
+}
+
+TEST(DialogManager, NBestInput) {
+  World w;
+  w.dialog.start(kT0);
+  const DialogStep s = w.dialog.hear(std::vector<Hypothesis>{{"goat to 7412", 0.6}, {"go to 7412", 0.5}}, kT0 + 1);
+  EXPECT_TRUE(says(s, "Going to Room 7412."));
+}
+
+TEST(DialogManager, EndsOnNoOrThanks) {
+  World w;
+  w.dialog.start(kT0);
+  w.dialog.hear("go to 7412", kT0 + 1);
+  DialogStep s = w.dialog.hear("no thanks", kT0 + 2);
+  EXPECT_TRUE(s.ended);
+  w.dialog.start(kT0 + 3);
+  s = w.dialog.hear("thank you", kT0 + 4);
+  EXPECT_TRUE(s.ended);
+  EXPECT_TRUE(says(s, "You are welcome"));
+}
+
+TEST(DialogManager, TimeGoingBackwardsDoesNotBreakTimeouts) {
+  World w;
+  w.dialog.start(kT0);
+  w.dialog.tick(kT0 - 100000);
+  EXPECT_TRUE(w.dialog.active());
+  w.dialog.tick(kT0 + 60 * kSecondMs);
+  w.dialog.tick(kT0 + 120 * kSecondMs);
+  EXPECT_FALSE(w.dialog.active());
+}
+
+TEST(DialogOptionsTest, InvalidOptionsAreRejected) {
+  DialogOptions o;
+  o.confirm_timeout = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cobot::dialog
