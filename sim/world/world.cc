@@ -31,6 +31,11 @@ auto findById(T& items, std::string_view id) -> decltype(&items.front()) {
   return nullptr;
 }
 
+const WorldOptions& validated(const WorldOptions& options) {
+  options.validate();
+  return options;
+}
+
 Refusal unknown(std::string_view what, std::string_view id) {
   return {"unknown " + std::string(what) + " '" + std::string(id) + "'"};
 }
@@ -66,9 +71,9 @@ std::string_view toString(Activity activity) {
 
 World::World(Map map, WorldOptions options, Router router)
     : map_(std::move(map)),
-      options_(options),
+      options_(validated(options)),
       router_(std::move(router)),
-      grid_((options_.validate(), map_.walls()), options_.grid_cell) {
+      grid_(map_.walls(), options_.grid_cell) {
   if (!router_) throw std::invalid_argument("world: a router is required");
   next_ground_truth_ = firstDue(options_.ground_truth_rate_hz);
   next_people_ = firstDue(options_.people_rate_hz);
@@ -142,19 +147,14 @@ Outcome World::command(std::string_view id, const Twist& twist) {
   return std::nullopt;
 }
 
-Outcome World::stopRobot(std::string_view id) {
-  Robot* r = findRobot(id);
-  if (!r) return unknown("robot", id);
-  r->running = false;
-  r->has_command = false;
-  return std::nullopt;
-}
+Outcome World::stopRobot(std::string_view id) { return setRunning(id, false); }
+Outcome World::restartRobot(std::string_view id) { return setRunning(id, true); }
 
-Outcome World::restartRobot(std::string_view id) {
+Outcome World::setRunning(std::string_view id, bool running) {
   Robot* r = findRobot(id);
   if (!r) return unknown("robot", id);
-  r->running = true;
-  r->has_command = false;
+  r->running = running;
+  r->has_command = false;  // neither a dead nor a fresh process has sent anything yet
   return std::nullopt;
 }
 

@@ -35,6 +35,8 @@ struct RobotConfig {
   TimeMs command_timeout_ms = 500;
 };
 
+// A passer-by walks its route regardless of what is in the way (people step around robots);
+// robots, though, cannot drive into a person.
 struct PersonConfig {
   std::string id;
   Pose2 start;
@@ -188,6 +190,7 @@ class World {
   void moveRobot(Robot& robot, double dt);
   bool blocked(const Robot& robot, const Vec2& to) const;
   bool commandInForce(const Robot& robot) const;
+  Outcome setRunning(std::string_view id, bool running);
   Vec2 spotAhead(const Robot& robot, double person_radius) const;
   void emitDue(StepOutput& out);
   PersonState stateOf(const Person& person) const;
