@@ -36,7 +36,7 @@ struct Place {
   std::vector<std::string> aliases;   // other ways people say it ("the meeting room")
   PlaceKind kind = PlaceKind::Other;
   std::string occupant;               // for offices: who works there ("Manuela Veloso"), may be empty
-  Pose2 pose;                         // where the robot stops: just inside the door, facing in
+  Pose2 pose;                         // where the robot stops (default map: inside the door, facing in)
 };
 
 struct MapBounds {

@@ -1,5 +1,5 @@
 #include "common/map.h"
-#include "tests/map/shared_data.h"
+#include "tests/map/test_maps.h"
 
 #include <gtest/gtest.h>
 
@@ -13,14 +13,7 @@
 namespace cobot {
 namespace {
 
-const Map& defaultMap() {
-  static const Map map = [] {
-    auto result = loadMap(defaultMapPath());
-    if (auto* e = std::get_if<MapError>(&result)) ADD_FAILURE() << e->message();
-    return std::holds_alternative<Map>(result) ? std::get<Map>(result) : Map();
-  }();
-  return map;
-}
+using test::defaultMap;
 
 bool isRoomNumber(const std::string& id) {
   return id.size() == 4 && id.substr(0, 2) == "74" &&

@@ -1,6 +1,6 @@
 #include "common/map_svg.h"
 #include "common/travel_oracle.h"
-#include "tests/map/shared_data.h"
+#include "tests/map/test_maps.h"
 
 #include <gtest/gtest.h>
 
@@ -39,14 +39,7 @@ Place placeAt(std::string id, double x, double y) {
   return p;
 }
 
-const Map& defaultMap() {
-  static const Map map = [] {
-    auto result = loadMap(defaultMapPath());
-    if (auto* e = std::get_if<MapError>(&result)) ADD_FAILURE() << e->message();
-    return std::holds_alternative<Map>(result) ? std::get<Map>(result) : Map();
-  }();
-  return map;
-}
+using test::defaultMap;
 
 const TravelOracle& defaultOracle() {
   static const TravelOracle oracle = [] {

@@ -1,10 +1,24 @@
-// Where the shared data sets live: $COBOT_DATA_DIR, else ../shared/data beside the checkout.
+// What the map tests share: the default map, loaded once, and where the shared data sets live
+// ($COBOT_DATA_DIR, else ../shared/data beside the checkout).
 #pragma once
+
+#include "common/map.h"
+
+#include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 
 namespace cobot::test {
+
+inline const Map& defaultMap() {
+  static const Map map = [] {
+    auto result = loadMap(defaultMapPath());
+    if (auto* e = std::get_if<MapError>(&result)) ADD_FAILURE() << e->message();
+    return std::holds_alternative<Map>(result) ? std::get<Map>(result) : Map();
+  }();
+  return map;
+}
 
 inline std::filesystem::path sharedData(const std::filesystem::path& relative) {
   const char* dir = std::getenv("COBOT_DATA_DIR");
