@@ -1,0 +1,1 @@
+cobot_benchmark(scheduling_benchmark SRCS scheduling_benchmark.cc DEPS cobot_scheduling)
