@@ -8,9 +8,9 @@
 // Round corners are approximated by polygons circumscribing the clearance circle (at most 11.25
 // degrees per side), so a path is a little longer than the exact optimum (on the default map at
 // most 0.06%, 0.02% on average, against 2.8-degree polygons) and never closer than `clearance`
-// to a wall. A query point that is itself closer than
-// `clearance` to a wall has no path (nullopt), as has a point in a region closed off by walls.
-// All const member functions may be called concurrently.
+// to a wall. A query point that is itself closer than `clearance` to a wall has no path
+// (nullopt), nor has a point in a region closed off by walls. The oracle keeps its own copy of
+// the map. All const member functions may be called concurrently.
 #pragma once
 
 #include "common/geometry.h"
@@ -47,6 +47,7 @@ class TravelOracle {
   // Travel time at the nominal speed, rounded up to whole ms.
   std::optional<TimeMs> travelTime(const Vec2& a, const Vec2& b) const;
   std::optional<TimeMs> placeTravelTime(std::size_t from, std::size_t to) const;
+  // path() between two places' poses (not precomputed).
   std::optional<std::vector<Vec2>> placePath(std::size_t from, std::size_t to) const;
 
   // Whether a point (a segment) keeps the clearance from every wall.
