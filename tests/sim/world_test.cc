@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -641,6 +642,38 @@ TEST(Passerby, WalksAroundWallsAlongTheTravelOraclesRoute) {
   EXPECT_EQ(world.people()[0].activity, Activity::Standing);
   EXPECT_NEAR((previous - Vec2(8, 2)).norm(), 0.0, 1e-9);
   EXPECT_GT(highest, 7.0);  // went round the partition's end
+}
+
+TEST(OfficeFloor, RobotsAtEveryPlaceSeeWallsAndAPasserbyCrossesNoWall) {
+  const auto loaded = loadMap(defaultMapPath());
+  if (!std::holds_alternative<Map>(loaded)) GTEST_SKIP() << std::get<MapError>(loaded).message();
+  const Map& map = std::get<Map>(loaded);
+  const TravelOracle oracle(map);
+  World world(map, {.seed = 9}, [&](const Vec2& from, const Vec2& to) { return oracle.path(from, to); });
+  for (const auto& p : map.places()) {
+    RobotConfig c = robotAt("at-" + p.id, p.pose);
+    ASSERT_FALSE(world.addRobot(c)) << p.id;
+  }
+  const StepOutput out = world.step(100);
+  ASSERT_EQ(out.scans.size(), map.places().size());
+  for (const auto& scan : out.scans) {
+    const auto returns = std::count_if(scan.ranges.begin(), scan.ranges.end(), [](float r) { return r != kNoReturn; });
+    EXPECT_GT(returns, 100) << scan.robot_id;  // indoors: most beams hit a wall
+  }
+  // A passer-by walks from the first place to the last, along the oracle's route.
+  const Place& from = map.places().front();
+  const Place& to = map.places().back();
+  World walk(map, {}, [&](const Vec2& a, const Vec2& b) { return oracle.path(a, b); });
+  ASSERT_FALSE(walk.addPerson({.id = "p", .start = from.pose}));
+  ASSERT_FALSE(walk.walkTo("p", to.id));
+  Vec2 previous = from.pose.position();
+  for (int i = 0; i < 2000 && walk.people()[0].activity == Activity::Walking; ++i) {
+    walk.step(100);
+    const Vec2 now = walk.people()[0].pose.position();
+    for (const auto& w : map.walls()) ASSERT_FALSE(segmentsIntersect({previous, now}, w)) << i;
+    previous = now;
+  }
+  EXPECT_NEAR((previous - to.pose.position()).norm(), 0.0, 1e-9);
 }
 
 TEST(Picture, ShowsRobotsAndPeople) {
