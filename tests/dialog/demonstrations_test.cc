@@ -139,3 +139,29 @@ TEST(Demonstration, ThanksIGotItFromSomeoneElseDoesNotComplete) {
 
 }  // namespace
 }  // namespace cobot::dialog
+
+namespace cobot::dialog {
+namespace {
+
+// Table 1 on the floor the project ships (deploy/maps/office_floor.yaml).
+TEST(Demonstration, Table1OnTheDefaultFloor) {
+  auto loaded = loadMap(defaultMapPath());
+  if (!std::holds_alternative<Map>(loaded)) GTEST_SKIP() << std::get<MapError>(loaded).message();
+  const Map& map = std::get<Map>(loaded);
+  testing::FakeAgent agent;
+  KnowledgeBase kb(map);
+  RequestHandler handler(agent, map);
+  DialogManager dialog(kb, handler, [&] { return agent.robot; });
+  dialog.start(kT0);
+  DialogStep s = dialog.hear("Go to the meeting room.", kT0 + kSecondMs);
+  EXPECT_EQ(s.say, (Lines{"I am going to \u201Cthe meeting room\u201D, Room 7405, is that correct?"}));
+  s = dialog.hear("Yes.", kT0 + 2 * kSecondMs);
+  ASSERT_FALSE(s.say.empty());
+  EXPECT_EQ(s.say.front(), "Going to \u201Cthe meeting room\u201D, Room 7405.");
+  ASSERT_EQ(agent.bookings.size(), 1u);
+  EXPECT_EQ(agent.bookings[0].task.destination, "7405");
+  EXPECT_FALSE(validateTask(agent.bookings[0].task, map, kT0 + 2 * kSecondMs));
+}
+
+}  // namespace
+}  // namespace cobot::dialog

@@ -166,6 +166,7 @@ TEST(DialogManager, EscortStartsWhereTheRobotIs) {
   EXPECT_EQ(t.start_location, "7420");
   EXPECT_EQ(t.destination, "7401");
   EXPECT_EQ(t.object, kEscortObject);
+  EXPECT_FALSE(validateTask(t, w.map(), kT0 + 1));
 }
 
 TEST(DialogManager, MultiObjectDeliverBooksStops) {
@@ -179,6 +180,7 @@ TEST(DialogManager, MultiObjectDeliverBooksStops) {
   EXPECT_EQ(t.stops[0], (TaskStop{"7420", StopAction::Pickup, "stapler"}));
   EXPECT_EQ(t.stops[3], (TaskStop{"7402", StopAction::Dropoff, "mug"}));
   EXPECT_TRUE(says(s, "Delivering the stapler to Room 7401 and the mug to Room 7402."));
+  EXPECT_FALSE(validateTask(t, w.map(), kT0 + 1));
 }
 
 TEST(DialogManager, RejectedConfirmationOffersOtherCandidatesThenLearns) {
