@@ -2,6 +2,9 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Dense>
+
+#include <array>
 #include <cmath>
 
 namespace cobot::localization {
@@ -55,18 +58,27 @@ T wrap(const T& angle) {
   return atan2(sin(angle), cos(angle));
 }
 
-struct PointToLine {
-  Association a;
-  double inv_sigma;
-  template <typename T>
-  bool operator()(const T* pose, T* residual) const {
-    using std::cos, std::sin;
-    const T c = cos(pose[2]), s = sin(pose[2]);
-    const T qx = pose[0] + c * a.point.x() - s * a.point.y();
-    const T qy = pose[1] + s * a.point.x() + c * a.point.y();
-    residual[0] = (a.normal.x() * qx + a.normal.y() * qy - a.offset) * inv_sigma;
+// Analytic: the residual is linear in the translation and needs one sin/cos for the rotation,
+// which autodiff would carry as jets through every one of the hundreds of points.
+class PointToLine final : public ceres::SizedCostFunction<1, 3> {
+ public:
+  PointToLine(const Association& a, double inv_sigma) : a_(a), inv_sigma_(inv_sigma) {}
+  bool Evaluate(double const* const* parameters, double* residual, double** jacobians) const override {
+    const double* pose = parameters[0];
+    const double c = std::cos(pose[2]), s = std::sin(pose[2]);
+    const double rx = c * a_.point.x() - s * a_.point.y(), ry = s * a_.point.x() + c * a_.point.y();
+    residual[0] = (a_.normal.x() * (pose[0] + rx) + a_.normal.y() * (pose[1] + ry) - a_.offset) * inv_sigma_;
+    if (jacobians && jacobians[0]) {
+      jacobians[0][0] = a_.normal.x() * inv_sigma_;
+      jacobians[0][1] = a_.normal.y() * inv_sigma_;
+      jacobians[0][2] = (-a_.normal.x() * ry + a_.normal.y() * rx) * inv_sigma_;
+    }
     return true;
   }
+
+ private:
+  Association a_;
+  double inv_sigma_;
 };
 
 struct Odometry {
@@ -97,6 +109,26 @@ struct Prior {
 };
 
 Eigen::Vector3d inverted(const Eigen::Vector3d& sigma) { return sigma.cwiseInverse(); }
+
+// The newest pose's block of the inverse Gauss-Newton Hessian at the solution, the loss
+// included. A pseudo-inverse, so that a direction the walls leave open (a bare corridor) shows
+// as a large variance rather than a failure. Cheaper than ceres::Covariance at this size.
+std::optional<Eigen::Matrix3d> newestCovariance(ceres::Problem& problem, std::vector<std::array<double, 3>>& x) {
+  ceres::Problem::EvaluateOptions eval;
+  for (auto& block : x)
+    if (problem.HasParameterBlock(block.data())) eval.parameter_blocks.push_back(block.data());
+  if (eval.parameter_blocks.empty() || eval.parameter_blocks.back() != x.back().data()) return std::nullopt;
+  ceres::CRSMatrix jacobian;
+  if (!problem.Evaluate(eval, nullptr, nullptr, nullptr, &jacobian)) return std::nullopt;
+  const int n = jacobian.num_cols;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  for (int r = 0; r < jacobian.num_rows; ++r)
+    for (int i = jacobian.rows[r]; i < jacobian.rows[r + 1]; ++i)
+      for (int j = jacobian.rows[r]; j < jacobian.rows[r + 1]; ++j)
+        h(jacobian.cols[i], jacobian.cols[j]) += jacobian.values[i] * jacobian.values[j];
+  const Eigen::MatrixXd inverse = h.completeOrthogonalDecomposition().pseudoInverse();
+  return Eigen::Matrix3d(inverse.bottomRightCorner<3, 3>());
+}
 
 }  // namespace
 
@@ -143,7 +175,7 @@ WindowResult solveWindow(const SegmentIndex& map, const WindowProblem& problem,
       if (!problem.scans[i]) continue;
       for (const auto& a : associate(map, *problem.scans[i], pose(i), sensor, options.gates[round], min_cos))
         ceres_problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<PointToLine, 1, 3>(new PointToLine{a, inv_sigma}), &loss,
+            new PointToLine(a, inv_sigma), &loss,
             x[i].data());
     }
     for (const auto& f : problem.odometry)
@@ -158,18 +190,7 @@ WindowResult solveWindow(const SegmentIndex& map, const WindowProblem& problem,
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &ceres_problem, &summary);
 
-    const bool last = round + 1 == options.gates.size();
-    double* newest = x[n - 1].data();
-    if (last && options.covariance && ceres_problem.HasParameterBlock(newest)) {
-      ceres::Covariance::Options cov_options;
-      cov_options.algorithm_type = ceres::DENSE_SVD;
-      cov_options.null_space_rank = -1;  // a corridor leaves a direction unconstrained
-      ceres::Covariance cov(cov_options);
-      const std::vector<std::pair<const double*, const double*>> blocks{{newest, newest}};
-      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> m;
-      if (cov.Compute(blocks, &ceres_problem) && cov.GetCovarianceBlock(newest, newest, m.data()))
-        covariance = m;
-    }
+    if (round + 1 == options.gates.size() && options.covariance) covariance = newestCovariance(ceres_problem, x);
   }
 
   WindowResult result;

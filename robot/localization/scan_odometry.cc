@@ -33,8 +33,8 @@ Pose2 ScanOdometry::add(const std::vector<Vec2>& points, const Pose2& odom) {
   }
   const Pose2 guess = between(key_odom_, odom);
   const double d = std::hypot(guess.x, guess.y);
-  const double xy = 0.01 + options_.odom_xy_sigma * d;
-  const double th = 0.01 + options_.odom_theta_sigma * (std::abs(guess.theta) + d);
+  const double xy = options_.odom_xy_min + options_.odom_xy_per_m * d;
+  const double th = options_.odom_theta_min + options_.odom_theta_per_rad * (std::abs(guess.theta) + d);
   const auto m = matchScan(*key_map_, thinned(points, options_.max_points), guess,
                            PosePrior{0, guess, {xy, xy, th}}, Pose2{}, options_.match);
   const bool good = m.quality.inlier_fraction >= options_.min_inlier_fraction;

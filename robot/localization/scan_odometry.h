@@ -26,8 +26,13 @@ struct ScanOdometryOptions {
   double keyframe_distance = 0.3;  // metres moved since the keyframe before the scan becomes one
   double keyframe_angle = 0.17;    // radians
   double min_inlier_fraction = 0.3;  // worse matches fall back to wheel odometry
-  double odom_xy_sigma = 0.05;       // metres per metre travelled, prior from wheel odometry
-  double odom_theta_sigma = 0.05;    // radians per radian turned plus per metre
+  // The prior from wheel odometry: it holds the scan where walls leave a direction open (along a
+  // corridor); its heading is kept loose because wheels slip in turns (the MIT log's by up to
+  // 10 degrees a scan).
+  double odom_xy_min = 0.01;          // metres
+  double odom_xy_per_m = 0.05;        // metres per metre travelled
+  double odom_theta_min = 0.05;       // radians
+  double odom_theta_per_rad = 0.3;    // radians per radian turned and per metre travelled
 };
 
 // Joins consecutive points (in beam order, robot frame) into segments where they are close.
