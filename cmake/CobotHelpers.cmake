@@ -1,7 +1,7 @@
 # One small helper per kind of target. Warnings live here and nowhere else.
 
 add_library(cobot_warnings INTERFACE)
-target_compile_options(cobot_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+target_compile_options(cobot_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-missing-field-initializers)
 
 # Include root: headers are included as "common/task.h", "server/scheduling/scheduler.h", ...
 set(COBOT_INCLUDE_ROOT ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,110 @@
+// Booking, cancel and query exchanges between clients and the scheduling server, as core types:
+// the request modes of the paper's Algorithms 1 and 2, the reply statuses, and the one mapping
+// of statuses to command-line exit codes.
+#pragma once
+
+#include "common/task.h"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cobot {
+
+enum class BookingMode {
+  Window,        // any robot, inside the task's window
+  Now,           // NEW_TASK_NOW: on `robot`, now, at the front of its schedule
+  AfterCurrent,  // NEW_TASK_LATER: on `robot`, when its current task ends
+};
+
+enum class ReplyStatus { Success, Invalid, Infeasible, Unauthorized, NotFound, Error };
+
+std::string_view toString(BookingMode mode);
+std::string_view toString(ReplyStatus status);
+
+// Exit codes of every command-line verb: 0 success, 2 invalid input, 3 infeasible,
+// 4 no server, 5 unauthorized, 6 not found, 1 anything else.
+enum ExitCode : int {
+  kExitSuccess = 0,
+  kExitError = 1,
+  kExitInvalid = 2,
+  kExitInfeasible = 3,
+  kExitNoServer = 4,
+  kExitUnauthorized = 5,
+  kExitNotFound = 6,
+};
+int exitCodeFor(ReplyStatus status);
+
+struct BookingRequest {
+  std::string client_id;
+  std::string request_id;
+  BookingMode mode = BookingMode::Window;
+  std::string robot;  // Now / AfterCurrent: the robot that was interrupted
+  Task task;
+  bool operator==(const BookingRequest&) const = default;
+};
+
+struct BookingReply {
+  std::string client_id;
+  std::string request_id;
+  ReplyStatus status = ReplyStatus::Error;
+  std::string reason;
+  std::string field;  // Invalid: the offending field
+  TaskId task_id = 0;
+  std::string robot;
+  TimeMs planned_start = 0;
+  TimeMs planned_end = 0;
+  TimeMs earliest_fit = 0;  // Infeasible: earliest start that would fit, 0 if none known
+  bool operator==(const BookingReply&) const = default;
+};
+
+struct CancelRequest {
+  std::string client_id;
+  std::string request_id;
+  TaskId task_id = 0;  // 0: the current task of `robot`
+  std::string robot;
+  std::string requester;
+  bool operator==(const CancelRequest&) const = default;
+};
+
+struct CancelReply {
+  std::string client_id;
+  std::string request_id;
+  ReplyStatus status = ReplyStatus::Error;
+  std::string reason;
+  TaskId task_id = 0;
+  std::string owner_name;
+  bool operator==(const CancelReply&) const = default;
+};
+
+enum class QueryKind { Ping, Tasks, Users };
+
+struct QueryRequest {
+  std::string client_id;
+  std::string request_id;
+  QueryKind kind = QueryKind::Ping;
+  std::string robot_filter;
+  std::string status_filter;
+  bool operator==(const QueryRequest&) const = default;
+};
+
+struct UserInfo {
+  std::string name;
+  std::string email;
+  bool administrator = false;
+  bool operator==(const UserInfo&) const = default;
+};
+
+struct QueryReply {
+  std::string client_id;
+  std::string request_id;
+  ReplyStatus status = ReplyStatus::Error;
+  std::string reason;
+  std::string server_name;
+  TimeMs server_time = 0;
+  std::vector<Task> tasks;
+  std::vector<UserInfo> users;
+  bool operator==(const QueryReply&) const = default;
+};
+
+}  // namespace cobot

@@ -1,0 +1,58 @@
+// Free convert() functions between the wire types (idl/) and the core types (common/), one
+// pair per type, each round-trip tested. Keys the wire bounds (robot ids: @key string<64>) are
+// checked here: an over-long key throws DdsError instead of being silently truncated.
+#pragma once
+
+#include "common/booking.h"
+#include "common/fleet.h"
+#include "common/dds/types.h"
+
+#include <string>
+
+namespace cobot::dds {
+
+inline constexpr std::size_t kMaxKeyLength = 64;
+
+void convert(const Task& in, msg::TaskDescriptor& out);
+void convert(const msg::TaskDescriptor& in, Task& out);
+
+void convert(const BookingRequest& in, msg::BookingRequest& out);
+void convert(const msg::BookingRequest& in, BookingRequest& out);
+void convert(const BookingReply& in, msg::BookingReply& out);
+void convert(const msg::BookingReply& in, BookingReply& out);
+
+void convert(const CancelRequest& in, msg::CancelRequest& out);
+void convert(const msg::CancelRequest& in, CancelRequest& out);
+void convert(const CancelReply& in, msg::CancelReply& out);
+void convert(const msg::CancelReply& in, CancelReply& out);
+
+void convert(const QueryRequest& in, msg::QueryRequest& out);
+void convert(const msg::QueryRequest& in, QueryRequest& out);
+void convert(const QueryReply& in, msg::QueryReply& out);
+void convert(const msg::QueryReply& in, QueryReply& out);
+
+void convert(const RobotSchedule& in, msg::RobotSchedule& out);
+void convert(const msg::RobotSchedule& in, RobotSchedule& out);
+void convert(const RobotStatus& in, msg::RobotStatus& out);
+void convert(const msg::RobotStatus& in, RobotStatus& out);
+void convert(const TaskEvent& in, msg::TaskEvent& out);
+void convert(const msg::TaskEvent& in, TaskEvent& out);
+
+void convert(const Pose2& in, msg::Pose2D& out);
+void convert(const msg::Pose2D& in, Pose2& out);
+
+// The wire value of a core value, for one-line use: `writer.write(toWire<msg::RobotStatus>(s))`.
+template <typename Wire, typename Core>
+Wire toWire(const Core& core) {
+  Wire wire;
+  convert(core, wire);
+  return wire;
+}
+template <typename Core, typename Wire>
+Core fromWire(const Wire& wire) {
+  Core core;
+  convert(wire, core);
+  return core;
+}
+
+}  // namespace cobot::dds

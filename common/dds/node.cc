@@ -1,0 +1,122 @@
+#include "common/dds/node.h"
+
+#include "BookingTypeObject.h"
+#include "CommonTypeObject.h"
+#include "DialogTypeObject.h"
+#include "FleetTypeObject.h"
+#include "SimTypeObject.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "common/dds/request_reply.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <set>
+
+namespace cobot::dds {
+namespace {
+
+using eprosima::fastrtps::types::ReturnCode_t;
+
+// Profiles and TypeObjects are process-wide in Fast DDS: load and register them once.
+void loadOnce(const std::string& file) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  static bool types_registered = false;
+  std::lock_guard lock(mutex);
+  if (!types_registered) {
+    // Content-filtered topics need the TypeObjects registered first (FASTDDS.md).
+    ::registerCommonTypes();
+    ::registerBookingTypes();
+    ::registerFleetTypes();
+    ::registerDialogTypes();
+    ::registerSimTypes();
+    types_registered = true;
+  }
+  if (loaded.count(file)) return;
+  if (!std::filesystem::exists(file)) throw DdsError("DDS profiles file not found: " + file);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("cannot load DDS profiles from " + file);
+  loaded.insert(file);
+}
+
+}  // namespace
+
+Node::Node(const DdsOptions& options, const std::string& name) : domain_(options.domain) {
+  if (options.domain < 0 || options.domain > 232)
+    throw DdsError("DDS domain id must be 0..232, got " + std::to_string(options.domain));
+  const std::string file = options.profiles_file.empty() ? defaultProfilesFile() : options.profiles_file;
+  loadOnce(file);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("no participant profile '" + options.profile + "' in " + file +
+                   " (known: loopback, udp, discovery_client)");
+  qos.name(name);
+  // Leave data_on_readers out of the mask: a participant listener on it swallows the readers'
+  // on_data_available (FASTDDS.md). No participant listener at all here.
+  participant_ = factory->create_participant(options.domain, qos);
+  if (!participant_)
+    throw DdsError("cannot create DDS participant '" + name + "' on domain " +
+                   std::to_string(options.domain) + " with profile '" + options.profile + "'");
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
+}
+
+Node::~Node() {
+  if (!participant_) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
+  std::lock_guard lock(mutex_);
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK &&
+      !participant_->find_type(type.get_type_name()).get())
+    throw DdsError("cannot register DDS type " + type.get_type_name());
+  auto* t = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw DdsError("cannot create DDS topic '" + name + "'");
+  topics_[name] = t;
+  return t;
+}
+
+fdds::TopicDescription* Node::filtered(fdds::Topic* topic, const std::string& expression,
+                                       const std::vector<std::string>& parameters) {
+  std::lock_guard lock(mutex_);
+  const std::string name = topic->get_name() + "/filtered/" + std::to_string(++filtered_count_);
+  auto* cft = participant_->create_contentfilteredtopic(name, topic, expression, parameters);
+  if (!cft) throw DdsError("cannot create content filter '" + expression + "' on " + topic->get_name());
+  return cft;
+}
+
+void MatchWaiter::update(int current_count) {
+  {
+    std::lock_guard lock(mutex_);
+    count_ = current_count;
+  }
+  changed_.notify_all();
+}
+
+int MatchWaiter::count() const {
+  std::lock_guard lock(mutex_);
+  return count_;
+}
+
+bool MatchWaiter::waitFor(int at_least, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] { return count_ >= at_least; });
+}
+
+std::string makeClientId(const std::string& prefix) {
+  static std::atomic<int> counter{0};
+  char host[64] = "host";
+  gethostname(host, sizeof host - 1);
+  return prefix + "-" + host + "-" + std::to_string(getpid()) + "-" + std::to_string(++counter);
+}
+
+}  // namespace cobot::dds

@@ -1,0 +1,81 @@
+// Request/reply over a pair of topics, correlated by (client_id, request_id). The client's
+// reply reader filters on its own client_id, so it never sees other clients' replies.
+#pragma once
+
+#include "common/dds/node.h"
+#include "common/dds/qos.h"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace cobot::dds {
+
+// A process-unique client id ("cobotctl-<host>-<pid>-<n>"): ids must never collide across
+// processes, or one client would take another's replies.
+std::string makeClientId(const std::string& prefix);
+
+template <typename WireRequest, typename WireReply>
+class RequestClient {
+ public:
+  RequestClient(Node& node, const std::string& request_topic, const std::string& reply_topic,
+                std::string client_id)
+      : client_id_(std::move(client_id)),
+        writer_(node.writer<WireRequest>(request_topic, qos::kRequest)),
+        reader_(node.reader<WireReply>(
+            reply_topic, qos::kRequest, [this](const WireReply& r) { onReply(r); },
+            "client_id = %0", {"'" + client_id_ + "'"})) {}
+
+  const std::string& clientId() const { return client_id_; }
+
+  // True once a server's request reader and reply writer both matched ours.
+  bool waitForServer(std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    if (!writer_->waitForReaders(1, timeout)) return false;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    return reader_->waitForWriters(1, std::max(left, std::chrono::milliseconds(0)));
+  }
+
+  // Sends the request (client_id and, when empty, request_id filled in) and waits for its
+  // reply. nullopt when no reply came within `timeout`.
+  std::optional<WireReply> call(WireRequest request, std::chrono::milliseconds timeout) {
+    request.client_id(client_id_);
+    if (request.request_id().empty()) request.request_id(client_id_ + "-" + std::to_string(++counter_));
+    const std::string id = request.request_id();
+    {
+      std::lock_guard lock(mutex_);
+      waiting_[id];
+    }
+    if (!writer_->write(request)) return std::nullopt;
+    std::unique_lock lock(mutex_);
+    const bool got = arrived_.wait_for(lock, timeout, [&] { return waiting_[id].has_value(); });
+    std::optional<WireReply> reply = got ? waiting_[id] : std::nullopt;
+    waiting_.erase(id);
+    return reply;
+  }
+
+ private:
+  void onReply(const WireReply& reply) {
+    {
+      std::lock_guard lock(mutex_);
+      auto it = waiting_.find(reply.request_id());
+      if (it == waiting_.end() || it->second) return;  // late or duplicate
+      it->second = reply;
+    }
+    arrived_.notify_all();
+  }
+
+  std::string client_id_;
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::map<std::string, std::optional<WireReply>> waiting_;
+  std::atomic<long> counter_{0};
+  std::unique_ptr<Writer<WireRequest>> writer_;
+  std::unique_ptr<Reader<WireReply>> reader_;
+};
+
+}  // namespace cobot::dds

@@ -1,0 +1,55 @@
+// What the server and the robots tell each other, as core types: each robot's schedule
+// (with a rising revision), its live status, and the events of the tasks it carries out.
+#pragma once
+
+#include "common/geometry.h"
+#include "common/task.h"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cobot {
+
+struct RobotSchedule {
+  std::string robot;
+  std::int64_t revision = 0;
+  TimeMs computed_at = 0;
+  std::vector<Task> tasks;  // in execution order, with planned times
+  bool operator==(const RobotSchedule&) const = default;
+};
+
+enum class RobotMode { Idle, Executing, Blocked, InDialog, Lost, Fault };
+std::string_view toString(RobotMode mode);
+
+struct RobotStatus {
+  std::string robot;
+  TimeMs stamp = 0;
+  Pose2 pose;
+  double pose_confidence = 0.0;
+  RobotMode mode = RobotMode::Idle;
+  TaskId current_task = 0;
+  TaskType current_task_type = TaskType::GoToLocation;
+  std::string current_action;
+  std::string destination;
+  TimeMs eta = 0;
+  std::vector<std::string> objects_carried;
+  std::int64_t schedule_revision = 0;
+  bool operator==(const RobotStatus&) const = default;
+};
+
+enum class TaskEventKind { Started, ActionProgress, Completed, Failed, Cancelled, Preempted };
+std::string_view toString(TaskEventKind kind);
+
+struct TaskEvent {
+  std::string robot;
+  TaskId task_id = 0;
+  TaskEventKind kind = TaskEventKind::Started;
+  int action_index = 0;
+  std::string action;
+  std::string detail;
+  TimeMs stamp = 0;
+  bool operator==(const TaskEvent&) const = default;
+};
+
+}  // namespace cobot

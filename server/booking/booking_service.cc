@@ -1,0 +1,618 @@
+#include "server/booking/booking_service.h"
+
+#include "common/log.h"
+#include "server/notify/notices.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+
+namespace cobot::server {
+namespace {
+
+using nlohmann::json;
+
+// The id a booking's task has while it is being tried, before the store gives it one.
+constexpr TaskId kTrialId = -1;
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string replyKey(std::string_view kind, std::string_view request_id) {
+  return std::string(kind) + ":" + std::string(request_id);
+}
+
+json toJson(const BookingReply& r) {
+  return {{"status", static_cast<int>(r.status)}, {"reason", r.reason}, {"field", r.field},
+          {"task_id", r.task_id}, {"robot", r.robot}, {"planned_start", r.planned_start},
+          {"planned_end", r.planned_end}, {"earliest_fit", r.earliest_fit}};
+}
+
+BookingReply bookingFromJson(const json& j, const BookingRequest& request) {
+  BookingReply r;
+  r.client_id = request.client_id;
+  r.request_id = request.request_id;
+  r.status = static_cast<ReplyStatus>(j.at("status").get<int>());
+  r.reason = j.at("reason");
+  r.field = j.at("field");
+  r.task_id = j.at("task_id");
+  r.robot = j.at("robot");
+  r.planned_start = j.at("planned_start");
+  r.planned_end = j.at("planned_end");
+  r.earliest_fit = j.at("earliest_fit");
+  return r;
+}
+
+json toJson(const CancelReply& r) {
+  return {{"status", static_cast<int>(r.status)}, {"reason", r.reason}, {"task_id", r.task_id},
+          {"owner", r.owner_name}};
+}
+
+CancelReply cancelFromJson(const json& j, const CancelRequest& request) {
+  CancelReply r;
+  r.client_id = request.client_id;
+  r.request_id = request.request_id;
+  r.status = static_cast<ReplyStatus>(j.at("status").get<int>());
+  r.reason = j.at("reason");
+  r.task_id = j.at("task_id");
+  r.owner_name = j.at("owner");
+  return r;
+}
+
+BookingReply makeReply(const BookingRequest& request, ReplyStatus status, std::string reason,
+                       std::string field = {}) {
+  BookingReply r;
+  r.client_id = request.client_id;
+  r.request_id = request.request_id;
+  r.status = status;
+  r.reason = std::move(reason);
+  r.field = std::move(field);
+  return r;
+}
+
+std::string pinDetail(Pin pin, const std::string& robot) {
+  switch (pin) {
+    case Pin::None: return "pin=none";
+    case Pin::Robot: return "pin=robot robot=" + robot;
+    case Pin::RobotFirst: return "pin=first robot=" + robot;
+  }
+  return "pin=none";
+}
+
+std::pair<Pin, std::string> parsePinDetail(const std::string& detail) {
+  const auto robot_at = detail.find("robot=");
+  const std::string robot = robot_at == std::string::npos ? "" : detail.substr(robot_at + 6);
+  if (detail.rfind("pin=first", 0) == 0) return {Pin::RobotFirst, robot};
+  if (detail.rfind("pin=robot", 0) == 0) return {Pin::Robot, robot};
+  return {Pin::None, ""};
+}
+
+}  // namespace
+
+BookingService::BookingService(const TravelOracle& oracle, TaskStore& store, std::vector<RobotState> robots,
+                               ServiceOptions options)
+    : oracle_(oracle),
+      map_(oracle.map()),
+      store_(store),
+      options_(std::move(options)),
+      planner_(oracle, options_.service_times) {
+  for (auto& r : robots) robots_[r.id] = std::move(r);
+}
+
+std::vector<RobotState> BookingService::robotList() const {
+  std::vector<RobotState> out;
+  for (const auto& [id, r] : robots_) out.push_back(r);
+  return out;
+}
+
+std::vector<PlannedTaskInput> BookingService::inputs(const std::map<TaskId, OpenTask>& open) const {
+  std::vector<PlannedTaskInput> out;
+  for (const auto& [id, o] : open) out.push_back({o.task, o.pin, o.pin_robot});
+  return out;
+}
+
+void BookingService::restore(TimeMs now) {
+  open_.clear();
+  for (const auto& stored : store_.openTasks()) {
+    OpenTask o{stored.task, Pin::None, ""};
+    for (const auto& e : store_.events(stored.task.id)) {
+      if (e.kind == "booked" || e.kind == "preempted" || e.kind == "unpinned") {
+        auto [pin, robot] = parsePinDetail(e.detail);
+        o.pin = pin;
+        o.pin_robot = robot;
+      }
+    }
+    open_[o.task.id] = o;
+  }
+  // A new server lifetime starts its revisions above anything the previous one could have sent.
+  // Nothing counts as published yet: every robot gets its schedule, even an empty one.
+  revision_base_ = now;
+  published_.clear();
+  log::info("restored {} open tasks for {} robots", open_.size(), robots_.size());
+  replan(now, "restart", true);
+}
+
+std::optional<BookingReply> BookingService::rememberedBooking(const BookingRequest& request) const {
+  if (request.client_id.empty() || request.request_id.empty()) return std::nullopt;
+  auto text = store_.findReply(request.client_id, replyKey("book", request.request_id));
+  if (!text) return std::nullopt;
+  return bookingFromJson(json::parse(*text), request);
+}
+
+BookingReply BookingService::finish(const BookingRequest& request, BookingReply reply, TimeMs now) {
+  if (!request.client_id.empty() && !request.request_id.empty())
+    store_.rememberReply(request.client_id, replyKey("book", request.request_id), toJson(reply).dump(), now);
+  return reply;
+}
+
+std::optional<TaskId> BookingService::currentTaskOf(const std::string& robot) const {
+  for (const auto& [id, o] : open_)
+    if (o.task.status == TaskStatus::Active && o.task.robot == robot) return id;
+  auto it = robots_.find(robot);
+  if (it != robots_.end() && it->second.current_task && open_.count(it->second.current_task))
+    return it->second.current_task;
+  return std::nullopt;
+}
+
+BookingReply BookingService::book(const BookingRequest& request, TimeMs now) {
+  if (auto again = rememberedBooking(request)) return *again;
+
+  Task task = request.task;
+  task.id = 0;
+  task.status = TaskStatus::Pending;
+  task.robot.clear();
+  task.planned_start = task.planned_end = 0;
+  if (task.priority == 0) task.priority = 1;
+
+  if (request.mode != BookingMode::Window) {
+    auto it = robots_.find(request.robot);
+    if (request.robot.empty() || it == robots_.end())
+      return finish(request, makeReply(request, ReplyStatus::Invalid,
+                                       "unknown robot '" + request.robot + "': a '" +
+                                           std::string(toString(request.mode)) + "' booking names the robot it is for",
+                                       "robot_id"), now);
+    if (!it->second.alive)
+      return finish(request, makeReply(request, ReplyStatus::Infeasible, "robot '" + request.robot + "' is not available"), now);
+    const TimeMs length = task.window_end > task.window_start ? task.window_end - task.window_start : options_.default_window;
+    if (request.mode == BookingMode::Now) {
+      task.window_start = now;  // Algorithm 1: T_new.start_time <- now
+    } else {
+      auto current = currentTaskOf(request.robot);
+      const TimeMs current_end = current ? std::max(now, open_.at(*current).task.planned_end) : now;
+      task.window_start = std::max({task.window_start, current_end, now});  // T_new.start_time <- T0.end_time
+    }
+    if (task.window_end <= task.window_start) task.window_end = task.window_start + length;
+  }
+
+  if (auto error = validateTask(task, map_, now, options_.limits))
+    return finish(request, makeReply(request, ReplyStatus::Invalid, error->reason, error->field), now);
+  canonicalizePlaces(task, map_);
+  return bookValidated(request, std::move(task), now);
+}
+
+BookingReply BookingService::bookValidated(const BookingRequest& request, Task task, TimeMs now) {
+  std::map<TaskId, OpenTask> trial = open_;
+  std::optional<TaskId> preempted;
+  OpenTask fresh{task, Pin::None, ""};
+  fresh.task.id = kTrialId;
+
+  if (request.mode == BookingMode::Now) {
+    const RobotState& robot = robots_.at(request.robot);
+    if (auto current = currentTaskOf(request.robot)) {
+      if (!robot.carrying.empty()) {
+        std::string objects;
+        for (const auto& o : robot.carrying) objects += (objects.empty() ? "'" : ", '") + o + "'";
+        return finish(request, makeReply(request, ReplyStatus::Infeasible,
+                                         "robot '" + request.robot + "' is carrying " + objects + " for task " +
+                                             std::to_string(*current) +
+                                             " and cannot be interrupted before that delivery is done; "
+                                             "book it after the current task instead"), now);
+      }
+      preempted = *current;
+      auto& old = trial.at(*current);
+      old.task.status = TaskStatus::Scheduled;
+      old.pin = Pin::Robot;
+      old.pin_robot = request.robot;
+    }
+    fresh.pin = Pin::RobotFirst;
+    fresh.pin_robot = request.robot;
+  } else if (request.mode == BookingMode::AfterCurrent) {
+    fresh.pin = Pin::Robot;
+    fresh.pin_robot = request.robot;
+  }
+  trial[kTrialId] = fresh;
+
+  PlanningProblem built = planner_.build(now, robotList(), inputs(trial));
+  if (built.unplannable.count(kTrialId))
+    return finish(request, makeReply(request, ReplyStatus::Infeasible, built.unplannable.at(kTrialId)), now);
+  if (built.problem.robots.empty())
+    return finish(request, makeReply(request, ReplyStatus::Infeasible, "no robot is available"), now);
+  built.problem.new_task = kTrialId;
+
+  scheduling::SolveOptions solve_options;
+  solve_options.budget = options_.booking_budget;
+  solve_options.previous = schedule_;
+  // A preemption changes the robot's first task, so the current orders cannot simply be kept.
+  auto result = preempted ? scheduling::solve(built.problem, solve_options)
+                          : scheduling::insertTask(built.problem, schedule_, kTrialId, solve_options);
+
+  if (auto* invalid = std::get_if<scheduling::Invalid>(&result)) {
+    log::error("scheduler rejected its own problem: {}", invalid->message());
+    return finish(request, makeReply(request, ReplyStatus::Error, "internal scheduling error: " + invalid->message()), now);
+  }
+  if (auto* infeasible = std::get_if<scheduling::Infeasible>(&result)) {
+    std::string reason = infeasible->reason;
+    // The scheduler knows the trial task by its trial id; say "this task".
+    for (std::string::size_type at; (at = reason.find("task -1")) != std::string::npos;) reason.replace(at, 7, "this task");
+    BookingReply reply = makeReply(request, ReplyStatus::Infeasible, reason);
+    reply.earliest_fit = infeasible->earliest_start.value_or(0);
+    return finish(request, reply, now);
+  }
+
+  const auto& solution = std::get<scheduling::Solution>(result);
+  BookingReply reply = makeReply(request, ReplyStatus::Success, "");
+  store_.transaction([&] {
+    Task stored = fresh.task;
+    const TaskId id = store_.insertTask(stored, now);
+    // Re-key the trial task under its real id everywhere.
+    OpenTask entry = trial.at(kTrialId);
+    trial.erase(kTrialId);
+    entry.task.id = id;
+    trial[id] = entry;
+    scheduling::Solution renamed = solution;
+    for (auto& plan : renamed.schedule.robots)
+      for (auto& pt : plan.tasks)
+        if (pt.id == kTrialId) pt.id = id;
+    store_.appendEvent(id, now, "booked", "", pinDetail(entry.pin, entry.pin_robot) + " mode=" +
+                                                   std::string(toString(request.mode)) + " by=" + task.owner_name);
+    if (preempted)
+      store_.appendEvent(*preempted, now, "preempted", request.robot, pinDetail(Pin::Robot, request.robot));
+    adopt(renamed, std::move(trial), now, "booking of task " + std::to_string(id));
+    const Task& planned = open_.at(id).task;
+    reply.task_id = id;
+    reply.robot = planned.robot;
+    reply.planned_start = planned.planned_start;
+    reply.planned_end = planned.planned_end;
+    if (!request.client_id.empty() && !request.request_id.empty())
+      store_.rememberReply(request.client_id, replyKey("book", request.request_id), toJson(reply).dump(), now);
+  });
+  log::info("booked task {} ({} to {}) for {} on {}, planned {} .. {} [{}]", reply.task_id, toString(task.type),
+            task.destination.empty() ? std::string("stops") : task.destination, task.owner_name, reply.robot,
+            formatIso8601(reply.planned_start), formatIso8601(reply.planned_end), solution.solver);
+  return reply;
+}
+
+void BookingService::adopt(const scheduling::Solution& solution, std::map<TaskId, OpenTask> open, TimeMs now,
+                           const std::string& why) {
+  std::vector<Task> tasks;
+  for (const auto& [id, o] : open) tasks.push_back(o.task);
+  const auto planned = Planner::apply(solution.schedule, tasks);
+  store_.transaction([&] {
+    for (const auto& t : planned) {
+      auto& entry = open.at(t.id);
+      const bool changed = entry.task.robot != t.robot || entry.task.planned_start != t.planned_start ||
+                           entry.task.planned_end != t.planned_end || entry.task.status != t.status;
+      entry.task = t;
+      if (!changed) continue;
+      auto stored = store_.getTask(t.id);
+      if (!stored) continue;
+      stored->task = t;
+      store_.updateTask(*stored, now);
+    }
+  });
+  open_ = std::move(open);
+  schedule_ = solution.schedule;
+  last_solver_ = solution.solver;
+  dirty_since_improve_ = true;
+  log::debug("plan adopted after {}: objective {:.1f} by {}", why, solution.objective, solution.solver);
+}
+
+void BookingService::replan(TimeMs now, const std::string& why, bool exact) {
+  // Tasks that no longer fit are failed one at a time, the offending one first, until the rest fit.
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
+    for (const auto& [id, reason] : built.unplannable) failTask(id, reason, now, true);
+    if (!built.unplannable.empty()) continue;
+    if (built.problem.tasks.empty()) {
+      schedule_ = {};
+      for (const auto& r : built.problem.robots) schedule_.robots.push_back({r.id, {}});
+      return;
+    }
+    if (built.problem.robots.empty()) {
+      for (const auto& [id, o] : std::map<TaskId, OpenTask>(open_))
+        if (o.task.status != TaskStatus::Active) failTask(id, "no robot is available", now, true);
+      return;
+    }
+    scheduling::SolveOptions solve_options;
+    solve_options.solver = exact ? scheduling::SolverKind::Auto : scheduling::SolverKind::Heuristic;
+    solve_options.budget = exact ? options_.replan_budget : options_.booking_budget;
+    solve_options.previous = schedule_;
+    auto result = scheduling::solve(built.problem, solve_options);
+    if (auto* solution = std::get_if<scheduling::Solution>(&result)) {
+      adopt(*solution, open_, now, why);
+      return;
+    }
+    if (auto* invalid = std::get_if<scheduling::Invalid>(&result)) {
+      log::error("re-plan after {}: scheduler rejected its problem: {}", why, invalid->message());
+      return;
+    }
+    const auto& infeasible = std::get<scheduling::Infeasible>(result);
+    TaskId victim = infeasible.tasks.empty() ? 0 : infeasible.tasks.front();
+    if (!open_.count(victim) || open_.at(victim).task.status == TaskStatus::Active) {
+      // Pick the latest-ending non-active task rather than loop forever.
+      victim = 0;
+      for (const auto& [id, o] : open_)
+        if (o.task.status != TaskStatus::Active && (!victim || o.task.window_end > open_.at(victim).task.window_end))
+          victim = id;
+      if (!victim) return;
+    }
+    failTask(victim, "no longer fits the schedule after " + why + ": " + infeasible.reason, now, true);
+  }
+}
+
+void BookingService::failTask(TaskId id, const std::string& reason, TimeMs now, bool infeasible) {
+  auto stored = store_.getTask(id);
+  if (!stored || isTerminal(stored->task.status)) {
+    removeOpen(id);
+    return;
+  }
+  store_.transaction([&] {
+    stored->task.status = TaskStatus::Failed;
+    stored->actual_end = now;
+    store_.updateTask(*stored, now);
+    store_.appendEvent(id, now, "failed", stored->task.robot, reason);
+    auto notice = infeasible ? infeasibleNotice(stored->task, reason, now) : failedNotice(stored->task, reason, now);
+    if (notice) store_.enqueueNotice(*notice, now);
+  });
+  log::warn("task {} failed: {}", id, reason);
+  removeOpen(id);
+}
+
+void BookingService::removeOpen(TaskId id) {
+  open_.erase(id);
+  for (auto& plan : schedule_.robots)
+    plan.tasks.erase(std::remove_if(plan.tasks.begin(), plan.tasks.end(), [&](const auto& t) { return t.id == id; }),
+                     plan.tasks.end());
+  dirty_since_improve_ = true;
+}
+
+CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now) {
+  const bool remember = !request.client_id.empty() && !request.request_id.empty();
+  if (remember)
+    if (auto text = store_.findReply(request.client_id, replyKey("cancel", request.request_id)))
+      return cancelFromJson(json::parse(*text), request);
+  CancelReply reply;
+  reply.client_id = request.client_id;
+  reply.request_id = request.request_id;
+  auto done = [&](ReplyStatus status, std::string reason) {
+    reply.status = status;
+    reply.reason = std::move(reason);
+    if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), toJson(reply).dump(), now);
+    return reply;
+  };
+
+  TaskId id = request.task_id;
+  if (id == 0) {
+    auto current = currentTaskOf(request.robot);
+    if (!current) return done(ReplyStatus::NotFound, "robot '" + request.robot + "' has no current task");
+    id = *current;
+  }
+  auto stored = store_.getTask(id);
+  if (!stored) return done(ReplyStatus::NotFound, "no task " + std::to_string(id));
+  reply.task_id = id;
+  reply.owner_name = stored->task.owner_name;
+  if (isTerminal(stored->task.status))
+    return done(ReplyStatus::Invalid, "task " + std::to_string(id) + " is already " +
+                                          std::string(toString(stored->task.status)));
+  if (request.requester.empty()) return done(ReplyStatus::Unauthorized, "a cancel must say who asks");
+
+  const auto user = store_.findUser(request.requester);
+  const bool owner = lower(request.requester) == lower(stored->task.owner_name);
+  const bool admin = user && user->role == UserRole::Administrator;
+  if (!owner && !admin) {
+    log::warn("refused: '{}' asked to cancel task {} of '{}'", request.requester, id, stored->task.owner_name);
+    store_.appendEvent(id, now, "cancel-refused", stored->task.robot, "asked by " + request.requester);
+    return done(ReplyStatus::Unauthorized, "only the task's owner (" + stored->task.owner_name +
+                                               ") or an administrator may cancel task " + std::to_string(id));
+  }
+  store_.transaction([&] {
+    stored->task.status = TaskStatus::Cancelled;
+    stored->actual_end = now;
+    store_.updateTask(*stored, now);
+    store_.appendEvent(id, now, "cancelled", stored->task.robot,
+                       "by " + request.requester + (admin && !owner ? " (administrator)" : ""));
+    if (auto notice = cancelNotice(stored->task, request.requester, now)) store_.enqueueNotice(*notice, now);
+    reply.status = ReplyStatus::Success;
+    if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), toJson(reply).dump(), now);
+  });
+  log::info("task {} cancelled by {}", id, request.requester);
+  removeOpen(id);
+  replan(now, "cancel of task " + std::to_string(id), false);
+  return reply;
+}
+
+QueryReply BookingService::query(const QueryRequest& request, TimeMs now) const {
+  QueryReply reply;
+  reply.client_id = request.client_id;
+  reply.request_id = request.request_id;
+  reply.server_name = options_.server_name;
+  reply.server_time = now;
+  reply.status = ReplyStatus::Success;
+  if (request.kind == QueryKind::Tasks) {
+    TaskFilter filter;
+    if (!request.robot_filter.empty()) filter.robot = request.robot_filter;
+    if (!request.status_filter.empty()) {
+      auto status = parseTaskStatus(request.status_filter);
+      if (!status) {
+        reply.status = ReplyStatus::Invalid;
+        reply.reason = "unknown status '" + request.status_filter + "'";
+        return reply;
+      }
+      filter.statuses = {*status};
+    }
+    for (const auto& s : store_.listTasks(filter)) reply.tasks.push_back(s.task);
+  } else if (request.kind == QueryKind::Users) {
+    for (const auto& u : store_.listUsers())
+      reply.users.push_back({u.name, u.email, u.role == UserRole::Administrator});
+  }
+  return reply;
+}
+
+void BookingService::onStatus(const RobotStatus& status, TimeMs now) {
+  if (status.robot.empty()) return;
+  auto [it, added] = robots_.try_emplace(status.robot, RobotState{.id = status.robot});
+  RobotState& r = it->second;
+  const bool revived = !r.alive;
+  r.pose = status.pose;
+  r.alive = true;
+  r.seen = true;
+  r.current_task = status.current_task;
+  r.carrying = status.objects_carried;
+  r.last_status = now;
+  r.eta = status.eta;
+  if (added || revived) {
+    log::info("robot {} {}", status.robot, added ? "joined the fleet" : "is back");
+    published_.erase(status.robot);
+    replan(now, "robot " + status.robot + (added ? " joined" : " returned"), false);
+  }
+  // A started task the event for which was missed still becomes active.
+  if (status.current_task && open_.count(status.current_task) &&
+      open_.at(status.current_task).task.status != TaskStatus::Active) {
+    onEvent({status.robot, status.current_task, TaskEventKind::Started, 0, status.current_action, "from status", now}, now);
+  }
+  // Running late against the plan: re-plan (at most every late_threshold).
+  if (status.current_task && open_.count(status.current_task) && status.eta > 0) {
+    const Task& t = open_.at(status.current_task).task;
+    if (status.eta > t.planned_end + options_.late_threshold && now - last_late_replan_ > options_.late_threshold) {
+      last_late_replan_ = now;
+      log::info("robot {} runs late on task {} (eta {}, planned end {}): re-planning", status.robot, t.id,
+                formatIso8601(status.eta), formatIso8601(t.planned_end));
+      replan(now, "robot " + status.robot + " running late", false);
+    }
+  }
+}
+
+void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
+  auto stored = store_.getTask(event.task_id);
+  if (!stored) {
+    log::warn("event '{}' from {} for unknown task {}", toString(event.kind), event.robot, event.task_id);
+    return;
+  }
+  if (isTerminal(stored->task.status)) return;  // a late or repeated event changes nothing
+  Task& t = stored->task;
+  const std::string detail = event.action.empty() ? event.detail : event.action + (event.detail.empty() ? "" : ": " + event.detail);
+  switch (event.kind) {
+    case TaskEventKind::ActionProgress:
+      store_.appendEvent(t.id, now, "progress", event.robot, detail);
+      return;
+    case TaskEventKind::Started:
+      if (t.status == TaskStatus::Active) return;
+      store_.transaction([&] {
+        t.status = TaskStatus::Active;
+        t.robot = event.robot;
+        if (!stored->actual_start) stored->actual_start = event.stamp ? event.stamp : now;
+        store_.updateTask(*stored, now);
+        store_.appendEvent(t.id, now, "started", event.robot, detail);
+      });
+      if (open_.count(t.id)) {
+        open_[t.id].task = t;
+        open_[t.id].pin = Pin::Robot;
+        open_[t.id].pin_robot = event.robot;
+      }
+      return;
+    case TaskEventKind::Preempted:
+      store_.transaction([&] {
+        t.status = TaskStatus::Scheduled;
+        store_.updateTask(*stored, now);
+        store_.appendEvent(t.id, now, "preempted", event.robot, pinDetail(Pin::Robot, event.robot));
+      });
+      if (open_.count(t.id)) {
+        open_[t.id].task.status = TaskStatus::Scheduled;
+        open_[t.id].pin = Pin::Robot;
+        open_[t.id].pin_robot = event.robot;
+      }
+      return;
+    case TaskEventKind::Completed:
+    case TaskEventKind::Cancelled:
+      store_.transaction([&] {
+        t.status = event.kind == TaskEventKind::Completed ? TaskStatus::Completed : TaskStatus::Cancelled;
+        if (!stored->actual_start) stored->actual_start = now;
+        stored->actual_end = event.stamp ? event.stamp : now;
+        store_.updateTask(*stored, now);
+        store_.appendEvent(t.id, now, std::string(toString(event.kind)), event.robot, detail);
+      });
+      log::info("task {} {} by {}", t.id, toString(event.kind), event.robot);
+      removeOpen(t.id);
+      replan(now, "task " + std::to_string(t.id) + " " + std::string(toString(event.kind)), false);
+      return;
+    case TaskEventKind::Failed:
+      failTask(t.id, "failed on " + event.robot + ": " + detail, now, false);
+      replan(now, "failure of task " + std::to_string(t.id), false);
+      return;
+  }
+}
+
+void BookingService::onRobotLost(const std::string& robot, TimeMs now) {
+  auto it = robots_.find(robot);
+  if (it == robots_.end() || !it->second.alive) return;
+  it->second.alive = false;
+  log::warn("robot {} is gone (liveliness lost): re-planning its tasks", robot);
+  for (auto& [id, o] : std::map<TaskId, OpenTask>(open_)) {
+    if (o.task.robot != robot && o.pin_robot != robot) continue;
+    if (o.task.status == TaskStatus::Active && !it->second.carrying.empty()) {
+      failTask(id, "robot " + robot + " went away while carrying its object", now, false);
+      continue;
+    }
+    auto& entry = open_.at(id);
+    entry.task.status = TaskStatus::Scheduled;
+    entry.pin = Pin::None;
+    entry.pin_robot.clear();
+    store_.appendEvent(id, now, "unpinned", robot, "pin=none robot " + robot + " lost");
+  }
+  replan(now, "loss of robot " + robot, false);
+}
+
+bool BookingService::improve(TimeMs now) {
+  dirty_since_improve_ = false;
+  PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
+  if (built.problem.tasks.empty() || built.problem.robots.empty() || !built.unplannable.empty()) return false;
+  scheduling::SolveOptions solve_options;
+  solve_options.budget = options_.replan_budget;
+  solve_options.previous = schedule_;
+  auto result = scheduling::solve(built.problem, solve_options);
+  auto* solution = std::get_if<scheduling::Solution>(&result);
+  if (!solution) return false;
+  // Keep the current plan unless the new one is strictly better.
+  const auto current_violations = scheduling::checkSchedule(built.problem, schedule_);
+  if (current_violations.empty() &&
+      scheduling::objectiveOf(built.problem, schedule_) <= solution->objective + 1e-6) {
+    dirty_since_improve_ = false;
+    return false;
+  }
+  adopt(*solution, open_, now, "improvement");
+  dirty_since_improve_ = false;
+  return true;
+}
+
+std::vector<RobotSchedule> BookingService::takeChangedSchedules(TimeMs now) {
+  std::vector<Task> tasks;
+  for (const auto& [id, o] : open_) tasks.push_back(o.task);
+  auto per_robot = Planner::perRobot(schedule_, tasks);
+  std::vector<RobotSchedule> changed;
+  for (const auto& [id, r] : robots_) {
+    const auto& list = per_robot[id];
+    auto it = published_.find(id);
+    if (it != published_.end() && it->second == list) continue;
+    published_[id] = list;
+    const std::int64_t revision = std::max(revisions_[id] + 1, revision_base_);
+    revisions_[id] = revision;
+    changed.push_back({id, revision, now, list});
+  }
+  return changed;
+}
+
+}  // namespace cobot::server

@@ -1,0 +1,111 @@
+// The scheduling agent's core (the paper's sections Task Execution and Interruption, Dealing
+// with Interruption, Task Rescheduling): validates and books tasks in the three modes
+// (window, NEW_TASK_NOW, NEW_TASK_LATER), stores them durably before replying, re-solves the
+// schedule on every booking, cancel, completion, failure, lost robot and late robot, decides
+// who may cancel (owner or administrator), and queues the owner's email notices. It hands out
+// each robot's schedule with a rising revision whenever it changed.
+//
+// Single-threaded: the DDS adapter calls it from one worker thread. No middleware, no clock:
+// every call takes `now`.
+#pragma once
+
+#include "common/booking.h"
+#include "common/fleet.h"
+#include "common/map.h"
+#include "common/travel_oracle.h"
+#include "server/booking/fleet_state.h"
+#include "server/booking/planning.h"
+#include "server/scheduling/checker.h"
+#include "server/scheduling/solver.h"
+#include "server/store/task_store.h"
+
+#include <chrono>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace cobot::server {
+
+struct ServiceOptions {
+  std::string server_name = "cobot-server";
+  scheduling::ServiceTimes service_times;
+  TaskLimits limits;
+  // A booking is answered after the fast insertion path with this heuristic budget at most.
+  std::chrono::milliseconds booking_budget{150};
+  // Re-solves (cancel, completion, lost robot, improve()) use the automatic solver choice
+  // (the exact MIP where the size allows) with this budget.
+  std::chrono::milliseconds replan_budget{1000};
+  // A robot whose ETA for its current task is this much later than planned triggers a re-plan.
+  TimeMs late_threshold = 60 * kSecondMs;
+  // Window end given to NEW_TASK_NOW / NEW_TASK_LATER bookings that come without one.
+  TimeMs default_window = kHourMs;
+};
+
+class BookingService {
+ public:
+  BookingService(const TravelOracle& oracle, TaskStore& store, std::vector<RobotState> robots,
+                 ServiceOptions options = {});
+
+  // After a (re)start: reloads the open tasks and their pins, re-solves, and marks every
+  // robot's schedule for publishing.
+  void restore(TimeMs now);
+
+  BookingReply book(const BookingRequest& request, TimeMs now);
+  CancelReply cancel(const CancelRequest& request, TimeMs now);
+  QueryReply query(const QueryRequest& request, TimeMs now) const;
+
+  void onStatus(const RobotStatus& status, TimeMs now);
+  void onEvent(const TaskEvent& event, TimeMs now);
+  void onRobotLost(const std::string& robot, TimeMs now);
+
+  // Runs the exact/automatic solver on the whole open set; keeps the result if it is better.
+  // The adapter calls it when requests are quiet and something changed since the last call.
+  bool improve(TimeMs now);
+  bool wantsImprovement() const { return dirty_since_improve_; }
+
+  // The schedules that changed since the last call, each with its new revision.
+  std::vector<RobotSchedule> takeChangedSchedules(TimeMs now);
+
+  const std::map<std::string, RobotState>& robots() const { return robots_; }
+  // The solver behind the latest plan ("insertion", "heuristic", "mip", ...).
+  const std::string& lastSolver() const { return last_solver_; }
+
+ private:
+  struct OpenTask {
+    Task task;
+    Pin pin = Pin::None;
+    std::string pin_robot;
+  };
+
+  std::optional<BookingReply> rememberedBooking(const BookingRequest& request) const;
+  BookingReply finish(const BookingRequest& request, BookingReply reply, TimeMs now);
+  BookingReply bookValidated(const BookingRequest& request, Task task, TimeMs now);
+  std::optional<TaskId> currentTaskOf(const std::string& robot) const;
+  std::vector<PlannedTaskInput> inputs(const std::map<TaskId, OpenTask>& open) const;
+  // Re-solves all open tasks; tasks that no longer fit are failed with a notice.
+  void replan(TimeMs now, const std::string& why, bool exact);
+  void adopt(const scheduling::Solution& solution, std::map<TaskId, OpenTask> open, TimeMs now,
+             const std::string& why);
+  void failTask(TaskId id, const std::string& reason, TimeMs now, bool infeasible);
+  void removeOpen(TaskId id);
+  std::vector<RobotState> robotList() const;
+
+  const TravelOracle& oracle_;
+  const Map& map_;
+  TaskStore& store_;
+  ServiceOptions options_;
+  Planner planner_;
+  std::map<std::string, RobotState> robots_;
+  std::map<TaskId, OpenTask> open_;
+  scheduling::Schedule schedule_;
+  std::string last_solver_;
+  std::map<std::string, std::vector<Task>> published_;
+  std::map<std::string, std::int64_t> revisions_;
+  std::int64_t revision_base_ = 0;
+  bool dirty_since_improve_ = false;
+  TimeMs last_late_replan_ = 0;
+};
+
+}  // namespace cobot::server

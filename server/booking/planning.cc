@@ -1,0 +1,164 @@
+#include "server/booking/planning.h"
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace cobot::server {
+namespace {
+
+using scheduling::kNoPath;
+using scheduling::Location;
+
+// An active task that runs late must not make every other booking infeasible: its window is
+// widened by this much beyond what remains of it.
+constexpr TimeMs kActiveSlack = 24 * kHourMs;
+
+bool carriesObjectOf(const RobotState& robot, const Task& task) {
+  if (robot.carrying.empty()) return false;
+  if (task.type == TaskType::DeliverObject)
+    return std::find(robot.carrying.begin(), robot.carrying.end(), task.object) != robot.carrying.end();
+  return task.type == TaskType::MultiObjectDeliver;
+}
+
+}  // namespace
+
+Planner::Planner(const TravelOracle& oracle, scheduling::ServiceTimes times)
+    : oracle_(oracle), times_(std::move(times)) {
+  times_.validate();
+}
+
+PlanningProblem Planner::build(TimeMs now, const std::vector<RobotState>& robots,
+                               const std::vector<PlannedTaskInput>& tasks) const {
+  const Map& map = oracle_.map();
+  const std::size_t places = map.places().size();
+  PlanningProblem out;
+  scheduling::Problem& p = out.problem;
+  p.now = now;
+
+  std::vector<const RobotState*> alive;
+  for (const auto& r : robots)
+    if (r.alive) alive.push_back(&r);
+  std::unordered_map<std::string, std::size_t> robot_index;
+  for (std::size_t i = 0; i < alive.size(); ++i) robot_index[alive[i]->id] = i;
+
+  // Locations: the map's places, then one per robot (where it is now).
+  const std::size_t n = places + alive.size();
+  p.travel.ms.assign(n, std::vector<TimeMs>(n, kNoPath));
+  for (std::size_t i = 0; i < places; ++i)
+    for (std::size_t j = 0; j < places; ++j)
+      p.travel.ms[i][j] = oracle_.placeTravelTime(i, j).value_or(kNoPath);
+  for (std::size_t r = 0; r < alive.size(); ++r) {
+    const Location from = places + r;
+    p.travel.ms[from][from] = 0;
+    for (std::size_t j = 0; j < places; ++j)
+      p.travel.ms[from][j] = oracle_.travelTime(alive[r]->pose.position(), map.places()[j].pose.position()).value_or(kNoPath);
+    p.robots.push_back({alive[r]->id, from, now, std::nullopt, std::numeric_limits<TimeMs>::max()});
+  }
+
+  const scheduling::TravelFunction place_travel = [&](Location a, Location b) -> std::optional<TimeMs> {
+    if (a >= places || b >= places) return std::nullopt;
+    return oracle_.placeTravelTime(a, b);
+  };
+
+  for (const auto& input : tasks) {
+    const Task& t = input.task;
+    auto index = [&](const std::string& id) { return map.indexOf(id); };
+    scheduling::TaskShape shape;
+    shape.type = t.type;
+    shape.window_start = t.window_start;
+    shape.window_end = t.window_end;
+    std::string missing;
+    if (t.type == TaskType::MultiObjectDeliver) {
+      for (const auto& s : t.stops) {
+        auto i = index(s.place);
+        if (!i) missing = s.place;
+        shape.stops.push_back({i.value_or(0), s.action, s.object, 0});
+      }
+    } else {
+      auto d = index(t.destination);
+      if (!d) missing = t.destination;
+      shape.destination = d.value_or(0);
+      if (t.type == TaskType::DeliverObject) {
+        auto from = index(t.start_location);
+        if (!from) missing = t.start_location;
+        shape.pickup = from;
+      }
+    }
+    if (!missing.empty()) {
+      out.unplannable[t.id] = "place '" + missing + "' is not on the map";
+      continue;
+    }
+
+    scheduling::Task st;
+    st.id = t.id;
+    st.window_start = t.window_start;
+    st.window_end = t.window_end;
+    st.priority = t.priority;
+
+    const RobotState* runner = nullptr;
+    if (t.status == TaskStatus::Active && robot_index.count(t.robot)) runner = alive[robot_index[t.robot]];
+
+    if (runner && carriesObjectOf(*runner, t) && t.type == TaskType::DeliverObject) {
+      // The object is on board: what remains is the trip to the destination and the handover.
+      shape.type = TaskType::GoToLocation;
+      shape.pickup.reset();
+    }
+    auto block = scheduling::makeBlock(shape, times_, place_travel);
+    if (auto* why = std::get_if<std::string>(&block)) {
+      out.unplannable[t.id] = *why;
+      continue;
+    }
+    const auto& b = std::get<scheduling::Block>(block);
+    st.entry = b.entry;
+    st.exit = b.exit;
+    st.duration = b.duration;
+    if (runner && carriesObjectOf(*runner, t) && t.type == TaskType::DeliverObject) st.duration += times_.unload;
+    st.stop_order = b.order;
+
+    if (runner) {
+      // Already started: it stays first on its robot (unless a NEW_TASK_NOW booking preempted
+      // it, in which case the caller has turned it back into a scheduled, pinned task).
+      st.robot = runner->id;
+      st.first = true;
+      st.window_start = std::min(t.window_start, now);
+      st.window_end = std::max(t.window_end, now + st.duration + kActiveSlack);
+    } else if (input.pin != Pin::None && robot_index.count(input.pin_robot)) {
+      st.robot = input.pin_robot;
+      st.first = input.pin == Pin::RobotFirst;
+    }
+    p.tasks.push_back(st);
+  }
+  return out;
+}
+
+std::vector<Task> Planner::apply(const scheduling::Schedule& schedule, std::vector<Task> tasks) {
+  std::unordered_map<TaskId, std::pair<std::string, scheduling::PlannedTask>> planned;
+  for (const auto& plan : schedule.robots)
+    for (const auto& pt : plan.tasks) planned[pt.id] = {plan.robot, pt};
+  for (auto& t : tasks) {
+    auto it = planned.find(t.id);
+    if (it == planned.end()) continue;
+    t.robot = it->second.first;
+    if (t.status != TaskStatus::Active) {
+      t.planned_start = it->second.second.start;
+      t.status = TaskStatus::Scheduled;
+    }
+    t.planned_end = it->second.second.end;
+  }
+  return tasks;
+}
+
+std::map<std::string, std::vector<Task>> Planner::perRobot(const scheduling::Schedule& schedule,
+                                                           const std::vector<Task>& tasks) {
+  std::unordered_map<TaskId, const Task*> by_id;
+  for (const auto& t : tasks) by_id[t.id] = &t;
+  std::map<std::string, std::vector<Task>> out;
+  for (const auto& plan : schedule.robots) {
+    auto& list = out[plan.robot];
+    for (const auto& pt : plan.tasks)
+      if (auto it = by_id.find(pt.id); it != by_id.end()) list.push_back(*it->second);
+  }
+  return out;
+}
+
+}  // namespace cobot::server

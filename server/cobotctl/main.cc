@@ -1,0 +1,316 @@
+// cobotctl: the command-line client of the fleet. It talks to cobot-server over DDS (book,
+// cancel, tasks, users, ping), listens to the fleet's topics (schedule, status), and works
+// offline on the map (places) and on scheduling problem files (solve).
+#include "common/booking.h"
+#include "common/dds/convert.h"
+#include "common/dds/fleet_client.h"
+#include "common/dds/options.h"
+#include "common/dds/qos.h"
+#include "common/dds/topics.h"
+#include "common/map.h"
+#include "common/time.h"
+#include "server/cobotctl/output.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace {
+
+using namespace std::chrono_literals;
+using cobot::ExitCode;
+using nlohmann::json;
+
+struct Common {
+  cobot::dds::DdsOptions dds;
+  double timeout_s = 5.0;
+  bool json = false;
+  std::string map_file = cobot::defaultMapPath().string();
+  std::chrono::milliseconds timeout() const { return std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)); }
+};
+
+struct BookArgs {
+  std::string type, to, from, object, message, start, end, robot, owner, email;
+  std::vector<std::string> stops;  // "pickup:PLACE:OBJECT" / "dropoff:PLACE:OBJECT"
+  int priority = 1;
+  bool now = false, after_current = false;
+};
+
+void printOrJson(const Common& c, const json& j, const std::string& text) {
+  if (c.json)
+    std::cout << j.dump(2) << "\n";
+  else
+    std::cout << text;
+}
+
+int noServer(const Common& c) {
+  std::cerr << "cobotctl: no cobot-server answered on DDS domain " << c.dds.domain << " (profile '"
+            << c.dds.profile << "') within " << c.timeout_s << " s\n";
+  return cobot::kExitNoServer;
+}
+
+int invalid(const std::string& what) {
+  std::cerr << "cobotctl: " << what << "\n";
+  return cobot::kExitInvalid;
+}
+
+// The fleet's clock as the server sees it (the sim clock in simulation): relative times such as
+// "+10m" are taken from it.
+std::optional<cobot::TimeMs> fleetNow(cobot::dds::FleetClient& client, const Common& c) {
+  auto pong = client.query({.kind = cobot::QueryKind::Ping}, c.timeout());
+  if (!pong) return std::nullopt;
+  return pong->server_time;
+}
+
+int runPing(const Common& c) {
+  cobot::dds::Node node(c.dds, "cobotctl");
+  cobot::dds::FleetClient client(node, "cobotctl");
+  const auto start = std::chrono::steady_clock::now();
+  if (!client.waitForServer(c.timeout())) return noServer(c);
+  auto reply = client.query({.kind = cobot::QueryKind::Ping}, c.timeout());
+  if (!reply) return noServer(c);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  printOrJson(c, {{"server", reply->server_name}, {"server_time", cobot::formatIso8601(reply->server_time)},
+                  {"domain", c.dds.domain}, {"elapsed_ms", ms}},
+              "server '" + reply->server_name + "' answers on domain " + std::to_string(c.dds.domain) +
+                  " (fleet time " + cobot::formatIso8601(reply->server_time) + ")\n");
+  return cobot::kExitSuccess;
+}
+
+int runPlaces(const Common& c) {
+  auto loaded = cobot::loadMap(c.map_file);
+  if (auto* error = std::get_if<cobot::MapError>(&loaded)) {
+    std::cerr << "cobotctl: " << error->message() << "\n";
+    return cobot::kExitInvalid;
+  }
+  const auto& map = std::get<cobot::Map>(loaded);
+  std::cout << cobot::ctl::formatPlaces(map, c.json);
+  return cobot::kExitSuccess;
+}
+
+std::optional<cobot::TaskStop> parseStop(const std::string& text) {
+  std::stringstream in(text);
+  std::string action, place, object;
+  if (!std::getline(in, action, ':') || !std::getline(in, place, ':') || !std::getline(in, object)) return std::nullopt;
+  auto a = cobot::parseStopAction(action);
+  if (!a) return std::nullopt;
+  return cobot::TaskStop{place, *a, object};
+}
+
+int runBook(const Common& c, const BookArgs& a) {
+  auto type = cobot::parseTaskType(a.type);
+  if (!type) return invalid("unknown task type '" + a.type + "' (GoToLocation, DeliverObject, DeliverMessage, Telepresence, MultiObjectDeliver)");
+  if ((a.now || a.after_current) && a.robot.empty()) return invalid("--now and --after-current need --robot");
+  if (a.now && a.after_current) return invalid("choose one of --now and --after-current");
+  if (!a.now && !a.after_current && a.start.empty() != a.end.empty()) return invalid("give both --start and --end, or neither");
+
+  cobot::dds::Node node(c.dds, "cobotctl");
+  cobot::dds::FleetClient client(node, "cobotctl");
+  if (!client.waitForServer(c.timeout())) return noServer(c);
+  auto now = fleetNow(client, c);
+  if (!now) return noServer(c);
+
+  cobot::BookingRequest request;
+  request.mode = a.now ? cobot::BookingMode::Now : a.after_current ? cobot::BookingMode::AfterCurrent : cobot::BookingMode::Window;
+  request.robot = a.robot;
+  cobot::Task& t = request.task;
+  t.type = *type;
+  t.destination = a.to;
+  t.start_location = a.from;
+  t.object = a.object;
+  t.message = a.message;
+  t.owner_name = a.owner;
+  t.owner_email = a.email;
+  t.priority = a.priority;
+  for (const auto& s : a.stops) {
+    auto stop = parseStop(s);
+    if (!stop) return invalid("bad --stop '" + s + "': expected pickup:PLACE:OBJECT or dropoff:PLACE:OBJECT");
+    t.stops.push_back(*stop);
+  }
+  // Window: given, or from now for an hour; `now` and `after-current` bookings get their start
+  // from the server (the robot's state), the window end from --end or an hour.
+  auto start = a.start.empty() ? now : cobot::parseTime(a.start, *now);
+  auto end = a.end.empty() ? std::optional<cobot::TimeMs>(*start + cobot::kHourMs) : cobot::parseTime(a.end, *now);
+  if (!start) return invalid("--start: cannot read time '" + a.start + "' (ISO 8601 like 2026-12-12T14:30, or +10m)");
+  if (!end) return invalid("--end: cannot read time '" + a.end + "' (ISO 8601 like 2026-12-12T15:00, or +1h)");
+  t.window_start = *start;
+  t.window_end = *end;
+
+  auto reply = client.book(request, c.timeout());
+  if (!reply) return noServer(c);
+  std::cout << cobot::ctl::formatBookingReply(*reply, c.json);
+  return cobot::exitCodeFor(reply->status);
+}
+
+int runCancel(const Common& c, cobot::TaskId id, const std::string& robot, const std::string& as) {
+  if (id == 0 && robot.empty()) return invalid("give a task id, or --robot R to cancel its current task");
+  cobot::dds::Node node(c.dds, "cobotctl");
+  cobot::dds::FleetClient client(node, "cobotctl");
+  if (!client.waitForServer(c.timeout())) return noServer(c);
+  auto reply = client.cancel({.task_id = id, .robot = robot, .requester = as}, c.timeout());
+  if (!reply) return noServer(c);
+  std::cout << cobot::ctl::formatCancelReply(*reply, c.json);
+  return cobot::exitCodeFor(reply->status);
+}
+
+int runQuery(const Common& c, cobot::QueryKind kind, const std::string& robot, const std::string& status) {
+  if (!status.empty() && !cobot::parseTaskStatus(status))
+    return invalid("--status: unknown status '" + status + "' (pending, scheduled, active, completed, cancelled, failed)");
+  cobot::dds::Node node(c.dds, "cobotctl");
+  cobot::dds::FleetClient client(node, "cobotctl");
+  if (!client.waitForServer(c.timeout())) return noServer(c);
+  auto reply = client.query({.kind = kind, .robot_filter = robot, .status_filter = status}, c.timeout());
+  if (!reply) return noServer(c);
+  if (reply->status != cobot::ReplyStatus::Success) {
+    std::cerr << "cobotctl: " << reply->reason << "\n";
+    return cobot::exitCodeFor(reply->status);
+  }
+  std::cout << (kind == cobot::QueryKind::Users ? cobot::ctl::formatUsers(reply->users, c.json)
+                                                : cobot::ctl::formatTasks(reply->tasks, c.json));
+  return cobot::kExitSuccess;
+}
+
+// Listens on a keyed fleet topic for `listen` and prints the latest sample per robot.
+template <typename Wire, typename Core>
+std::map<std::string, Core> collect(const Common& c, const char* topic, const char* qos,
+                                    std::chrono::milliseconds listen) {
+  cobot::dds::Node node(c.dds, "cobotctl");
+  std::mutex mutex;
+  std::map<std::string, Core> latest;
+  auto reader = node.reader<Wire>(topic, qos, [&](const Wire& w) {
+    auto core = cobot::dds::fromWire<Core>(w);
+    std::lock_guard lock(mutex);
+    latest[core.robot] = core;
+  });
+  reader->waitForWriters(1, c.timeout());
+  std::this_thread::sleep_for(listen);
+  std::lock_guard lock(mutex);
+  return latest;
+}
+
+int runSchedule(const Common& c, const std::string& robot) {
+  auto schedules = collect<cobot::msg::RobotSchedule, cobot::RobotSchedule>(c, cobot::dds::topics::kRobotSchedule,
+                                                                            cobot::dds::qos::kSchedule, 500ms);
+  if (schedules.empty()) return noServer(c);
+  if (!robot.empty()) {
+    auto it = schedules.find(robot);
+    if (it == schedules.end()) {
+      std::cerr << "cobotctl: no schedule published for robot '" << robot << "'\n";
+      return cobot::kExitNotFound;
+    }
+    schedules = {{it->first, it->second}};
+  }
+  std::vector<cobot::RobotSchedule> list;
+  for (auto& [id, s] : schedules) list.push_back(s);
+  std::cout << cobot::ctl::formatSchedules(list, c.json);
+  return cobot::kExitSuccess;
+}
+
+int runStatus(const Common& c) {
+  auto statuses = collect<cobot::msg::RobotStatus, cobot::RobotStatus>(c, cobot::dds::topics::kRobotStatus,
+                                                                       cobot::dds::qos::kStatus, 700ms);
+  if (statuses.empty()) {
+    std::cerr << "cobotctl: no robot publishes status on DDS domain " << c.dds.domain << "\n";
+    return cobot::kExitNoServer;
+  }
+  std::vector<cobot::RobotStatus> list;
+  for (auto& [id, s] : statuses) list.push_back(s);
+  std::cout << cobot::ctl::formatStatuses(list, c.json);
+  return cobot::kExitSuccess;
+}
+
+int runSolve(const Common& c, const std::string& file) {
+  std::ifstream in(file);
+  if (!in) return invalid("cannot open problem file '" + file + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  return cobot::ctl::solveProblemText(text.str(), std::cout, std::cerr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "cobotctl: the command-line client of the CoBot fleet.\n"
+      "Exit codes: 0 success, 1 error, 2 invalid input, 3 infeasible, 4 no server, 5 unauthorized, "
+      "6 not found.\n"
+      "Times: ISO 8601 (2026-12-12T14:30, UTC unless an offset is given) or relative to the fleet's "
+      "clock (+10m, +1h30m, now)."};
+  app.require_subcommand(1);
+  Common c;
+  cobot::dds::addDdsOptions(app, c.dds);
+  app.add_option("--timeout", c.timeout_s, "seconds to wait for the server")->capture_default_str();
+  app.add_flag("--json", c.json, "print JSON instead of text");
+  app.add_option("--map", c.map_file, "building map (YAML)")->capture_default_str();
+
+  auto* ping = app.add_subcommand("ping", "check that a cobot-server answers on the domain (exit 4 if none)");
+  auto* places = app.add_subcommand("places", "list the map's places");
+
+  BookArgs b;
+  auto* book = app.add_subcommand("book", "book a task");
+  book->add_option("type", b.type, "GoToLocation, DeliverObject, DeliverMessage, Telepresence, MultiObjectDeliver")->required();
+  book->add_option("--to", b.to, "destination place (room number, name or alias)");
+  book->add_option("--from", b.from, "DeliverObject: where the object is picked up");
+  book->add_option("--object", b.object, "DeliverObject: the object");
+  book->add_option("--message", b.message, "DeliverMessage: the message");
+  book->add_option("--stop", b.stops, "MultiObjectDeliver: pickup:PLACE:OBJECT or dropoff:PLACE:OBJECT (repeat)");
+  book->add_option("--start", b.start, "window start (default: now)");
+  book->add_option("--end", b.end, "window end, the task must be done by then (default: start + 1h)");
+  book->add_flag("--now", b.now, "NEW_TASK_NOW: start now on --robot, preempting its current task if allowed");
+  book->add_flag("--after-current", b.after_current, "NEW_TASK_LATER: on --robot after its current task");
+  book->add_option("--robot", b.robot, "the robot for --now / --after-current");
+  book->add_option("--owner", b.owner, "who books the task")->required();
+  book->add_option("--email", b.email, "the owner's email address");
+  book->add_option("--priority", b.priority, "1 (low) .. 10 (high)")->capture_default_str();
+
+  cobot::TaskId cancel_id = 0;
+  std::string cancel_robot, cancel_as;
+  auto* cancel = app.add_subcommand("cancel", "cancel a task (its owner or an administrator only)");
+  cancel->add_option("id", cancel_id, "task id (or 0 with --robot: its current task)");
+  cancel->add_option("--robot", cancel_robot, "cancel the current task of this robot");
+  cancel->add_option("--as", cancel_as, "who asks (a user name)")->required();
+
+  std::string filter_robot, filter_status;
+  auto* tasks = app.add_subcommand("tasks", "list tasks");
+  tasks->add_option("--robot", filter_robot, "only this robot's tasks");
+  tasks->add_option("--status", filter_status, "only tasks with this status");
+
+  std::string schedule_robot;
+  auto* schedule = app.add_subcommand("schedule", "print the robots' schedules (or one robot's)");
+  schedule->add_option("robot", schedule_robot, "robot id");
+  auto* status = app.add_subcommand("status", "print every robot's live status");
+  auto* users = app.add_subcommand("users", "list the users the server knows");
+  std::string problem_file;
+  auto* solve = app.add_subcommand("solve", "solve a scheduling problem file offline and print the schedule as JSON");
+  solve->add_option("file", problem_file, "problem JSON (see server/scheduling/README.md)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : cobot::kExitInvalid;
+  }
+
+  try {
+    if (*ping) return runPing(c);
+    if (*places) return runPlaces(c);
+    if (*book) return runBook(c, b);
+    if (*cancel) return runCancel(c, cancel_id, cancel_robot, cancel_as);
+    if (*tasks) return runQuery(c, cobot::QueryKind::Tasks, filter_robot, filter_status);
+    if (*users) return runQuery(c, cobot::QueryKind::Users, "", "");
+    if (*schedule) return runSchedule(c, schedule_robot);
+    if (*status) return runStatus(c);
+    if (*solve) return runSolve(c, problem_file);
+  } catch (const std::exception& e) {
+    std::cerr << "cobotctl: " << e.what() << "\n";
+    return cobot::kExitError;
+  }
+  return cobot::kExitError;
+}

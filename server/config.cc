@@ -1,0 +1,91 @@
+#include "server/config.h"
+
+#include <cstdlib>
+
+namespace cobot::server {
+
+std::filesystem::path defaultDataDir() {
+  if (const char* dir = std::getenv("COBOT_DATA_DIR"); dir && *dir) return dir;
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "cobot-fleet";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".local" / "share" / "cobot-fleet";
+  return "cobot-fleet-data";
+}
+
+ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) {
+  ServerConfig config;
+  config.data_dir = defaultDataDir();
+  config.map_file = defaultMapPath();
+  if (!file) return config;
+
+  const ConfigNode root = ConfigNode::load(*file);
+  const ConfigNode s = root.child("server");
+  const auto relative = [&](const std::string& p) {
+    std::filesystem::path path(p);
+    return path.is_absolute() ? path : file->parent_path() / path;
+  };
+  if (s.has("data_dir")) config.data_dir = relative(s.get<std::string>("data_dir", ""));
+  if (s.has("map")) config.map_file = relative(s.get<std::string>("map", ""));
+  if (s.has("users")) config.users_file = relative(s.get<std::string>("users", ""));
+  config.service.server_name = s.get("name", config.service.server_name);
+  config.sim_clock = s.get("sim_clock", false);
+  config.travel.clearance = s.get("clearance", config.travel.clearance);
+  config.travel.speed = s.get("speed", config.travel.speed);
+  if (config.travel.speed <= 0) throw ConfigError(s.where("speed") + ": speed must be positive");
+  config.service.booking_budget = std::chrono::milliseconds(s.get<long>("booking_budget_ms", config.service.booking_budget.count()));
+  config.service.replan_budget = std::chrono::milliseconds(s.get<long>("replan_budget_ms", config.service.replan_budget.count()));
+
+  const ConfigNode service = s.child("service_times");
+  auto& t = config.service.service_times;
+  t.ask = service.get<TimeMs>("ask_ms", t.ask);
+  t.load = service.get<TimeMs>("load_ms", t.load);
+  t.unload = service.get<TimeMs>("unload_ms", t.unload);
+  t.speak = service.get<TimeMs>("speak_ms", t.speak);
+  t.telepresence = service.get<TimeMs>("telepresence_ms", t.telepresence);
+  t.telepresence_fills_window = service.get("telepresence_fills_window", t.telepresence_fills_window);
+  try {
+    t.validate();
+  } catch (const std::exception& e) {
+    throw ConfigError(service.where() + ": " + e.what());
+  }
+
+  for (const auto& r : s.children("robots")) {
+    RobotConfig robot;
+    robot.id = r.require<std::string>("id");
+    if (robot.id.empty() || robot.id.size() > 64) throw ConfigError(r.where("id") + ": robot id must be 1..64 characters");
+    robot.start_place = r.get<std::string>("start", "");
+    if (r.has("pose")) {
+      const auto pose = r.child("pose");
+      robot.start_pose = Pose2{pose.require<double>("x"), pose.require<double>("y"), pose.get("theta", 0.0)};
+    }
+    if (robot.start_place.empty() && !robot.start_pose)
+      throw ConfigError(r.where() + ": robot '" + robot.id + "' needs a start place or a pose");
+    config.robots.push_back(robot);
+  }
+  if (s.has("notify")) {
+    config.notify = readNotifyOptions(s.child("notify"));
+    if (config.notify.spool_dir.is_relative()) config.notify.spool_dir = config.data_dir / config.notify.spool_dir;
+  }
+  root.finish();
+  return config;
+}
+
+std::vector<RobotState> initialRobots(const ServerConfig& config, const Map& map) {
+  std::vector<RobotState> robots;
+  for (const auto& r : config.robots) {
+    RobotState state;
+    state.id = r.id;
+    if (r.start_pose) {
+      state.pose = *r.start_pose;
+    } else {
+      const Place* place = map.findPlace(r.start_place);
+      if (!place)
+        throw ConfigError("robot '" + r.id + "': unknown start place '" + r.start_place + "' on map '" + map.name() + "'");
+      state.pose = place->pose;
+    }
+    robots.push_back(state);
+  }
+  return robots;
+}
+
+}  // namespace cobot::server

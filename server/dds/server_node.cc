@@ -1,0 +1,150 @@
+#include "server/dds/server_node.h"
+
+#include "common/dds/convert.h"
+#include "common/dds/node.h"
+#include "common/dds/qos.h"
+#include "common/dds/topics.h"
+#include "common/log.h"
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <variant>
+
+namespace cobot::server {
+
+namespace {
+struct RobotLost {
+  std::string robot;
+};
+using Work = std::variant<BookingRequest, CancelRequest, QueryRequest, RobotStatus, TaskEvent, RobotLost>;
+}  // namespace
+
+struct ServerNode::Impl {
+  Impl(const dds::DdsOptions& options, BookingService& service, const Clock& clock)
+      : service(service), clock(clock), node(options, "cobot-server") {
+    using namespace dds;
+    booking_replies = node.writer<msg::BookingReply>(topics::kBookingReply, qos::kRequest);
+    cancel_replies = node.writer<msg::CancelReply>(topics::kCancelReply, qos::kRequest);
+    query_replies = node.writer<msg::QueryReply>(topics::kQueryReply, qos::kRequest);
+    schedules = node.writer<msg::RobotSchedule>(topics::kRobotSchedule, qos::kSchedule);
+    booking_requests = node.reader<msg::BookingRequest>(topics::kBookingRequest, qos::kRequest,
+        [this](const msg::BookingRequest& w) { push(fromWire<BookingRequest>(w)); });
+    cancel_requests = node.reader<msg::CancelRequest>(topics::kCancelRequest, qos::kRequest,
+        [this](const msg::CancelRequest& w) { push(fromWire<CancelRequest>(w)); });
+    query_requests = node.reader<msg::QueryRequest>(topics::kQueryRequest, qos::kRequest,
+        [this](const msg::QueryRequest& w) { push(fromWire<QueryRequest>(w)); });
+    statuses = node.reader<msg::RobotStatus>(topics::kRobotStatus, qos::kStatus,
+        [this](const msg::RobotStatus& w) { push(fromWire<RobotStatus>(w)); });
+    statuses->onWriterLost([this](const msg::RobotStatus& last) {
+      push(RobotLost{fromWire<RobotStatus>(last).robot});
+    });
+    events = node.reader<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest,
+        [this](const msg::TaskEvent& w) { push(fromWire<TaskEvent>(w)); });
+  }
+
+  void push(Work work) {
+    {
+      std::lock_guard lock(mutex);
+      queue.push_back(std::move(work));
+    }
+    ready.notify_one();
+  }
+
+  void handle(const Work& work) {
+    const TimeMs now = clock.now();
+    std::visit(
+        [&](const auto& item) {
+          using T = std::decay_t<decltype(item)>;
+          // Every request gets exactly one reply, also when the core fails (a broken database).
+          if constexpr (std::is_same_v<T, BookingRequest>) {
+            BookingReply reply{.client_id = item.client_id, .request_id = item.request_id};
+            answer(reply, [&] { reply = service.book(item, now); });
+            booking_replies->write(dds::toWire<msg::BookingReply>(reply));
+          } else if constexpr (std::is_same_v<T, CancelRequest>) {
+            CancelReply reply{.client_id = item.client_id, .request_id = item.request_id};
+            answer(reply, [&] { reply = service.cancel(item, now); });
+            cancel_replies->write(dds::toWire<msg::CancelReply>(reply));
+          } else if constexpr (std::is_same_v<T, QueryRequest>) {
+            QueryReply reply{.client_id = item.client_id, .request_id = item.request_id};
+            answer(reply, [&] { reply = service.query(item, now); });
+            query_replies->write(dds::toWire<msg::QueryReply>(reply));
+          } else if constexpr (std::is_same_v<T, RobotStatus>) {
+            service.onStatus(item, now);
+          } else if constexpr (std::is_same_v<T, TaskEvent>) {
+            service.onEvent(item, now);
+          } else {
+            service.onRobotLost(item.robot, now);
+          }
+        },
+        work);
+  }
+
+  template <typename Reply, typename Body>
+  static void answer(Reply& reply, Body&& body) {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      log::error("request {} of {} failed: {}", reply.request_id, reply.client_id, e.what());
+      reply.status = ReplyStatus::Error;
+      reply.reason = std::string("server error: ") + e.what();
+    }
+  }
+
+  void publishChanged() {
+    for (const auto& schedule : service.takeChangedSchedules(clock.now())) {
+      if (!schedules->write(dds::toWire<msg::RobotSchedule>(schedule)))
+        log::error("could not publish the schedule of {}", schedule.robot);
+      else
+        log::info("schedule of {} -> revision {} ({} tasks)", schedule.robot, schedule.revision, schedule.tasks.size());
+    }
+  }
+
+  BookingService& service;
+  const Clock& clock;
+  dds::Node node;
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::deque<Work> queue;
+  std::unique_ptr<dds::Writer<msg::BookingReply>> booking_replies;
+  std::unique_ptr<dds::Writer<msg::CancelReply>> cancel_replies;
+  std::unique_ptr<dds::Writer<msg::QueryReply>> query_replies;
+  std::unique_ptr<dds::Writer<msg::RobotSchedule>> schedules;
+  std::unique_ptr<dds::Reader<msg::BookingRequest>> booking_requests;
+  std::unique_ptr<dds::Reader<msg::CancelRequest>> cancel_requests;
+  std::unique_ptr<dds::Reader<msg::QueryRequest>> query_requests;
+  std::unique_ptr<dds::Reader<msg::RobotStatus>> statuses;
+  std::unique_ptr<dds::Reader<msg::TaskEvent>> events;
+};
+
+ServerNode::ServerNode(const dds::DdsOptions& options, BookingService& service, const Clock& clock)
+    : impl_(std::make_unique<Impl>(options, service, clock)) {}
+
+ServerNode::~ServerNode() = default;
+
+void ServerNode::run(const std::atomic<bool>& stop) {
+  using namespace std::chrono_literals;
+  impl_->publishChanged();
+  while (!stop) {
+    std::deque<Work> batch;
+    {
+      std::unique_lock lock(impl_->mutex);
+      impl_->ready.wait_for(lock, 200ms, [&] { return !impl_->queue.empty() || stop; });
+      batch.swap(impl_->queue);
+    }
+    for (const auto& work : batch) {
+      try {
+        impl_->handle(work);
+      } catch (const std::exception& e) {
+        // A broken database or an internal error must not take the server down silently.
+        log::error("request failed: {}", e.what());
+      }
+    }
+    impl_->publishChanged();
+    if (batch.empty() && impl_->service.wantsImprovement()) {
+      if (impl_->service.improve(impl_->clock.now())) impl_->publishChanged();
+    }
+  }
+}
+
+}  // namespace cobot::server

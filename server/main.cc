@@ -1,0 +1,122 @@
+// cobot-server: the fleet's scheduling agent. Flags -> options -> map, oracle, task database
+// -> BookingService core -> DDS node -> run until SIGINT/SIGTERM.
+#include "common/dds/clock_follower.h"
+#include "common/dds/node.h"
+#include "common/dds/options.h"
+#include "common/log.h"
+#include "common/map.h"
+#include "common/travel_oracle.h"
+#include "server/booking/booking_service.h"
+#include "server/config.h"
+#include "server/dds/server_node.h"
+#include "server/notify/dispatcher.h"
+#include "server/store/task_store.h"
+#include "server/store/users_file.h"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void onSignal(int) { g_stop = true; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cobot-server: books and schedules the fleet's tasks, pushes each robot its schedule, "
+               "authorizes cancels and sends notices."};
+  cobot::dds::DdsOptions dds;
+  cobot::dds::addDdsOptions(app, dds);
+  std::string config_file, data_dir, map_file, users_file, smtp_url, log_level = "info";
+  std::vector<std::string> robots;
+  bool sim_clock = false;
+  app.add_option("--config", config_file, "server configuration (YAML, a `server:` section)")->check(CLI::ExistingFile);
+  app.add_option("--data-dir", data_dir, "folder for the task database, notice spool and logs (default: " +
+                                             cobot::server::defaultDataDir().string() + ")");
+  app.add_option("--map", map_file, "building map (default: the shipped office floor)");
+  app.add_option("--users", users_file, "users file (YAML) to seed the database with");
+  app.add_option("--robot", robots, "a robot id and start place, ID@PLACE (repeat); adds to the config's robots");
+  app.add_option("--smtp", smtp_url, "SMTP server URL for notices (smtp://host:port); default: spool .eml files");
+  app.add_flag("--sim-clock", sim_clock, "follow the simulator's clock topic instead of wall time");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    auto config = cobot::server::loadServerConfig(config_file.empty() ? std::nullopt
+                                                                       : std::optional<std::filesystem::path>(config_file));
+    if (!data_dir.empty()) config.data_dir = data_dir;
+    if (!map_file.empty()) config.map_file = map_file;
+    if (!users_file.empty()) config.users_file = users_file;
+    if (!smtp_url.empty()) config.notify.smtp.url = smtp_url;
+    if (sim_clock) config.sim_clock = true;
+    if (config.notify.spool_dir.is_relative()) config.notify.spool_dir = config.data_dir / config.notify.spool_dir;
+    for (const auto& r : robots) {
+      const auto at = r.find('@');
+      if (at == std::string::npos || at == 0) {
+        std::cerr << "cobot-server: --robot wants ID@PLACE, got '" << r << "'\n";
+        return 2;
+      }
+      config.robots.push_back({r.substr(0, at), r.substr(at + 1), std::nullopt});
+    }
+    std::filesystem::create_directories(config.data_dir);
+    cobot::log::init("cobot-server", log_level, config.data_dir / "logs" / "cobot-server.log");
+
+    auto loaded = cobot::loadMap(config.map_file);
+    if (auto* error = std::get_if<cobot::MapError>(&loaded)) {
+      std::cerr << "cobot-server: " << error->message() << "\n";
+      return 2;
+    }
+    const auto& map = std::get<cobot::Map>(loaded);
+    cobot::TravelOracle oracle(map, config.travel);
+    auto store = cobot::TaskStore::open(config.data_dir / "tasks.sqlite");
+    if (!config.users_file.empty()) cobot::seedUsers(store, config.users_file);
+
+    cobot::server::BookingService service(oracle, store, cobot::server::initialRobots(config, map), config.service);
+    auto transport = cobot::makeTransport(config.notify);
+    cobot::NoticeDispatcher dispatcher(store, *transport, config.notify.from, config.notify.retry,
+                                       config.notify.max_per_round);
+
+    cobot::SystemClock wall;
+    cobot::SimClock sim;
+    std::unique_ptr<cobot::dds::Node> clock_node;
+    std::unique_ptr<cobot::dds::ClockFollower> follower;
+    const cobot::Clock* clock = &wall;
+    if (config.sim_clock) {
+      clock_node = std::make_unique<cobot::dds::Node>(dds, "cobot-server-clock");
+      follower = std::make_unique<cobot::dds::ClockFollower>(*clock_node, sim);
+      cobot::log::info("waiting for the simulator's clock on domain {}", dds.domain);
+      while (!g_stop && !follower->waitForClock(std::chrono::seconds(1))) {
+      }
+      clock = &sim;
+    }
+
+    service.restore(clock->now());
+    cobot::server::ServerNode node(dds, service, *clock);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+
+    // Notices leave on their own thread: a slow or dead mail server never delays a booking.
+    std::thread mailer([&] {
+      while (!g_stop) {
+        dispatcher.dispatchDue(clock->now());
+        for (int i = 0; i < 10 && !g_stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    });
+    cobot::log::info("cobot-server '{}' ready on domain {} (profile {}), map '{}' with {} places, {} robots, data in {}",
+                     config.service.server_name, dds.domain, dds.profile, map.name(), map.places().size(),
+                     config.robots.size(), config.data_dir.string());
+    node.run(g_stop);
+    mailer.join();
+    cobot::log::info("cobot-server stopped");
+  } catch (const std::exception& e) {
+    std::cerr << "cobot-server: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,3 @@
+cobot_test(common_test
+  SRCS time_test.cc task_test.cc config_test.cc geometry_test.cc
+  DEPS cobot_common)

@@ -1,0 +1,1 @@
+cobot_test(layering_test SRCS layering_test.cc DEPS)
