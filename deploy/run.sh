@@ -15,7 +15,8 @@ rm -rf "$run" && mkdir -p "$run"
 bin="$build/bin"
 ctl() { echo "\$ cobotctl $*"; "$bin/cobotctl" "$@" || true; }
 
-"$bin/cobot-server" --data-dir "$run/server" --users "$here/deploy/users.yaml" \
+users=(); [[ -f "$here/deploy/users.yaml" ]] && users=(--users "$here/deploy/users.yaml")
+"$bin/cobot-server" --data-dir "$run/server" "${users[@]}" \
   --robot cobot1@elevator --robot cobot2@lobby --robot cobot3@kitchen >"$run/server.log" 2>&1 &
 server=$!
 trap 'kill $server 2>/dev/null; wait $server 2>/dev/null || true' EXIT

@@ -1,7 +1,8 @@
 // Localization in simulation: position/heading RMSE against ground truth with range noise,
 // odometry noise and passers-by, time per scan, divergence over seeded runs, and recovery from
 // a 1 m / 30 degree kidnap. Writes a picture per map (estimated vs true trajectory, error over
-// time). Usage: localization_sim_bench [--runs N] [--kidnap-runs N] [--seconds S] [--out DIR]
+// time) and how fast it finds itself with no initial pose. Usage: localization_sim_bench
+// [--runs N] [--kidnap-runs N] [--global-runs N] [--seconds S] [--maps office,ghc4] [--out DIR]
 #include "benchmarks/localization/sim_run.h"
 #include "benchmarks/localization/svg_plot.h"
 #include "tests/localization/testkit/sim_laser.h"
@@ -52,7 +53,17 @@ void picture(const Map& map, const RunResult& run, const std::filesystem::path& 
             Panel{"error over time", "t (s)", "error", {pos, head}, {}, false}});
 }
 
-void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_runs, TimeMs duration,
+void summarize(const std::string& tag, const char* what, int recovered, int runs, int within5,
+               const std::vector<double>& recovery, const std::vector<double>& scan_ms) {
+  double mean = 0.0;
+  for (double t : recovery) mean += t;
+  std::printf("[%s] %s: recovered %d/%d (within 5 s: %d), time to recover mean %.2f s, median %.2f s, "
+              "max %.2f s; time per scan meanwhile max %.1f ms\n",
+              tag.c_str(), what, recovered, runs, within5, recovery.empty() ? 0.0 : mean / recovery.size(),
+              percentile(recovery, 0.5), percentile(recovery, 1.0), percentile(scan_ms, 1.0));
+}
+
+void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_runs, int global_runs, TimeMs duration,
                   const std::filesystem::path& out) {
   double sq_pos = 0.0, sq_head = 0.0, worst = 0.0, travelled = 0.0;
   std::size_t not_ok = 0;
@@ -110,31 +121,46 @@ void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_r
       if (s.t > *run.kidnapped_at) kidnap_times.push_back(s.scan_ms);
     if (r == 0) picture(map, run, out / ("localization_" + tag + "_kidnap.svg"), "Kidnap 1 m / 30 deg at t = 10 s on " + map.name());
   }
-  double mean_rec = 0.0;
-  for (double t : recovery) mean_rec += t;
-  std::printf("[%s] kidnap 1 m / 30 deg: recovered %d/%d (within 5 s: %d), recovery time mean %.2f s, "
-              "median %.2f s, max %.2f s; scan time after kidnap max %.1f ms\n",
-              tag.c_str(), recovered, kidnap_runs, within5, recovery.empty() ? 0.0 : mean_rec / recovery.size(),
-              percentile(recovery, 0.5), percentile(recovery, 1.0), percentile(kidnap_times, 1.0));
+  summarize(tag, "kidnap 1 m / 30 deg", recovered, kidnap_runs, within5, recovery, kidnap_times);
+
+  // Without an initial pose: the whole-floor search, a slice per scan.
+  recovered = within5 = 0;
+  recovery.clear();
+  kidnap_times.clear();
+  for (int r = 0; r < global_runs; ++r) {
+    RunConfig config;
+    config.seed = static_cast<std::uint64_t>(2000 + r);
+    config.duration = 20 * kSecondMs;
+    config.known_start = false;
+    const auto run = simulateRun(map, config);
+    if (run.recovered_after) {
+      ++recovered;
+      recovery.push_back(static_cast<double>(*run.recovered_after) / 1000.0);
+      within5 += *run.recovered_after <= 5 * kSecondMs ? 1 : 0;
+    }
+    for (const auto& s : run.samples) kidnap_times.push_back(s.scan_ms);
+  }
+  summarize(tag, "no initial pose (whole floor)", recovered, global_runs, within5, recovery, kidnap_times);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Localization in simulation"};
-  int runs = 100, kidnap_runs = 20;
+  int runs = 100, kidnap_runs = 20, global_runs = 10;
   double seconds = 30.0;
   std::string out = ".";
   std::string maps = "office,ghc4";
   app.add_option("--runs", runs, "seeded runs per map");
   app.add_option("--kidnap-runs", kidnap_runs, "seeded kidnap runs per map");
+  app.add_option("--global-runs", global_runs, "seeded runs per map without an initial pose");
   app.add_option("--seconds", seconds, "simulated seconds per run");
   app.add_option("--out", out, "folder for the pictures");
   app.add_option("--maps", maps, "comma-separated: office, ghc4");
   CLI11_PARSE(app, argc, argv);
   const auto duration = static_cast<TimeMs>(seconds * 1000.0);
   if (maps.find("office") != std::string::npos)
-    benchmarkMap(testkit::officeFloor(), "office", runs, kidnap_runs, duration, out);
+    benchmarkMap(testkit::officeFloor(), "office", runs, kidnap_runs, global_runs, duration, out);
   if (maps.find("ghc4") != std::string::npos) {
     const std::filesystem::path ghc4 = "/work/shared/data/maps/ghc4/GHC4_vector.txt";
     if (!std::filesystem::exists(ghc4)) {
@@ -145,7 +171,7 @@ int main(int argc, char** argv) {
         std::printf("[ghc4] skipped: %s\n", error->message().c_str());
         return 1;
       }
-      benchmarkMap(std::get<Map>(loaded), "ghc4", runs, kidnap_runs, duration, out);
+      benchmarkMap(std::get<Map>(loaded), "ghc4", runs, kidnap_runs, global_runs, duration, out);
     }
   }
   return 0;

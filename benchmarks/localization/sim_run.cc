@@ -130,9 +130,10 @@ RunResult simulateRun(const Map& map, const RunConfig& config) {
     }
 
   Localizer localizer(map, config.localizer);
-  localizer.setPose(robot.start, 0);
   Wanderer wanderer(config.seed);
   RunResult result;
+  if (config.known_start) localizer.setPose(robot.start, 0);
+  else result.kidnapped_at = 0;
   Pose2 odom_offset;       // keeps the odometry continuous across a kidnap
   Pose2 last_odom;
   std::string id = robot.id;

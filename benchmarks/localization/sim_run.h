@@ -23,6 +23,7 @@ struct RunConfig {
   double translation_noise = 0.03;    // odometry, m per sqrt(m)
   double rotation_noise = 0.03;       // rad per sqrt(rad)
   int people = 3;
+  bool known_start = true;            // false: no initial pose, the localizer searches the floor
   std::optional<TimeMs> kidnap_at;    // when the robot is carried off
   double kidnap_distance = 1.0;       // metres
   double kidnap_angle = 0.5236;       // radians (30 degrees)
@@ -39,8 +40,8 @@ struct Sample {
 
 struct RunResult {
   std::vector<Sample> samples;       // one per scan
-  std::optional<TimeMs> kidnapped_at;
-  std::optional<TimeMs> recovered_after;  // ms from the kidnap to a good estimate that stays
+  std::optional<TimeMs> kidnapped_at;     // 0 for a run without a known start
+  std::optional<TimeMs> recovered_after;  // ms from then to a good estimate that stays good
 };
 
 // Throws std::runtime_error if no start pose with room around it is found.

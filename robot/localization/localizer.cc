@@ -4,6 +4,7 @@
 #include "robot/localization/distance_field.h"
 #include "robot/localization/segment_index.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <numbers>
@@ -59,6 +60,7 @@ std::optional<std::string> LocalizerOptions::validate() const {
     return "search steps and sigmas must be > 0";
   if (global_budget < 1) return "global_budget must be >= 1";
   if (refine_candidates < 1) return "refine_candidates must be >= 1";
+  if (!fraction(global_margin)) return "global_margin must be in [0, 1]";
   return std::nullopt;
 }
 
@@ -218,16 +220,24 @@ struct Localizer::Impl {
     if (solved.covariance) covariance = *solved.covariance;
   }
 
-  // The best of the search's candidates after refinement by the matcher, if it fits well enough.
-  std::optional<ScanMatch> refine(const CorrelativeSearch& search, const std::vector<Vec2>& points) const {
-    std::optional<ScanMatch> best;
-    for (const auto& c : search.best(options.refine_candidates, kCandidateSeparation,
-                                     kCandidateAngleSeparation)) {
-      auto m = matchScan(index, points, c.pose, std::nullopt, options.sensor, options.match);
-      if (!best || m.quality.inlier_fraction > best->quality.inlier_fraction) best = m;
+  // The best of the search's candidates after refinement by the matcher, if it fits well enough
+  // and beats every distinct runner-up by `margin`.
+  std::optional<ScanMatch> refine(const CorrelativeSearch& search, const std::vector<Vec2>& points,
+                                  double margin) const {
+    std::vector<ScanMatch> refined;
+    for (const auto& c : search.best(options.refine_candidates, kCandidateSeparation, kCandidateAngleSeparation))
+      refined.push_back(matchScan(index, points, c.pose, std::nullopt, options.sensor, options.match));
+    if (refined.empty()) return std::nullopt;
+    const auto fit = [](const ScanMatch& m) { return m.quality.inlier_fraction; };
+    const auto best = *std::max_element(refined.begin(), refined.end(),
+                                        [&](const auto& a, const auto& b) { return fit(a) < fit(b); });
+    if (fit(best) < options.recovered_inlier_fraction) return std::nullopt;
+    for (const auto& m : refined) {
+      const bool distinct = (m.pose.position() - best.pose.position()).norm() > kCandidateSeparation ||
+                            std::abs(normalizeAngle(m.pose.theta - best.pose.theta)) > kCandidateAngleSeparation;
+      if (distinct && fit(m) > fit(best) - margin) return std::nullopt;
     }
-    if (best && best->quality.inlier_fraction >= options.recovered_inlier_fraction) return best;
-    return std::nullopt;
+    return best;
   }
 
   void accept(const ScanMatch& m, std::vector<Vec2> points, const Pose2& odom, TimeMs now) {
@@ -252,7 +262,7 @@ struct Localizer::Impl {
       CorrelativeSearch local(field, thinned(points, options.search_points), region, options.local_sigma,
                               options.min_clearance);
       local.run(local.size());
-      if (auto found = refine(local, points)) {
+      if (auto found = refine(local, points, 0.0)) {
         accept(*found, std::move(points), odom, now);
         return;
       }
@@ -271,7 +281,7 @@ struct Localizer::Impl {
                                                    options.global_sigma, options.min_clearance);
     }
     if (!global->run(options.global_budget)) return;
-    auto found = refine(*global, global_points);
+    auto found = refine(*global, global_points, options.global_margin);
     const Pose2 found_odom = global_odom;
     global.reset();  // success or not, the next search starts from a newer scan
     if (!found) return;

@@ -63,7 +63,7 @@ struct LocalizerOptions {
   // Recovery: correlative search on a distance field, then the best candidates refined.
   double field_resolution = 0.05;   // metres
   double field_max_distance = 0.5;  // metres, distances are clamped here
-  std::size_t search_points = 60;   // laser points scored per candidate pose
+  std::size_t search_points = 40;   // laser points scored per candidate pose
   double min_clearance = 0.15;      // metres; positions nearer a wall are not candidates
   double local_radius = 1.5;        // metres around the last estimate
   double local_angle = 0.8;         // radians either side of the last heading
@@ -73,8 +73,11 @@ struct LocalizerOptions {
   double global_step = 0.25;        // metres
   double global_angle_step = 0.087; // radians
   double global_sigma = 0.3;        // metres, wider to match the coarser grid
-  std::size_t global_budget = 150000;  // candidate poses scored per scan while recovering
+  std::size_t global_budget = 60000;   // candidate poses scored per scan while recovering
   std::size_t refine_candidates = 6;   // best distinct candidates refined by the matcher
+  // A whole-floor answer must beat every distinct runner-up by this inlier fraction; offices
+  // repeat, and a look-alike room is worse than searching again from a later scan.
+  double global_margin = 0.1;
 
   // Why these options cannot work, or nothing if they can.
   std::optional<std::string> validate() const;

@@ -23,9 +23,17 @@ struct ScanOdometryOptions {
   std::size_t max_points = 180;   // points of the new scan matched
   double max_gap = 0.25;          // metres: neighbouring returns farther apart are not joined ...
   double max_gap_per_m = 0.03;    // ... plus this much per metre of range
+  double line_tolerance = 0.03;   // metres a piece may bend before it is split
+  std::size_t line_min_points = 4;
   double keyframe_distance = 0.3;  // metres moved since the keyframe before the scan becomes one
   double keyframe_angle = 0.17;    // radians
   double min_inlier_fraction = 0.3;  // worse matches fall back to wheel odometry
+  // Before matching, headings within this of the odometry's are tried in steps and the matcher
+  // starts from the one that explains most points: wheels slip in turns by more than the
+  // matcher's association gates can bridge.
+  double heading_search = 0.4;       // radians either side
+  double heading_step = 0.01;        // radians
+  double heading_search_inlier = 0.1;  // metres, inlier distance when scoring headings
   // The prior from wheel odometry: it holds the scan where walls leave a direction open (along a
   // corridor); its heading is kept loose because wheels slip in turns (the MIT log's by up to
   // 10 degrees a scan).
@@ -35,8 +43,12 @@ struct ScanOdometryOptions {
   double odom_theta_per_rad = 0.3;    // radians per radian turned and per metre travelled
 };
 
-// Joins consecutive points (in beam order, robot frame) into segments where they are close.
-std::vector<Segment> connectScan(const std::vector<Vec2>& points, double max_gap, double max_gap_per_m);
+// Line segments fitted to a scan's points (beam order, robot frame): runs of neighbouring points
+// are split where they bend by more than `tolerance` (split-and-merge) and each piece of at least
+// `min_points` becomes the least-squares line between its end points. Joining raw neighbours
+// instead would give segments a few centimetres long whose directions are mostly range noise.
+std::vector<Segment> scanSegments(const std::vector<Vec2>& points, double max_gap, double max_gap_per_m,
+                                  double tolerance, std::size_t min_points);
 
 class ScanOdometry {
  public:

@@ -239,6 +239,24 @@ TEST(Localizer, FindsItselfWithoutAnInitialPose) {
   EXPECT_LT(headingError(e.pose, drive.truth), 1.0 * kDeg);
 }
 
+TEST(ScanOdometry, FitsOneSegmentPerStraightPieceOfAScan) {
+  // A corner seen from inside: 30 points along x = 2, then 30 along y = 3, with range noise.
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  std::vector<Vec2> points;
+  for (int i = 0; i < 30; ++i) points.emplace_back(2.0 + noise(rng), 0.1 * i);
+  for (int i = 0; i < 30; ++i) points.emplace_back(2.0 - 0.07 * i, 3.0 + noise(rng));
+  const auto segments = scanSegments(points, 0.25, 0.03, 0.03, 4);
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_NEAR(segments[0].a.x(), 2.0, 0.01);
+  EXPECT_NEAR(segments[0].b.x(), 2.0, 0.01);
+  EXPECT_NEAR(segments[1].a.y(), 3.0, 0.01);
+  EXPECT_NEAR(segments[1].b.y(), 3.0, 0.01);
+  // A gap wider than max_gap splits the run; pieces of fewer than min_points are dropped.
+  points.insert(points.begin() + 30, Vec2(5.0, 5.0));
+  EXPECT_EQ(scanSegments(points, 0.25, 0.03, 0.03, 4).size(), 2u);
+}
+
 TEST(ScanOdometry, CorrectsBiasedWheelOdometry) {
   const Map map = testkit::oddRoom();
   std::mt19937 rng(5);
@@ -252,7 +270,7 @@ TEST(ScanOdometry, CorrectsBiasedWheelOdometry) {
   for (int i = 0; i < 20; ++i) {
     const Pose2 motion{0.08, 0.0, 0.03};
     truth = compose(truth, motion);
-    odom = compose(odom, Pose2{motion.x * 1.1, 0.005, motion.theta + 0.01});  // biased wheels
+    odom = compose(odom, Pose2{motion.x * 1.1, 0.005, motion.theta + 0.05});  // biased, slipping wheels
     est = so.add(points(truth), odom);
     EXPECT_TRUE(so.lastQuality().has_value());
   }
