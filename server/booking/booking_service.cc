@@ -479,8 +479,10 @@ void BookingService::onStatus(const RobotStatus& status, TimeMs now) {
     published_.erase(status.robot);
     replan(now, "robot " + status.robot + (added ? " joined" : " returned"), false);
   }
-  // A started task the event for which was missed still becomes active.
-  if (status.current_task && open_.count(status.current_task) &&
+  // A started task the event for which was missed still becomes active, but only once the robot
+  // acts on its latest schedule: before that it may still report a task the schedule preempted.
+  const bool up_to_date = status.schedule_revision >= revisions_[status.robot];
+  if (up_to_date && status.current_task && open_.count(status.current_task) &&
       open_.at(status.current_task).task.status != TaskStatus::Active) {
     onEvent({status.robot, status.current_task, TaskEventKind::Started, 0, status.current_action, "from status", now}, now);
   }
