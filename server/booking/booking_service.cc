@@ -578,13 +578,14 @@ void BookingService::onRobotLost(const std::string& robot, TimeMs now) {
   replan(now, "loss of robot " + robot, false);
 }
 
-bool BookingService::improve(TimeMs now) {
+bool BookingService::improve(TimeMs now, const std::atomic<bool>* stop) {
   dirty_since_improve_ = false;
   PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
   if (built.problem.tasks.empty() || built.problem.robots.empty() || !built.unplannable.empty()) return false;
   scheduling::SolveOptions solve_options;
   solve_options.budget = options_.replan_budget;
   solve_options.previous = schedule_;
+  solve_options.stop = stop;
   auto result = scheduling::solve(built.problem, solve_options);
   auto* solution = std::get_if<scheduling::Solution>(&result);
   if (!solution) return false;

@@ -19,6 +19,7 @@
 #include "server/scheduling/solver.h"
 #include "server/store/task_store.h"
 
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <optional>
@@ -61,8 +62,9 @@ class BookingService {
   void onRobotLost(const std::string& robot, TimeMs now);
 
   // Runs the exact/automatic solver on the whole open set; keeps the result if it is better.
-  // The adapter calls it when requests are quiet and something changed since the last call.
-  bool improve(TimeMs now);
+  // The adapter calls it when requests are quiet and something changed since the last call,
+  // and sets `stop` when a request arrives, so a long solve never delays a reply.
+  bool improve(TimeMs now, const std::atomic<bool>* stop = nullptr);
   bool wantsImprovement() const { return dirty_since_improve_; }
 
   // The schedules that changed since the last call, each with its new revision.

@@ -48,6 +48,7 @@ struct ServerNode::Impl {
       std::lock_guard lock(mutex);
       queue.push_back(std::move(work));
     }
+    interrupt = true;  // an improvement in progress yields to the request
     ready.notify_one();
   }
 
@@ -106,6 +107,7 @@ struct ServerNode::Impl {
   std::mutex mutex;
   std::condition_variable ready;
   std::deque<Work> queue;
+  std::atomic<bool> interrupt{false};
   std::unique_ptr<dds::Writer<msg::BookingReply>> booking_replies;
   std::unique_ptr<dds::Writer<msg::CancelReply>> cancel_replies;
   std::unique_ptr<dds::Writer<msg::QueryReply>> query_replies;
@@ -142,7 +144,8 @@ void ServerNode::run(const std::atomic<bool>& stop) {
     }
     impl_->publishChanged();
     if (batch.empty() && impl_->service.wantsImprovement()) {
-      if (impl_->service.improve(impl_->clock.now())) impl_->publishChanged();
+      impl_->interrupt = false;
+      if (impl_->service.improve(impl_->clock.now(), &impl_->interrupt)) impl_->publishChanged();
     }
   }
 }
