@@ -145,6 +145,10 @@ void ServerNode::run(const std::atomic<bool>& stop) {
     impl_->publishChanged();
     if (batch.empty() && impl_->service.wantsImprovement()) {
       impl_->interrupt = false;
+      {
+        std::lock_guard lock(impl_->mutex);  // a request that came meanwhile goes first
+        if (!impl_->queue.empty()) continue;
+      }
       if (impl_->service.improve(impl_->clock.now(), &impl_->interrupt)) impl_->publishChanged();
     }
   }
