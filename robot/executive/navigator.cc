@@ -1,0 +1,80 @@
+#include "robot/executive/navigator.h"
+
+#include <stdexcept>
+
+namespace cobot::exec {
+
+void NavigatorOptions::validate() const {
+  follower.validate();
+  stop.validate();
+  if (max_step <= 0) throw std::invalid_argument("max_step must be positive");
+  if (scan_max_age <= 0) throw std::invalid_argument("scan_max_age must be positive");
+}
+
+Navigator::Navigator(nav::GlobalPlanner& planner, NavigatorOptions options)
+    : planner_(planner), options_(options), monitor_(options.stop.replan_after) {
+  options_.validate();
+}
+
+void Navigator::plan(const Pose2& pose, const std::vector<nav::Circle>& obstacles) {
+  auto result = planner_.plan(pose, goal_, obstacles);
+  if (auto* p = std::get_if<nav::Plan>(&result)) {
+    follower_.emplace(p->points, p->goal_heading, options_.follower);
+    state_.state = NavFeedback::State::Working;
+    return;
+  }
+  const auto& failure = std::get<nav::PlanFailure>(result);
+  if (!obstacles.empty()) return;  // no way around the blockage yet: keep waiting for it to clear
+  follower_.reset();
+  state_.state = NavFeedback::State::Failed;
+  state_.reason = std::string(nav::toString(failure.error)) + ": " + failure.reason;
+}
+
+NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, TimeMs now,
+                                const nav::LaserScan* scan, TimeMs scan_stamp) {
+  const TimeMs step_ms = last_update_ ? std::clamp<TimeMs>(now - *last_update_, 0, options_.max_step) : 0;
+  last_update_ = now;
+  NavigatorStep out;
+  if (directive.kind != Directive::Kind::Navigate) {
+    goal_id_ = 0;
+    follower_.reset();
+    return out;
+  }
+  if (directive.goal_id != goal_id_) {
+    goal_id_ = directive.goal_id;
+    goal_ = directive.goal;
+    state_ = {goal_id_, NavFeedback::State::Working, ""};
+    monitor_.reset();
+    plan(pose, {});
+  }
+  out.feedback = state_;
+  if (!follower_ || state_.state != NavFeedback::State::Working) return out;
+
+  const nav::FollowerOutput follow = follower_->update(pose, static_cast<double>(step_ms) / kSecondMs);
+  out.remaining = follow.remaining;
+  if (follow.arrived) {
+    state_.state = NavFeedback::State::Arrived;
+    out.feedback = state_;
+    return out;
+  }
+  const bool fresh = scan && now - scan_stamp <= options_.scan_max_age;
+  const bool blocked = fresh && nav::checkAhead(*scan, follow.command, options_.stop).blocked;
+  switch (monitor_.update(now, blocked)) {
+    case nav::StopAction::Go: out.command = follow.command; break;
+    case nav::StopAction::Wait:
+      follower_->resetMotion();
+      out.blocked = true;
+      break;
+    case nav::StopAction::Replan:
+      ++replans_;
+      monitor_.reset();
+      plan(pose, nav::blockageObstacles(*scan, follow.command, pose, options_.stop));
+      if (follower_) follower_->resetMotion();
+      out.blocked = true;
+      break;
+  }
+  out.feedback = state_;
+  return out;
+}
+
+}  // namespace cobot::exec

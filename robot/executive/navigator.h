@@ -1,0 +1,62 @@
+// Carries out the executive's Navigate directives: a global plan (GlobalPlanner) from the pose
+// to the goal, followed by the PathFollower, with the obstacle stop on the latest laser scan:
+// something within stopping distance ahead stops the robot, which waits; a blockage that
+// stays (BlockageMonitor) is planned around from where the robot stands. A goal the planner
+// cannot reach fails with the planner's reason. Pure: pose, scan and `now` come in, a velocity
+// command goes out.
+#pragma once
+
+#include "common/geometry.h"
+#include "common/time.h"
+#include "robot/executive/executive.h"
+#include "robot/navigation/obstacle_stop.h"
+#include "robot/navigation/path_follower.h"
+#include "robot/navigation/planner.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace cobot::exec {
+
+struct NavigatorOptions {
+  nav::FollowerOptions follower;
+  nav::ObstacleStopOptions stop;
+  TimeMs max_step = 200;        // ms: a longer gap between updates is taken as this (a stalled clock)
+  TimeMs scan_max_age = 1000;   // ms: an older scan does not count for the obstacle stop
+  void validate() const;        // throws std::invalid_argument naming the bad field
+};
+
+struct NavigatorStep {
+  nav::Twist command;
+  NavFeedback feedback;
+  bool blocked = false;         // stopped by an obstacle ahead
+  double remaining = 0.0;       // m along the path
+};
+
+class Navigator {
+ public:
+  // `planner` must outlive the navigator; it may be shared by navigators updated one at a time.
+  Navigator(nav::GlobalPlanner& planner, NavigatorOptions options = {});
+
+  // Carries out `directive` from `pose` at `now`: a new goal id plans anew (from the current
+  // pose), any other directive than Navigate stops the robot.
+  NavigatorStep update(const Directive& directive, const Pose2& pose, TimeMs now,
+                       const nav::LaserScan* scan = nullptr, TimeMs scan_stamp = 0);
+  int replans() const { return replans_; }
+
+ private:
+  void plan(const Pose2& pose, const std::vector<nav::Circle>& obstacles);
+
+  nav::GlobalPlanner& planner_;
+  NavigatorOptions options_;
+  nav::BlockageMonitor monitor_;
+  std::uint64_t goal_id_ = 0;
+  Pose2 goal_;
+  std::optional<nav::PathFollower> follower_;
+  NavFeedback state_;
+  std::optional<TimeMs> last_update_;
+  int replans_ = 0;
+};
+
+}  // namespace cobot::exec

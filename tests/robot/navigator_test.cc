@@ -1,0 +1,98 @@
+// The navigator with the real planner on a small hall: it reaches goals, fails unreachable
+// ones with the planner's reason, stops for something in front and goes on when it leaves.
+#include "robot/executive/navigator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace cobot::exec {
+namespace {
+
+Map hall() {
+  std::vector<Segment> walls = {{{0, 0}, {20, 0}}, {{20, 0}, {20, 6}}, {{20, 6}, {0, 6}}, {{0, 6}, {0, 0}},
+                                // a closed closet
+                                {{15, 4}, {18, 4}}, {{18, 4}, {18, 5.8}}, {{18, 5.8}, {15, 5.8}}, {{15, 5.8}, {15, 4}}};
+  return Map("hall", walls, {});
+}
+
+// A scan of nothing, or of one point `ahead` metres in front of the robot.
+nav::LaserScan scanWith(std::optional<double> ahead) {
+  nav::LaserScan scan;
+  scan.angle_min = -M_PI / 2;
+  scan.angle_increment = M_PI / 180;
+  scan.range_min = 0.05;
+  scan.range_max = 10.0;
+  scan.ranges.assign(181, 11.0f);
+  if (ahead) scan.ranges[90] = static_cast<float>(*ahead);
+  return scan;
+}
+
+Pose2 integrate(const Pose2& p, const nav::Twist& v, double dt) {
+  const double c = std::cos(p.theta), s = std::sin(p.theta);
+  return {p.x + (c * v.vx - s * v.vy) * dt, p.y + (s * v.vx + c * v.vy) * dt, normalizeAngle(p.theta + v.omega * dt)};
+}
+
+class NavigatorTest : public ::testing::Test {
+ protected:
+  NavigatorTest() : map_(hall()), planner_(map_), navigator_(planner_) {}
+
+  Directive go(std::uint64_t id, Pose2 goal) { return {Directive::Kind::Navigate, id, "goal", goal}; }
+
+  NavigatorStep step(const Directive& d, std::optional<double> obstacle = std::nullopt) {
+    const nav::LaserScan scan = scanWith(obstacle);
+    NavigatorStep s = navigator_.update(d, pose_, now_, &scan, now_);
+    pose_ = integrate(pose_, s.command, 0.05);
+    now_ += 50;
+    return s;
+  }
+
+  Map map_;
+  nav::GlobalPlanner planner_;
+  Navigator navigator_;
+  Pose2 pose_{2, 2, 0};
+  TimeMs now_ = 0;
+};
+
+TEST_F(NavigatorTest, ReachesTheGoal) {
+  const Directive d = go(1, {12, 3, 1.0});
+  NavigatorStep s;
+  for (int i = 0; i < 2000 && s.feedback.state == NavFeedback::State::Working; ++i) s = step(d);
+  ASSERT_EQ(s.feedback.state, NavFeedback::State::Arrived);
+  EXPECT_EQ(s.feedback.goal_id, 1u);
+  EXPECT_LT((pose_.position() - Vec2(12, 3)).norm(), 0.1);
+  EXPECT_EQ(s.command, nav::Twist{});
+}
+
+TEST_F(NavigatorTest, AnUnreachableGoalFailsWithThePlannersReason) {
+  const NavigatorStep s = step(go(1, {16.5, 5, 0}));
+  EXPECT_EQ(s.feedback.state, NavFeedback::State::Failed);
+  EXPECT_FALSE(s.feedback.reason.empty());
+  EXPECT_EQ(s.command, nav::Twist{});
+}
+
+TEST_F(NavigatorTest, StopsForSomethingInFrontAndGoesOnWhenItLeaves) {
+  const Directive d = go(1, {12, 2, 0});
+  for (int i = 0; i < 40; ++i) step(d);  // under way
+  for (int i = 0; i < 20; ++i) {
+    const NavigatorStep s = step(d, 0.5);  // someone steps in front, half a metre away
+    EXPECT_TRUE(s.blocked);
+    EXPECT_EQ(s.command, nav::Twist{});
+  }
+  NavigatorStep s;
+  for (int i = 0; i < 2000 && s.feedback.state == NavFeedback::State::Working; ++i) s = step(d);
+  EXPECT_EQ(s.feedback.state, NavFeedback::State::Arrived);
+  EXPECT_EQ(navigator_.replans(), 0);
+}
+
+TEST_F(NavigatorTest, ANewGoalIdReplansFromTheCurrentPoseAndHoldStops) {
+  for (int i = 0; i < 40; ++i) step(go(1, {12, 2, 0}));
+  EXPECT_EQ(step({Directive::Kind::Hold}).command, nav::Twist{});
+  NavigatorStep s;
+  for (int i = 0; i < 2000 && s.feedback.state != NavFeedback::State::Arrived; ++i) s = step(go(2, {4, 4, 0}));
+  EXPECT_EQ(s.feedback.goal_id, 2u);
+  EXPECT_LT((pose_.position() - Vec2(4, 4)).norm(), 0.1);
+}
+
+}  // namespace
+}  // namespace cobot::exec
