@@ -49,7 +49,7 @@ void picture(const Map& map, const RunResult& run, const std::filesystem::path& 
   for (const auto& w : map.walls())
     if (distancePointToSegment((lo + hi) / 2, w) < (hi - lo).norm() / 2 + 5.0) walls.push_back(w);
   writeSvg(path, title,
-           {Panel{"trajectory", "x (m)", "y (m)", {truth, est}, walls, true},
+           {Panel{"trajectory", "x (m)", "y (m)", {est, truth}, walls, true},  // the true line over the dots
             Panel{"error over time", "t (s)", "error", {pos, head}, {}, false}});
 }
 
@@ -146,6 +146,7 @@ void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_r
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as each part finishes
   CLI::App app{"Localization in simulation"};
   int runs = 100, kidnap_runs = 20, global_runs = 10;
   double seconds = 30.0;

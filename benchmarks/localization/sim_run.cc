@@ -2,7 +2,7 @@
 
 #include "sim/world/world.h"
 
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -87,6 +87,13 @@ class Wanderer {
   double heading_ = 0.0;
   TimeMs next_choice_ = 0;
 };
+
+// CPU time of this thread: the machine is shared, and wall time would count the others' work.
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 
 ScanData toScanData(const sim::LaserScan& s) {
   ScanData d;
@@ -182,12 +189,11 @@ RunResult simulateRun(const Map& map, const RunConfig& config) {
     }
     for (const auto& scan : out.scans) {
       world.command(id, wanderer.command(scan));
-      const auto start = std::chrono::steady_clock::now();
+      const double start = threadCpuMs();
       localizer.addScan(toScanData(scan), out.now);
-      const auto stop = std::chrono::steady_clock::now();
+      const double cpu = threadCpuMs() - start;
       const auto e = localizer.estimate();
-      Sample s{scan.stamp, world.robot(id)->pose, e.pose, e.state,
-               std::chrono::duration<double, std::milli>(stop - start).count()};
+      Sample s{scan.stamp, world.robot(id)->pose, e.pose, e.state, cpu};
       result.samples.push_back(s);
       const bool good = std::hypot(s.truth.x - s.estimate.x, s.truth.y - s.estimate.y) < kGoodPosition &&
                         std::abs(normalizeAngle(s.truth.theta - s.estimate.theta)) < kGoodHeading &&

@@ -35,7 +35,7 @@ struct Sample {
   Pose2 truth;
   Pose2 estimate;
   LocalizationState state = LocalizationState::Ok;
-  double scan_ms = 0.0;  // wall time of addScan
+  double scan_ms = 0.0;  // CPU time of addScan (one core)
 };
 
 struct RunResult {

@@ -38,6 +38,17 @@ std::string num(double v) {
   return s.str();
 }
 
+std::string text(const std::string& raw) {
+  std::string out;
+  for (char c : raw) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else out += c;
+  }
+  return out;
+}
+
 }  // namespace
 
 void writeSvg(const std::filesystem::path& path, const std::string& title, const std::vector<Panel>& panels) {
@@ -45,22 +56,22 @@ void writeSvg(const std::filesystem::path& path, const std::string& title, const
   const double total = kWidth * static_cast<double>(panels.size());
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << total << "' height='" << kHeight
       << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << total / 2 << "' y='18' text-anchor='middle' font-size='15'>" << title << "</text>\n";
+      << "<text x='" << total / 2 << "' y='18' text-anchor='middle' font-size='15'>" << text(title) << "</text>\n";
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const Panel& panel = panels[k];
     const double x0 = kWidth * static_cast<double>(k);
     const Frame f = frameOf(panel, x0);
     const Vec2 a = f.map(f.lo), b = f.map(f.hi);
-    svg << "<text x='" << x0 + kWidth / 2 << "' y='38' text-anchor='middle'>" << panel.title << "</text>\n"
+    svg << "<text x='" << x0 + kWidth / 2 << "' y='38' text-anchor='middle'>" << text(panel.title) << "</text>\n"
         << "<rect x='" << a.x() << "' y='" << b.y() << "' width='" << b.x() - a.x() << "' height='" << a.y() - b.y()
         << "' fill='none' stroke='#888'/>\n"
         << "<text x='" << a.x() << "' y='" << a.y() + 16 << "'>" << num(f.lo.x()) << "</text>"
         << "<text x='" << b.x() << "' y='" << a.y() + 16 << "' text-anchor='end'>" << num(f.hi.x()) << "</text>"
-        << "<text x='" << (a.x() + b.x()) / 2 << "' y='" << a.y() + 32 << "' text-anchor='middle'>" << panel.x_label
+        << "<text x='" << (a.x() + b.x()) / 2 << "' y='" << a.y() + 32 << "' text-anchor='middle'>" << text(panel.x_label)
         << "</text>\n<text x='" << a.x() - 4 << "' y='" << a.y() << "' text-anchor='end'>" << num(f.lo.y())
         << "</text><text x='" << a.x() - 4 << "' y='" << b.y() + 10 << "' text-anchor='end'>" << num(f.hi.y())
         << "</text><text transform='translate(" << x0 + 14 << "," << (a.y() + b.y()) / 2
-        << ") rotate(-90)' text-anchor='middle'>" << panel.y_label << "</text>\n";
+        << ") rotate(-90)' text-anchor='middle'>" << text(panel.y_label) << "</text>\n";
     for (const auto& s : panel.background) {
       const Vec2 p = f.map(s.a), q = f.map(s.b);
       svg << "<line x1='" << p.x() << "' y1='" << p.y() << "' x2='" << q.x() << "' y2='" << q.y()
@@ -82,7 +93,7 @@ void writeSvg(const std::filesystem::path& path, const std::string& title, const
         svg << "'/>";
       }
       svg << "\n<text x='" << b.x() - 6 << "' y='" << legend_y << "' text-anchor='end' fill='" << s.color << "'>"
-          << s.label << "</text>\n";
+          << text(s.label) << "</text>\n";
       legend_y += 15;
     }
   }

@@ -46,8 +46,8 @@ std::optional<std::string> LocalizerOptions::validate() const {
       !nonnegative(odom_theta_per_rad) || !nonnegative(odom_theta_per_m))
     return "odometry noise: minima must be > 0 and rates >= 0";
   if (!fraction(ok_inlier_fraction) || !fraction(poor_inlier_fraction) ||
-      !fraction(recovered_inlier_fraction))
-    return "inlier fractions must be in [0, 1]";
+      !fraction(recovered_inlier_fraction) || !fraction(max_beyond_fraction))
+    return "inlier and beyond fractions must be in [0, 1]";
   if (poor_inlier_fraction > ok_inlier_fraction) return "poor_inlier_fraction must be <= ok_inlier_fraction";
   if (lost_after < 0) return "lost_after must be >= 0";
   if (!positive(field_resolution) || !positive(field_max_distance))
@@ -151,6 +151,11 @@ struct Localizer::Impl {
     last_good = now;
   }
 
+  bool good(const MatchQuality& q) const {
+    return q.inlier_fraction >= options.ok_inlier_fraction ||
+           (q.inlier_fraction >= options.poor_inlier_fraction && q.beyond_fraction <= options.max_beyond_fraction);
+  }
+
   void addScan(const ScanData& scan, TimeMs now) {
     stamp = std::max(stamp, scan.stamp);
     auto points = scanPoints(scan, options.sensor, options.max_points);
@@ -184,7 +189,7 @@ struct Localizer::Impl {
       pose = match.pose;
       if (match.covariance) covariance = *match.covariance;
     }
-    if (quality.inlier_fraction >= options.ok_inlier_fraction) {
+    if (good(quality)) {
       state = LocalizationState::Ok;
       last_good = now;
     } else {
@@ -220,6 +225,10 @@ struct Localizer::Impl {
     if (solved.covariance) covariance = *solved.covariance;
   }
 
+  bool acceptable(const MatchQuality& q) const {
+    return q.inlier_fraction >= options.recovered_inlier_fraction && q.beyond_fraction <= options.max_beyond_fraction;
+  }
+
   // The best of the search's candidates after refinement by the matcher, if it fits well enough
   // and beats every distinct runner-up by `margin`.
   std::optional<ScanMatch> refine(const CorrelativeSearch& search, const std::vector<Vec2>& points,
@@ -231,7 +240,7 @@ struct Localizer::Impl {
     const auto fit = [](const ScanMatch& m) { return m.quality.inlier_fraction; };
     const auto best = *std::max_element(refined.begin(), refined.end(),
                                         [&](const auto& a, const auto& b) { return fit(a) < fit(b); });
-    if (fit(best) < options.recovered_inlier_fraction) return std::nullopt;
+    if (!acceptable(best.quality)) return std::nullopt;
     for (const auto& m : refined) {
       const bool distinct = (m.pose.position() - best.pose.position()).norm() > kCandidateSeparation ||
                             std::abs(normalizeAngle(m.pose.theta - best.pose.theta)) > kCandidateAngleSeparation;
@@ -288,7 +297,7 @@ struct Localizer::Impl {
     // The robot moved while the search ran: carry the answer forward and check it on this scan.
     const Pose2 now_pose = compose(found->pose, between(found_odom, odom));
     auto m = matchScan(index, points, now_pose, std::nullopt, options.sensor, options.match);
-    if (m.quality.inlier_fraction >= options.recovered_inlier_fraction) accept(m, std::move(points), odom, now);
+    if (acceptable(m.quality)) accept(m, std::move(points), odom, now);
   }
 };
 

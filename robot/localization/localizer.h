@@ -54,11 +54,16 @@ struct LocalizerOptions {
   double odom_theta_per_rad = 0.1;
   double odom_theta_per_m = 0.05;
 
-  // Confidence, by the fraction of laser points within match.inlier_distance of a visible wall.
-  double ok_inlier_fraction = 0.5;     // at least this: Ok
+  // Confidence, by the fraction of laser points within match.inlier_distance of a visible wall
+  // and the fraction seen through a wall (MatchQuality::beyond_fraction). A match is Ok with
+  // ok_inlier_fraction, or with poor_inlier_fraction when at most max_beyond_fraction of the
+  // points are beyond walls (people hiding most of the few walls in sight of an open hall).
+  double ok_inlier_fraction = 0.5;
   double poor_inlier_fraction = 0.25;  // below this the match is ignored and odometry carries on
+  double max_beyond_fraction = 0.05;
   TimeMs lost_after = 1000;            // ms without an Ok match before Lost
-  double recovered_inlier_fraction = 0.6;  // a recovery candidate must reach this
+  // A recovery candidate must explain this fraction and see through walls no more than above.
+  double recovered_inlier_fraction = 0.6;
 
   // Recovery: correlative search on a distance field, then the best candidates refined.
   double field_resolution = 0.05;   // metres
@@ -70,11 +75,11 @@ struct LocalizerOptions {
   double local_step = 0.1;          // metres
   double local_angle_step = 0.035;  // radians
   double local_sigma = 0.1;         // metres, likelihood width
-  double global_step = 0.25;        // metres
+  double global_step = 0.4;         // metres
   double global_angle_step = 0.087; // radians
-  double global_sigma = 0.3;        // metres, wider to match the coarser grid
+  double global_sigma = 0.35;       // metres, wider to match the coarser grid
   std::size_t global_budget = 60000;   // candidate poses scored per scan while recovering
-  std::size_t refine_candidates = 6;   // best distinct candidates refined by the matcher
+  std::size_t refine_candidates = 10;  // best distinct candidates refined by the matcher
   // A whole-floor answer must beat every distinct runner-up by this inlier fraction; offices
   // repeat, and a look-alike room is worse than searching again from a later scan.
   double global_margin = 0.1;

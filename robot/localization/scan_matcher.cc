@@ -143,6 +143,14 @@ MatchQuality evaluateScan(const SegmentIndex& map, const std::vector<Vec2>& poin
   for (const auto& a : assoc) sum += a.distance;
   q.inlier_fraction = q.points > 0 ? static_cast<double>(q.inliers) / q.points : 0.0;
   q.mean_error = q.inliers > 0 ? sum / q.inliers : 0.0;
+  const Vec2 origin = transform(pose, sensor.position());
+  int beyond = 0;
+  for (const Vec2& p : points) {
+    const Vec2 beam = transform(pose, p) - origin;
+    const double range = beam.norm() - 2.0 * options.inlier_distance;
+    if (range > 0.0 && map.raycast(origin, beam.normalized(), range)) ++beyond;
+  }
+  q.beyond_fraction = q.points > 0 ? static_cast<double>(beyond) / q.points : 0.0;
   return q;
 }
 

@@ -32,6 +32,10 @@ struct MatchQuality {
   int inliers = 0;
   double inlier_fraction = 0.0;  // inliers / points
   double mean_error = 0.0;       // mean distance of the inliers to their walls, metres
+  // Points the laser could not have seen from this pose: a wall lies in front of them (by more
+  // than twice the inlier distance). Unmapped things only ever hide walls, so at the true pose
+  // this stays near zero however many people stand around, while a wrong pose sees through walls.
+  double beyond_fraction = 0.0;
 };
 
 // A Gaussian belief about one node's pose (sigma: x, y in metres, theta in radians).
