@@ -4,3 +4,8 @@ foreach(part world scenario dds)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The simulator process.
+if(TARGET cobot_sim_dds)
+  cobot_executable(cobot-sim SRCS main.cc DEPS cobot_sim_dds CLI11::CLI11)
+endif()

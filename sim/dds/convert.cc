@@ -1,0 +1,103 @@
+#include "sim/dds/convert.h"
+
+#include "common/dds/convert.h"
+#include "common/dds/node.h"
+
+namespace cobot::sim {
+namespace {
+
+template <std::size_t N>
+void setKey(eprosima::fastrtps::fixed_string<N>& out, const std::string& key) {
+  if (key.size() > N)
+    throw dds::DdsError("key '" + key.substr(0, 16) + "...' is " + std::to_string(key.size()) +
+                        " bytes; the wire allows at most " + std::to_string(N));
+  out = key;
+}
+
+Activity activityFromName(const std::string& name) {
+  for (auto a : {Activity::Standing, Activity::Walking, Activity::Approaching, Activity::InFront, Activity::Leaving})
+    if (toString(a) == name) return a;
+  return Activity::Standing;
+}
+
+}  // namespace
+
+void convert(const Odometry& in, msg::Odometry& out) {
+  setKey(out.robot_id(), in.robot_id);
+  out.stamp_ms(in.stamp);
+  dds::convert(in.pose, out.pose());
+  out.vx(in.twist.vx);
+  out.vy(in.twist.vy);
+  out.omega(in.twist.omega);
+}
+
+void convert(const msg::Odometry& in, Odometry& out) {
+  out.robot_id = in.robot_id().to_string();
+  out.stamp = in.stamp_ms();
+  dds::convert(in.pose(), out.pose);
+  out.twist = {in.vx(), in.vy(), in.omega()};
+}
+
+void convert(const LaserScan& in, msg::LaserScan& out) {
+  setKey(out.robot_id(), in.robot_id);
+  out.stamp_ms(in.stamp);
+  out.angle_min(in.angle_min);
+  out.angle_increment(in.angle_increment);
+  out.range_min(in.range_min);
+  out.range_max(in.range_max);
+  out.ranges(in.ranges);
+}
+
+void convert(const msg::LaserScan& in, LaserScan& out) {
+  out.robot_id = in.robot_id().to_string();
+  out.stamp = in.stamp_ms();
+  out.angle_min = in.angle_min();
+  out.angle_increment = in.angle_increment();
+  out.range_min = in.range_min();
+  out.range_max = in.range_max();
+  out.ranges = in.ranges();
+}
+
+void convert(const VelocityCommand& in, msg::VelocityCommand& out) {
+  setKey(out.robot_id(), in.robot_id);
+  out.stamp_ms(in.stamp);
+  out.vx(in.twist.vx);
+  out.vy(in.twist.vy);
+  out.omega(in.twist.omega);
+}
+
+void convert(const msg::VelocityCommand& in, VelocityCommand& out) {
+  out.robot_id = in.robot_id().to_string();
+  out.stamp = in.stamp_ms();
+  out.twist = {in.vx(), in.vy(), in.omega()};
+}
+
+void convert(const GroundTruth& in, msg::GroundTruthPose& out) {
+  setKey(out.robot_id(), in.robot_id);
+  out.stamp_ms(in.stamp);
+  dds::convert(in.pose, out.pose());
+}
+
+void convert(const msg::GroundTruthPose& in, GroundTruth& out) {
+  out.robot_id = in.robot_id().to_string();
+  out.stamp = in.stamp_ms();
+  dds::convert(in.pose(), out.pose);
+}
+
+void convert(const PersonState& in, msg::PasserbyState& out) {
+  setKey(out.person_id(), in.id);
+  out.stamp_ms(in.stamp);
+  dds::convert(in.pose, out.pose());
+  out.radius(in.radius);
+  out.activity(std::string(toString(in.activity)));
+}
+
+void convert(const msg::PasserbyState& in, PersonState& out) {
+  out.id = in.person_id().to_string();
+  out.stamp = in.stamp_ms();
+  dds::convert(in.pose(), out.pose);
+  out.radius = in.radius();
+  out.activity = activityFromName(in.activity());
+}
+
+}  // namespace cobot::sim

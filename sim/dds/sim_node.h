@@ -1,0 +1,59 @@
+// cobot-sim's DDS endpoints: it publishes the fleet clock and, per robot, what its drivers
+// would (odometry, laser scans), plus passers-by and ground truth for evaluation; it takes
+// velocity commands (keyed by robot id) and the fleet's task events, robot replies and robot
+// status; and it books tasks and speaks to robots for a scenario. Samples that arrive on the
+// middleware's threads are queued and handed to the simulation thread by take*().
+#pragma once
+
+#include "common/booking.h"
+#include "common/dds/options.h"
+#include "common/fleet.h"
+#include "sim/dds/convert.h"
+#include "sim/dds/scenario_executor.h"
+#include "sim/world/world.h"
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace cobot::sim {
+
+struct RobotReply {
+  std::string robot;
+  std::string text;
+  TimeMs stamp = 0;  // fleet time
+};
+
+class SimNode {
+ public:
+  // Throws dds::DdsError when the participant or an endpoint cannot be created.
+  explicit SimNode(const dds::DdsOptions& options);
+  ~SimNode();
+  SimNode(const SimNode&) = delete;
+  SimNode& operator=(const SimNode&) = delete;
+
+  void publishClock(TimeMs fleet_time, double rate, bool paused);
+  // Publishes a step's outputs with `epoch` added to the world's stamps.
+  void publish(const StepOutput& out, TimeMs epoch);
+
+  // The newest velocity command per robot received since the last call.
+  std::vector<VelocityCommand> takeCommands();
+  // Terminal and other task events, and robots' spoken replies, since the last call.
+  std::vector<TaskEvent> takeTaskEvents();
+  std::vector<RobotReply> takeReplies();
+  // Robots that published a status since the node started.
+  std::set<std::string> robotsSeen() const;
+
+  bool waitForServer(std::chrono::milliseconds timeout) const;
+  std::optional<BookingReply> book(const BookingRequest& request, std::chrono::milliseconds timeout);
+  void say(const Utterance& utterance, TimeMs fleet_time);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cobot::sim

@@ -1,0 +1,3 @@
+# cobot-sim's own tests: its conversions, the scenario executor, and the real process over DDS.
+cobot_test(simproc_convert_test SRCS convert_test.cc DEPS cobot_sim_dds)
+cobot_test(simproc_executor_test SRCS executor_test.cc DEPS cobot_sim_dds)
