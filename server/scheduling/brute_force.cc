@@ -7,9 +7,9 @@ namespace {
 
 // Builds robot 0's route task by task, closes it, goes on with robot 1, and so on: every
 // (assignment, order) is visited exactly once. An infeasible prefix is cut off, since
-// appending never moves earlier tasks (a robot with an end location is only checked when
-// its route is closed: a detour can be quicker than the direct way back on a non-metric
-// matrix).
+// appending never moves earlier tasks nor repairs a load or a delivery before its pickup (a
+// robot with an end location is only checked when its route is closed: a detour can be
+// quicker than the direct way back on a non-metric matrix).
 class Exhaustive {
  public:
   explicit Exhaustive(const RouteEvaluator& ev) : ev_(ev), routes_(ev.robotCount()), used_(ev.taskCount(), false) {}
@@ -42,7 +42,7 @@ class Exhaustive {
       if (used_[task]) continue;
       used_[task] = true;
       routes_[robot].push_back(task);
-      if (!prune || ev_.cost(robot, routes_[robot]) != kInfeasibleCost) recurse(robot, placed + 1, closed_cost);
+      if (!prune || ev_.feasiblePrefix(robot, routes_[robot])) recurse(robot, placed + 1, closed_cost);
       routes_[robot].pop_back();
       used_[task] = false;
     }

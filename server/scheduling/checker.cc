@@ -23,6 +23,11 @@ std::vector<std::string> checkSchedule(const Problem& problem, const Schedule& s
   for (const Task& task : problem.tasks) tasks[task.id] = &task;
   std::unordered_map<TaskId, int> seen;
   std::unordered_map<std::string, int> plans_of;
+  struct Place {
+    std::string robot;
+    std::size_t position = 0;
+  };
+  std::unordered_map<TaskId, Place> placed;
 
   for (const RobotPlan& plan : schedule.robots) {
     const Robot* robot = robotById(problem, plan.robot);
@@ -34,6 +39,7 @@ std::vector<std::string> checkSchedule(const Problem& problem, const Schedule& s
     TimeMs free_at = std::max(robot->available_at, problem.now);
     Location here = robot->location;
     std::string previous = "its start";
+    std::int64_t load = 0;
     for (std::size_t k = 0; k < plan.tasks.size(); ++k) {
       const PlannedTask& planned = plan.tasks[k];
       auto it = tasks.find(planned.id);
@@ -44,6 +50,12 @@ std::vector<std::string> checkSchedule(const Problem& problem, const Schedule& s
       const Task& task = *it->second;
       const std::string name = "task " + std::to_string(task.id);
       ++seen[task.id];
+      placed[task.id] = {plan.robot, k};
+      load += task.demand;
+      if (robot->capacity && (load < 0 || load > *robot->capacity)) {
+        out.push_back("robot '" + plan.robot + "' carries a load of " + std::to_string(load) + " after " + name +
+                      ", outside [0, " + std::to_string(*robot->capacity) + "]");
+      }
       if (task.robot && *task.robot != plan.robot) {
         out.push_back(name + " is pinned to '" + *task.robot + "' but planned on '" + plan.robot + "'");
       }
@@ -75,6 +87,16 @@ std::vector<std::string> checkSchedule(const Problem& problem, const Schedule& s
       if (leg == kNoPath || free_at + leg > robot->end_by) {
         out.push_back("robot '" + plan.robot + "' cannot be back at its end location by " + ms(robot->end_by));
       }
+    }
+  }
+  for (const PickupDelivery& pair : problem.pairs) {
+    auto p = placed.find(pair.pickup), d = placed.find(pair.delivery);
+    if (p == placed.end() || d == placed.end()) continue;  // reported as planned 0 times below
+    const std::string name = "pickup " + std::to_string(pair.pickup) + " and delivery " + std::to_string(pair.delivery);
+    if (p->second.robot != d->second.robot) {
+      out.push_back(name + " are on different robots ('" + p->second.robot + "', '" + d->second.robot + "')");
+    } else if (p->second.position > d->second.position) {
+      out.push_back(name + ": the delivery comes before the pickup on '" + p->second.robot + "'");
     }
   }
   for (const Task& task : problem.tasks) {

@@ -1,7 +1,8 @@
 // Independent verification of a schedule against every constraint of its problem: each task
 // exactly once, on a robot it may use, inside its window, with its service duration; one
 // task at a time per robot with the travel between them; the robot's free time and start
-// place; `first` tasks first; the return to a robot's end location in time. Tests run it on
+// place; `first` tasks first; the return to a robot's end location in time; the load within
+// the robot's capacity; each pickup and its delivery on one robot, the pickup first. Tests run it on
 // every result; the server may run it before publishing.
 #pragma once
 

@@ -7,7 +7,7 @@ namespace cobot::scheduling::detail {
 namespace {
 
 std::string windowText(const Task& task) {
-  return "[" + formatIso8601(task.window_start) + ", " + formatIso8601(task.window_end) + "]";
+  return std::string("[").append(formatIso8601(task.window_start)).append(", ").append(formatIso8601(task.window_end)).append("]");
 }
 
 std::string taskName(const Task& task) { return "task " + std::to_string(task.id); }
@@ -15,10 +15,14 @@ std::string taskName(const Task& task) { return "task " + std::to_string(task.id
 // Earliest window start T >= the task's own at which `task`, with its window moved to
 // [T, T + its length], fits into one of the routes with their orders kept (the others may
 // move later within their windows).
+// Loads and pairs are not followed here, so no suggestion is made where they apply.
 std::optional<TimeMs> earliestFit(const RouteEvaluator& ev, const Routes& routes, std::size_t task) {
   const Problem& problem = ev.problem();
   const Task& o = problem.tasks[task];
   if (o.duration > o.window_end - o.window_start) return std::nullopt;
+  if (ev.partner(task) || std::any_of(problem.robots.begin(), problem.robots.end(), [](const Robot& r) { return r.capacity.has_value(); })) {
+    return std::nullopt;
+  }
   std::optional<TimeMs> best;
   for (std::size_t r = 0; r < routes.size(); ++r) {
     if (!ev.allowed(task, r)) continue;
@@ -65,15 +69,31 @@ std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
   const std::size_t n = ev.taskCount();
   for (std::size_t i = 0; i < n; ++i) {
     const Task& task = problem.tasks[i];
+    // A paired task is tried with its partner: the pickup, then the delivery.
+    const auto partner = ev.partner(i);
+    std::vector<std::size_t> alone{i};
+    if (partner) alone = ev.isPickup(i) ? std::vector{i, *partner} : std::vector{*partner, i};
     bool fits = false;
-    for (std::size_t r = 0; r < ev.robotCount() && !fits; ++r) {
-      const std::size_t only[] = {i};
-      fits = ev.allowed(i, r) && ev.cost(r, only) != kInfeasibleCost;
-    }
+    for (std::size_t r = 0; r < ev.robotCount() && !fits; ++r) fits = ev.allowed(i, r) && ev.cost(r, alone) != kInfeasibleCost;
     if (fits) continue;
     Infeasible out;
     out.tasks = {task.id};
+    if (partner) out.tasks.push_back(problem.tasks[*partner].id);
     out.proven = true;
+    const bool load_fits = std::any_of(problem.robots.begin(), problem.robots.end(), [&](const Robot& r) {
+      if (!r.capacity) return true;
+      std::int64_t load = 0;
+      for (std::size_t k : alone) {
+        load += problem.tasks[k].demand;
+        if (load < 0 || load > *r.capacity) return false;
+      }
+      return true;
+    });
+    if (!load_fits) {
+      out.reason = taskName(task) + ": its load (demand " + std::to_string(task.demand) +
+                   (partner ? ", with its pair" : "") + ") does not fit any robot's capacity";
+      return out;
+    }
     if (task.duration > task.window_end - task.window_start) {
       out.reason = taskName(task) + ": its window " + windowText(task) + " is shorter than its service time of " +
                    std::to_string(task.duration / kSecondMs) + " s";
@@ -81,7 +101,7 @@ std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
     }
     out.earliest_start = earliestFit(ev, Routes(ev.robotCount()), i);
     out.reason = taskName(task) + " cannot be done in its window " + windowText(task) +
-                 " even alone: no robot" + (task.robot ? " ('" + *task.robot + "')" : std::string()) +
+                 (partner ? " even with only its pair" : " even alone") + ": no robot" + (task.robot ? " ('" + *task.robot + "')" : std::string()) +
                  " can reach it in time";
     if (out.earliest_start) out.reason += "; the earliest start that fits is " + formatIso8601(*out.earliest_start);
     return out;
@@ -90,6 +110,7 @@ std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
   // Tasks that must share one robot: a pair with neither order feasible.
   std::map<std::size_t, std::vector<std::size_t>> on_robot;
   for (std::size_t i = 0; i < n; ++i) {
+    if (ev.partner(i)) continue;  // a pair is never alone with one other task
     if (ev.robotCount() == 1) {
       on_robot[0].push_back(i);
     } else if (auto r = ev.pinnedRobot(i)) {
@@ -157,7 +178,7 @@ Infeasible explain(const RouteEvaluator& ev, const Routes& routes, const std::ve
     out.reason += "; " + std::to_string(unassigned.size() - 1) + " more task(s) unplaced:";
     for (std::size_t i : unassigned) {
       if (i == offending) continue;
-      out.reason += " " + std::to_string(problem.tasks[i].id);
+      out.reason.append(" ").append(std::to_string(problem.tasks[i].id));
       out.tasks.push_back(problem.tasks[i].id);
     }
   }

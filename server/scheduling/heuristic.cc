@@ -12,24 +12,56 @@ constexpr double kEpsilon = 1e-9;
 
 struct Insertion {
   std::size_t robot = 0;
-  std::size_t pos = 0;
+  std::size_t pos = 0;           // before routes[robot][pos]
+  std::size_t task = 0;          // the task, or the pair's pickup
+  std::optional<std::size_t> delivery;  // a pair's delivery, before routes[robot][delivery_pos]
+  std::size_t delivery_pos = 0;
   double delta = kInfeasibleCost;
 };
 
+// The cheapest place of `task`, or with `with_partner` of its whole pickup-and-delivery pair.
 Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const std::vector<double>& costs,
-                        std::size_t task) {
+                        std::size_t task, bool with_partner = false) {
   Insertion best;
-  const bool first = ev.problem().tasks[task].first;
+  std::size_t pickup = task;
+  std::optional<std::size_t> delivery;
+  if (with_partner) {
+    const std::size_t other = *ev.partner(task);
+    pickup = ev.isPickup(task) ? task : other;
+    delivery = ev.isPickup(task) ? other : task;
+  }
+  const bool first = ev.problem().tasks[pickup].first;
   for (std::size_t r = 0; r < routes.size(); ++r) {
-    if (!ev.allowed(task, r)) continue;
-    const std::size_t last = first ? 0 : routes[r].size();
+    if (!ev.allowed(pickup, r)) continue;
+    const Route& route = routes[r];
+    const std::size_t last = first ? 0 : route.size();
     for (std::size_t pos = 0; pos <= last; ++pos) {
-      const double c = ev.costWithInsert(r, routes[r], pos, task);
-      if (c == kInfeasibleCost) continue;
-      if (c - costs[r] < best.delta) best = {r, pos, c - costs[r]};
+      if (!delivery) {
+        const double c = ev.costWithInsert(r, route, pos, pickup);
+        if (c != kInfeasibleCost && c - costs[r] < best.delta) best = {r, pos, pickup, std::nullopt, 0, c - costs[r]};
+        continue;
+      }
+      for (std::size_t dpos = pos; dpos <= route.size(); ++dpos) {
+        std::size_t failed_at = 0;
+        const double c = ev.costWithInsertPair(r, route, pos, pickup, dpos, *delivery, &failed_at);
+        if (c != kInfeasibleCost) {
+          if (c - costs[r] < best.delta) best = {r, pos, pickup, delivery, dpos, c - costs[r]};
+          continue;
+        }
+        // Failed at or before the delivery: carrying the load further only delays it more
+        // (travel times obey the triangle inequality on real maps) and keeps the same prefix.
+        if (failed_at <= dpos + 1) break;
+      }
     }
   }
   return best;
+}
+
+void apply(const Insertion& at, Routes& routes, std::vector<double>& costs) {
+  Route& route = routes[at.robot];
+  if (at.delivery) route.insert(route.begin() + static_cast<std::ptrdiff_t>(at.delivery_pos), *at.delivery);
+  route.insert(route.begin() + static_cast<std::ptrdiff_t>(at.pos), at.task);
+  costs[at.robot] += at.delta;
 }
 
 // The state the search moves through: routes with their cached costs, and what is left out.
@@ -49,7 +81,8 @@ struct State {
 class Search {
  public:
   Search(const RouteEvaluator& ev, const SolveOptions& options, const Deadline& deadline)
-      : ev_(ev), options_(options), deadline_(deadline), rng_(options.seed) {}
+      : ev_(ev), options_(options), deadline_(deadline), rng_(options.seed), began_(SteadyClock::now()),
+        pending_(ev.taskCount(), false) {}
 
   State construct(const Routes* start) {
     State s;
@@ -57,16 +90,20 @@ class Search {
     s.costs.assign(ev_.robotCount(), 0.0);
     std::vector<bool> placed(ev_.taskCount(), false);
     if (start) {
-      // Keep each route's tasks in their order as long as they still fit.
+      // Keep each route's tasks in their order as long as they still fit; a pickup whose
+      // delivery did not stay is dropped too, and a route still infeasible then is dropped.
       for (std::size_t r = 0; r < start->size() && r < s.routes.size(); ++r) {
+        Route& route = s.routes[r];
         for (std::size_t task : (*start)[r]) {
-          s.routes[r].push_back(task);
-          if (ev_.cost(r, s.routes[r]) == kInfeasibleCost) {
-            s.routes[r].pop_back();
-          } else {
-            placed[task] = true;
-          }
+          route.push_back(task);
+          if (!ev_.feasiblePrefix(r, route)) route.pop_back();
         }
+        std::erase_if(route, [&](std::size_t task) {
+          const auto partner = ev_.partner(task);
+          return partner && std::find(route.begin(), route.end(), *partner) == route.end();
+        });
+        if (ev_.cost(r, route) == kInfeasibleCost) route.clear();
+        for (std::size_t task : route) placed[task] = true;
       }
     }
     for (std::size_t r = 0; r < s.routes.size(); ++r) s.costs[r] = ev_.cost(r, s.routes[r]);
@@ -84,26 +121,33 @@ class Search {
     return s;
   }
 
+  // Inserts each task at its cheapest place; a task whose partner is among `tasks` too goes
+  // in together with it.
   void insertAll(State& s, const std::vector<std::size_t>& tasks) {
+    for (std::size_t task : tasks) pending_[task] = true;
     for (std::size_t task : tasks) {
-      const Insertion at = bestInsertion(ev_, s.routes, s.costs, task);
+      if (!pending_[task]) continue;
+      const auto partner = ev_.partner(task);
+      const bool with_partner = partner && pending_[*partner];
+      pending_[task] = false;
+      if (with_partner) pending_[*partner] = false;
+      const Insertion at = bestInsertion(ev_, s.routes, s.costs, task, with_partner);
       if (at.delta == kInfeasibleCost) {
         s.unassigned.push_back(task);
+        if (with_partner) s.unassigned.push_back(*partner);
         continue;
       }
-      Route& route = s.routes[at.robot];
-      route.insert(route.begin() + static_cast<std::ptrdiff_t>(at.pos), task);
-      s.costs[at.robot] += at.delta;
+      apply(at, s.routes, s.costs);
     }
     total(s);
   }
 
-  // Moves one task to its best place anywhere, swaps pairs, reverses segments, until none
-  // of these improves.
+  // Moves one task (or pickup-and-delivery pair) to its best place anywhere, swaps two
+  // tasks, reverses segments, hands whole routes between robots, until none of these improves.
   void localSearch(State& s) {
     bool improved = true;
     while (improved && !deadline_.expired()) {
-      improved = relocate(s) | swap(s) | twoOpt(s);
+      improved = relocate(s) | swap(s) | twoOpt(s) | exchangeRoutes(s);
     }
     total(s);
   }
@@ -125,9 +169,9 @@ class Search {
       insertAll(candidate, removed);
       // Record-to-record acceptance: a slightly worse state may be taken to move on; the
       // threshold shrinks as the run proceeds.
-      const double progress = cap == std::numeric_limits<std::size_t>::max()
-                                  ? 0.0 : static_cast<double>(it) / static_cast<double>(cap);
-      const double threshold = 0.01 * (1.0 - progress) * std::abs(best.cost);
+      // The threshold follows the part of the cost the search trades off (not the vehicle
+      // term, which dwarfs distances under vehicles-then-distance).
+      const double threshold = 0.01 * (1.0 - progress(it, cap)) * std::abs(best.cost - vehicleCost(best));
       const bool accept = candidate.betterThan(current) ||
                           (candidate.unassigned.size() == best.unassigned.size() &&
                            candidate.cost < best.cost + threshold);
@@ -144,24 +188,42 @@ class Search {
  private:
   void total(State& s) const { s.cost = std::accumulate(s.costs.begin(), s.costs.end(), 0.0); }
 
+  double vehicleCost(const State& s) const {
+    const auto used = std::count_if(s.routes.begin(), s.routes.end(), [](const Route& r) { return !r.empty(); });
+    return ev_.problem().objective.vehicle * static_cast<double>(used);
+  }
+
+  // How far the run is, in [0, 1]: by the iteration cap or by the time budget.
+  double progress(std::size_t it, std::size_t cap) const {
+    double by_time = 0.0;
+    const double total_s = std::chrono::duration<double>(deadline_.at - began_).count();
+    if (total_s > 0.0 && total_s < 1e6) {
+      by_time = std::chrono::duration<double>(SteadyClock::now() - began_).count() / total_s;
+    }
+    const double by_count = cap == std::numeric_limits<std::size_t>::max() ? 0.0 : static_cast<double>(it) / static_cast<double>(cap);
+    return std::clamp(std::max(by_time, by_count), 0.0, 1.0);
+  }
+
   bool relocate(State& s) {
     bool any = false;
     for (std::size_t r = 0; r < s.routes.size(); ++r) {
       for (std::size_t p = 0; p < s.routes[r].size(); ++p) {
         const std::size_t task = s.routes[r][p];
+        // A pair moves as a whole, taken at its pickup.
+        const auto partner = ev_.partner(task);
+        if (partner && !ev_.isPickup(task)) continue;
         Route without = s.routes[r];
         without.erase(without.begin() + static_cast<std::ptrdiff_t>(p));
+        if (partner) std::erase(without, *partner);
         const double removed_cost = ev_.cost(r, without);
         if (removed_cost == kInfeasibleCost) continue;
         std::swap(s.routes[r], without);
         const double saved = s.costs[r] - removed_cost;
         const double old_cost = s.costs[r];
         s.costs[r] = removed_cost;
-        const Insertion at = bestInsertion(ev_, s.routes, s.costs, task);
+        const Insertion at = bestInsertion(ev_, s.routes, s.costs, task, partner.has_value());
         if (at.delta < saved - kEpsilon * std::max(1.0, std::abs(old_cost))) {
-          Route& route = s.routes[at.robot];
-          route.insert(route.begin() + static_cast<std::ptrdiff_t>(at.pos), task);
-          s.costs[at.robot] += at.delta;
+          apply(at, s.routes, s.costs);
           any = true;
         } else {
           std::swap(s.routes[r], without);
@@ -196,6 +258,26 @@ class Search {
     return any;
   }
 
+  // Robots that start (or end) in different places may do each other's routes better.
+  bool exchangeRoutes(State& s) {
+    bool any = false;
+    for (std::size_t r1 = 0; r1 < s.routes.size(); ++r1) {
+      for (std::size_t r2 = r1 + 1; r2 < s.routes.size(); ++r2) {
+        if (s.routes[r1].empty() && s.routes[r2].empty()) continue;
+        const double c1 = ev_.cost(r1, s.routes[r2]);
+        const double c2 = ev_.cost(r2, s.routes[r1]);
+        const double before = s.costs[r1] + s.costs[r2];
+        if (c1 + c2 < before - kEpsilon * std::max(1.0, std::abs(before))) {
+          std::swap(s.routes[r1], s.routes[r2]);
+          s.costs[r1] = c1;
+          s.costs[r2] = c2;
+          any = true;
+        }
+      }
+    }
+    return any;
+  }
+
   bool twoOpt(State& s) {
     bool any = false;
     for (std::size_t r = 0; r < s.routes.size(); ++r) {
@@ -216,14 +298,16 @@ class Search {
     return any;
   }
 
-  // Removes some tasks: at random, related to a seed task (close in time and place), or a
-  // string of consecutive tasks of one route.
+  // Removes some tasks: at random, related to a seed task (close in time and place), a string
+  // of consecutive tasks of one route, or (when vehicles cost) the shorter of two routes
+  // whole, so that its tasks may find room on the others. A pair goes out as a whole.
   std::vector<std::size_t> ruin(State& s) {
     const std::size_t n = ev_.taskCount();
     const std::size_t most = std::clamp<std::size_t>(n * 2 / 5, 1, 30);
     const std::size_t k = std::uniform_int_distribution<std::size_t>(1, most)(rng_);
     std::vector<std::size_t> chosen;
-    switch (std::uniform_int_distribution<int>(0, 2)(rng_)) {
+    const int kinds = ev_.problem().objective.vehicle > 0.0 ? 4 : 3;
+    switch (std::uniform_int_distribution<int>(0, kinds - 1)(rng_)) {
       case 0: {
         std::vector<std::size_t> all(n);
         std::iota(all.begin(), all.end(), 0);
@@ -245,21 +329,26 @@ class Search {
         for (std::size_t i = 0; i < k; ++i) chosen.push_back(by_relatedness[i].second);
         break;
       }
+      case 2: {
+        const Route* route = randomRoute(s);
+        if (!route) break;
+        const std::size_t len = std::min(k, route->size());
+        const std::size_t from = std::uniform_int_distribution<std::size_t>(0, route->size() - len)(rng_);
+        chosen.assign(route->begin() + static_cast<std::ptrdiff_t>(from), route->begin() + static_cast<std::ptrdiff_t>(from + len));
+        break;
+      }
       default: {
-        std::vector<std::size_t> nonempty;
-        for (std::size_t r = 0; r < s.routes.size(); ++r) {
-          if (!s.routes[r].empty()) nonempty.push_back(r);
-        }
-        if (nonempty.empty()) break;
-        const Route& route = s.routes[nonempty[std::uniform_int_distribution<std::size_t>(0, nonempty.size() - 1)(rng_)]];
-        const std::size_t len = std::min(k, route.size());
-        const std::size_t from = std::uniform_int_distribution<std::size_t>(0, route.size() - len)(rng_);
-        chosen.assign(route.begin() + static_cast<std::ptrdiff_t>(from), route.begin() + static_cast<std::ptrdiff_t>(from + len));
+        const Route* a = randomRoute(s);
+        const Route* b = randomRoute(s);
+        if (a && b) chosen = a->size() <= b->size() ? *a : *b;
         break;
       }
     }
     std::vector<bool> remove(n, false);
-    for (std::size_t i : chosen) remove[i] = true;
+    for (std::size_t i : chosen) {
+      remove[i] = true;
+      if (const auto partner = ev_.partner(i)) remove[*partner] = true;
+    }
     std::vector<std::size_t> removed;
     for (std::size_t r = 0; r < s.routes.size(); ++r) {
       Route& route = s.routes[r];
@@ -282,6 +371,15 @@ class Search {
     return removed;
   }
 
+  const Route* randomRoute(const State& s) {
+    std::vector<std::size_t> nonempty;
+    for (std::size_t r = 0; r < s.routes.size(); ++r) {
+      if (!s.routes[r].empty()) nonempty.push_back(r);
+    }
+    if (nonempty.empty()) return nullptr;
+    return &s.routes[nonempty[std::uniform_int_distribution<std::size_t>(0, nonempty.size() - 1)(rng_)]];
+  }
+
   void orderForRecreate(std::vector<std::size_t>& tasks) {
     const auto& all = ev_.problem().tasks;
     switch (std::uniform_int_distribution<int>(0, 2)(rng_)) {
@@ -300,6 +398,8 @@ class Search {
   const SolveOptions& options_;
   const Deadline& deadline_;
   std::mt19937_64 rng_;
+  SteadyClock::time_point began_;
+  std::vector<bool> pending_;  // insertAll's scratch: tasks still to insert
 };
 
 }  // namespace
@@ -307,9 +407,13 @@ class Search {
 bool insertCheapest(const RouteEvaluator& ev, Routes& routes, std::size_t task) {
   std::vector<double> costs(routes.size());
   for (std::size_t r = 0; r < routes.size(); ++r) costs[r] = ev.cost(r, routes[r]);
-  const Insertion at = bestInsertion(ev, routes, costs, task);
+  const auto partner = ev.partner(task);
+  const bool with_partner = partner && std::none_of(routes.begin(), routes.end(), [&](const Route& route) {
+    return std::find(route.begin(), route.end(), *partner) != route.end();
+  });
+  const Insertion at = bestInsertion(ev, routes, costs, task, with_partner);
   if (at.delta == kInfeasibleCost) return false;
-  routes[at.robot].insert(routes[at.robot].begin() + static_cast<std::ptrdiff_t>(at.pos), task);
+  apply(at, routes, costs);
   return true;
 }
 

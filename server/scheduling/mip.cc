@@ -96,6 +96,10 @@ std::mutex cbc_mutex;  // CBC keeps some global state; one solve at a time.
 
 std::optional<std::string> mipUnsupported(const Problem& problem) {
   if (problem.travel.size() > 400) return "more than 400 locations";
+  if (!problem.pairs.empty()) return "pickup-and-delivery pairs";
+  for (const Robot& robot : problem.robots) {
+    if (robot.capacity) return "robot capacities";
+  }
   return std::nullopt;
 }
 

@@ -9,7 +9,7 @@ namespace {
 
 std::string at(std::string_view list, std::size_t i, std::string_view field = {}) {
   std::string out = std::string(list) + "[" + std::to_string(i) + "]";
-  if (!field.empty()) out += "." + std::string(field);
+  if (!field.empty()) out.append(".").append(field);
   return out;
 }
 
@@ -41,12 +41,13 @@ std::optional<Invalid> validateProblem(const Problem& problem) {
     if (robot.end_location && *robot.end_location >= n) {
       return Invalid{at("robots", r, "end_location"), "no such location " + std::to_string(*robot.end_location)};
     }
+    if (robot.capacity && *robot.capacity < 0) return Invalid{at("robots", r, "capacity"), "negative"};
   }
-  std::unordered_set<TaskId> ids;
+  std::unordered_map<TaskId, std::size_t> ids;
   std::unordered_set<std::string> robots_with_first;
   for (std::size_t i = 0; i < problem.tasks.size(); ++i) {
     const Task& task = problem.tasks[i];
-    if (!ids.insert(task.id).second) return Invalid{at("tasks", i, "id"), "duplicate task id " + std::to_string(task.id)};
+    if (!ids.emplace(task.id, i).second) return Invalid{at("tasks", i, "id"), "duplicate task id " + std::to_string(task.id)};
     if (task.entry >= n) return Invalid{at("tasks", i, "entry"), "no such location " + std::to_string(task.entry)};
     if (task.exit >= n) return Invalid{at("tasks", i, "exit"), "no such location " + std::to_string(task.exit)};
     if (task.duration < 0) return Invalid{at("tasks", i, "duration"), "negative"};
@@ -59,6 +60,19 @@ std::optional<Invalid> validateProblem(const Problem& problem) {
         return Invalid{at("tasks", i, "first"), "robot '" + *task.robot + "' already has a first task"};
       }
     }
+  }
+  std::unordered_set<TaskId> paired;
+  for (std::size_t k = 0; k < problem.pairs.size(); ++k) {
+    const PickupDelivery& pair = problem.pairs[k];
+    if (pair.pickup == pair.delivery) return Invalid{at("pairs", k), "pickup and delivery are the same task"};
+    for (auto [id, field] : {std::pair{pair.pickup, "pickup"}, {pair.delivery, "delivery"}}) {
+      if (!ids.contains(id)) return Invalid{at("pairs", k, field), "no task with id " + std::to_string(id)};
+      if (!paired.insert(id).second) return Invalid{at("pairs", k, field), "task " + std::to_string(id) + " is in another pair"};
+    }
+    const Task& pickup = problem.tasks[ids.at(pair.pickup)];
+    const Task& delivery = problem.tasks[ids.at(pair.delivery)];
+    if (pickup.robot != delivery.robot) return Invalid{at("pairs", k), "pickup and delivery are pinned differently"};
+    if (delivery.first) return Invalid{at("pairs", k, "delivery"), "a delivery cannot be first: its pickup comes before it"};
   }
   if (problem.new_task && !ids.contains(*problem.new_task)) {
     return Invalid{"new_task", "no task with id " + std::to_string(*problem.new_task)};

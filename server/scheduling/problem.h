@@ -1,6 +1,7 @@
 // The scheduler core's own problem and result types: robots, tasks reduced to blocks
 // (entry place, exit place, service duration, time window), a travel-time matrix between
-// location indices, a pluggable objective, and what a solve returns (a schedule, "infeasible"
+// location indices, optional loads (per-task demand, per-robot capacity) and pickup-and-delivery
+// pairs, a pluggable objective, and what a solve returns (a schedule, "infeasible"
 // with the conflict and the earliest time that would fit, or "invalid" naming the field).
 // No middleware, no clock: the caller passes `now`.
 #pragma once
@@ -39,6 +40,9 @@ struct Robot {
   // Optional depot the route must return to (Solomon / Li & Lim style), by `end_by`.
   std::optional<Location> end_location;
   TimeMs end_by = std::numeric_limits<TimeMs>::max();
+  // Optional load limit: along the route the load (the sum of the demands done so far,
+  // starting empty) stays within [0, capacity]. Without it loads are not checked.
+  std::optional<std::int64_t> capacity;
   bool operator==(const Robot&) const = default;
 };
 
@@ -58,6 +62,9 @@ struct Task {
   bool first = false;
   // For a MultiObjectDeliver: the order of its stops the block was built with (reported only).
   std::vector<std::size_t> stop_order;
+  // Load change when the task is done: > 0 picks up (a Solomon customer's demand, a Li & Lim
+  // pickup), < 0 delivers. Checked against Robot::capacity.
+  std::int64_t demand = 0;
   bool operator==(const Task&) const = default;
 };
 
@@ -76,11 +83,20 @@ struct Objective {
   bool operator==(const Objective&) const = default;
 };
 
+// A pickup and its delivery: the same robot does both, the pickup first; other tasks may come
+// in between (Li & Lim PDPTW). A task belongs to at most one pair.
+struct PickupDelivery {
+  TaskId pickup = 0;
+  TaskId delivery = 0;
+  bool operator==(const PickupDelivery&) const = default;
+};
+
 struct Problem {
   TimeMs now = 0;
   TravelMatrix travel;
   std::vector<Robot> robots;
   std::vector<Task> tasks;
+  std::vector<PickupDelivery> pairs;
   Objective objective;
   // The booking being tried, if any: an infeasible answer names it and suggests when it fits.
   std::optional<TaskId> new_task;
@@ -135,7 +151,8 @@ struct Invalid {
 using SolveResult = std::variant<Solution, Infeasible, Invalid>;
 
 // Structural checks (indices in range, square matrix, unique ids, known pinned robots,
-// `first` only with a pin and at most one per robot, non-negative durations, priorities).
+// `first` only with a pin and at most one per robot, non-negative durations, priorities,
+// non-negative capacities, pairs of two distinct known tasks with each task in one pair at most).
 std::optional<Invalid> validateProblem(const Problem& problem);
 
 // Index of the task with this id, if any.

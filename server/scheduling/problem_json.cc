@@ -40,6 +40,11 @@ double numberAt(const json& value, const std::string& field) {
   return value.get<double>();
 }
 
+std::int64_t integerAt(const json& value, const std::string& field) {
+  if (!value.is_number_integer()) fail(field, "expected an integer");
+  return value.get<std::int64_t>();
+}
+
 std::string stringAt(const json& value, const std::string& field) {
   if (!value.is_string()) fail(field, "expected a string");
   return value.get<std::string>();
@@ -50,7 +55,7 @@ class Parser {
   explicit Parser(const ServiceTimes& service) : service_(service) {}
 
   ProblemFile parse(const json& root) {
-    onlyKeys(root, "", {"now", "locations", "travel", "service", "robots", "tasks", "objective", "new_task", "options"});
+    onlyKeys(root, "", {"now", "locations", "travel", "service", "robots", "tasks", "pairs", "objective", "new_task", "options"});
     ProblemFile file;
     Problem& p = file.problem;
     if (root.contains("now")) p.now = timeAt(root["now"], "now");
@@ -70,6 +75,10 @@ class Parser {
     if (root.contains("tasks")) {
       if (!root["tasks"].is_array()) fail("tasks", "expected an array of tasks");
       for (std::size_t i = 0; i < root["tasks"].size(); ++i) p.tasks.push_back(task(root["tasks"][i], index("tasks", i), p));
+    }
+    if (root.contains("pairs")) {
+      if (!root["pairs"].is_array()) fail("pairs", "expected an array of {\"pickup\": id, \"delivery\": id}");
+      for (std::size_t k = 0; k < root["pairs"].size(); ++k) p.pairs.push_back(pair(root["pairs"][k], index("pairs", k)));
     }
     if (root.contains("objective")) p.objective = objective(root["objective"]);
     if (root.contains("new_task")) {
@@ -129,7 +138,7 @@ class Parser {
   }
 
   Robot robot(const json& r, const std::string& path) {
-    onlyKeys(r, path, {"id", "location", "available_at", "end_location", "end_by"});
+    onlyKeys(r, path, {"id", "location", "available_at", "end_location", "end_by", "capacity"});
     Robot out;
     if (!r.contains("id")) fail(join(path, "id"), "missing");
     out.id = stringAt(r["id"], join(path, "id"));
@@ -138,11 +147,22 @@ class Parser {
     if (r.contains("available_at")) out.available_at = timeAt(r["available_at"], join(path, "available_at"));
     if (r.contains("end_location") && !r["end_location"].is_null()) out.end_location = location(r["end_location"], join(path, "end_location"));
     if (r.contains("end_by") && !r["end_by"].is_null()) out.end_by = timeAt(r["end_by"], join(path, "end_by"));
+    if (r.contains("capacity") && !r["capacity"].is_null()) out.capacity = integerAt(r["capacity"], join(path, "capacity"));
+    return out;
+  }
+
+  PickupDelivery pair(const json& j, const std::string& path) {
+    onlyKeys(j, path, {"pickup", "delivery"});
+    PickupDelivery out;
+    for (auto [key, target] : {std::pair{"pickup", &out.pickup}, {"delivery", &out.delivery}}) {
+      if (!j.contains(key) || !j[key].is_number_integer()) fail(join(path, key), "expected a task id");
+      *target = j[key].get<TaskId>();
+    }
     return out;
   }
 
   Task task(const json& t, const std::string& path, const Problem& p) {
-    onlyKeys(t, path, {"id", "type", "entry", "exit", "duration", "from", "to", "stops", "window", "priority", "robot", "first", "stop_order"});
+    onlyKeys(t, path, {"id", "type", "entry", "exit", "duration", "from", "to", "stops", "window", "priority", "robot", "first", "stop_order", "demand"});
     Task out;
     if (!t.contains("id") || !t["id"].is_number_integer()) fail(join(path, "id"), "expected an integer task id");
     out.id = t["id"].get<TaskId>();
@@ -151,6 +171,7 @@ class Parser {
     out.window_start = timeAt(window[0], join(path, "window") + "[0]");
     out.window_end = timeAt(window[1], join(path, "window") + "[1]");
     if (t.contains("priority")) out.priority = numberAt(t["priority"], join(path, "priority"));
+    if (t.contains("demand")) out.demand = integerAt(t["demand"], join(path, "demand"));
     if (t.contains("robot") && !t["robot"].is_null()) out.robot = stringAt(t["robot"], join(path, "robot"));
     if (t.contains("first")) {
       if (!t["first"].is_boolean()) fail(join(path, "first"), "expected true or false");
@@ -296,6 +317,7 @@ json problemToJson(const Problem& p) {
     json j{{"id", r.id}, {"location", r.location}, {"available_at", r.available_at}};
     if (r.end_location) j["end_location"] = *r.end_location;
     if (r.end_by != std::numeric_limits<TimeMs>::max()) j["end_by"] = r.end_by;
+    if (r.capacity) j["capacity"] = *r.capacity;
     out["robots"].push_back(std::move(j));
   }
   out["tasks"] = json::array();
@@ -305,7 +327,12 @@ json problemToJson(const Problem& p) {
     if (t.robot) j["robot"] = *t.robot;
     if (t.first) j["first"] = true;
     if (!t.stop_order.empty()) j["stop_order"] = t.stop_order;
+    if (t.demand != 0) j["demand"] = t.demand;
     out["tasks"].push_back(std::move(j));
+  }
+  if (!p.pairs.empty()) {
+    out["pairs"] = json::array();
+    for (const PickupDelivery& pair : p.pairs) out["pairs"].push_back({{"pickup", pair.pickup}, {"delivery", pair.delivery}});
   }
   out["objective"] = {{"delay", p.objective.delay}, {"travel", p.objective.travel}, {"vehicle", p.objective.vehicle}};
   if (p.new_task) out["new_task"] = *p.new_task;

@@ -73,16 +73,14 @@ class MipSolver final : public Solver {
     const auto start = SteadyClock::now();
     const RouteEvaluator ev(problem);
     if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
+    // What the model lacks (loads, pairs) the heuristic does with the whole budget.
+    if (detail::mipUnsupported(problem)) return HeuristicSolver().solve(problem, options);
     const Deadline deadline = deadlineOf(options, start);
     // The warm start gets a fifth of the budget; it usually converges much sooner.
     const Deadline warm_deadline{start + options.budget / 5, options.stop};
     const auto previous = previousRoutes(ev, options);
     const auto warm = detail::runHeuristic(ev, options, warm_deadline, previous ? &*previous : nullptr);
     const bool warm_ok = warm.unassigned.empty();
-    if (auto why = detail::mipUnsupported(problem)) {
-      if (!warm_ok) return finish(detail::explain(ev, warm.routes, warm.unassigned), "heuristic", start);
-      return solution(ev, warm.routes, "heuristic", start);
-    }
     const auto mip = detail::solveMip(ev, warm_ok ? &warm.routes : nullptr, deadline);
     if (!mip.routes && warm_ok) return solution(ev, warm.routes, "heuristic", start);
     if (!mip.routes) {
@@ -129,7 +127,7 @@ class AutoSolver final : public Solver {
   std::string_view name() const override { return "auto"; }
   SolveResult solve(const Problem& problem, const SolveOptions& options) const override {
     const bool exact = mipFits(problem.robots.size(), problem.tasks.size()) &&
-                       options.budget >= std::chrono::milliseconds(100);
+                       options.budget >= std::chrono::milliseconds(100) && !detail::mipUnsupported(problem);
     if (exact) return MipSolver().solve(problem, options);
     return HeuristicSolver().solve(problem, options);
   }
@@ -181,7 +179,12 @@ SolveResult insertTask(const Problem& problem, const Schedule& current, TaskId n
   // First tasks claim the front of their robots before the others are placed.
   std::stable_partition(missing.begin(), missing.end(), [&](std::size_t i) { return focused.tasks[i].first; });
   bool placed = ev.totalCost(routes) != detail::kInfeasibleCost;
-  for (std::size_t i = 0; placed && i < missing.size(); ++i) placed = detail::insertCheapest(ev, routes, missing[i]);
+  std::vector<bool> done(focused.tasks.size(), false);  // a pair's partner goes in with it
+  for (std::size_t i = 0; placed && i < missing.size(); ++i) {
+    if (done[missing[i]]) continue;
+    placed = detail::insertCheapest(ev, routes, missing[i]);
+    if (const auto partner = ev.partner(missing[i])) done[*partner] = true;
+  }
   if (placed) return solution(ev, routes, "insertion", start);
 
   if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), "insertion", start);

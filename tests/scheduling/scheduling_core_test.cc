@@ -122,7 +122,7 @@ TEST(ServiceTest, MultiStopOrderIsTheBestOfAllFeasiblePermutations) {
     std::vector<Stop> stops;
     for (std::size_t k = 0; k < 6; ++k) {
       stops.push_back({static_cast<Location>((seed * 7 + k * 3) % 8), k % 2 == 0 ? StopAction::Pickup : StopAction::Dropoff,
-                       "o" + std::to_string(k / 2), static_cast<TimeMs>(10 * k)});
+                       std::string("o").append(std::to_string(k / 2)), static_cast<TimeMs>(10 * k)});
     }
     const auto travel = travelOf(p.travel);
     const auto b = std::get<Block>(bestStopOrder(stops, travel));
