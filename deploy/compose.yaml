@@ -1,0 +1,64 @@
+# The office fleet (deploy/fleet/office.yaml) in containers: the same processes cobot-launch
+# starts, one per container, on the `udp` DDS profile (containers have separate IPC namespaces,
+# so no shared memory) with multicast discovery on the compose network.
+#
+#   docker-compose -f deploy/compose.yaml up --build     # COBOT_DOMAIN=N to pick the DDS domain
+#   docker-compose -f deploy/compose.yaml exec server cobotctl --profile udp ping
+#
+# docker restarts a crashed container with its own back-off (restart: on-failure); the server is
+# healthy once it answers a ping, and the simulator and robots wait for that.
+
+x-cobot: &cobot
+  image: cobot-fleet:latest
+  environment:
+    COBOT_DOMAIN: "${COBOT_DOMAIN:-0}"
+  init: true
+  restart: on-failure
+  stop_grace_period: 5s
+
+services:
+  server:
+    <<: *cobot
+    build:
+      context: ..
+      dockerfile: deploy/Dockerfile
+    command: [cobot-server, --profile, udp, --data-dir, /data/server, --sim-clock,
+              --robot, cobot1@elevator, --robot, cobot2@lobby, --robot, cobot3@kitchen]
+    volumes:
+      - server-data:/data
+    healthcheck:
+      test: [CMD, cobotctl, --profile, udp, --timeout, "5", ping]
+      interval: 10s
+      timeout: 8s
+      start_period: 20s
+      retries: 3
+
+  sim:
+    <<: *cobot
+    command: [cobot-sim, --profile, udp, --seed, "1", --rate, "1",
+              --robot, cobot1@elevator, --robot, cobot2@lobby, --robot, cobot3@kitchen]
+    depends_on:
+      server:
+        condition: service_healthy
+
+  cobot1:
+    <<: *cobot
+    command: [cobot-robot, --profile, udp, --id, cobot1, --start, elevator, --sim-clock, --data-dir, /data]
+    depends_on: &robot-depends
+      server:
+        condition: service_healthy
+      sim:
+        condition: service_started
+
+  cobot2:
+    <<: *cobot
+    command: [cobot-robot, --profile, udp, --id, cobot2, --start, lobby, --sim-clock, --data-dir, /data]
+    depends_on: *robot-depends
+
+  cobot3:
+    <<: *cobot
+    command: [cobot-robot, --profile, udp, --id, cobot3, --start, kitchen, --sim-clock, --data-dir, /data]
+    depends_on: *robot-depends
+
+volumes:
+  server-data:

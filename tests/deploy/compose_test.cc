@@ -1,0 +1,93 @@
+// deploy/compose.yaml: Debian's `docker-compose config` accepts it (skipped when docker-compose
+// is not installed), and it runs the same processes as the launcher, all on the udp profile.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using ::testing::Contains;
+
+const std::string kCompose = COBOT_SOURCE_DIR "/deploy/compose.yaml";
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result run(const std::string& command) {
+  Result r;
+  std::FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) r.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool haveDockerCompose() { return run("command -v docker-compose").code == 0; }
+
+std::vector<std::string> command(const YAML::Node& service) {
+  std::vector<std::string> out;
+  for (const auto& arg : service["command"]) out.push_back(arg.as<std::string>());
+  return out;
+}
+
+// The value after `flag` in a command ("" when absent).
+std::string flag(const std::vector<std::string>& argv, const std::string& name) {
+  auto it = std::find(argv.begin(), argv.end(), name);
+  return it == argv.end() || it + 1 == argv.end() ? "" : *(it + 1);
+}
+
+void expectFleetServices(const YAML::Node& services) {
+  ASSERT_TRUE(services.IsMap());
+  for (const char* name : {"server", "sim", "cobot1", "cobot2", "cobot3"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(services[name].IsDefined());
+    const auto argv = command(services[name]);
+    ASSERT_FALSE(argv.empty());
+    EXPECT_EQ(flag(argv, "--profile"), "udp");  // separate IPC namespaces: no shared memory
+  }
+  EXPECT_EQ(command(services["server"])[0], "cobot-server");
+  EXPECT_THAT(command(services["server"]), Contains("--sim-clock"));
+  EXPECT_EQ(command(services["sim"])[0], "cobot-sim");
+  EXPECT_EQ(command(services["cobot2"])[0], "cobot-robot");
+  EXPECT_EQ(flag(command(services["cobot2"]), "--id"), "cobot2");
+  EXPECT_TRUE(services["server"]["healthcheck"].IsDefined());
+}
+
+TEST(Compose, RunsTheFleetOnTheUdpProfile) { expectFleetServices(YAML::LoadFile(kCompose)["services"]); }
+
+TEST(Compose, DockerComposeConfigAcceptsIt) {
+  if (!haveDockerCompose()) GTEST_SKIP() << "docker-compose is not installed (apt-get install docker-compose)";
+  // `config` validates against the compose schema and prints the file resolved.
+  const auto r = run("docker-compose -f " + kCompose + " config");
+  ASSERT_EQ(r.code, 0) << r.out;
+  expectFleetServices(YAML::Load(r.out)["services"]);
+  const auto services = run("docker-compose -f " + kCompose + " config --services");
+  EXPECT_EQ(services.code, 0) << services.out;
+}
+
+TEST(Compose, DockerfileIsMultiStageFromDebian12) {
+  std::FILE* f = std::fopen(COBOT_SOURCE_DIR "/deploy/Dockerfile", "r");
+  ASSERT_NE(f, nullptr);
+  std::vector<std::string> from;
+  char line[1024];
+  while (std::fgets(line, sizeof line, f))
+    if (std::string(line).rfind("FROM ", 0) == 0) from.push_back(line);
+  std::fclose(f);
+  ASSERT_EQ(from.size(), 2u);
+  EXPECT_EQ(from[0], "FROM debian:bookworm AS build\n");
+  EXPECT_EQ(from[1], "FROM debian:bookworm AS runtime\n");
+}
+
+}  // namespace
