@@ -4,3 +4,7 @@ foreach(part navigation localization dialog executive dds)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+if(TARGET cobot_robot_dds)
+  cobot_executable(cobot-robot SRCS main.cc DEPS cobot_robot_dds CLI11::CLI11)
+endif()

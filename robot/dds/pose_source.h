@@ -1,0 +1,36 @@
+// Where the robot thinks it is, behind one small interface so the process can take its pose
+// from wheel odometry (anchored at the start pose) or from the scan-matching Localizer with
+// one flag. Pure: odometry and scans come in with their stamps.
+#pragma once
+
+#include "common/geometry.h"
+#include "common/map.h"
+#include "common/time.h"
+#include "robot/localization/scan.h"
+
+#include <memory>
+#include <optional>
+#include <string_view>
+
+namespace cobot::robot {
+
+class PoseSource {
+ public:
+  virtual ~PoseSource() = default;
+  // The wheel odometry's pose in its own frame at `stamp`.
+  virtual void addOdometry(const Pose2& odom, TimeMs stamp) = 0;
+  virtual void addScan(const localization::ScanData& scan, TimeMs now) = 0;
+  virtual Pose2 pose() const = 0;        // map frame
+  virtual double confidence() const = 0; // 0..1
+  virtual bool lost() const = 0;
+};
+
+enum class PoseSourceKind { Odometry, Localization };
+std::optional<PoseSourceKind> parsePoseSourceKind(std::string_view text);  // "odometry", "localization"
+
+// Odometry: the first odometry pose is taken to be `start`; later ones move from there.
+std::unique_ptr<PoseSource> makeOdometryPose(const Pose2& start);
+// The Localizer on `map` (which must outlive it), started at `start`.
+std::unique_ptr<PoseSource> makeLocalizerPose(const Map& map, const Pose2& start, TimeMs now);
+
+}  // namespace cobot::robot

@@ -1,0 +1,395 @@
+#include "robot/dds/robot_node.h"
+
+#include "common/dds/convert.h"
+#include "common/dds/fleet_client.h"
+#include "common/dds/node.h"
+#include "common/dds/qos.h"
+#include "common/dds/topics.h"
+#include "common/log.h"
+#include "robot/dialog/parser.h"
+
+#include <algorithm>
+#include <cctype>
+#include <condition_variable>
+#include <deque>
+#include <limits>
+#include <mutex>
+
+namespace cobot::robot {
+
+namespace {
+
+struct Heard {
+  bool speak_button = false;
+  std::string speaker;
+  std::vector<dialog::Hypothesis> nbest;  // best first; empty when nothing was said
+};
+
+// The n-best list when the recognizer gave one, else the text alone.
+Heard heardFrom(const msg::DialogInput& in) {
+  Heard h{in.speak_button(), in.speaker_id(), {}};
+  for (const auto& alt : in.alternatives()) h.nbest.push_back({alt.text(), alt.confidence()});
+  if (h.nbest.empty() && !in.text().empty()) h.nbest.push_back({in.text(), 1.0});
+  return h;
+}
+
+nav::LaserScan toScan(const msg::LaserScan& in) {
+  return {in.angle_min(), in.angle_increment(), in.range_min(), in.range_max(), in.ranges()};
+}
+
+localization::ScanData toScanData(const msg::LaserScan& in) {
+  return {in.stamp_ms(), in.angle_min(), in.angle_increment(), in.ranges(), in.range_min(), in.range_max()};
+}
+
+// The dialog topics are keyed by robot; deploy/dds/profiles.xml's "request" profile bounds
+// max_samples with unbounded instances, which Fast DDS 2.9 rejects for keyed topics. Until the
+// profile is fixed, such an endpoint falls back to "stream" (reliable, newest 4 per robot).
+template <typename Make>
+auto withKeyedFallback(const char* topic, Make make) {
+  try {
+    return make(dds::qos::kRequest);
+  } catch (const dds::DdsError&) {
+    log::warn("{} (QoS profile '{}' refused for a keyed topic): using '{}'", topic, dds::qos::kRequest, dds::qos::kStream);
+    return make(dds::qos::kStream);
+  }
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string nearestPlace(const Map& map, const Vec2& p) {
+  const Place* best = nullptr;
+  for (const auto& place : map.places())
+    if (!best || (place.pose.position() - p).squaredNorm() < (best->pose.position() - p).squaredNorm()) best = &place;
+  return best ? best->id : "";
+}
+
+}  // namespace
+
+struct RobotNode::Impl final : dialog::SchedulingAgent {
+  Impl(dds::Node& node, dds::FleetClient& client, const TravelOracle& oracle, nav::GlobalPlanner& planner,
+       dialog::KnowledgeBase& kb, RobotConfig cfg, TimeMs now)
+      : config(std::move(cfg)),
+        map(oracle.map()),
+        client(client),
+        executive(config.id, oracle, config.executive),
+        navigator(planner, config.navigator),
+        pose(config.pose_source == PoseSourceKind::Localization ? makeLocalizerPose(map, config.start, now)
+                                                                : makeOdometryPose(config.start)),
+        handler(*this, map, config.handler),
+        manager(kb, handler, [this] { return exchangeContext(); }, config.dialog) {
+    using namespace dds;
+    context.robot = config.id;
+    context.here = nearestPlace(map, config.start.position());
+    const std::string filter = "robot_id = %0";
+    const std::vector<std::string> me = {"'" + config.id + "'"};
+    status_writer = node.writer<msg::RobotStatus>(topics::kRobotStatus, qos::kStatus);
+    event_writer = node.writer<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest);
+    command_writer = node.writer<msg::VelocityCommand>(topics::kVelocityCommand, qos::kStream);
+    say_writer = withKeyedFallback(topics::kDialogOutput, [&](const char* profile) {
+      return node.writer<msg::DialogOutput>(topics::kDialogOutput, profile);
+    });
+    // Ids are checked in code too: a filter is an optimization, not a guarantee of every vendor.
+    schedule_reader = node.reader<msg::RobotSchedule>(topics::kRobotSchedule, qos::kSchedule,
+        [this](const msg::RobotSchedule& w) {
+          if (w.robot_id().to_string() != config.id) return;
+          std::lock_guard lock(inbox_mutex);
+          schedules.push_back(dds::fromWire<RobotSchedule>(w));
+        }, filter, me);
+    odometry_reader = node.reader<msg::Odometry>(topics::kOdometry, qos::kStream,
+        [this](const msg::Odometry& w) {
+          if (w.robot_id().to_string() != config.id) return;
+          std::lock_guard lock(inbox_mutex);
+          odometry.push_back({dds::fromWire<Pose2>(w.pose()), w.stamp_ms()});
+        }, filter, me);
+    scan_reader = node.reader<msg::LaserScan>(topics::kLaserScan, qos::kStream,
+        [this](const msg::LaserScan& w) {
+          if (w.robot_id().to_string() != config.id) return;
+          std::lock_guard lock(inbox_mutex);
+          scans.push_back(w);
+        }, filter, me);
+    dialog_reader = withKeyedFallback(topics::kDialogInput, [&](const char* profile) {
+      return node.reader<msg::DialogInput>(topics::kDialogInput, profile,
+          [this](const msg::DialogInput& w) {
+            if (w.robot_id().to_string() != config.id) return;
+            std::lock_guard lock(inbox_mutex);
+            heard.push_back(heardFrom(w));
+          }, filter, me);
+    });
+  }
+
+  // ---- control thread ----
+
+  void step(TimeMs now) {
+    std::vector<RobotSchedule> new_schedules;
+    std::vector<std::pair<Pose2, TimeMs>> odom;
+    std::vector<msg::LaserScan> new_scans;
+    {
+      std::lock_guard lock(inbox_mutex);
+      new_schedules.swap(schedules);
+      odom.swap(odometry);
+      new_scans.swap(scans);
+    }
+    for (const auto& s : new_schedules) {
+      log::info("{}: schedule revision {} ({} tasks)", config.id, s.revision, s.tasks.size());
+      executive.setSchedule(s, now);
+    }
+    for (const auto& [p, stamp] : odom) pose->addOdometry(p, stamp);
+    for (const auto& s : new_scans) {
+      pose->addScan(toScanData(s), now);
+      last_scan = toScan(s);
+      last_scan_stamp = s.stamp_ms();
+      have_scan = true;
+    }
+
+    int responses = 0;
+    bool complete = false;
+    bool dialog_active = false;
+    {
+      std::lock_guard lock(exchange_mutex);
+      dialog_active = in_dialog;
+      std::swap(responses, respond_requests);
+      complete = complete_requested && !complete_result;
+    }
+    executive.setInDialog(dialog_active, now);
+    for (int i = 0; i < responses; ++i) executive.respond(now);
+    if (complete) {
+      const bool done = executive.completeCarriedDelivery(now);
+      {
+        std::lock_guard lock(exchange_mutex);
+        complete_result = done;
+      }
+      exchange_changed.notify_all();
+    }
+
+    const Pose2 here = pose->pose();
+    const exec::Directive directive = executive.tick(now, here, feedback);
+    const exec::NavigatorStep nav = navigator.update(directive, here, now, have_scan ? &last_scan : nullptr,
+                                                     last_scan_stamp);
+    if (nav.feedback.state == exec::NavFeedback::State::Failed && feedback.state != nav.feedback.state)
+      log::warn("{}: navigation to {} failed: {}", config.id, directive.place, nav.feedback.reason);
+    feedback = nav.feedback;
+    blocked = nav.blocked;
+    sendCommand(nav.command, now);
+
+    for (const auto& e : executive.takeEvents()) {
+      if (e.kind != TaskEventKind::ActionProgress)
+        log::info("{}: task {} {} {}", config.id, e.task_id, toString(e.kind), e.detail);
+      if (!event_writer->write(dds::toWire<msg::TaskEvent>(e))) log::error("{}: could not send a task event", config.id);
+    }
+    for (const auto& text : executive.takeUtterances()) say(text, "executing", false, now);
+
+    const exec::ExecutionStatus s = executive.status(now, here);
+    publishStatus(s, here, now);
+    std::lock_guard lock(exchange_mutex);
+    context.current = s.task;
+    context.carrying = !s.carried.empty();
+    context.here = nearestPlace(map, here.position());
+    asking = s.asking;
+  }
+
+  void sendCommand(const nav::Twist& v, TimeMs now, bool force = false) {
+    if (!force && v == last_command && now - last_command_sent < config.command_period) return;
+    msg::VelocityCommand w;
+    w.robot_id() = config.id;
+    w.stamp_ms(now);
+    w.vx(v.vx);
+    w.vy(v.vy);
+    w.omega(v.omega);
+    command_writer->write(w);
+    last_command = v;
+    last_command_sent = now;
+  }
+
+  RobotMode mode(const exec::ExecutionStatus& s) const {
+    if (executive.inDialog()) return RobotMode::InDialog;
+    if (pose->lost()) return RobotMode::Lost;
+    if (blocked) return RobotMode::Blocked;
+    return s.task ? RobotMode::Executing : RobotMode::Idle;
+  }
+
+  void publishStatus(const exec::ExecutionStatus& s, const Pose2& here, TimeMs now) {
+    RobotStatus status;
+    status.robot = config.id;
+    status.stamp = now;
+    status.pose = here;
+    status.pose_confidence = pose->confidence();
+    status.mode = mode(s);
+    status.current_task = s.task ? s.task->id : 0;
+    if (s.task) status.current_task_type = s.task->type;
+    status.current_action = s.action;
+    status.destination = s.destination;
+    status.eta = s.eta;
+    status.objects_carried = s.carried;
+    status.schedule_revision = s.schedule_revision;
+    const bool changed = status.mode != last_status.mode || status.current_task != last_status.current_task ||
+                         status.current_action != last_status.current_action ||
+                         status.objects_carried != last_status.objects_carried ||
+                         status.schedule_revision != last_status.schedule_revision;
+    if (!changed && now - last_status.stamp < config.status_period) return;
+    status_writer->write(dds::toWire<msg::RobotStatus>(status));
+    last_status = status;
+  }
+
+  void say(const std::string& text, const std::string& state, bool end, TimeMs now) {
+    msg::DialogOutput w;
+    w.robot_id() = config.id;
+    w.stamp_ms(now);
+    w.text(text);
+    w.dialog_state(state);
+    w.end_of_dialog(end);
+    say_writer->write(w);
+  }
+
+  // ---- dialog thread ----
+
+  void dialogStep(TimeMs now) {
+    std::deque<Heard> inputs;
+    {
+      std::lock_guard lock(inbox_mutex);
+      inputs.swap(heard);
+    }
+    for (const Heard& h : inputs) {
+      if (!h.speak_button && !h.nbest.empty() && !manager.active() && answersAsk(h)) {
+        {
+          std::lock_guard lock(exchange_mutex);
+          ++respond_requests;
+        }
+        say("Thank you.", "executing", false, now);
+        continue;
+      }
+      if (h.speak_button) publish(manager.start(now), now);
+      if (h.nbest.size() == 1) publish(manager.hear(h.nbest.front().text, now), now);
+      if (h.nbest.size() > 1) publish(manager.hear(h.nbest, now), now);
+    }
+    publish(manager.tick(now), now);
+    const bool active = manager.active();
+    std::lock_guard lock(exchange_mutex);
+    if (active != in_dialog) log::info("{}: {} dialog", config.id, active ? "in" : "out of");
+    in_dialog = active;
+  }
+
+  // Outside a dialog, "yes", "done, thanks" or "I got it" answers the ask the robot is making.
+  bool answersAsk(const Heard& h) {
+    {
+      std::lock_guard lock(exchange_mutex);
+      if (!asking) return false;
+    }
+    const auto intent = dialog::parseBest(h.nbest).intent;
+    return intent == dialog::Intent::Yes || intent == dialog::Intent::Thanks || intent == dialog::Intent::ThanksGotIt;
+  }
+
+  void publish(const dialog::DialogStep& step, TimeMs now) {
+    const std::string state(dialog::toString(step.state));
+    for (std::size_t i = 0; i < step.say.size(); ++i) say(step.say[i], state, step.ended && i + 1 == step.say.size(), now);
+    if (step.ended && step.say.empty()) say("", state, true, now);
+  }
+
+  dialog::RobotContext exchangeContext() {
+    std::lock_guard lock(exchange_mutex);
+    return context;
+  }
+
+  // ---- the scheduling agent (dialog thread) ----
+
+  dialog::BookResult book(const Task& task, dialog::BookingMode mode, const std::string& robot) override {
+    BookingRequest request;
+    request.mode = mode == dialog::BookingMode::Now ? BookingMode::Now : BookingMode::AfterCurrent;
+    request.robot = robot;
+    request.task = task;
+    const auto reply = client.book(request, config.server_timeout);
+    if (!reply) return {false, "no reply from the server", 0};
+    if (reply->status != ReplyStatus::Success) return {false, reply->reason, 0};
+    log::info("{}: booked task {} ({}) for {}", config.id, reply->task_id, toString(request.mode), task.owner_name);
+    return {true, "", reply->task_id};
+  }
+
+  dialog::CancelResult cancelCurrent(const std::string& robot, const std::string& requester) override {
+    CancelRequest request;
+    request.robot = robot;
+    request.requester = requester;
+    const auto reply = client.cancel(request, config.server_timeout);
+    if (!reply) return {dialog::CancelStatus::Failed, "no reply from the server"};
+    switch (reply->status) {
+      case ReplyStatus::Success: return {dialog::CancelStatus::Cancelled, ""};
+      case ReplyStatus::Unauthorized: return {dialog::CancelStatus::Unauthorized, reply->reason};
+      case ReplyStatus::NotFound: return {dialog::CancelStatus::NoTask, reply->reason};
+      default: return {dialog::CancelStatus::Failed, reply->reason};
+    }
+  }
+
+  dialog::CompleteResult completeCarriedDelivery(const std::string&, const std::string& requester) override {
+    std::unique_lock lock(exchange_mutex);
+    if (!context.current || !context.carrying) return {dialog::CompleteStatus::NothingCarried, ""};
+    if (lower(requester) != lower(context.current->owner_name))
+      return {dialog::CompleteStatus::NotOwner, "the delivery is for " + context.current->owner_name};
+    complete_requested = true;
+    complete_result.reset();
+    const bool answered = exchange_changed.wait_for(lock, config.server_timeout, [&] { return complete_result.has_value(); });
+    const bool done = answered && *complete_result;
+    complete_requested = false;
+    complete_result.reset();
+    if (!done) return {dialog::CompleteStatus::Failed, answered ? "nothing carried any more" : "the robot did not answer"};
+    return {dialog::CompleteStatus::Completed, ""};
+  }
+
+  RobotConfig config;
+  const Map& map;
+  dds::FleetClient& client;
+  exec::Executive executive;
+  exec::Navigator navigator;
+  std::unique_ptr<PoseSource> pose;
+  dialog::RequestHandler handler;
+  dialog::DialogManager manager;
+
+  std::unique_ptr<dds::Writer<msg::RobotStatus>> status_writer;
+  std::unique_ptr<dds::Writer<msg::TaskEvent>> event_writer;
+  std::unique_ptr<dds::Writer<msg::VelocityCommand>> command_writer;
+  std::unique_ptr<dds::Writer<msg::DialogOutput>> say_writer;
+  std::unique_ptr<dds::Reader<msg::RobotSchedule>> schedule_reader;
+  std::unique_ptr<dds::Reader<msg::Odometry>> odometry_reader;
+  std::unique_ptr<dds::Reader<msg::LaserScan>> scan_reader;
+  std::unique_ptr<dds::Reader<msg::DialogInput>> dialog_reader;
+
+  // Middleware threads -> control and dialog.
+  std::mutex inbox_mutex;
+  std::vector<RobotSchedule> schedules;
+  std::vector<std::pair<Pose2, TimeMs>> odometry;
+  std::vector<msg::LaserScan> scans;
+  std::deque<Heard> heard;
+
+  // Control <-> dialog.
+  std::mutex exchange_mutex;
+  std::condition_variable exchange_changed;
+  dialog::RobotContext context;
+  bool asking = false;
+  bool in_dialog = false;
+  int respond_requests = 0;
+  bool complete_requested = false;
+  std::optional<bool> complete_result;
+
+  // Control state.
+  nav::LaserScan last_scan;
+  TimeMs last_scan_stamp = 0;
+  bool have_scan = false;
+  exec::NavFeedback feedback;
+  bool blocked = false;
+  nav::Twist last_command;
+  TimeMs last_command_sent = std::numeric_limits<TimeMs>::min() / 2;
+  RobotStatus last_status{.stamp = std::numeric_limits<TimeMs>::min() / 2};
+};
+
+RobotNode::RobotNode(dds::Node& node, dds::FleetClient& client, const TravelOracle& oracle, nav::GlobalPlanner& planner,
+                     dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now)
+    : impl_(std::make_unique<Impl>(node, client, oracle, planner, kb, std::move(config), now)) {}
+
+RobotNode::~RobotNode() = default;
+
+const std::string& RobotNode::id() const { return impl_->config.id; }
+void RobotNode::step(TimeMs now) { impl_->step(now); }
+void RobotNode::dialogStep(TimeMs now) { impl_->dialogStep(now); }
+void RobotNode::halt(TimeMs now) { impl_->sendCommand({}, now, true); }
+
+}  // namespace cobot::robot

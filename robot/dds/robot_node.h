@@ -1,0 +1,69 @@
+// One robot on DDS. In: its schedule, odometry, laser scans and dialog input (content-filtered
+// on its id). Out: status (5 Hz and on every change), task events, velocity commands and the
+// robot's words. In between: the executive (tasks -> actions), the navigator (OMPL plan, path
+// follower, obstacle stop), the pose source, and the dialog manager whose scheduling agent is
+// the fleet server (the paper's TrySchedule / AbortTask over FleetClient).
+//
+// The process's control loop calls step() on the fleet clock; its dialog thread calls
+// dialogStep(), which may block on the server. The two meet only through a small locked
+// exchange: the dialog reads the robot's task status and tells it when it is in dialog, when a
+// person answered an ask, and when a carried delivery was handed over on the spot.
+#pragma once
+
+#include "common/geometry.h"
+#include "common/time.h"
+#include "common/travel_oracle.h"
+#include "robot/dds/pose_source.h"
+#include "robot/dialog/dialog_manager.h"
+#include "robot/dialog/knowledge_base.h"
+#include "robot/dialog/request_handler.h"
+#include "robot/executive/executive.h"
+#include "robot/executive/navigator.h"
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+namespace cobot::dds {
+class Node;
+class FleetClient;
+}  // namespace cobot::dds
+
+namespace cobot::robot {
+
+struct RobotConfig {
+  std::string id;
+  Pose2 start;
+  PoseSourceKind pose_source = PoseSourceKind::Odometry;
+  exec::ExecutiveOptions executive;
+  exec::NavigatorOptions navigator;
+  dialog::DialogOptions dialog;
+  dialog::HandlerOptions handler;
+  TimeMs status_period = 200;   // ms of fleet time between status samples (and on every change)
+  TimeMs command_period = 200;  // an unchanged velocity command is repeated this often
+  std::chrono::milliseconds server_timeout{3000};  // wall time a booking or cancel may take
+};
+
+class RobotNode {
+ public:
+  // Everything passed by reference must outlive the node; `planner` and `kb` may be shared by
+  // the robots of one process (the control loop and the dialog thread each call them from one
+  // thread only).
+  RobotNode(dds::Node& node, dds::FleetClient& client, const TravelOracle& oracle, nav::GlobalPlanner& planner,
+            dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now);
+  ~RobotNode();
+
+  const std::string& id() const;
+  // One control step at fleet time `now`: inputs in, executive and navigator, outputs out.
+  void step(TimeMs now);
+  // The dialog at fleet time `now`: utterances heard, timeouts, the robot's replies.
+  void dialogStep(TimeMs now);
+  // Stops the base (on shutdown).
+  void halt(TimeMs now);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cobot::robot

@@ -1,0 +1,204 @@
+// cobot-robot: one robot (or several, `--id a,b,c`) of the fleet. Flags -> options -> map,
+// travel oracle, planner, knowledge base -> DDS node, fleet client, clock -> one RobotNode per
+// robot -> a control loop on the fleet clock and a dialog thread -> run until SIGINT/SIGTERM.
+#include "common/dds/clock_follower.h"
+#include "common/dds/convert.h"
+#include "common/dds/fleet_client.h"
+#include "common/dds/node.h"
+#include "common/dds/options.h"
+#include "common/log.h"
+#include "common/map.h"
+#include "common/travel_oracle.h"
+#include "robot/dds/robot_node.h"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void onSignal(int) { g_stop = true; }
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, sep);)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+std::optional<cobot::Pose2> parsePose(const std::string& text) {
+  const auto parts = split(text, ',');
+  if (parts.size() != 3) return std::nullopt;
+  try {
+    return cobot::Pose2{std::stod(parts[0]), std::stod(parts[1]), std::stod(parts[2])};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// One start pose per robot: from --pose (x,y,theta;...) or the places of --start (a,b,...);
+// a single one is shared by all. A string says what is wrong.
+std::variant<std::vector<cobot::Pose2>, std::string> startPoses(const cobot::Map& map, std::size_t robots,
+                                                               const std::string& start, const std::string& pose) {
+  std::vector<cobot::Pose2> poses;
+  if (!start.empty() && !pose.empty()) return std::string("give --start or --pose, not both");
+  if (start.empty() && pose.empty()) return std::string("give the robot's start: --start PLACE or --pose x,y,theta");
+  for (const auto& s : split(pose, ';')) {
+    auto p = parsePose(s);
+    if (!p) return "--pose wants x,y,theta (radians), got '" + s + "'";
+    poses.push_back(*p);
+  }
+  for (const auto& s : split(start, ',')) {
+    const cobot::Place* place = map.findPlace(s);
+    if (!place) return "unknown start place '" + s + "' on map '" + map.name() + "'";
+    poses.push_back(place->pose);
+  }
+  if (poses.size() == 1) poses.resize(robots, poses.front());
+  if (poses.size() != robots)
+    return "got " + std::to_string(poses.size()) + " start poses for " + std::to_string(robots) + " robots";
+  return poses;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cobot-robot: a CoBot that carries out its schedule from cobot-server as actions, navigates the "
+               "building, stops for people, and can be interrupted by dialog."};
+  cobot::dds::DdsOptions dds;
+  cobot::dds::addDdsOptions(app, dds);
+  std::string ids, map_file, start, pose, data_dir, pose_source = "odometry", on_ask_timeout = "continue",
+                                                     log_level = "info";
+  bool sim_clock = false;
+  double ask_timeout_s = 20.0;
+  unsigned seed = 1;
+  app.add_option("--id", ids, "the robot's id; a comma-separated list hosts several robots in this process")
+      ->required();
+  app.add_option("--map", map_file, "building map (default: the shipped office floor)");
+  app.add_option("--start", start, "start place (id, name or alias); a comma-separated list, one per robot");
+  app.add_option("--pose", pose, "start pose x,y,theta (m, m, rad); ';'-separated, one per robot");
+  app.add_option("--pose-source", pose_source, "odometry | localization (scan matching on the map)")
+      ->check(CLI::IsMember({"odometry", "localization"}))
+      ->capture_default_str();
+  app.add_flag("--sim-clock", sim_clock, "follow the simulator's clock topic instead of wall time");
+  app.add_option("--data-dir", data_dir, "folder for the dialog's knowledge base and logs (default: in memory, no log file)");
+  app.add_option("--ask-timeout", ask_timeout_s, "seconds of fleet time an unanswered ask waits")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--on-ask-timeout", on_ask_timeout, "continue | fail: what an unanswered ask does")
+      ->check(CLI::IsMember({"continue", "fail"}))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "seed of the planner's random roadmap")->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  const auto robot_ids = split(ids, ',');
+  if (robot_ids.empty()) {
+    std::cerr << "cobot-robot: --id names no robot\n";
+    return 2;
+  }
+  for (const auto& id : robot_ids)
+    if (id.size() > cobot::dds::kMaxKeyLength) {
+      std::cerr << "cobot-robot: robot id '" << id << "' is longer than " << cobot::dds::kMaxKeyLength << " characters\n";
+      return 2;
+    }
+
+  try {
+    std::optional<std::filesystem::path> log_file;
+    if (!data_dir.empty()) {
+      std::filesystem::create_directories(data_dir);
+      log_file = std::filesystem::path(data_dir) / "logs" / ("cobot-robot-" + robot_ids.front() + ".log");
+    }
+    cobot::log::init("cobot-robot " + ids, log_level, log_file);
+
+    auto loaded = cobot::loadMap(map_file.empty() ? cobot::defaultMapPath() : std::filesystem::path(map_file));
+    if (auto* error = std::get_if<cobot::MapError>(&loaded)) {
+      std::cerr << "cobot-robot: " << error->message() << "\n";
+      return 2;
+    }
+    const auto& map = std::get<cobot::Map>(loaded);
+    auto starts = startPoses(map, robot_ids.size(), start, pose);
+    if (auto* error = std::get_if<std::string>(&starts)) {
+      std::cerr << "cobot-robot: " << *error << "\n";
+      return 2;
+    }
+
+    const cobot::TravelOracle oracle(map);
+    cobot::nav::seedPlanners(seed);
+    cobot::nav::GlobalPlanner planner(map);
+    std::optional<cobot::dialog::KnowledgeBase> kb;
+    if (data_dir.empty()) {
+      kb.emplace(map);
+    } else {
+      const auto file = std::filesystem::path(data_dir) / ("knowledge-" + robot_ids.front() + ".sqlite");
+      auto opened = cobot::dialog::KnowledgeBase::open(file, map);
+      if (auto* error = std::get_if<std::string>(&opened)) {
+        std::cerr << "cobot-robot: " << *error << "\n";
+        return 1;
+      }
+      kb.emplace(std::move(std::get<cobot::dialog::KnowledgeBase>(opened)));
+    }
+
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    cobot::dds::Node node(dds, "cobot-robot-" + robot_ids.front());
+    cobot::SystemClock wall;
+    cobot::SimClock sim;
+    std::unique_ptr<cobot::dds::ClockFollower> follower;
+    const cobot::Clock* clock = &wall;
+    if (sim_clock) {
+      follower = std::make_unique<cobot::dds::ClockFollower>(node, sim);
+      cobot::log::info("waiting for the simulator's clock on domain {}", dds.domain);
+      while (!g_stop && !follower->waitForClock(std::chrono::seconds(1))) {
+      }
+      clock = &sim;
+    }
+    cobot::dds::FleetClient client(node, "cobot-robot-" + robot_ids.front());
+
+    const auto& poses = std::get<std::vector<cobot::Pose2>>(starts);
+    std::vector<std::unique_ptr<cobot::robot::RobotNode>> robots;
+    for (std::size_t i = 0; i < robot_ids.size(); ++i) {
+      cobot::robot::RobotConfig config;
+      config.id = robot_ids[i];
+      config.start = poses[i];
+      config.pose_source = *cobot::robot::parsePoseSourceKind(pose_source);
+      config.executive.ask_timeout = static_cast<cobot::TimeMs>(ask_timeout_s * cobot::kSecondMs);
+      config.executive.on_ask_timeout =
+          on_ask_timeout == "fail" ? cobot::exec::AskTimeout::Fail : cobot::exec::AskTimeout::Continue;
+      robots.push_back(std::make_unique<cobot::robot::RobotNode>(node, client, oracle, planner, *kb, config, clock->now()));
+    }
+    cobot::log::info("cobot-robot {} ready on domain {} (profile {}), map '{}', pose from {}, {} clock", ids,
+                     dds.domain, dds.profile, map.name(), pose_source, sim_clock ? "sim" : "wall");
+
+    // The dialog may wait on the server; it has its own thread so the robots keep moving.
+    std::thread dialogs([&] {
+      while (!g_stop) {
+        const cobot::TimeMs now = clock->now();
+        for (auto& r : robots) r->dialogStep(now);
+        clock->waitUntil(now + 100, std::chrono::milliseconds(100));
+      }
+    });
+    // The control loop ticks every 50 ms of fleet time, woken by the clock.
+    constexpr cobot::TimeMs kTick = 50;
+    cobot::TimeMs next = clock->now();
+    while (!g_stop) {
+      if (!clock->waitUntil(next, std::chrono::milliseconds(100))) continue;
+      const cobot::TimeMs now = clock->now();
+      for (auto& r : robots) r->step(now);
+      next = now + kTick;
+    }
+    dialogs.join();
+    for (auto& r : robots) r->halt(clock->now());
+    cobot::log::info("cobot-robot {} stopped", ids);
+  } catch (const std::exception& e) {
+    std::cerr << "cobot-robot: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
