@@ -19,9 +19,10 @@ struct Insertion {
   double delta = kInfeasibleCost;
 };
 
-// The cheapest place of `task`, or with `with_partner` of its whole pickup-and-delivery pair.
+// The cheapest place of `task`, or with `with_partner` of its whole pickup-and-delivery pair,
+// on a robot not marked in `closed` (if given).
 Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const std::vector<double>& costs,
-                        std::size_t task, bool with_partner = false) {
+                        std::size_t task, bool with_partner = false, const std::vector<bool>* closed = nullptr) {
   Insertion best;
   std::size_t pickup = task;
   std::optional<std::size_t> delivery;
@@ -32,7 +33,7 @@ Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const st
   }
   const bool first = ev.problem().tasks[pickup].first;
   for (std::size_t r = 0; r < routes.size(); ++r) {
-    if (!ev.allowed(pickup, r)) continue;
+    if (!ev.allowed(pickup, r) || (closed && (*closed)[r])) continue;
     const Route& route = routes[r];
     const std::size_t last = first ? 0 : route.size();
     for (std::size_t pos = 0; pos <= last; ++pos) {
@@ -82,7 +83,7 @@ class Search {
  public:
   Search(const RouteEvaluator& ev, const SolveOptions& options, const Deadline& deadline)
       : ev_(ev), options_(options), deadline_(deadline), rng_(options.seed), began_(SteadyClock::now()),
-        pending_(ev.taskCount(), false) {}
+        pending_(ev.taskCount(), false), closed_(ev.robotCount(), false) {}
 
   State construct(const Routes* start) {
     State s;
@@ -131,7 +132,7 @@ class Search {
       const bool with_partner = partner && pending_[*partner];
       pending_[task] = false;
       if (with_partner) pending_[*partner] = false;
-      const Insertion at = bestInsertion(ev_, s.routes, s.costs, task, with_partner);
+      const Insertion at = bestInsertion(ev_, s.routes, s.costs, task, with_partner, &closed_);
       if (at.delta == kInfeasibleCost) {
         s.unassigned.push_back(task);
         if (with_partner) s.unassigned.push_back(*partner);
@@ -140,6 +141,35 @@ class Search {
       apply(at, s.routes, s.costs);
     }
     total(s);
+  }
+
+  // When vehicles cost: empties one route at a time (the shorter of two), its robot and the
+  // unused ones closed, and lets ruin-and-recreate spread its tasks over the others; keeps
+  // each success (polished by another search), gives up after as many failures in a row as
+  // routes are in use, or at the deadline.
+  State eliminateRoutes(State best) {
+    if (ev_.problem().objective.vehicle <= 0.0 || !best.unassigned.empty()) return best;
+    std::size_t failures = 0;
+    while (!deadline_.expired() && failures < usedRoutes(best) && usedRoutes(best) > 1) {
+      State attempt = best;
+      const Route* a = randomRoute(attempt);
+      const Route* b = randomRoute(attempt);
+      const auto victim = static_cast<std::size_t>((a->size() <= b->size() ? a : b) - attempt.routes.data());
+      for (std::size_t r = 0; r < attempt.routes.size(); ++r) closed_[r] = r == victim || attempt.routes[r].empty();
+      attempt.unassigned = std::move(attempt.routes[victim]);
+      attempt.routes[victim].clear();
+      attempt.costs[victim] = 0.0;
+      total(attempt);
+      State found = lns(std::move(attempt));
+      closed_.assign(closed_.size(), false);
+      if (found.unassigned.empty()) {
+        best = lns(std::move(found));
+        failures = 0;
+      } else {
+        ++failures;
+      }
+    }
+    return best;
   }
 
   // Moves one task (or pickup-and-delivery pair) to its best place anywhere, swaps two
@@ -188,10 +218,11 @@ class Search {
  private:
   void total(State& s) const { s.cost = std::accumulate(s.costs.begin(), s.costs.end(), 0.0); }
 
-  double vehicleCost(const State& s) const {
-    const auto used = std::count_if(s.routes.begin(), s.routes.end(), [](const Route& r) { return !r.empty(); });
-    return ev_.problem().objective.vehicle * static_cast<double>(used);
+  static std::size_t usedRoutes(const State& s) {
+    return static_cast<std::size_t>(std::count_if(s.routes.begin(), s.routes.end(), [](const Route& r) { return !r.empty(); }));
   }
+
+  double vehicleCost(const State& s) const { return ev_.problem().objective.vehicle * static_cast<double>(usedRoutes(s)); }
 
   // How far the run is, in [0, 1]: by the iteration cap or by the time budget.
   double progress(std::size_t it, std::size_t cap) const {
@@ -221,7 +252,7 @@ class Search {
         const double saved = s.costs[r] - removed_cost;
         const double old_cost = s.costs[r];
         s.costs[r] = removed_cost;
-        const Insertion at = bestInsertion(ev_, s.routes, s.costs, task, partner.has_value());
+        const Insertion at = bestInsertion(ev_, s.routes, s.costs, task, partner.has_value(), &closed_);
         if (at.delta < saved - kEpsilon * std::max(1.0, std::abs(old_cost))) {
           apply(at, s.routes, s.costs);
           any = true;
@@ -263,7 +294,7 @@ class Search {
     bool any = false;
     for (std::size_t r1 = 0; r1 < s.routes.size(); ++r1) {
       for (std::size_t r2 = r1 + 1; r2 < s.routes.size(); ++r2) {
-        if (s.routes[r1].empty() && s.routes[r2].empty()) continue;
+        if ((s.routes[r1].empty() && s.routes[r2].empty()) || closed_[r1] || closed_[r2]) continue;
         const double c1 = ev_.cost(r1, s.routes[r2]);
         const double c2 = ev_.cost(r2, s.routes[r1]);
         const double before = s.costs[r1] + s.costs[r2];
@@ -400,6 +431,7 @@ class Search {
   std::mt19937_64 rng_;
   SteadyClock::time_point began_;
   std::vector<bool> pending_;  // insertAll's scratch: tasks still to insert
+  std::vector<bool> closed_;   // robots no task may be inserted on (route elimination)
 };
 
 }  // namespace
@@ -423,6 +455,7 @@ HeuristicResult runHeuristic(const RouteEvaluator& evaluator, const SolveOptions
   State s = search.construct(start);
   search.localSearch(s);
   s = search.lns(std::move(s));
+  s = search.eliminateRoutes(std::move(s));
   std::sort(s.unassigned.begin(), s.unassigned.end());
   return {std::move(s.routes), std::move(s.unassigned), s.cost};
 }
