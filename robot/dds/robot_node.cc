@@ -234,6 +234,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   }
 
   void say(const std::string& text, const std::string& state, bool end, TimeMs now) {
+    if (!text.empty()) log::info("{} says: {}", config.id, text);
     msg::DialogOutput w;
     w.robot_id() = config.id;
     w.stamp_ms(now);

@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -165,68 +166,163 @@ class FakeBase {
   std::thread thread_;
 };
 
-TEST(RobotOverDds, ABookedGoToLocationIsCarriedOutAndCompletedInTheServer) {
-  const fs::path dir = fs::temp_directory_path() / ("cobot-robot-dds-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string d = std::to_string(domain());
+// Server, robot and fake base on this test's domain, the robot starting at the elevator.
+class RobotOverDds : public ::testing::Test {
+ protected:
+  RobotOverDds()
+      : dir_(fs::temp_directory_path() / ("cobot-robot-dds-" + std::to_string(getpid()))),
+        map_(loadDefaultMap()),
+        node_(ddsOptions(), "robot-dds-test"),
+        base_(node_, "cobot1", map_.findPlace("elevator")->pose) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const std::string d = std::to_string(domain());
+    server_.emplace(binDir() + "/cobot-server",
+                    std::vector<std::string>{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator",
+                                             "--sim-clock", "--domain", d},
+                    dir_ / "server.log");
+    robot_.emplace(binDir() + "/cobot-robot",
+                   std::vector<std::string>{"--id", "cobot1", "--start", "elevator", "--pose-source", "odometry",
+                                            "--sim-clock", "--data-dir", (dir_ / "robot").string(), "--domain", d},
+                   dir_ / "robot.log");
+    client_.emplace(node_, "robot-dds-test");
+  }
+  ~RobotOverDds() override {
+    if (std::getenv("COBOT_TEST_VERBOSE")) std::cout << robot_->output() << server_->output();
+    robot_.reset();
+    server_.reset();
+    fs::remove_all(dir_);
+  }
 
-  auto loaded = loadMap(defaultMapPath());
-  ASSERT_TRUE(std::holds_alternative<Map>(loaded));
-  const Map& map = std::get<Map>(loaded);
-  const Pose2 start = map.findPlace("elevator")->pose;
-  const Pose2 goal = map.findPlace("7415")->pose;
+  static Map loadDefaultMap() { return std::get<Map>(loadMap(defaultMapPath())); }
+  static dds::DdsOptions ddsOptions() {
+    dds::DdsOptions options;
+    options.domain = domain();
+    return options;
+  }
+  std::string logs() const { return "robot:\n" + robot_->output() + "\nserver:\n" + server_->output(); }
 
-  dds::DdsOptions options;
-  options.domain = domain();
-  dds::Node node(options, "robot-dds-test");
-  FakeBase base(node, "cobot1", start);
+  std::optional<BookingReply> bookGoTo(const std::string& destination, const std::string& owner) {
+    BookingRequest request;
+    request.task.type = TaskType::GoToLocation;
+    request.task.destination = destination;
+    request.task.owner_name = owner;
+    request.task.window_start = base_.now();
+    request.task.window_end = base_.now() + kHourMs;
+    return client_->book(request, 5s);
+  }
 
-  Process server(binDir() + "/cobot-server",
-                 {"--data-dir", (dir / "server").string(), "--robot", "cobot1@elevator", "--sim-clock", "--domain", d},
-                 dir / "server.log");
-  Process robot(binDir() + "/cobot-robot",
-                {"--id", "cobot1", "--start", "elevator", "--pose-source", "odometry", "--sim-clock", "--data-dir",
-                 (dir / "robot").string(), "--domain", d},
-                dir / "robot.log");
+  // Waits (on sim time, bounded by a wall timeout) until `done` holds.
+  bool waitFor(const std::function<bool()>& done, TimeMs sim_limit = 5 * kMinuteMs) {
+    const auto wall_deadline = std::chrono::steady_clock::now() + 40s;
+    const TimeMs sim_deadline = base_.now() + sim_limit;
+    while (base_.now() < sim_deadline && std::chrono::steady_clock::now() < wall_deadline) {
+      if (done()) return true;
+      std::this_thread::sleep_for(50ms);
+    }
+    return done();
+  }
 
-  dds::FleetClient client(node, "robot-dds-test");
-  ASSERT_TRUE(client.waitForServer(20s)) << server.output();
+  std::optional<Task> serverTask(TaskId id) {
+    QueryRequest q;
+    q.kind = QueryKind::Tasks;
+    if (auto r = client_->query(q, 2s))
+      for (const auto& t : r->tasks)
+        if (t.id == id) return t;
+    return std::nullopt;
+  }
+  bool ended(TaskId id) {
+    auto t = serverTask(id);
+    return t && isTerminal(t->status);
+  }
 
-  // The robot is in the fleet once the server has heard its status; then book.
-  Task task;
-  task.type = TaskType::GoToLocation;
-  task.destination = "7415";
-  task.owner_name = "Ann";
-  task.window_start = base.now();
-  task.window_end = base.now() + kHourMs;
-  BookingRequest request;
-  request.task = task;
-  const auto reply = client.book(request, 5s);
-  ASSERT_TRUE(reply) << server.output();
+  fs::path dir_;
+  Map map_;
+  dds::Node node_;
+  FakeBase base_;
+  std::optional<Process> server_;
+  std::optional<Process> robot_;
+  std::optional<dds::FleetClient> client_;
+};
+
+TEST_F(RobotOverDds, ABookedGoToLocationIsCarriedOutAndCompletedInTheServer) {
+  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  const auto reply = bookGoTo("7415", "Ann");
+  ASSERT_TRUE(reply) << logs();
   ASSERT_EQ(reply->status, ReplyStatus::Success) << reply->reason;
   EXPECT_EQ(reply->robot, "cobot1");
 
-  // Wait on sim time (the task takes well under 2 sim minutes), bounded by a wall timeout.
-  std::optional<Task> done;
-  const auto wall_deadline = std::chrono::steady_clock::now() + 40s;
-  const TimeMs sim_deadline = base.now() + 5 * kMinuteMs;
-  while (!done && base.now() < sim_deadline && std::chrono::steady_clock::now() < wall_deadline) {
-    QueryRequest q;
-    q.kind = QueryKind::Tasks;
-    if (auto r = client.query(q, 2s))
-      for (const auto& t : r->tasks)
-        if (t.id == reply->task_id && isTerminal(t.status)) done = t;
-    std::this_thread::sleep_for(100ms);
-  }
-  ASSERT_TRUE(done) << "robot:\n" << robot.output() << "\nserver:\n" << server.output();
-  EXPECT_EQ(done->status, TaskStatus::Completed) << robot.output();
-  EXPECT_GT(base.commandsSeen(), 0);
-  EXPECT_LT((base.pose().position() - goal.position()).norm(), 0.2) << robot.output();
-  EXPECT_TRUE(robot.running());
-  EXPECT_TRUE(server.running());
-  if (std::getenv("COBOT_TEST_VERBOSE")) std::cout << robot.output() << server.output();
-  fs::remove_all(dir);
+  ASSERT_TRUE(waitFor([&] { return ended(reply->task_id); })) << logs();
+  EXPECT_EQ(serverTask(reply->task_id)->status, TaskStatus::Completed) << logs();
+  EXPECT_GT(base_.commandsSeen(), 0);
+  EXPECT_LT((base_.pose().position() - map_.findPlace("7415")->pose.position()).norm(), 0.2) << logs();
+  EXPECT_TRUE(robot_->running());
+  EXPECT_TRUE(server_->running());
+}
+
+// The paper's interruption: "Speak" stops the busy robot, an inquiry is answered, and the
+// task's owner cancels it by dialog; the server cancels it and the robot drops it.
+TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTaskByDialog) {
+  std::mutex mutex;
+  std::vector<std::string> said;
+  RobotStatus status;
+  auto words = node_.reader<msg::DialogOutput>(dds::topics::kDialogOutput, dds::qos::kStream,
+                                               [&](const msg::DialogOutput& o) {
+                                                 std::lock_guard lock(mutex);
+                                                 said.push_back(o.text());
+                                               });
+  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
+                                                 [&](const msg::RobotStatus& w) {
+                                                   std::lock_guard lock(mutex);
+                                                   status = dds::fromWire<RobotStatus>(w);
+                                                 });
+  auto speak = node_.writer<msg::DialogInput>(dds::topics::kDialogInput, dds::qos::kStream);
+  auto current = [&] {
+    std::lock_guard lock(mutex);
+    return status;
+  };
+  auto heard = [&](const std::string& phrase) {
+    std::lock_guard lock(mutex);
+    return std::any_of(said.begin(), said.end(), [&](const auto& s) { return s.find(phrase) != std::string::npos; });
+  };
+  auto say = [&](const std::string& text, bool button) {
+    msg::DialogInput in;
+    in.robot_id() = "cobot1";
+    in.speaker_id() = "test";
+    in.stamp_ms(base_.now());
+    in.speak_button(button);
+    in.text(text);
+    ASSERT_TRUE(speak->write(in));
+  };
+
+  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  const auto reply = bookGoTo("7431", "Manuela Veloso");  // 30 m down the corridor
+  ASSERT_TRUE(reply && reply->status == ReplyStatus::Success) << logs();
+  ASSERT_TRUE(waitFor([&] { return current().current_task == reply->task_id && current().mode == RobotMode::Executing; }))
+      << logs();
+  ASSERT_TRUE(speak->waitForReaders(1, 10s));
+  ASSERT_TRUE(waitFor([&] { return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0; }));
+
+  say("", true);
+  ASSERT_TRUE(waitFor([&] { return current().mode == RobotMode::InDialog; })) << logs();
+  const Pose2 stopped = base_.pose();
+  const TimeMs since = base_.now();
+  ASSERT_TRUE(waitFor([&] { return base_.now() > since + 5 * kSecondMs; }));
+  EXPECT_LT((base_.pose().position() - stopped.position()).norm(), 0.1);  // it holds still while in dialog
+  EXPECT_EQ(current().current_task, reply->task_id);                     // and keeps its task
+
+  say("where are you going", false);
+  ASSERT_TRUE(waitFor([&] { return heard("I am on my way"); })) << logs();
+  say("cancel your task", false);
+  ASSERT_TRUE(waitFor([&] { return heard("May I have your name?"); })) << logs();
+  say("Manuela Veloso", false);
+  ASSERT_TRUE(waitFor([&] { return heard("Task has been cancelled."); })) << logs();
+  ASSERT_TRUE(waitFor([&] { return ended(reply->task_id); })) << logs();
+  EXPECT_EQ(serverTask(reply->task_id)->status, TaskStatus::Cancelled);
+  ASSERT_TRUE(waitFor([&] { return current().current_task == 0; })) << logs();
+
+  say("no", false);  // nothing else: the dialog ends and the robot is idle
+  ASSERT_TRUE(waitFor([&] { return current().mode == RobotMode::Idle; })) << logs();
 }
 
 }  // namespace
