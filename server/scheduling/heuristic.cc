@@ -145,12 +145,13 @@ class Search {
 
   // When vehicles cost: empties one route at a time (the shorter of two), its robot and the
   // unused ones closed, and lets ruin-and-recreate spread its tasks over the others; keeps
-  // each success (polished by another search), gives up after as many failures in a row as
-  // routes are in use, or at the deadline.
+  // each success (polished by another search). Runs to the deadline; with an iteration cap
+  // it gives up after as many failures in a row as routes are in use (so runs repeat).
   State eliminateRoutes(State best) {
     if (ev_.problem().objective.vehicle <= 0.0 || !best.unassigned.empty()) return best;
     std::size_t failures = 0;
-    while (!deadline_.expired() && failures < usedRoutes(best) && usedRoutes(best) > 1) {
+    const bool capped = options_.max_iterations.has_value();
+    while (!deadline_.expired() && (!capped || failures < usedRoutes(best)) && usedRoutes(best) > 1) {
       State attempt = best;
       const Route* a = randomRoute(attempt);
       const Route* b = randomRoute(attempt);
