@@ -5,8 +5,9 @@
 #   docker-compose -f deploy/compose.yaml up --build     # COBOT_DOMAIN=N to pick the DDS domain
 #   docker-compose -f deploy/compose.yaml exec server cobotctl --profile udp ping
 #
-# docker restarts a crashed container with its own back-off (restart: on-failure); the server is
-# healthy once it answers a ping, and the simulator and robots wait for that.
+# Same order as cobot-launch: the simulator first (its clock is the fleet's time, which the
+# server waits for), then the server, healthy once it answers a ping, then the robots. docker
+# restarts a crashed container with its own back-off (restart: on-failure).
 
 x-cobot: &cobot
   image: cobot-fleet:latest
@@ -26,6 +27,9 @@ services:
               --robot, cobot1@elevator, --robot, cobot2@lobby, --robot, cobot3@kitchen]
     volumes:
       - server-data:/data
+    depends_on:
+      sim:
+        condition: service_started
     healthcheck:
       test: [CMD, cobotctl, --profile, udp, --timeout, "5", ping]
       interval: 10s
@@ -37,9 +41,6 @@ services:
     <<: *cobot
     command: [cobot-sim, --profile, udp, --seed, "1", --rate, "1",
               --robot, cobot1@elevator, --robot, cobot2@lobby, --robot, cobot3@kitchen]
-    depends_on:
-      server:
-        condition: service_healthy
 
   cobot1:
     <<: *cobot
@@ -47,8 +48,6 @@ services:
     depends_on: &robot-depends
       server:
         condition: service_healthy
-      sim:
-        condition: service_started
 
   cobot2:
     <<: *cobot

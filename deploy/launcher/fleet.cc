@@ -108,7 +108,7 @@ Fleet parseFleet(const std::string& yaml, const std::string& source, const fs::p
     const ConfigNode s = root.child("sim");
     FleetSim sim;
     sim.rate = s.get("rate", sim.rate);
-    if (!(sim.rate > 0)) throw ConfigError(s.where("rate") + ": rate must be positive");
+    if (!(sim.rate >= 0)) throw ConfigError(s.where("rate") + ": rate must be 0 (as fast as possible) or more");
     if (s.has("seed")) sim.seed = s.get<std::uint64_t>("seed", 0);
     sim.scenario = pathFrom(s, "scenario", base_dir);
     sim.picture = pathFrom(s, "picture", base_dir);
@@ -132,6 +132,8 @@ Fleet parseFleet(const std::string& yaml, const std::string& source, const fs::p
       throw ConfigError(r.where("start") + ": unknown start place '" + robot.start + "' on map '" + map.name() + "'");
     fleet.robots.push_back(robot);
   }
+  if (fleet.sim && fleet.robots.empty())
+    throw ConfigError(root.where("sim") + ": a simulator needs robots to simulate (add `robots`)");
   fleet.restart = readRestart(root.child("restart"));
   root.finish();
   return fleet;

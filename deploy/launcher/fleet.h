@@ -27,7 +27,7 @@ struct FleetServer {
 };
 
 struct FleetSim {
-  double rate = 1.0;                 // sim seconds per wall second
+  double rate = 1.0;                 // sim seconds per wall second; 0: as fast as possible
   std::optional<std::uint64_t> seed;
   std::filesystem::path scenario;    // optional scenario file
   std::filesystem::path picture;     // optional SVG picture of the world written by the sim

@@ -32,6 +32,20 @@ std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries)
     before.push_back("discovery");
   }
 
+  // The simulator comes first: its clock is the fleet's time, which the server waits for.
+  if (const auto& sim = fleet.sim) {
+    ProcessSpec s{.name = "sim", .argv = {(binaries.dir / "cobot-sim").string(), "--map", fleet.map.string()},
+                  .after = before, .readiness = Readiness::SimClock};
+    for (const auto& r : fleet.robots) s.argv.insert(s.argv.end(), {"--robot", r.id + "@" + r.start});
+    s.argv.insert(s.argv.end(), {"--rate", formatRate(sim->rate)});
+    if (sim->seed) s.argv.insert(s.argv.end(), {"--seed", std::to_string(*sim->seed)});
+    if (!sim->scenario.empty()) s.argv.insert(s.argv.end(), {"--scenario", sim->scenario.string()});
+    if (!sim->picture.empty()) s.argv.insert(s.argv.end(), {"--picture", sim->picture.string()});
+    addDds(s.argv, fleet.dds);
+    specs.push_back(std::move(s));
+    before.push_back("sim");
+  }
+
   ProcessSpec server{.name = "server", .argv = {(binaries.dir / "cobot-server").string()}, .after = before,
                      .readiness = Readiness::ServerPing};
   auto& a = server.argv;
@@ -45,19 +59,6 @@ std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries)
   addDds(a, fleet.dds);
   specs.push_back(std::move(server));
   before.push_back("server");
-
-  if (const auto& sim = fleet.sim) {
-    ProcessSpec s{.name = "sim", .argv = {(binaries.dir / "cobot-sim").string(), "--map", fleet.map.string()},
-                  .after = before, .readiness = Readiness::SimClock};
-    for (const auto& r : fleet.robots) s.argv.insert(s.argv.end(), {"--robot", r.id + "@" + r.start});
-    s.argv.insert(s.argv.end(), {"--rate", formatRate(sim->rate)});
-    if (sim->seed) s.argv.insert(s.argv.end(), {"--seed", std::to_string(*sim->seed)});
-    if (!sim->scenario.empty()) s.argv.insert(s.argv.end(), {"--scenario", sim->scenario.string()});
-    if (!sim->picture.empty()) s.argv.insert(s.argv.end(), {"--picture", sim->picture.string()});
-    addDds(s.argv, fleet.dds);
-    specs.push_back(std::move(s));
-    before.push_back("sim");
-  }
 
   for (const auto& r : fleet.robots) {
     ProcessSpec robot{.name = r.id,

@@ -44,7 +44,7 @@ struct FleetPaths {
   std::filesystem::path robotDir(const std::string& id) const { return data_dir / "robots" / id; }
 };
 
-// Discovery server, then server, then simulator, then robots; each waits for the ones before.
+// Discovery server, simulator, server, then the robots; each waits for the ones before.
 std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries);
 
 // "cobot-server --data-dir ... --domain 7" with arguments quoted where the shell needs it.

@@ -123,7 +123,8 @@ TEST(FleetFile, UnknownKeysNameFileLineAndKey) {
 
 TEST(FleetFile, BadValuesNameTheirLine) {
   EXPECT_THAT(errorOf("sim:\n  rate: fast\n"), HasSubstr("f.yaml:2 (sim): wrong type for 'rate'"));
-  EXPECT_THAT(errorOf("sim:\n  rate: -1\n"), HasSubstr("f.yaml:2 (sim): rate must be positive"));
+  EXPECT_THAT(errorOf("sim:\n  rate: -1\n"), HasSubstr("f.yaml:2 (sim): rate must be 0 (as fast as possible) or more"));
+  EXPECT_THAT(errorOf("name: x\nsim:\n  rate: 2\n"), HasSubstr("f.yaml:2: a simulator needs robots"));
   EXPECT_THAT(errorOf("dds:\n  domain: 300\n"), HasSubstr("f.yaml:2 (dds): domain must be 0..232"));
   EXPECT_THAT(errorOf("dds:\n  profile: wifi\n"), HasSubstr("f.yaml:2 (dds): unknown profile 'wifi'"));
   EXPECT_THAT(errorOf("server:\n  log_level: loud\n"), HasSubstr("f.yaml:2 (server): unknown log level 'loud'"));

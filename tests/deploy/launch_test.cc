@@ -193,7 +193,7 @@ TEST(LaunchCli, ConfigPrintsThePlanAndBadFilesNameTheirLine) {
   const std::string office = COBOT_SOURCE_DIR "/deploy/fleet/office.yaml";
   const auto config = run(kBin + "/cobot-launch config " + office + " --domain 9");
   EXPECT_EQ(config.code, 0) << config.out;
-  EXPECT_THAT(config.out, HasSubstr("cobot1: (after server sim)"));
+  EXPECT_THAT(config.out, HasSubstr("cobot1: (after sim server)"));
   EXPECT_THAT(config.out, HasSubstr("--robot cobot3@kitchen"));
 
   const fs::path bad = fs::temp_directory_path() / ("cobot_deploy_bad_" + std::to_string(::getpid()) + ".yaml");

@@ -29,14 +29,14 @@ std::vector<std::string> names(const std::vector<ProcessSpec>& specs) {
   return out;
 }
 
-TEST(Plan, OfficeFleetStartsServerThenSimThenRobots) {
+TEST(Plan, OfficeFleetStartsSimThenServerThenRobots) {
   const Fleet fleet = loadFleet(fs::path(COBOT_SOURCE_DIR) / "deploy/fleet/office.yaml", testDefaults());
   const auto specs = planFleet(fleet, kBin);
-  ASSERT_THAT(names(specs), ElementsAre("server", "sim", "cobot1", "cobot2", "cobot3"));
+  ASSERT_THAT(names(specs), ElementsAre("sim", "server", "cobot1", "cobot2", "cobot3"));
 
-  const auto& server = specs[0];
+  const auto& server = specs[1];
   EXPECT_EQ(server.argv[0], "/opt/cobot/bin/cobot-server");
-  EXPECT_TRUE(server.after.empty());
+  EXPECT_THAT(server.after, ElementsAre("sim"));  // it waits for the sim clock before it answers
   EXPECT_EQ(server.readiness, Readiness::ServerPing);
   EXPECT_EQ(flag(server, "--data-dir"), "/data/fleets/office/server");
   EXPECT_EQ(flag(server, "--map"), fleet.map.string());
@@ -47,9 +47,9 @@ TEST(Plan, OfficeFleetStartsServerThenSimThenRobots) {
   EXPECT_TRUE(has(server, "--sim-clock"));
   EXPECT_EQ(server.log_file, fs::path("/data/fleets/office/logs/server.log"));
 
-  const auto& sim = specs[1];
+  const auto& sim = specs[0];
   EXPECT_EQ(sim.argv[0], "/opt/cobot/bin/cobot-sim");
-  EXPECT_THAT(sim.after, ElementsAre("server"));
+  EXPECT_TRUE(sim.after.empty());
   EXPECT_EQ(sim.readiness, Readiness::SimClock);
   EXPECT_EQ(flag(sim, "--seed"), "1");
   EXPECT_EQ(flag(sim, "--rate"), "1");
@@ -57,7 +57,7 @@ TEST(Plan, OfficeFleetStartsServerThenSimThenRobots) {
 
   const auto& robot = specs[4];
   EXPECT_EQ(robot.argv[0], "/opt/cobot/bin/cobot-robot");
-  EXPECT_THAT(robot.after, ElementsAre("server", "sim"));
+  EXPECT_THAT(robot.after, ElementsAre("sim", "server"));
   EXPECT_EQ(robot.readiness, Readiness::RobotStatus);
   EXPECT_EQ(robot.robot_id, "cobot3");
   EXPECT_EQ(flag(robot, "--id"), "cobot3");
