@@ -62,10 +62,8 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
       throw ConfigError(r.where() + ": robot '" + robot.id + "' needs a start place or a pose");
     config.robots.push_back(robot);
   }
-  if (s.has("notify")) {
-    config.notify = readNotifyOptions(s.child("notify"));
-    if (config.notify.spool_dir.is_relative()) config.notify.spool_dir = config.data_dir / config.notify.spool_dir;
-  }
+  // A relative spool_dir stays relative: it lives in the data folder, which --data-dir may still move.
+  if (s.has("notify")) config.notify = readNotifyOptions(s.child("notify"));
   root.finish();
   return config;
 }

@@ -37,6 +37,7 @@ struct ServerConfig {
 std::filesystem::path defaultDataDir();
 
 // Defaults, then the file's `server:` section (if `file` is given). Throws ConfigError.
+// notify.spool_dir may stay relative: it is inside data_dir (resolve it after overriding data_dir).
 ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file);
 
 // The robots' starting states on `map`; throws ConfigError for an unknown start place.

@@ -1,0 +1,611 @@
+// BookingService and Planner on the real default map and travel oracle, with a real TaskStore in
+// a temporary file: the booking modes, preemption and carried objects, duplicate requests,
+// infeasible windows, authorized cancel with notices, robot events, lost robots, restore after
+// reopening the store, and schedule publishing. No DDS, no clock: every call takes `now`.
+#include "server/booking/booking_service.h"
+
+#include "common/map.h"
+#include "common/travel_oracle.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <unistd.h>
+
+namespace cobot::server {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr TimeMs kT0 = 1'800'000'000'000;  // 2027-01-15T08:00:00Z
+
+const Map& defaultMap() {
+  static const Map map = [] {
+    auto loaded = loadMap(defaultMapPath());
+    if (auto* error = std::get_if<MapError>(&loaded)) throw std::runtime_error(error->message());
+    return std::get<Map>(std::move(loaded));
+  }();
+  return map;
+}
+
+const TravelOracle& oracle() {
+  static const TravelOracle o(defaultMap());
+  return o;
+}
+
+RobotState robotAt(const std::string& id, const std::string& place) {
+  const Place* p = defaultMap().findPlace(place);
+  if (!p) throw std::runtime_error("no place " + place);
+  return RobotState{.id = id, .pose = p->pose};
+}
+
+Task go(const std::string& to, TimeMs start, TimeMs end, const std::string& owner = "Alice") {
+  Task t;
+  t.type = TaskType::GoToLocation;
+  t.destination = to;
+  t.window_start = start;
+  t.window_end = end;
+  t.owner_name = owner;
+  t.owner_email = "alice@example.org";
+  return t;
+}
+
+BookingRequest window(Task task, const std::string& request_id = {}) {
+  return BookingRequest{.client_id = request_id.empty() ? "" : "test-client", .request_id = request_id,
+                        .mode = BookingMode::Window, .robot = "", .task = std::move(task)};
+}
+
+BookingRequest onRobot(BookingMode mode, const std::string& robot, Task task) {
+  return BookingRequest{.mode = mode, .robot = robot, .task = std::move(task)};
+}
+
+TaskEvent event(const std::string& robot, TaskId id, TaskEventKind kind, TimeMs stamp) {
+  return TaskEvent{.robot = robot, .task_id = id, .kind = kind, .stamp = stamp};
+}
+
+class BookingTest : public ::testing::Test {
+ protected:
+  BookingTest()
+      : path_(fs::temp_directory_path() /
+              ("cobot_booking_test_" + std::to_string(::getpid()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".sqlite")) {
+    removeDatabase();
+    store_ = std::make_unique<TaskStore>(TaskStore::open(path_));
+    store_->upsertUser({"Root", "root@example.org", UserRole::Administrator});
+    store_->upsertUser({"Mallory", "mallory@example.org", UserRole::User});
+  }
+  ~BookingTest() override {
+    service_.reset();
+    store_.reset();
+    removeDatabase();
+  }
+  void removeDatabase() {
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path_.string() + suffix);
+  }
+
+  BookingService& start(std::vector<RobotState> robots = {robotAt("cobot1", "elevator"), robotAt("cobot2", "lobby")}) {
+    robots_ = robots;
+    service_ = std::make_unique<BookingService>(oracle(), *store_, std::move(robots), options_);
+    service_->restore(kT0);
+    return *service_;
+  }
+
+  // Closes and reopens the database and starts a fresh service on it, as after a restart.
+  BookingService& restart(TimeMs now) {
+    service_.reset();
+    store_.reset();
+    store_ = std::make_unique<TaskStore>(TaskStore::open(path_));
+    service_ = std::make_unique<BookingService>(oracle(), *store_, robots_, options_);
+    service_->restore(now);
+    return *service_;
+  }
+
+  Task stored(TaskId id) const {
+    auto t = store_->getTask(id);
+    EXPECT_TRUE(t) << "task " << id << " is not in the store";
+    return t ? t->task : Task{};
+  }
+
+  // Task ids on `robot` in the order the latest published schedules give them.
+  std::vector<TaskId> orderOn(const std::string& robot, TimeMs now) {
+    for (const auto& s : service_->takeChangedSchedules(now)) latest_[s.robot] = s;
+    std::vector<TaskId> ids;
+    for (const auto& t : latest_[robot].tasks) ids.push_back(t.id);
+    return ids;
+  }
+
+  bool hasEvent(TaskId id, const std::string& kind, const std::string& detail_part = {}) const {
+    for (const auto& e : store_->events(id))
+      if (e.kind == kind && e.detail.find(detail_part) != std::string::npos) return true;
+    return false;
+  }
+
+  std::vector<Notice> notices() const { return store_->dueNotices(kT0 + 365 * 24 * kHourMs); }
+
+  fs::path path_;
+  std::unique_ptr<TaskStore> store_;
+  ServiceOptions options_;
+  std::vector<RobotState> robots_;
+  std::unique_ptr<BookingService> service_;
+  std::map<std::string, RobotSchedule> latest_;
+};
+
+// --- booking modes ------------------------------------------------------------------------
+
+TEST_F(BookingTest, AWindowBookingIsStoredScheduledAndFitsItsWindow) {
+  auto& s = start();
+  const auto reply = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
+  ASSERT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
+  EXPECT_GT(reply.task_id, 0);
+  EXPECT_TRUE(reply.robot == "cobot1" || reply.robot == "cobot2") << reply.robot;
+  EXPECT_GE(reply.planned_start, kT0);
+  EXPECT_LE(reply.planned_end, kT0 + kHourMs);
+  EXPECT_LT(reply.planned_start, reply.planned_end);
+
+  const Task t = stored(reply.task_id);
+  EXPECT_EQ(t.status, TaskStatus::Scheduled);
+  EXPECT_EQ(t.robot, reply.robot);
+  EXPECT_EQ(t.planned_start, reply.planned_start);
+  EXPECT_EQ(t.planned_end, reply.planned_end);
+  EXPECT_TRUE(hasEvent(reply.task_id, "booked", "mode=window"));
+}
+
+TEST_F(BookingTest, EveryTaskTypeCanBeBooked) {
+  auto& s = start();
+  Task object = go("7420", kT0, kT0 + kHourMs);
+  object.type = TaskType::DeliverObject;
+  object.start_location = "7401";
+  object.object = "coffee";
+  Task message = go("7410", kT0, kT0 + kHourMs);
+  message.type = TaskType::DeliverMessage;
+  message.message = "the seminar moved to 4pm";
+  Task telepresence = go("the meeting room", kT0 + 10 * kMinuteMs, kT0 + 30 * kMinuteMs);
+  telepresence.type = TaskType::Telepresence;
+  Task multi;
+  multi.type = TaskType::MultiObjectDeliver;
+  multi.stops = {{"7401", StopAction::Pickup, "mug"}, {"7430", StopAction::Dropoff, "mug"},
+                 {"7402", StopAction::Pickup, "book"}, {"7404", StopAction::Dropoff, "book"}};
+  multi.window_start = kT0;
+  multi.window_end = kT0 + 2 * kHourMs;
+  multi.owner_name = "Alice";
+  for (const Task& t : {go("7405", kT0, kT0 + kHourMs), object, message, telepresence, multi}) {
+    const auto reply = s.book(window(t), kT0);
+    EXPECT_EQ(reply.status, ReplyStatus::Success) << toString(t.type) << ": " << reply.reason;
+    EXPECT_EQ(stored(reply.task_id).type, t.type);
+  }
+  // The alias was stored as the place's canonical id.
+  EXPECT_EQ(store_->listTasks()[3].task.destination, "7405");
+}
+
+TEST_F(BookingTest, NowGoesFirstOnItsRobotAndThePreemptedTaskStaysThere) {
+  auto& s = start();
+  const auto first = s.book(window(go("7430", kT0, kT0 + kHourMs)), kT0);
+  ASSERT_EQ(first.status, ReplyStatus::Success) << first.reason;
+  const std::string robot = first.robot;
+  s.onEvent(event(robot, first.task_id, TaskEventKind::Started, kT0 + 1000), kT0 + 1000);
+  EXPECT_EQ(stored(first.task_id).status, TaskStatus::Active);
+
+  const TimeMs now = kT0 + 5000;
+  const auto urgent = s.book(onRobot(BookingMode::Now, robot, go("7402", 0, 0)), now);
+  ASSERT_EQ(urgent.status, ReplyStatus::Success) << urgent.reason;
+  EXPECT_EQ(urgent.robot, robot);
+  EXPECT_GE(urgent.planned_start, now);
+
+  const Task preempted = stored(first.task_id);
+  EXPECT_EQ(preempted.status, TaskStatus::Scheduled);
+  EXPECT_EQ(preempted.robot, robot);
+  EXPECT_GE(preempted.planned_start, urgent.planned_end);
+  EXPECT_TRUE(hasEvent(first.task_id, "preempted", "robot=" + robot));
+  const auto order = orderOn(robot, now);
+  ASSERT_EQ(order.size(), 2u);
+  EXPECT_EQ(order[0], urgent.task_id);
+  EXPECT_EQ(order[1], first.task_id);
+
+  // Later re-plans keep the preempted task on its robot.
+  const auto more = s.book(window(go("7404", now, now + kHourMs)), now);
+  ASSERT_EQ(more.status, ReplyStatus::Success) << more.reason;
+  EXPECT_EQ(stored(first.task_id).robot, robot);
+  EXPECT_EQ(orderOn(robot, now).front(), urgent.task_id);
+}
+
+TEST_F(BookingTest, NowOnAnIdleRobotStartsAtOnceOnThatRobot) {
+  auto& s = start();
+  for (const std::string robot : {"cobot1", "cobot2"}) {
+    const auto reply = s.book(onRobot(BookingMode::Now, robot, go("7405", 0, 0)), kT0);
+    ASSERT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
+    EXPECT_EQ(reply.robot, robot);
+    EXPECT_EQ(orderOn(robot, kT0).front(), reply.task_id);
+    // Without a window end the booking gets the default window from now.
+    EXPECT_EQ(stored(reply.task_id).window_start, kT0);
+    EXPECT_EQ(stored(reply.task_id).window_end, kT0 + options_.default_window);
+  }
+}
+
+TEST_F(BookingTest, ARobotCarryingAnObjectRefusesNowAndAcceptsAfterCurrent) {
+  auto& s = start();
+  Task delivery = go("7430", kT0, kT0 + kHourMs);
+  delivery.type = TaskType::DeliverObject;
+  delivery.start_location = "7401";
+  delivery.object = "coffee";
+  const auto booked = s.book(window(delivery), kT0);
+  ASSERT_EQ(booked.status, ReplyStatus::Success) << booked.reason;
+  const std::string robot = booked.robot;
+  const TimeMs now = kT0 + 60 * kSecondMs;
+  s.onEvent(event(robot, booked.task_id, TaskEventKind::Started, now), now);
+  RobotStatus status{.robot = robot, .stamp = now, .pose = defaultMap().findPlace("7401")->pose,
+                     .mode = RobotMode::Executing, .current_task = booked.task_id,
+                     .current_task_type = TaskType::DeliverObject, .objects_carried = {"coffee"}};
+  s.onStatus(status, now);
+
+  const auto refused = s.book(onRobot(BookingMode::Now, robot, go("7402", 0, 0)), now);
+  EXPECT_EQ(refused.status, ReplyStatus::Infeasible);
+  EXPECT_NE(refused.reason.find("carrying 'coffee'"), std::string::npos) << refused.reason;
+  EXPECT_EQ(stored(booked.task_id).status, TaskStatus::Active);
+  EXPECT_EQ(store_->listTasks().size(), 1u);
+
+  const TimeMs current_end = stored(booked.task_id).planned_end;
+  const auto later = s.book(onRobot(BookingMode::AfterCurrent, robot, go("7402", now, now + kHourMs)), now);
+  ASSERT_EQ(later.status, ReplyStatus::Success) << later.reason;
+  EXPECT_EQ(later.robot, robot);
+  EXPECT_GE(later.planned_start, current_end);
+  EXPECT_GE(stored(later.task_id).window_start, current_end);
+  const auto order = orderOn(robot, now);
+  ASSERT_EQ(order.size(), 2u);
+  EXPECT_EQ(order[0], booked.task_id);
+  EXPECT_EQ(order[1], later.task_id);
+}
+
+TEST_F(BookingTest, NowAndAfterCurrentNameAKnownRobot) {
+  auto& s = start();
+  const auto reply = s.book(onRobot(BookingMode::Now, "cobot9", go("7405", 0, 0)), kT0);
+  EXPECT_EQ(reply.status, ReplyStatus::Invalid);
+  EXPECT_EQ(reply.field, "robot_id");
+  EXPECT_TRUE(store_->listTasks().empty());
+}
+
+// --- duplicates, invalid and infeasible requests ----------------------------------------------
+
+TEST_F(BookingTest, ADuplicateRequestIdGetsTheSameReplyAndNoSecondTask) {
+  auto& s = start();
+  const auto request = window(go("7405", kT0, kT0 + kHourMs), "req-1");
+  const auto first = s.book(request, kT0);
+  ASSERT_EQ(first.status, ReplyStatus::Success) << first.reason;
+  const auto again = s.book(request, kT0 + 2000);
+  EXPECT_EQ(again, first);
+  EXPECT_EQ(store_->listTasks().size(), 1u);
+
+  // Also across a restart, and also for a refusal.
+  auto bad = window(go("nowhere", kT0, kT0 + kHourMs), "req-2");
+  const auto refused = s.book(bad, kT0);
+  EXPECT_EQ(refused.status, ReplyStatus::Invalid);
+  auto& again_service = restart(kT0 + 5000);
+  EXPECT_EQ(again_service.book(request, kT0 + 6000), first);
+  EXPECT_EQ(again_service.book(bad, kT0 + 6000), refused);
+  EXPECT_EQ(store_->listTasks().size(), 1u);
+  // Another client may use the same request id.
+  auto other = request;
+  other.client_id = "other-client";
+  const auto second = again_service.book(other, kT0 + 7000);
+  ASSERT_EQ(second.status, ReplyStatus::Success) << second.reason;
+  EXPECT_NE(second.task_id, first.task_id);
+}
+
+TEST_F(BookingTest, InvalidRequestsNameTheField) {
+  auto& s = start();
+  const auto unknown = s.book(window(go("Room 9999", kT0, kT0 + kHourMs)), kT0);
+  EXPECT_EQ(unknown.status, ReplyStatus::Invalid);
+  EXPECT_EQ(unknown.field, "destination");
+  const auto backwards = s.book(window(go("7405", kT0 + kHourMs, kT0)), kT0);
+  EXPECT_EQ(backwards.status, ReplyStatus::Invalid);
+  EXPECT_FALSE(backwards.field.empty());
+  EXPECT_TRUE(store_->listTasks().empty());
+}
+
+TEST_F(BookingTest, AWindowTooShortToReachIsInfeasibleWithTheEarliestFit) {
+  auto& s = start();
+  // Nobody is near 7430: 20 s of service in a 30 s window starting now cannot work.
+  const TimeMs length = 30 * kSecondMs;
+  const auto reply = s.book(window(go("7430", kT0, kT0 + length)), kT0);
+  EXPECT_EQ(reply.status, ReplyStatus::Infeasible);
+  EXPECT_FALSE(reply.reason.empty());
+  EXPECT_NE(reply.reason.find("this task"), std::string::npos) << reply.reason;
+  EXPECT_GT(reply.earliest_fit, kT0);
+  EXPECT_TRUE(store_->listTasks().empty());
+  // Shorter than the service itself: no start would ever fit.
+  const auto hopeless = s.book(window(go("7430", kT0, kT0 + 5 * kSecondMs)), kT0);
+  EXPECT_EQ(hopeless.status, ReplyStatus::Infeasible);
+  EXPECT_FALSE(hopeless.reason.empty());
+
+  // The earliest fit it names does fit (same window length).
+  const auto retry = s.book(window(go("7430", reply.earliest_fit, reply.earliest_fit + length)), kT0);
+  EXPECT_EQ(retry.status, ReplyStatus::Success) << retry.reason;
+}
+
+TEST_F(BookingTest, ConflictingWindowsNameTheTasksInTheWay) {
+  auto& s = start({robotAt("cobot1", "elevator")});
+  const TimeMs end = kT0 + 3 * kMinuteMs;
+  const auto first = s.book(window(go("7430", kT0, end)), kT0);
+  ASSERT_EQ(first.status, ReplyStatus::Success) << first.reason;
+  const auto second = s.book(window(go("7401", kT0, end)), kT0);
+  ASSERT_EQ(second.status, ReplyStatus::Infeasible);
+  EXPECT_NE(second.reason.find(std::to_string(first.task_id)), std::string::npos) << second.reason;
+  EXPECT_EQ(store_->listTasks().size(), 1u);
+  EXPECT_EQ(stored(first.task_id).planned_start, first.planned_start);
+}
+
+// --- cancel ----------------------------------------------------------------------------------
+
+TEST_F(BookingTest, TheOwnerCancelsInAnyCaseAndIsNotified) {
+  auto& s = start();
+  const auto booked = s.book(window(go("7405", kT0, kT0 + kHourMs, "Alice")), kT0);
+  ASSERT_EQ(booked.status, ReplyStatus::Success);
+  const auto reply = s.cancel({.task_id = booked.task_id, .requester = "aLiCe"}, kT0 + 1000);
+  EXPECT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
+  EXPECT_EQ(reply.owner_name, "Alice");
+  EXPECT_EQ(stored(booked.task_id).status, TaskStatus::Cancelled);
+  EXPECT_TRUE(hasEvent(booked.task_id, "cancelled", "by aLiCe"));
+  const auto outbox = notices();
+  ASSERT_EQ(outbox.size(), 1u);
+  EXPECT_EQ(outbox[0].to_address, "alice@example.org");
+  EXPECT_NE(outbox[0].subject.find("#" + std::to_string(booked.task_id) + " was cancelled"), std::string::npos)
+      << outbox[0].subject;
+  EXPECT_TRUE(orderOn(booked.robot, kT0 + 1000).empty());
+
+  // A second cancel of a finished task changes nothing.
+  const auto twice = s.cancel({.task_id = booked.task_id, .requester = "Alice"}, kT0 + 2000);
+  EXPECT_EQ(twice.status, ReplyStatus::Invalid);
+  EXPECT_EQ(notices().size(), 1u);
+}
+
+TEST_F(BookingTest, AnAdministratorMayCancelAnyonesTask) {
+  auto& s = start();
+  const auto booked = s.book(window(go("7405", kT0, kT0 + kHourMs, "Alice")), kT0);
+  const auto reply = s.cancel({.task_id = booked.task_id, .requester = "root"}, kT0 + 1000);
+  EXPECT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
+  EXPECT_TRUE(hasEvent(booked.task_id, "cancelled", "(administrator)"));
+  ASSERT_EQ(notices().size(), 1u);
+  EXPECT_EQ(notices()[0].to_address, "alice@example.org");
+}
+
+TEST_F(BookingTest, SomeoneElsesCancelIsRefusedAndLogged) {
+  auto& s = start();
+  const auto booked = s.book(window(go("7405", kT0, kT0 + kHourMs, "Alice")), kT0);
+  const Task before = stored(booked.task_id);
+  for (const std::string who : {"Mallory", "a stranger", ""}) {
+    const auto reply = s.cancel({.task_id = booked.task_id, .requester = who}, kT0 + 1000);
+    EXPECT_EQ(reply.status, ReplyStatus::Unauthorized) << who;
+  }
+  EXPECT_EQ(stored(booked.task_id), before);
+  EXPECT_TRUE(hasEvent(booked.task_id, "cancel-refused", "asked by Mallory"));
+  EXPECT_TRUE(hasEvent(booked.task_id, "cancel-refused", "asked by a stranger"));
+  EXPECT_TRUE(notices().empty());
+  EXPECT_EQ(orderOn(booked.robot, kT0 + 1000), std::vector<TaskId>{booked.task_id});
+}
+
+TEST_F(BookingTest, CancelTheCurrentTaskOfARobot) {
+  auto& s = start();
+  const auto booked = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
+  EXPECT_EQ(s.cancel({.robot = booked.robot, .requester = "Alice"}, kT0).status, ReplyStatus::NotFound);
+  s.onEvent(event(booked.robot, booked.task_id, TaskEventKind::Started, kT0 + 1000), kT0 + 1000);
+  const auto reply = s.cancel({.robot = booked.robot, .requester = "Alice"}, kT0 + 2000);
+  EXPECT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
+  EXPECT_EQ(reply.task_id, booked.task_id);
+  EXPECT_EQ(stored(booked.task_id).status, TaskStatus::Cancelled);
+}
+
+// --- robot events and lost robots --------------------------------------------------------------
+
+TEST_F(BookingTest, EventsMoveTheStatusAndReplan) {
+  auto& s = start({robotAt("cobot1", "elevator")});
+  const auto a = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
+  const auto b = s.book(window(go("7430", kT0, kT0 + kHourMs)), kT0);
+  const auto c = s.book(window(go("7402", kT0, kT0 + kHourMs)), kT0);
+  ASSERT_EQ(orderOn("cobot1", kT0).size(), 3u);
+
+  TimeMs now = kT0 + 10 * kSecondMs;
+  s.onEvent(event("cobot1", a.task_id, TaskEventKind::Started, now), now);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Active);
+  EXPECT_EQ(store_->getTask(a.task_id)->actual_start, now);
+
+  now += 30 * kSecondMs;
+  s.onEvent(event("cobot1", a.task_id, TaskEventKind::Completed, now), now);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Completed);
+  EXPECT_EQ(store_->getTask(a.task_id)->actual_end, now);
+  auto order = orderOn("cobot1", now);
+  EXPECT_EQ(std::count(order.begin(), order.end(), a.task_id), 0);
+  EXPECT_EQ(order.size(), 2u);
+  for (TaskId id : order) EXPECT_GE(stored(id).planned_start, now);  // re-planned from now
+
+  s.onEvent(event("cobot1", b.task_id, TaskEventKind::Started, now), now);
+  s.onEvent(event("cobot1", b.task_id, TaskEventKind::Preempted, now + 1000), now + 1000);
+  EXPECT_EQ(stored(b.task_id).status, TaskStatus::Scheduled);
+  EXPECT_TRUE(hasEvent(b.task_id, "preempted", "pin=robot robot=cobot1"));
+
+  now += 5 * kSecondMs;
+  s.onEvent(event("cobot1", c.task_id, TaskEventKind::Started, now), now);
+  s.onEvent(event("cobot1", c.task_id, TaskEventKind::Failed, now), now);
+  EXPECT_EQ(stored(c.task_id).status, TaskStatus::Failed);
+  EXPECT_TRUE(hasEvent(c.task_id, "failed"));
+  EXPECT_EQ(notices().size(), 1u);
+  EXPECT_EQ(orderOn("cobot1", now), std::vector<TaskId>{b.task_id});
+
+  // A late or repeated event changes a finished task no more.
+  s.onEvent(event("cobot1", a.task_id, TaskEventKind::Started, now), now);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Completed);
+}
+
+TEST_F(BookingTest, AStatusNamingATaskMarksItActive) {
+  auto& s = start();
+  const auto a = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
+  RobotStatus status{.robot = a.robot, .stamp = kT0 + 1000, .pose = robotAt(a.robot, a.robot == "cobot1" ? "elevator" : "lobby").pose,
+                     .mode = RobotMode::Executing, .current_task = a.task_id};
+  s.onStatus(status, kT0 + 1000);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Active);
+}
+
+TEST_F(BookingTest, ALostRobotsPendingTasksMoveToTheOther) {
+  auto& s = start();
+  std::vector<TaskId> on_cobot1;
+  for (const auto& place : {"7402", "7404", "7406", "7430", "7401", "7403"}) {
+    const auto r = s.book(window(go(place, kT0, kT0 + 2 * kHourMs)), kT0);
+    ASSERT_EQ(r.status, ReplyStatus::Success) << r.reason;
+    if (r.robot == "cobot1") on_cobot1.push_back(r.task_id);
+  }
+  ASSERT_FALSE(on_cobot1.empty());
+  s.onRobotLost("cobot1", kT0 + 1000);
+  EXPECT_FALSE(s.robots().at("cobot1").alive);
+  for (TaskId id : on_cobot1) {
+    EXPECT_EQ(stored(id).robot, "cobot2") << id;
+    EXPECT_EQ(stored(id).status, TaskStatus::Scheduled);
+  }
+  EXPECT_TRUE(orderOn("cobot1", kT0 + 1000).empty());
+  EXPECT_EQ(orderOn("cobot2", kT0 + 1000).size(), 6u);
+  EXPECT_TRUE(notices().empty());
+  // A booking for the lost robot itself is refused.
+  EXPECT_EQ(s.book(onRobot(BookingMode::Now, "cobot1", go("7405", 0, 0)), kT0 + 2000).status,
+            ReplyStatus::Infeasible);
+}
+
+TEST_F(BookingTest, ALostRobotsTasksFailWithANoticeWhenNobodyCanTakeThem) {
+  auto& s = start({robotAt("cobot1", "elevator")});
+  const auto a = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
+  const auto b = s.book(window(go("7430", kT0, kT0 + kHourMs)), kT0);
+  s.onRobotLost("cobot1", kT0 + 1000);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Failed);
+  EXPECT_EQ(stored(b.task_id).status, TaskStatus::Failed);
+  EXPECT_EQ(notices().size(), 2u);
+  EXPECT_TRUE(store_->openTasks().empty());
+}
+
+// --- restore and publishing ---------------------------------------------------------------------
+
+TEST_F(BookingTest, RestoreRebuildsOpenTasksAndPins) {
+  auto& s = start();
+  const auto a = s.book(window(go("7405", kT0, kT0 + 2 * kHourMs)), kT0);
+  const auto urgent = s.book(onRobot(BookingMode::Now, "cobot2", go("7430", 0, 0)), kT0);
+  const auto later = s.book(onRobot(BookingMode::AfterCurrent, "cobot1", go("7402", kT0, kT0 + 2 * kHourMs)), kT0);
+  const auto gone = s.book(window(go("7404", kT0, kT0 + 2 * kHourMs)), kT0);
+  ASSERT_EQ(s.cancel({.task_id = gone.task_id, .requester = "Alice"}, kT0).status, ReplyStatus::Success);
+  const auto before = s.takeChangedSchedules(kT0);
+  std::int64_t highest = 0;
+  for (const auto& sc : before) highest = std::max(highest, sc.revision);
+
+  auto& again = restart(kT0 + 10 * kSecondMs);
+  const auto open = store_->openTasks();
+  ASSERT_EQ(open.size(), 3u);
+  EXPECT_EQ(stored(gone.task_id).status, TaskStatus::Cancelled);
+
+  const auto after = again.takeChangedSchedules(kT0 + 10 * kSecondMs);
+  ASSERT_EQ(after.size(), 2u) << "every robot's schedule is published once after a restart";
+  std::set<TaskId> planned;
+  for (const auto& sc : after) {
+    EXPECT_GT(sc.revision, highest) << sc.robot;
+    for (const auto& t : sc.tasks) planned.insert(t.id);
+  }
+  EXPECT_EQ(planned, (std::set<TaskId>{a.task_id, urgent.task_id, later.task_id}));
+  for (const auto& sc : after)
+    if (sc.robot == "cobot2") {
+      ASSERT_FALSE(sc.tasks.empty());
+      EXPECT_EQ(sc.tasks.front().id, urgent.task_id);  // still first
+    }
+  EXPECT_EQ(stored(later.task_id).robot, "cobot1");                          // still pinned
+  EXPECT_TRUE(again.takeChangedSchedules(kT0 + 11 * kSecondMs).empty());
+}
+
+TEST_F(BookingTest, OnlyChangedSchedulesArePublishedWithRisingRevisions) {
+  auto& s = start();
+  auto first = s.takeChangedSchedules(kT0);
+  ASSERT_EQ(first.size(), 2u);
+  std::map<std::string, std::int64_t> revision;
+  for (const auto& sc : first) {
+    EXPECT_TRUE(sc.tasks.empty());
+    revision[sc.robot] = sc.revision;
+  }
+  EXPECT_TRUE(s.takeChangedSchedules(kT0).empty());
+
+  const auto reply = s.book(onRobot(BookingMode::Now, "cobot1", go("7405", 0, 0)), kT0 + 1000);
+  ASSERT_EQ(reply.status, ReplyStatus::Success);
+  const auto changed = s.takeChangedSchedules(kT0 + 1000);
+  ASSERT_EQ(changed.size(), 1u);
+  EXPECT_EQ(changed[0].robot, "cobot1");
+  EXPECT_GT(changed[0].revision, revision["cobot1"]);
+  EXPECT_EQ(changed[0].computed_at, kT0 + 1000);
+  ASSERT_EQ(changed[0].tasks.size(), 1u);
+  EXPECT_EQ(changed[0].tasks[0].id, reply.task_id);
+  EXPECT_EQ(changed[0].tasks[0].planned_start, reply.planned_start);
+  EXPECT_TRUE(s.takeChangedSchedules(kT0 + 1000).empty());
+}
+
+TEST_F(BookingTest, ImprovementKeepsEverySchedulePlausible) {
+  auto& s = start();
+  for (const auto& place : {"7402", "7430", "7404", "7401", "7406"})
+    ASSERT_EQ(s.book(window(go(place, kT0, kT0 + kHourMs)), kT0).status, ReplyStatus::Success);
+  s.improve(kT0 + 1000);
+  EXPECT_FALSE(s.wantsImprovement());
+  for (const auto& t : store_->openTasks()) {
+    EXPECT_GE(t.task.planned_start, t.task.window_start);
+    EXPECT_LE(t.task.planned_end, t.task.window_end);
+  }
+}
+
+// --- Planner -----------------------------------------------------------------------------------
+
+TEST(Planner, BuildsBlocksPinsAndLeavesOutDeadRobotsAndUnknownPlaces) {
+  Planner planner(oracle(), {});
+  std::vector<RobotState> robots = {robotAt("cobot1", "elevator"), robotAt("cobot2", "lobby"), robotAt("cobot3", "7401")};
+  robots[2].alive = false;
+  Task a = go("7405", kT0, kT0 + kHourMs);
+  a.id = 1;
+  Task b = go("7430", kT0, kT0 + kHourMs);
+  b.id = 2;
+  Task c = go("Room 9999", kT0, kT0 + kHourMs);
+  c.id = 3;
+  Task d = go("7402", kT0, kT0 + kHourMs);
+  d.id = 4;
+  d.status = TaskStatus::Active;
+  d.robot = "cobot1";
+  const auto built = planner.build(kT0, robots, {{a, Pin::None, ""}, {b, Pin::RobotFirst, "cobot2"}, {c}, {d}});
+  const auto& p = built.problem;
+  ASSERT_EQ(p.robots.size(), 2u);
+  EXPECT_EQ(p.robots[0].id, "cobot1");
+  EXPECT_EQ(p.robots[1].id, "cobot2");
+  EXPECT_EQ(p.travel.ms.size(), defaultMap().places().size() + 2);
+  ASSERT_EQ(built.unplannable.size(), 1u);
+  EXPECT_NE(built.unplannable.at(3).find("Room 9999"), std::string::npos);
+  ASSERT_EQ(p.tasks.size(), 3u);
+  EXPECT_EQ(p.tasks[0].robot, std::nullopt);
+  EXPECT_FALSE(p.tasks[0].first);
+  EXPECT_EQ(p.tasks[0].entry, *defaultMap().indexOf("7405"));
+  EXPECT_EQ(p.tasks[0].duration, scheduling::ServiceTimes{}.ask);
+  EXPECT_EQ(p.tasks[1].robot, "cobot2");
+  EXPECT_TRUE(p.tasks[1].first);
+  EXPECT_EQ(p.tasks[2].robot, "cobot1");  // active: stays first on its robot
+  EXPECT_TRUE(p.tasks[2].first);
+}
+
+TEST(Planner, AppliesASolutionAndListsEachRobotsTasksInOrder) {
+  Task a = go("7405", kT0, kT0 + kHourMs);
+  a.id = 1;
+  Task b = go("7430", kT0, kT0 + kHourMs);
+  b.id = 2;
+  Task untouched = go("7402", kT0, kT0 + kHourMs);
+  untouched.id = 3;
+  scheduling::Schedule schedule;
+  schedule.robots = {{"cobot1", {{2, kT0 + 100, kT0 + 200}, {1, kT0 + 300, kT0 + 400}}}, {"cobot2", {}}};
+  const auto planned = Planner::apply(schedule, {a, b, untouched});
+  EXPECT_EQ(planned[0].robot, "cobot1");
+  EXPECT_EQ(planned[0].planned_start, kT0 + 300);
+  EXPECT_EQ(planned[0].planned_end, kT0 + 400);
+  EXPECT_EQ(planned[0].status, TaskStatus::Scheduled);
+  EXPECT_EQ(planned[2], untouched);
+  const auto per_robot = Planner::perRobot(schedule, planned);
+  ASSERT_EQ(per_robot.at("cobot1").size(), 2u);
+  EXPECT_EQ(per_robot.at("cobot1")[0].id, 2);
+  EXPECT_EQ(per_robot.at("cobot1")[1].id, 1);
+  EXPECT_TRUE(per_robot.at("cobot2").empty());
+}
+
+}  // namespace
+}  // namespace cobot::server

@@ -1,0 +1,479 @@
+// cobot-server as a real process, driven by real cobotctl processes (and, where a fixed request
+// id is needed, a FleetClient) over DDS on this test's private domain (COBOT_DOMAIN): bookings
+// of every task type, infeasible and invalid input, duplicate requests, cancel by the owner and
+// refused cancels, no server, restart after kill -9, and cancel notices over SMTP (a real
+// aiosmtpd) and into the spool folder. Every wait is on a condition and bounded.
+#include "common/dds/convert.h"
+#include "common/dds/fleet_client.h"
+#include "common/dds/qos.h"
+#include "common/dds/topics.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace cobot {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+using Steady = std::chrono::steady_clock;
+
+fs::path binDir() {
+  if (const char* dir = std::getenv("COBOT_BIN_DIR"); dir && *dir) return dir;
+  return fs::path(COBOT_BINARY_DIR) / "bin";
+}
+
+std::string readFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Polls `condition` every 20 ms until it holds or `limit` passed.
+bool waitFor(const std::function<bool()>& condition, std::chrono::milliseconds limit) {
+  const auto give_up = Steady::now() + limit;
+  while (!condition()) {
+    if (Steady::now() > give_up) return false;
+    std::this_thread::sleep_for(20ms);
+  }
+  return true;
+}
+
+// A child process with its output in files.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(o, 1);
+      ::dup2(e, 2);
+      std::vector<char*> args;
+      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      ::execv(args[0], args.data());
+      ::_exit(127);
+    }
+  }
+  Child(const Child&) = delete;
+  ~Child() {
+    if (running()) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool running() const { return pid_ > 0 && !status_; }
+  // The exit code (128 + signal when killed), or nullopt if it still runs after `limit`.
+  std::optional<int> wait(std::chrono::milliseconds limit) {
+    waitFor([&] { return poll(); }, limit);
+    return status_;
+  }
+  void signal(int sig) {
+    if (running()) ::kill(pid_, sig);
+  }
+
+ private:
+  bool poll() {
+    if (status_) return true;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
+    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return true;
+  }
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+};
+
+struct CtlRun {
+  int rc = -1;
+  std::string out, err;
+  json parsed() const {
+    auto j = json::parse(out, nullptr, false);
+    EXPECT_FALSE(j.is_discarded()) << "not JSON: " << out << err;
+    return j;
+  }
+};
+
+// The latest schedule of every robot, as a robot (or cobotctl schedule) receives them.
+class ScheduleWatch {
+ public:
+  explicit ScheduleWatch(dds::Node& node)
+      : reader_(node.reader<msg::RobotSchedule>(dds::topics::kRobotSchedule, dds::qos::kSchedule,
+                                                [this](const msg::RobotSchedule& w) {
+                                                  auto s = dds::fromWire<RobotSchedule>(w);
+                                                  std::lock_guard lock(mutex_);
+                                                  latest_[s.robot] = s;
+                                                })) {}
+  std::map<std::string, RobotSchedule> latest() const {
+    std::lock_guard lock(mutex_);
+    return latest_;
+  }
+  // The tasks on all robots' schedules, once `robots` schedules arrived.
+  std::set<TaskId> planned(std::size_t robots) const {
+    std::set<TaskId> ids;
+    const auto all = latest();
+    if (all.size() != robots) return ids;
+    for (const auto& [robot, s] : all)
+      for (const auto& t : s.tasks) ids.insert(t.id);
+    return ids;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, RobotSchedule> latest_;
+  std::unique_ptr<dds::Reader<msg::RobotSchedule>> reader_;
+};
+
+class ServerTest : public ::testing::Test {
+ protected:
+  ServerTest()
+      : dir_(fs::temp_directory_path() /
+             ("cobot_server_test_" + std::to_string(::getpid()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~ServerTest() override {
+    stopServer();
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  fs::path dataDir() const { return dir_ / "data"; }
+
+  // Starts cobot-server on the test's domain and waits until it answers a ping.
+  void startServer(std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv = {(binDir() / "cobot-server").string(), "--data-dir", dataDir().string(),
+                                     "--log-level", "debug"};
+    if (std::find(extra.begin(), extra.end(), "--config") == extra.end())
+      argv.insert(argv.end(), {"--robot", "cobot1@elevator", "--robot", "cobot2@lobby", "--users",
+                               (fs::path(COBOT_SOURCE_DIR) / "deploy/users.yaml").string()});
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    ++starts_;
+    server_ = std::make_unique<Child>(argv, dir_ / ("server" + std::to_string(starts_) + ".out"),
+                                      dir_ / ("server" + std::to_string(starts_) + ".err"));
+    dds::Node node(dds::defaultDdsOptions(), "server-test-ready");
+    dds::FleetClient client(node, "ready");
+    const bool up = client.waitForServer(30s) && client.query({.kind = QueryKind::Ping}, 20s).has_value();
+    ASSERT_TRUE(up) << "cobot-server did not answer: " << serverLog();
+  }
+  void stopServer() {
+    if (!server_) return;
+    server_->signal(SIGTERM);
+    EXPECT_EQ(server_->wait(20s), 0) << "cobot-server did not stop cleanly on SIGTERM: " << serverLog();
+    server_.reset();
+  }
+  std::string serverLog() const {
+    return readFile(dir_ / ("server" + std::to_string(starts_) + ".err")) +
+           readFile(dataDir() / "logs" / "cobot-server.log");
+  }
+
+  CtlRun cobotctl(std::vector<std::string> args) {
+    args.insert(args.begin(), (binDir() / "cobotctl").string());
+    const fs::path out = dir_ / "ctl.out", err = dir_ / "ctl.err";
+    Child child(args, out, err);
+    CtlRun run;
+    const auto rc = child.wait(60s);
+    EXPECT_TRUE(rc) << "cobotctl did not finish";
+    run.rc = rc.value_or(-1);
+    run.out = readFile(out);
+    run.err = readFile(err);
+    return run;
+  }
+
+  // `cobotctl --json book ...`: the reply's JSON.
+  json book(std::vector<std::string> args, int expected_rc = 0) {
+    args.insert(args.begin(), {"--json", "book"});
+    const CtlRun run = cobotctl(args);
+    EXPECT_EQ(run.rc, expected_rc) << run.out << run.err;
+    return run.parsed();
+  }
+
+  json tasks(std::vector<std::string> filter = {}) {
+    filter.insert(filter.begin(), {"--json", "tasks"});
+    const CtlRun run = cobotctl(filter);
+    EXPECT_EQ(run.rc, 0) << run.err;
+    return run.parsed();
+  }
+
+  // Books a task for Joydeep and has him cancel it; returns the task id.
+  std::string bookAndCancel() {
+    const json reply = book({"GoToLocation", "--to", "7405", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"});
+    const std::string id = std::to_string(reply.value("task_id", 0));
+    const CtlRun cancelled = cobotctl({"cancel", id, "--as", "Joydeep Biswas"});
+    EXPECT_EQ(cancelled.rc, 0) << cancelled.out << cancelled.err;
+    return id;
+  }
+
+  fs::path dir_;
+  std::unique_ptr<Child> server_;
+  int starts_ = 0;
+};
+
+TEST_F(ServerTest, BooksEveryTaskTypeWithCobotctl) {
+  startServer();
+  const std::vector<std::vector<std::string>> bookings = {
+      {"GoToLocation", "--to", "7405", "--owner", "Joydeep Biswas"},
+      {"DeliverObject", "--from", "7401", "--to", "Manuela's office", "--object", "coffee", "--owner", "Brian Coltin"},
+      {"DeliverMessage", "--to", "7410", "--message", "the seminar moved to 4pm", "--owner", "Brian Coltin"},
+      {"Telepresence", "--to", "the meeting room", "--start", "+10m", "--end", "+40m", "--owner", "Stephanie Rosenthal"},
+      {"MultiObjectDeliver", "--stop", "pickup:7401:mug", "--stop", "dropoff:7430:mug", "--stop", "pickup:7402:book",
+       "--stop", "dropoff:7404:book", "--start", "now", "--end", "+2h", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"},
+  };
+  std::map<TaskId, std::string> booked;
+  for (const auto& args : bookings) {
+    const json reply = book(args);
+    ASSERT_EQ(reply.value("status", ""), "success") << args[0] << ": " << reply.dump();
+    EXPECT_TRUE(reply["robot"] == "cobot1" || reply["robot"] == "cobot2") << reply.dump();
+    EXPECT_LT(reply["planned_start"].get<std::string>(), reply["planned_end"].get<std::string>());
+    booked[reply["task_id"].get<TaskId>()] = args[0];
+  }
+  ASSERT_EQ(booked.size(), 5u);
+
+  const json list = tasks();
+  ASSERT_EQ(list.size(), 5u) << list.dump();
+  for (const auto& t : list) {
+    EXPECT_EQ(t["type"], booked[t["id"].get<TaskId>()]);
+    EXPECT_EQ(t["status"], "scheduled");
+  }
+  EXPECT_EQ(tasks({"--robot", "cobot1"}).size() + tasks({"--robot", "cobot2"}).size(), 5u);
+  EXPECT_EQ(list[1]["to"], "7402");  // "Manuela's office", canonical
+
+  // The users file was read.
+  const CtlRun users = cobotctl({"--json", "users"});
+  ASSERT_EQ(users.rc, 0) << users.err;
+  bool admin = false;
+  for (const auto& u : users.parsed())
+    if (u["name"] == "Manuela Veloso") admin = u["administrator"].get<bool>();
+  EXPECT_TRUE(admin) << users.out;
+}
+
+TEST_F(ServerTest, InfeasibleAndInvalidBookingsSayWhy) {
+  startServer();
+  const json infeasible = book({"GoToLocation", "--to", "7430", "--start", "now", "--end", "+30s", "--owner", "Brian Coltin"}, 3);
+  EXPECT_EQ(infeasible.value("status", ""), "infeasible");
+  EXPECT_FALSE(infeasible.value("reason", "").empty());
+  EXPECT_TRUE(infeasible.contains("earliest_fit")) << infeasible.dump();
+
+  const json unknown = book({"GoToLocation", "--to", "Room 9999", "--owner", "Brian Coltin"}, 2);
+  EXPECT_EQ(unknown.value("status", ""), "invalid");
+  EXPECT_EQ(unknown.value("field", ""), "destination");
+  EXPECT_NE(unknown.value("reason", "").find("Room 9999"), std::string::npos);
+
+  const json no_object = book({"DeliverObject", "--from", "7401", "--to", "7405", "--owner", "Brian Coltin"}, 2);
+  EXPECT_EQ(no_object.value("field", ""), "object_name") << no_object.dump();
+
+  const CtlRun local = cobotctl({"book", "GoToLocation", "--to", "7405", "--now", "--owner", "Brian Coltin"});
+  EXPECT_EQ(local.rc, 2);
+  EXPECT_NE(local.err.find("--robot"), std::string::npos) << local.err;
+
+  EXPECT_TRUE(tasks().empty());
+}
+
+TEST_F(ServerTest, ADuplicateRequestGetsTheSameReplyAndOneTask) {
+  startServer();
+  dds::Node node(dds::defaultDdsOptions(), "server-test");
+  dds::FleetClient client(node, "dup");
+  ASSERT_TRUE(client.waitForServer(20s));
+  BookingRequest request;
+  request.request_id = "duplicate-1";
+  request.task.type = TaskType::GoToLocation;
+  request.task.destination = "7405";
+  request.task.owner_name = "Brian Coltin";
+  const auto now = client.query({.kind = QueryKind::Ping}, 10s);
+  ASSERT_TRUE(now);
+  request.task.window_start = now->server_time;
+  request.task.window_end = now->server_time + kHourMs;
+
+  const auto first = client.book(request, 10s);
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, ReplyStatus::Success) << first->reason;
+  const auto second = client.book(request, 10s);
+  ASSERT_TRUE(second);
+  EXPECT_EQ(*second, *first);
+  const auto listed = client.query({.kind = QueryKind::Tasks}, 10s);
+  ASSERT_TRUE(listed);
+  ASSERT_EQ(listed->tasks.size(), 1u);
+  EXPECT_EQ(listed->tasks[0].id, first->task_id);
+}
+
+TEST_F(ServerTest, OnlyTheOwnerCancelsAndARefusalLeavesTheServerServing) {
+  startServer();
+  const json reply = book({"GoToLocation", "--to", "7405", "--owner", "Joydeep Biswas"});
+  const std::string id = std::to_string(reply.value("task_id", 0));
+
+  const CtlRun refused = cobotctl({"--json", "cancel", id, "--as", "Stephanie Rosenthal"});
+  EXPECT_EQ(refused.rc, 5) << refused.out << refused.err;
+  EXPECT_EQ(refused.parsed().value("status", ""), "unauthorized");
+  EXPECT_EQ(tasks()[0]["status"], "scheduled");
+
+  // Still serving: it answers, books and cancels.
+  EXPECT_EQ(cobotctl({"ping"}).rc, 0);
+  const json other = book({"GoToLocation", "--to", "7430", "--owner", "Stephanie Rosenthal"});
+  EXPECT_EQ(other.value("status", ""), "success");
+
+  const CtlRun cancelled = cobotctl({"--json", "cancel", id, "--as", "joydeep biswas"});
+  EXPECT_EQ(cancelled.rc, 0) << cancelled.out << cancelled.err;
+  EXPECT_EQ(cancelled.parsed().value("owner", ""), "Joydeep Biswas");
+  const json gone = tasks({"--status", "cancelled"});
+  ASSERT_EQ(gone.size(), 1u);
+  EXPECT_EQ(std::to_string(gone[0]["id"].get<TaskId>()), id);
+  EXPECT_EQ(tasks({"--status", "scheduled"}).size(), 1u);
+}
+
+TEST_F(ServerTest, PingWithoutAServerExitsWithFourWithinItsTimeout) {
+  const int nobody = (dds::defaultDdsOptions().domain + 100) % 200 + 1;
+  const auto start = Steady::now();
+  const CtlRun run = cobotctl({"--domain", std::to_string(nobody), "--timeout", "1", "ping"});
+  EXPECT_EQ(run.rc, 4) << run.out << run.err;
+  EXPECT_NE(run.err.find("no cobot-server answered"), std::string::npos) << run.err;
+  // A hang check, not a timing measurement: 1 s timeout plus process start-up and tear-down.
+  EXPECT_LT(Steady::now() - start, 15s);
+}
+
+TEST_F(ServerTest, NoAcceptedBookingIsLostToKillNine) {
+  constexpr int kBookings = 15;
+  startServer();
+  std::set<TaskId> accepted;
+  std::int64_t revision_before = 0;
+  {
+    dds::Node node(dds::defaultDdsOptions(), "server-test");
+    ScheduleWatch watch(node);
+    dds::FleetClient client(node, "kill9");
+    ASSERT_TRUE(client.waitForServer(20s));
+    const auto now = client.query({.kind = QueryKind::Ping}, 10s);
+    ASSERT_TRUE(now);
+    const char* places[] = {"7401", "7402", "7403", "7404", "7405", "7406", "7407", "7408"};
+    for (int i = 0; i < kBookings; ++i) {
+      BookingRequest request;
+      request.task.type = TaskType::GoToLocation;
+      request.task.destination = places[i % 8];
+      request.task.owner_name = "Brian Coltin";
+      request.task.window_start = now->server_time;
+      request.task.window_end = now->server_time + 3 * kHourMs;
+      const auto reply = client.book(request, 10s);
+      ASSERT_TRUE(reply) << "no reply to booking " << i;
+      ASSERT_EQ(reply->status, ReplyStatus::Success) << reply->reason;
+      accepted.insert(reply->task_id);
+      if (i + 1 == kBookings) server_->signal(SIGKILL);  // right after the last SUCCESS
+    }
+    for (const auto& [robot, s] : watch.latest()) revision_before = std::max(revision_before, s.revision);
+  }
+  ASSERT_EQ(server_->wait(10s), 128 + SIGKILL);
+  server_.reset();
+  ASSERT_EQ(accepted.size(), static_cast<std::size_t>(kBookings));
+  ASSERT_GT(revision_before, 0) << "no schedule was published before the kill";
+
+  startServer();
+  dds::Node node(dds::defaultDdsOptions(), "server-test-after");
+  ScheduleWatch watch(node);
+  dds::FleetClient client(node, "kill9-after");
+  ASSERT_TRUE(client.waitForServer(20s));
+  const auto listed = client.query({.kind = QueryKind::Tasks}, 10s);
+  ASSERT_TRUE(listed);
+  std::set<TaskId> found;
+  for (const auto& t : listed->tasks) found.insert(t.id);
+  EXPECT_EQ(found, accepted);
+
+  // The restarted server re-publishes every robot's schedule, with all the tasks, at higher revisions.
+  EXPECT_TRUE(waitFor([&] { return watch.planned(2) == accepted; }, 20s))
+      << "tasks on the schedules seen: " << watch.planned(2).size();
+  for (const auto& [robot, s] : watch.latest()) EXPECT_GT(s.revision, revision_before) << robot;
+}
+
+// --- notices --------------------------------------------------------------------------------
+
+int freePort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t size = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &size);
+  ::close(fd);
+  return ntohs(addr.sin_port);
+}
+
+bool accepts(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  ::close(fd);
+  return ok;
+}
+
+std::vector<fs::path> filesIn(const fs::path& folder, const std::string& extension = {}) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec))
+    if (entry.is_regular_file() && (extension.empty() || entry.path().extension() == extension))
+      files.push_back(entry.path());
+  return files;
+}
+
+TEST_F(ServerTest, ACancelNoticeIsDeliveredOverSmtp) {
+  if (std::system("/usr/bin/python3 -c 'import aiosmtpd' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 -m aiosmtpd is not available";
+  const int port = freePort();
+  const fs::path maildir = dir_ / "maildir";
+  Child smtpd({"/usr/bin/python3", "-m", "aiosmtpd", "-n", "-l", "127.0.0.1:" + std::to_string(port), "-c",
+               "aiosmtpd.handlers.Mailbox", maildir.string()},
+              dir_ / "smtpd.out", dir_ / "smtpd.err");
+  ASSERT_TRUE(waitFor([&] { return accepts(port); }, 20s)) << readFile(dir_ / "smtpd.err");
+  startServer({"--smtp", "smtp://127.0.0.1:" + std::to_string(port)});
+
+  const std::string id = bookAndCancel();
+  ASSERT_TRUE(waitFor([&] { return !filesIn(maildir / "new").empty(); }, 20s))
+      << "no mail arrived; server log:\n" << serverLog();
+  const auto mails = filesIn(maildir / "new");
+  ASSERT_EQ(mails.size(), 1u);
+  const std::string mail = readFile(mails[0]);
+  EXPECT_NE(mail.find("X-RcptTo: joydeep@example.org"), std::string::npos) << mail;
+  EXPECT_NE(mail.find("Subject: CoBot task #" + id + " was cancelled"), std::string::npos) << mail;
+  EXPECT_TRUE(filesIn(dataDir() / "notices").empty()) << "with SMTP nothing goes to the spool";
+  smtpd.signal(SIGTERM);
+  smtpd.wait(10s);
+}
+
+TEST_F(ServerTest, WithoutSmtpACancelNoticeIsSpooledWithTheExampleConfig) {
+  // The example configuration (robots, users, notify settings) with the data folder moved here.
+  startServer({"--config", (fs::path(COBOT_SOURCE_DIR) / "deploy/server.yaml").string()});
+  const std::string id = bookAndCancel();
+  const fs::path spool = dataDir() / "notices";
+  ASSERT_TRUE(waitFor([&] { return !filesIn(spool, ".eml").empty(); }, 20s))
+      << "nothing spooled in " << spool << "; server log:\n" << serverLog();
+  const auto files = filesIn(spool, ".eml");
+  ASSERT_EQ(files.size(), 1u);
+  const std::string mail = readFile(files[0]);
+  EXPECT_NE(mail.find("Subject: CoBot task #" + id + " was cancelled"), std::string::npos) << mail;
+  EXPECT_NE(mail.find("joydeep@example.org"), std::string::npos) << mail;
+  EXPECT_NE(mail.find("From: CoBot Fleet <cobot@example.org>"), std::string::npos) << mail;
+}
+
+}  // namespace
+}  // namespace cobot
