@@ -3,6 +3,7 @@
 // the relative translational and rotational errors against the dataset's relations, beside raw
 // odometry's. Writes a picture (trajectories; error per relation). Skips when the data is absent.
 // Usage: localization_mit_bench [--data DIR] [--out DIR]
+#include "benchmarks/localization/cpu_time.h"
 #include "benchmarks/localization/svg_plot.h"
 #include "robot/localization/scan.h"
 #include "robot/localization/scan_odometry.h"
@@ -10,7 +11,6 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -140,6 +140,12 @@ int main(int argc, char** argv) {
 
   std::vector<Pose2> odometry;
   for (const auto& l : log) odometry.push_back(between(log.front().odom, l.odom));
+  // How often a short relation's translation is the log's odometry to the millimetre: then the
+  // relations carry the odometry's own quantisation, and no scan matcher can agree to a few mm.
+  const Errors raw_short = relationErrors(odometry, log, relations, 2.0);
+  const auto exact = std::count_if(raw_short.trans.begin(), raw_short.trans.end(), [](double e) { return e < 0.001; });
+  std::printf("short relations whose translation equals raw odometry within 1 mm: %zu of %zu\n",
+              static_cast<std::size_t>(exact), raw_short.trans.size());
 
   struct Variant {
     const char* name;
@@ -156,13 +162,14 @@ int main(int argc, char** argv) {
     int fallbacks = 0;
     for (const auto& l : log) {
       const auto points = scanPoints(l.scan, Pose2{});
-      const auto start = std::chrono::steady_clock::now();
+      const double start = threadCpuMs();
       poses.push_back(so.add(points, l.odom));
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      ms.push_back(threadCpuMs() - start);
       fallbacks += poses.size() > 1 && !so.lastQuality() ? 1 : 0;
     }
     const Stats t = stats(ms);
-    std::printf("%s: %.2f ms per scan (max %.1f), %d scans fell back to odometry\n", v.name, t.mean, t.max, fallbacks);
+    std::printf("%s: %.2f ms CPU per scan (max %.1f), %d scans fell back to odometry\n", v.name, t.mean, t.max,
+                fallbacks);
     for (double gap : {1e9, 2.0}) {
       std::printf(" relations %s:\n", gap > 1e8 ? "all" : "with t2 - t1 < 2 s");
       report(v.name, relationErrors(poses, log, relations, gap));

@@ -2,7 +2,8 @@
 // odometry noise and passers-by, time per scan, divergence over seeded runs, and recovery from
 // a 1 m / 30 degree kidnap. Writes a picture per map (estimated vs true trajectory, error over
 // time) and how fast it finds itself with no initial pose. Usage: localization_sim_bench
-// [--runs N] [--kidnap-runs N] [--global-runs N] [--seconds S] [--maps office,ghc4] [--out DIR]
+// [--runs N] [--kidnap-runs N] [--global-runs N] [--seconds S] [--maps default,synthetic,ghc4]
+// [--out DIR]
 #include "benchmarks/localization/sim_run.h"
 #include "benchmarks/localization/svg_plot.h"
 #include "tests/localization/testkit/sim_laser.h"
@@ -151,29 +152,28 @@ int main(int argc, char** argv) {
   int runs = 100, kidnap_runs = 20, global_runs = 10;
   double seconds = 30.0;
   std::string out = ".";
-  std::string maps = "office,ghc4";
+  std::string maps = "default,synthetic,ghc4";
   app.add_option("--runs", runs, "seeded runs per map");
   app.add_option("--kidnap-runs", kidnap_runs, "seeded kidnap runs per map");
   app.add_option("--global-runs", global_runs, "seeded runs per map without an initial pose");
   app.add_option("--seconds", seconds, "simulated seconds per run");
   app.add_option("--out", out, "folder for the pictures");
-  app.add_option("--maps", maps, "comma-separated: office, ghc4");
+  app.add_option("--maps", maps, "comma-separated: default (deploy/maps/office_floor.yaml), synthetic "
+                                 "(the tests' office floor), ghc4");
   CLI11_PARSE(app, argc, argv);
   const auto duration = static_cast<TimeMs>(seconds * 1000.0);
-  if (maps.find("office") != std::string::npos)
-    benchmarkMap(testkit::officeFloor(), "office", runs, kidnap_runs, global_runs, duration, out);
-  if (maps.find("ghc4") != std::string::npos) {
-    const std::filesystem::path ghc4 = "/work/shared/data/maps/ghc4/GHC4_vector.txt";
-    if (!std::filesystem::exists(ghc4)) {
-      std::printf("[ghc4] skipped: %s not found\n", ghc4.c_str());
-    } else {
-      auto loaded = loadVectorMap(ghc4);
-      if (auto* error = std::get_if<MapError>(&loaded)) {
-        std::printf("[ghc4] skipped: %s\n", error->message().c_str());
-        return 1;
-      }
-      benchmarkMap(std::get<Map>(loaded), "ghc4", runs, kidnap_runs, global_runs, duration, out);
+  auto run = [&](const std::string& tag, const MapLoadResult& loaded) {
+    if (maps.find(tag) == std::string::npos) return;
+    if (const auto* error = std::get_if<MapError>(&loaded)) {
+      std::printf("[%s] skipped: %s\n", tag.c_str(), error->message().c_str());
+      return;
     }
-  }
+    benchmarkMap(std::get<Map>(loaded), tag, runs, kidnap_runs, global_runs, duration, out);
+  };
+  run("default", loadMap(defaultMapPath()));
+  run("synthetic", testkit::officeFloor());
+  const std::filesystem::path ghc4 = "/work/shared/data/maps/ghc4/GHC4_vector.txt";
+  if (std::filesystem::exists(ghc4)) run("ghc4", loadVectorMap(ghc4));
+  else std::printf("[ghc4] skipped: %s not found\n", ghc4.c_str());
   return 0;
 }

@@ -1,8 +1,9 @@
 #include "benchmarks/localization/sim_run.h"
 
+#include "benchmarks/localization/cpu_time.h"
+
 #include "sim/world/world.h"
 
-#include <ctime>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -87,13 +88,6 @@ class Wanderer {
   double heading_ = 0.0;
   TimeMs next_choice_ = 0;
 };
-
-// CPU time of this thread: the machine is shared, and wall time would count the others' work.
-double threadCpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
-}
 
 ScanData toScanData(const sim::LaserScan& s) {
   ScanData d;
