@@ -3,6 +3,7 @@
 #include "robot/localization/scan.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace cobot::localization {
 
@@ -49,7 +50,36 @@ std::vector<Segment> scanSegments(const std::vector<Vec2>& points, double max_ga
   return out;
 }
 
-ScanOdometry::ScanOdometry(ScanOdometryOptions options) : options_(std::move(options)) {}
+std::optional<std::string> ScanOdometryOptions::validate() const {
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  auto nonnegative = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  if (match.gates.empty() || !positive(match.point_sigma) || !positive(match.robust_scale) ||
+      !positive(match.inlier_distance) || match.max_iterations < 1)
+    return "match: gates must not be empty; sigmas, inlier_distance and max_iterations must be > 0";
+  for (double g : match.gates)
+    if (!positive(g)) return "match.gates must all be > 0";
+  if (max_points < 3) return "max_points must be at least 3";
+  if (!nonnegative(max_gap) || !nonnegative(max_gap_per_m) || !positive(line_tolerance) || line_min_points < 2)
+    return "max_gap and max_gap_per_m must be >= 0, line_tolerance > 0, line_min_points >= 2";
+  if (!nonnegative(keyframe_distance) || !nonnegative(keyframe_angle))
+    return "keyframe_distance and keyframe_angle must be >= 0";
+  if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) return "min_inlier_fraction must be in [0, 1]";
+  if (!nonnegative(heading_search) || !positive(heading_step) || !positive(heading_search_inlier))
+    return "heading_search must be >= 0, heading_step and heading_search_inlier > 0";
+  if (!positive(odom_xy_min) || !positive(odom_theta_min) || !nonnegative(odom_xy_per_m) ||
+      !nonnegative(odom_theta_per_rad))
+    return "odometry prior: minima must be > 0 and rates >= 0";
+  return std::nullopt;
+}
+
+namespace {
+ScanOdometryOptions validated(ScanOdometryOptions options) {
+  if (auto reason = options.validate()) throw std::invalid_argument("ScanOdometryOptions: " + *reason);
+  return options;
+}
+}  // namespace
+
+ScanOdometry::ScanOdometry(ScanOdometryOptions options) : options_(validated(std::move(options))) {}
 
 Pose2 ScanOdometry::add(const std::vector<Vec2>& points, const Pose2& odom) {
   constexpr double kGridCell = 0.5;

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace cobot::localization {
@@ -41,6 +42,9 @@ struct ScanOdometryOptions {
   double odom_xy_per_m = 0.05;        // metres per metre travelled
   double odom_theta_min = 0.05;       // radians
   double odom_theta_per_rad = 0.3;    // radians per radian turned and per metre travelled
+
+  // Why these options cannot work, or nothing if they can.
+  std::optional<std::string> validate() const;
 };
 
 // Line segments fitted to a scan's points (beam order, robot frame): runs of neighbouring points
@@ -52,6 +56,7 @@ std::vector<Segment> scanSegments(const std::vector<Vec2>& points, double max_ga
 
 class ScanOdometry {
  public:
+  // Throws std::invalid_argument if options.validate() finds a reason.
   explicit ScanOdometry(ScanOdometryOptions options = {});
 
   // A scan (every return, robot frame, beam order) with its wheel odometry pose; returns the

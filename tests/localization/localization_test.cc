@@ -107,6 +107,17 @@ TEST_F(ScanMatching, IgnoresAThirdOfPointsOnUnmappedObstacles) {
   }
 }
 
+TEST_F(ScanMatching, PeopleHideWallsButAWrongPoseSeesThroughThem) {
+  const std::vector<Disc> people = {{{7.2, 4.6}, 0.3}, {{5.0, 5.1}, 0.3}, {{6.5, 2.6}, 0.3}};
+  const auto points = scanPoints(simulateScan(map.walls(), people, truth, {}, laser, 0), {}, 150);
+  const auto at_truth = evaluateScan(index, points, truth, {}, options);
+  EXPECT_LT(at_truth.inlier_fraction, 0.9);  // the people are not on walls ...
+  EXPECT_LT(at_truth.beyond_fraction, 0.01);  // ... but nothing is seen through a wall
+  const auto wrong = evaluateScan(index, points, compose(truth, Pose2{0.7, 0.7, 30 * kDeg}), {}, options);
+  EXPECT_GT(wrong.beyond_fraction, 0.1);
+  EXPECT_LT(wrong.inlier_fraction, 0.3);
+}
+
 TEST_F(ScanMatching, WindowWithOdometryKeepsEveryPose) {
   // Three poses along a path; the window's odometry factors agree with the scans.
   std::mt19937 rng(3);
@@ -160,6 +171,10 @@ TEST(LocalizerOptions, RejectsBadValues) {
   o = {};
   o.window_size = 0;
   EXPECT_THROW(Localizer(testkit::oddRoom(), o), std::invalid_argument);
+  ScanOdometryOptions so;
+  EXPECT_FALSE(so.validate().has_value());
+  so.heading_step = 0.0;
+  EXPECT_THROW(ScanOdometry{so}, std::invalid_argument);
 }
 
 // Drives the robot through `motion` (per 100 ms step, robot frame) with noisy odometry and
