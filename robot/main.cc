@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
                "building, stops for people, and can be interrupted by dialog."};
   cobot::dds::DdsOptions dds;
   cobot::dds::addDdsOptions(app, dds);
-  std::string ids, map_file, start, pose, data_dir, pose_source = "odometry", on_ask_timeout = "continue",
+  std::string ids, map_file, start, pose, data_dir, pose_source = "localization", on_ask_timeout = "continue",
                                                      log_level = "info";
   bool sim_clock = false;
   double ask_timeout_s = 20.0;

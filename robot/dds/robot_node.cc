@@ -181,7 +181,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
     }
     for (const auto& text : executive.takeUtterances()) say(text, "executing", false, now);
 
-    const exec::ExecutionStatus s = executive.status(now, here);
+    const exec::ExecutionStatus s = executive.status();
     publishStatus(s, here, now);
     std::lock_guard lock(exchange_mutex);
     context.current = s.task;
@@ -221,7 +221,6 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
     if (s.task) status.current_task_type = s.task->type;
     status.current_action = s.action;
     status.destination = s.destination;
-    status.eta = s.eta;
     status.objects_carried = s.carried;
     status.schedule_revision = s.schedule_revision;
     const bool changed = status.mode != last_status.mode || status.current_task != last_status.current_task ||
@@ -229,6 +228,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
                          status.objects_carried != last_status.objects_carried ||
                          status.schedule_revision != last_status.schedule_revision;
     if (!changed && now - last_status.stamp < config.status_period) return;
+    status.eta = executive.eta(now, here);
     status_writer->write(dds::toWire<msg::RobotStatus>(status));
     last_status = status;
   }

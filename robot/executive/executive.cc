@@ -20,6 +20,7 @@ void Executive::setSchedule(const RobotSchedule& schedule, TimeMs now) {
   if (schedule.robot != robot_) return;
   if (schedule_ && schedule.revision <= schedule_->revision) return;
   schedule_ = schedule;
+  next_start_check_ = 0;
   std::set<TaskId> listed;
   for (const auto& t : schedule.tasks) listed.insert(t.id);
   std::erase_if(resume_at_, [&](const auto& entry) { return !listed.count(entry.first); });
@@ -132,8 +133,12 @@ void Executive::maybeStart(TimeMs now, const Pose2& pose) {
     // Leave so as to arrive at the planned start, not earlier.
     const TimeMs start = h->planned_start > 0 ? h->planned_start : h->window_start;
     if (start > now && !actions.empty()) {
+      if (now < next_start_check_) return;
       const TimeMs lead = travel(pose.position(), actions.front().place).value_or(0);
-      if (now + lead < start) return;
+      if (now + lead < start) {
+        next_start_check_ = now + kSecondMs;  // travel queries are not free; a second is close enough
+        return;
+      }
     }
   }
   current_ = Running{*h, std::move(actions), index};
@@ -228,7 +233,7 @@ void Executive::setInDialog(bool in_dialog, TimeMs now) {
   }
 }
 
-ExecutionStatus Executive::status(TimeMs now, const Pose2& pose) const {
+ExecutionStatus Executive::status() const {
   ExecutionStatus s;
   s.carried = carried_;
   if (schedule_) s.schedule_revision = schedule_->revision;
@@ -241,8 +246,12 @@ ExecutionStatus Executive::status(TimeMs now, const Pose2& pose) const {
   s.action = std::string(toString(a.kind));
   s.destination = a.place;
   s.asking = r.entered && (a.kind == ActionKind::Ask || a.kind == ActionKind::Telepresence);
+  return s;
+}
 
-  // The end of the task: travel at the oracle's speed, asks and speech at their full length.
+TimeMs Executive::eta(TimeMs now, const Pose2& pose) const {
+  if (!current_) return 0;
+  const Running& r = *current_;
   TimeMs t = now;
   Vec2 at = pose.position();
   for (std::size_t i = r.index; i < r.actions.size(); ++i) {
@@ -251,7 +260,7 @@ ExecutionStatus Executive::status(TimeMs now, const Pose2& pose) const {
     switch (next.kind) {
       case ActionKind::Navigate: {
         auto leg = travel(at, next.place);
-        if (!leg) return s;  // unknown: eta stays 0
+        if (!leg) return 0;
         t += *leg;
         at = place(next.place)->pose.position();
         break;
@@ -262,8 +271,7 @@ ExecutionStatus Executive::status(TimeMs now, const Pose2& pose) const {
       case ActionKind::Telepresence: t = std::max(t, r.task.window_end); break;
     }
   }
-  s.eta = t;
-  return s;
+  return t;
 }
 
 std::vector<TaskEvent> Executive::takeEvents() { return std::exchange(events_, {}); }

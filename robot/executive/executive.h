@@ -70,7 +70,6 @@ struct ExecutionStatus {
   int action_index = 0;
   std::string action;        // "navigate", "ask", ... ; empty when idle
   std::string destination;   // where the robot is heading (or is, while acting there)
-  TimeMs eta = 0;            // estimated end of the current task; 0 when idle or unknown
   std::vector<std::string> carried;  // objects on board
   bool asking = false;       // an ask (or a telepresence session) waits for a person
   std::int64_t schedule_revision = 0;
@@ -96,7 +95,10 @@ class Executive {
   void setInDialog(bool in_dialog, TimeMs now);
   bool inDialog() const { return in_dialog_; }
 
-  ExecutionStatus status(TimeMs now, const Pose2& pose) const;
+  ExecutionStatus status() const;
+  // Estimated end of the current task from `pose` (travel at the oracle's speed, asks and speech
+  // at their full length); 0 when idle or when a place cannot be reached.
+  TimeMs eta(TimeMs now, const Pose2& pose) const;
 
   std::vector<TaskEvent> takeEvents();
   std::vector<std::string> takeUtterances();  // what the robot says (asks, messages)
@@ -134,6 +136,7 @@ class Executive {
   std::vector<std::string> carried_;
   bool in_dialog_ = false;
   TimeMs dialog_since_ = 0;
+  TimeMs next_start_check_ = 0;  // a task not yet due is looked at again then
   std::uint64_t next_goal_ = 0;
   std::vector<TaskEvent> events_;
   std::vector<std::string> utterances_;

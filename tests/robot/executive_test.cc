@@ -191,12 +191,12 @@ TEST_F(ExecutiveTest, GoToLocationNavigatesAsksAndCompletesAfterTheAskTimesOut) 
   const auto before = events_.size();
   runUntil([] { return false; }, 30 * kSecondMs);
   EXPECT_EQ(events_.size(), before);
-  EXPECT_FALSE(exec_.status(now_, pose_).task);
+  EXPECT_FALSE(exec_.status().task);
 }
 
 TEST_F(ExecutiveTest, AnAnswerEndsTheAskAtOnce) {
   publish({goTo(1, "C")});
-  ASSERT_TRUE(runUntil([&] { return exec_.status(now_, pose_).asking; }));
+  ASSERT_TRUE(runUntil([&] { return exec_.status().asking; }));
   const TimeMs asked = now_;
   EXPECT_TRUE(exec_.respond(now_));
   ASSERT_TRUE(runUntil([&] { return ended(1); }));
@@ -207,13 +207,13 @@ TEST_F(ExecutiveTest, AnAnswerEndsTheAskAtOnce) {
 
 TEST_F(ExecutiveTest, DeliverObjectLoadsAtTheStartAndUnloadsAtTheDestination) {
   publish({deliver(1, "A", "B", "stapler")});
-  ASSERT_TRUE(runUntil([&] { return !exec_.status(now_, pose_).carried.empty(); }));
+  ASSERT_TRUE(runUntil([&] { return !exec_.status().carried.empty(); }));
   EXPECT_EQ(visited_, (std::vector<std::string>{"A"}));
-  EXPECT_EQ(exec_.status(now_, pose_).carried, (std::vector<std::string>{"stapler"}));
+  EXPECT_EQ(exec_.status().carried, (std::vector<std::string>{"stapler"}));
   ASSERT_TRUE(runUntil([&] { return ended(1); }));
   EXPECT_EQ(visited_, (std::vector<std::string>{"A", "B"}));
   EXPECT_EQ(kinds(1), (Kinds{TE::Started, TE::Completed}));
-  EXPECT_TRUE(exec_.status(now_, pose_).carried.empty());
+  EXPECT_TRUE(exec_.status().carried.empty());
   ASSERT_EQ(said_.size(), 2u);
   EXPECT_NE(said_[0].find("stapler"), std::string::npos);
 }
@@ -247,7 +247,7 @@ TEST_F(ExecutiveTest, TelepresenceHoldsUntilTheWindowEndsOrTheSessionIsEnded) {
   early.destination = "A";
   early.window_end = now_ + kHourMs;
   publish({early});
-  ASSERT_TRUE(runUntil([&] { return exec_.status(now_, pose_).asking; }));
+  ASSERT_TRUE(runUntil([&] { return exec_.status().asking; }));
   runUntil([] { return false; }, kMinuteMs);
   EXPECT_FALSE(ended(2));
   EXPECT_TRUE(exec_.respond(now_));
@@ -260,8 +260,8 @@ TEST_F(ExecutiveTest, MultiObjectDeliverVisitsItsStopsInTheScheduledOrder) {
   multi.stops = {{"D", StopAction::Pickup, "x"}, {"B", StopAction::Pickup, "y"}, {"A", StopAction::Dropoff, "x"},
                  {"C", StopAction::Dropoff, "y"}};
   publish({multi});
-  ASSERT_TRUE(runUntil([&] { return exec_.status(now_, pose_).carried.size() == 2; }));
-  EXPECT_EQ(exec_.status(now_, pose_).carried, (std::vector<std::string>{"x", "y"}));
+  ASSERT_TRUE(runUntil([&] { return exec_.status().carried.size() == 2; }));
+  EXPECT_EQ(exec_.status().carried, (std::vector<std::string>{"x", "y"}));
   ASSERT_TRUE(runUntil([&] { return ended(1); }));
   EXPECT_EQ(visited_, (std::vector<std::string>{"D", "B", "A", "C"}));
   EXPECT_EQ(kinds(1), (Kinds{TE::Started, TE::Completed}));
@@ -270,7 +270,7 @@ TEST_F(ExecutiveTest, MultiObjectDeliverVisitsItsStopsInTheScheduledOrder) {
 TEST_F(ExecutiveTest, ANewHeadPreemptsAGoToWhichResumesAfterAndCompletes) {
   publish({goTo(1, "B")});
   ASSERT_TRUE(runUntil([&] { return now_ >= 2 * kSecondMs; }));
-  ASSERT_EQ(exec_.status(now_, pose_).action, "navigate");
+  ASSERT_EQ(exec_.status().action, "navigate");
   publish({goTo(2, "D"), goTo(1, "B")});
   ASSERT_TRUE(runUntil([&] { return ended(2); }));
   EXPECT_EQ(kinds(1), (Kinds{TE::Started, TE::Preempted}));
@@ -284,7 +284,7 @@ TEST_F(ExecutiveTest, ANewHeadPreemptsAGoToWhichResumesAfterAndCompletes) {
 
 TEST_F(ExecutiveTest, APreemptedAskIsAskedAgainAfterReturningToItsPlace) {
   publish({goTo(1, "B")});
-  ASSERT_TRUE(runUntil([&] { return exec_.status(now_, pose_).asking; }));
+  ASSERT_TRUE(runUntil([&] { return exec_.status().asking; }));
   publish({goTo(2, "D"), goTo(1, "B")});
   ASSERT_TRUE(runUntil([&] { return ended(1); }));
   EXPECT_EQ(visited_, (std::vector<std::string>{"B", "D", "B"}));
@@ -293,7 +293,7 @@ TEST_F(ExecutiveTest, APreemptedAskIsAskedAgainAfterReturningToItsPlace) {
 
 TEST_F(ExecutiveTest, ACarryingDeliveryIsNeverPreemptedAndTheNewHeadFollowsIt) {
   publish({deliver(1, "A", "B", "stapler")});
-  ASSERT_TRUE(runUntil([&] { return !exec_.status(now_, pose_).carried.empty(); }));
+  ASSERT_TRUE(runUntil([&] { return !exec_.status().carried.empty(); }));
   publish({goTo(2, "D"), deliver(1, "A", "B", "stapler")});
   ASSERT_TRUE(runUntil([&] { return ended(2); }));
   EXPECT_EQ(kinds(1), (Kinds{TE::Started, TE::Completed}));
@@ -316,7 +316,7 @@ TEST_F(ExecutiveTest, AMultiDeliveryIsPreemptedOnlyOnceNothingIsOnBoardAndDoesNo
   multi.stops = {{"A", StopAction::Pickup, "x"}, {"B", StopAction::Dropoff, "x"}, {"D", StopAction::Pickup, "y"},
                  {"C", StopAction::Dropoff, "y"}};
   publish({multi});
-  ASSERT_TRUE(runUntil([&] { return !exec_.status(now_, pose_).carried.empty(); }));
+  ASSERT_TRUE(runUntil([&] { return !exec_.status().carried.empty(); }));
   publish({goTo(2, "C"), multi});  // while x is on board: waits until x is dropped off at B
   ASSERT_TRUE(runUntil([&] { return ended(1); }));
   EXPECT_EQ(kinds(1), (Kinds{TE::Started, TE::Preempted, TE::Started, TE::Completed}));
@@ -331,7 +331,7 @@ TEST_F(ExecutiveTest, ACurrentTaskMissingFromANewRevisionIsAbortedAtOnce) {
   ASSERT_TRUE(runUntil([&] { return now_ >= 2 * kSecondMs; }));
   publish({goTo(2, "D")});  // the server cancelled task 1
   step();
-  EXPECT_EQ(exec_.status(now_, pose_).task->id, 2);
+  EXPECT_EQ(exec_.status().task->id, 2);
   ASSERT_TRUE(runUntil([&] { return ended(2); }));
   EXPECT_EQ(kinds(1), (Kinds{TE::Started}));  // no event: the server already ended it
   EXPECT_EQ(visited_, (std::vector<std::string>{"D"}));
@@ -342,8 +342,8 @@ TEST_F(ExecutiveTest, OlderRevisionsAreIgnored) {
   exec_.setSchedule({"r1", 4, 0, {goTo(2, "D")}}, now_);
   exec_.setSchedule({"other", 9, 0, {goTo(3, "D")}}, now_);
   step();
-  EXPECT_EQ(exec_.status(now_, pose_).task->id, 1);
-  EXPECT_EQ(exec_.status(now_, pose_).schedule_revision, 5);
+  EXPECT_EQ(exec_.status().task->id, 1);
+  EXPECT_EQ(exec_.status().schedule_revision, 5);
 }
 
 TEST_F(ExecutiveTest, AnUnreachableGoalFailsTheTaskWithTheReason) {
@@ -368,18 +368,18 @@ TEST_F(ExecutiveTest, ATaskStartsSoAsToArriveAtItsPlannedStart) {
   ASSERT_TRUE(runUntil([&] { return hasEvent(1, TE::Started); }));
   EXPECT_GE(now_, 60 * kSecondMs - 17 * kSecondMs);
   EXPECT_LE(now_, 60 * kSecondMs - 15 * kSecondMs);
-  EXPECT_EQ(exec_.status(now_, pose_).action, "navigate");
+  EXPECT_EQ(exec_.status().action, "navigate");
 }
 
 TEST_F(ExecutiveTest, TheDialogHoldsTheRobotKeepsItsTaskAndPausesTheAsk) {
   publish({goTo(1, "C")});
-  ASSERT_TRUE(runUntil([&] { return exec_.status(now_, pose_).asking; }));
+  ASSERT_TRUE(runUntil([&] { return exec_.status().asking; }));
   exec_.setInDialog(true, now_);
   directives_.clear();
   runUntil([] { return false; }, kMinuteMs);  // longer than the ask timeout
   EXPECT_FALSE(ended(1));
   EXPECT_TRUE(std::all_of(directives_.begin(), directives_.end(), [](auto k) { return k == Directive::Kind::Hold; }));
-  EXPECT_EQ(exec_.status(now_, pose_).task->id, 1);
+  EXPECT_EQ(exec_.status().task->id, 1);
   exec_.setInDialog(false, now_);
   const TimeMs back = now_;
   ASSERT_TRUE(runUntil([&] { return ended(1); }));
@@ -389,26 +389,29 @@ TEST_F(ExecutiveTest, TheDialogHoldsTheRobotKeepsItsTaskAndPausesTheAsk) {
 TEST_F(ExecutiveTest, CompletingTheCarriedDeliveryOnTheSpotEndsTheTask) {
   publish({deliver(1, "A", "B", "stapler")});
   EXPECT_FALSE(exec_.completeCarriedDelivery(now_));
-  ASSERT_TRUE(runUntil([&] { return !exec_.status(now_, pose_).carried.empty(); }));
+  ASSERT_TRUE(runUntil([&] { return !exec_.status().carried.empty(); }));
   step();
   EXPECT_TRUE(exec_.completeCarriedDelivery(now_));
   for (auto& e : exec_.takeEvents()) events_.push_back(e);
   EXPECT_EQ(kinds(1), (Kinds{TE::Started, TE::Completed}));
   EXPECT_NE(last(1, TE::Completed)->detail.find("on the spot"), std::string::npos);
-  EXPECT_TRUE(exec_.status(now_, pose_).carried.empty());
+  EXPECT_TRUE(exec_.status().carried.empty());
   EXPECT_EQ(visited_, (std::vector<std::string>{"A"}));
 }
 
 TEST_F(ExecutiveTest, StatusReportsTheActionDestinationAndAnEta) {
   publish({deliver(1, "A", "B", "stapler")});
   step();
-  const ExecutionStatus s = exec_.status(now_, pose_);
+  const ExecutionStatus s = exec_.status();
   ASSERT_TRUE(s.task);
   EXPECT_EQ(s.action, "navigate");
   EXPECT_EQ(s.destination, "A");
   // 8 m to A, 16 m to B at 0.5 m/s, two asks of 20 s.
-  EXPECT_NEAR(static_cast<double>(s.eta - now_), 48000 + 40000, 1500);
+  EXPECT_NEAR(static_cast<double>(exec_.eta(now_, pose_) - now_), 48000 + 40000, 1500);
   EXPECT_EQ(s.schedule_revision, 1);
+  publish({goTo(2, "vault")});
+  step();
+  EXPECT_EQ(exec_.eta(now_, pose_), 0);  // no way there: unknown
 }
 
 class FailingAsks : public ExecutiveTest {
