@@ -1,5 +1,7 @@
 #include "common/travel_oracle.h"
 
+#include "common/wall_grid.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,108 +20,7 @@ constexpr double kNodeMargin = 1e-3;
 constexpr double kMaxCornerStep = kPi / 16;  // widest angle one polygon side of a corner covers
 constexpr double kMinConvexity = 1e-3;      // free sectors narrower than pi + this are not corners
 constexpr double kJoinTolerance = 1e-6;     // wall ends this close are the same point
-constexpr double kCellSize = 1.0;
-
-// Uniform grid of walls. A wall is listed in every cell its bounding box, grown by the clearance,
-// touches, so any wall within the clearance of a point is listed in that point's cell: a segment
-// only needs the cells it passes through.
-class WallGrid {
- public:
-  WallGrid(const std::vector<Segment>& walls, double reach) {
-    if (walls.empty()) return;
-    const double grow = reach + 0.01 * kCellSize;
-    Vec2 lo = walls[0].a, hi = walls[0].a;
-    for (const auto& w : walls) {
-      lo = lo.cwiseMin(w.a).cwiseMin(w.b);
-      hi = hi.cwiseMax(w.a).cwiseMax(w.b);
-    }
-    origin_ = lo - Vec2(grow + kCellSize, grow + kCellSize);
-    nx_ = static_cast<int>(std::ceil((hi.x() - origin_.x() + grow + kCellSize) / kCellSize));
-    ny_ = static_cast<int>(std::ceil((hi.y() - origin_.y() + grow + kCellSize) / kCellSize));
-    std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx_) * ny_);
-    for (std::uint32_t i = 0; i < walls.size(); ++i) {
-      const Vec2 a = walls[i].a.cwiseMin(walls[i].b) - Vec2(grow, grow);
-      const Vec2 b = walls[i].a.cwiseMax(walls[i].b) + Vec2(grow, grow);
-      for (int y = cellY(a.y()); y <= cellY(b.y()); ++y)
-        for (int x = cellX(a.x()); x <= cellX(b.x()); ++x) cells[index(x, y)].push_back(i);
-    }
-    start_.push_back(0);
-    for (const auto& c : cells) {
-      ids_.insert(ids_.end(), c.begin(), c.end());
-      start_.push_back(static_cast<std::uint32_t>(ids_.size()));
-    }
-  }
-
-  // Calls visit(wall index) for the walls listed in the cells of p; stops when visit returns true.
-  template <class Visit>
-  bool anyNear(const Vec2& p, Visit visit) const {
-    const int x = cellX(p.x()), y = cellY(p.y());
-    if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return false;
-    return anyInCell(x, y, visit);
-  }
-
-  // Same along the segment a-b (cells visited from a towards b, so blocked edges end early).
-  template <class Visit>
-  bool anyAlong(const Vec2& a, const Vec2& b, Visit visit) const {
-    if (nx_ == 0) return false;
-    const Vec2 d = b - a;
-    // Clip to the grid: outside it no wall is near.
-    double t0 = 0.0, t1 = 1.0;
-    const Vec2 lo = origin_, hi = origin_ + Vec2(nx_ * kCellSize, ny_ * kCellSize);
-    for (int k = 0; k < 2; ++k) {
-      if (std::abs(d[k]) < 1e-15) {
-        if (a[k] < lo[k] || a[k] > hi[k]) return false;
-        continue;
-      }
-      double ta = (lo[k] - a[k]) / d[k], tb = (hi[k] - a[k]) / d[k];
-      if (ta > tb) std::swap(ta, tb);
-      t0 = std::max(t0, ta);
-      t1 = std::min(t1, tb);
-    }
-    if (t0 > t1) return false;
-    const Vec2 p = a + t0 * d, q = a + t1 * d;
-    int x = std::clamp(cellX(p.x()), 0, nx_ - 1), y = std::clamp(cellY(p.y()), 0, ny_ - 1);
-    const int ex = std::clamp(cellX(q.x()), 0, nx_ - 1), ey = std::clamp(cellY(q.y()), 0, ny_ - 1);
-    const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
-    auto firstCrossing = [&](int k, int cell, int s) {
-      if (std::abs(d[k]) < 1e-15) return kInf;
-      const double boundary = origin_[k] + (cell + (s > 0 ? 1 : 0)) * kCellSize;
-      return (boundary - a[k]) / d[k];
-    };
-    double tx = firstCrossing(0, x, sx), ty = firstCrossing(1, y, sy);
-    const double dtx = std::abs(d.x()) < 1e-15 ? kInf : kCellSize / std::abs(d.x());
-    const double dty = std::abs(d.y()) < 1e-15 ? kInf : kCellSize / std::abs(d.y());
-    for (int steps = std::abs(ex - x) + std::abs(ey - y); ; --steps) {
-      if (anyInCell(x, y, visit)) return true;
-      if (steps <= 0) return false;
-      if (tx < ty) {
-        x += sx;
-        tx += dtx;
-      } else {
-        y += sy;
-        ty += dty;
-      }
-      if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return false;
-    }
-  }
-
- private:
-  int cellX(double v) const { return static_cast<int>(std::floor((v - origin_.x()) / kCellSize)); }
-  int cellY(double v) const { return static_cast<int>(std::floor((v - origin_.y()) / kCellSize)); }
-  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * nx_ + x; }
-
-  template <class Visit>
-  bool anyInCell(int x, int y, Visit& visit) const {
-    const std::size_t c = index(x, y);
-    for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k)
-      if (visit(ids_[k])) return true;
-    return false;
-  }
-
-  Vec2 origin_{0, 0};
-  int nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> start_, ids_;
-};
+constexpr double kCellSize = 1.0;           // of the wall grid, metres
 
 struct Node {
   Vec2 at;
@@ -139,22 +40,10 @@ struct TravelOracle::Impl {
   std::vector<std::optional<std::uint32_t>> placeNode;
   std::vector<double> placeDist;  // row-major, kInf when unreachable
 
-  Impl(const Map& m, TravelOptions o) : map(m), options(o), grid(map.walls(), o.clearance) {}
+  Impl(const Map& m, TravelOptions o) : map(m), options(o), grid(map.walls(), kCellSize) {}
 
-  bool pointFree(const Vec2& p) const {
-    const double c = options.clearance;
-    return !grid.anyNear(p, [&](std::uint32_t w) {
-      return distancePointToSegment(p, map.walls()[w]) < c;
-    });
-  }
-
-  bool segmentFree(const Vec2& a, const Vec2& b) const {
-    const Segment s{a, b};
-    const double c = options.clearance;
-    return !grid.anyAlong(a, b, [&](std::uint32_t w) {
-      return distanceSegmentToSegment(s, map.walls()[w]) < c;
-    });
-  }
+  bool pointFree(const Vec2& p) const { return grid.clearance(p, options.clearance) >= options.clearance; }
+  bool segmentFree(const Vec2& a, const Vec2& b) const { return grid.isMotionFree(a, b, options.clearance); }
 
   // A shortest path bends at a corner node only along lines that touch the rounded corner there,
   // so other edges are never needed; this prunes most pairs before the clearance test.
@@ -176,16 +65,18 @@ struct TravelOracle::Impl {
     const double reach = options.clearance + kNodeMargin;
     for (const auto& [key, p] : ends) {
       std::vector<double> dirs;  // directions of the walls leaving p
-      grid.anyNear(p, [&](std::uint32_t i) {
+      grid.forWallsNear(p, kJoinTolerance, [&](std::uint32_t i) {
         const Segment& w = walls[i];
-        if (distancePointToSegment(p, w) > kJoinTolerance) return false;
+        if (distancePointToSegment(p, w) > kJoinTolerance) return true;
         const Vec2 along = w.b - w.a;
         const bool atA = (p - w.a).norm() <= kJoinTolerance, atB = (p - w.b).norm() <= kJoinTolerance;
         if (!atB) dirs.push_back(std::atan2(along.y(), along.x()));
         if (!atA) dirs.push_back(std::atan2(-along.y(), -along.x()));
-        return false;
+        return true;
       });
+      // The grid hands a wall over once per cell it shares with p's neighbourhood.
       std::sort(dirs.begin(), dirs.end());
+      dirs.erase(std::unique(dirs.begin(), dirs.end()), dirs.end());
       for (std::size_t i = 0; i < dirs.size(); ++i) {
         const double from = dirs[i];
         const double gap = (i + 1 < dirs.size() ? dirs[i + 1] : dirs[0] + 2 * kPi) - from;

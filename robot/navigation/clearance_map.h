@@ -1,13 +1,13 @@
 // Clearance queries against the building's walls and a few extra round obstacles, for the
 // planner (is this point / straight motion at least `clearance` from everything?) and for
-// anyone who needs the distance to the nearest wall. Walls are bucketed in a uniform grid, so
-// a query looks only at the walls near it; answers are exact (segment geometry, no rasterizing).
+// anyone who needs the distance to the nearest wall. The walls are a cobot::WallGrid, so a
+// query looks only at the walls near it; answers are exact (segment geometry, no rasterizing).
 #pragma once
 
 #include "common/geometry.h"
 #include "common/map.h"
+#include "common/wall_grid.h"
 
-#include <cstdint>
 #include <vector>
 
 namespace cobot::nav {
@@ -20,7 +20,7 @@ struct Circle {
 
 class ClearanceMap {
  public:
-  // `cell` is the bucket size in metres; a query of reach r looks at the cells within r.
+  // `cell` is the grid's cell size in metres; a query of reach r looks at the cells within r.
   explicit ClearanceMap(std::vector<Segment> walls, double cell = 1.0);
   explicit ClearanceMap(const Map& map, double cell = 1.0) : ClearanceMap(map.walls(), cell) {}
 
@@ -38,22 +38,14 @@ class ClearanceMap {
   // The same, against the extra obstacles only (walls are assumed already checked).
   bool isMotionFreeOfObstacles(const Vec2& a, const Vec2& b, double clearance) const;
 
-  const std::vector<Segment>& walls() const { return walls_; }
-  MapBounds bounds() const { return {origin_, origin_ + cell_ * Vec2(cols_, rows_)}; }
+  const std::vector<Segment>& walls() const { return grid_.walls(); }
+  // The walls' bounding box grown by one cell at the low sides, one to two at the high ones.
+  MapBounds bounds() const { return bounds_; }
 
  private:
-  // Calls f(wall) for the walls bucketed in cells within `reach` of the segment a -> b (a wall
-  // may come more than once); f returns false to stop early. Returns false if stopped.
-  template <typename F>
-  bool forWallsNear(const Vec2& a, const Vec2& b, double reach, F&& f) const;
-
-  std::vector<Segment> walls_;
+  WallGrid grid_;
+  MapBounds bounds_;
   std::vector<Circle> obstacles_;
-  double cell_;
-  Vec2 origin_;
-  int cols_ = 0;
-  int rows_ = 0;
-  std::vector<std::vector<std::uint32_t>> buckets_;  // row-major, wall indices
 };
 
 }  // namespace cobot::nav

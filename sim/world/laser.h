@@ -4,7 +4,7 @@
 
 #include "common/geometry.h"
 #include "common/time.h"
-#include "sim/world/wall_grid.h"
+#include "common/wall_grid.h"
 
 #include <limits>
 #include <numbers>

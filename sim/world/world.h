@@ -9,10 +9,10 @@
 #include "common/geometry.h"
 #include "common/map.h"
 #include "common/time.h"
+#include "common/wall_grid.h"
 #include "sim/world/base.h"
 #include "sim/world/laser.h"
 #include "sim/world/odometry.h"
-#include "sim/world/wall_grid.h"
 
 #include <cstdint>
 #include <functional>
@@ -23,6 +23,10 @@
 #include <vector>
 
 namespace cobot::sim {
+
+// The grid is common now (cobot::WallGrid); benchmarks/localization/sim_run.cc still names it
+// sim::WallGrid.
+using cobot::WallGrid;
 
 struct RobotConfig {
   std::string id;

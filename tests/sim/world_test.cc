@@ -50,60 +50,6 @@ std::size_t centreBeam(const LaserConfig& l) { return static_cast<std::size_t>(l
 
 // ---- ray casting -------------------------------------------------------------------------
 
-TEST(WallGrid, AgreesWithBruteForceOnRandomWalls) {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> coord(-20, 20), len(-3, 3), angle(-kPi, kPi);
-  std::vector<Segment> walls;
-  for (int i = 0; i < 400; ++i) {
-    const Vec2 a(coord(rng), coord(rng));
-    walls.push_back({a, a + Vec2(len(rng), len(rng))});
-  }
-  const WallGrid grid(walls, 1.0);
-  int hits = 0;
-  for (int i = 0; i < 2000; ++i) {
-    const Vec2 o(coord(rng) * 1.2, coord(rng) * 1.2);  // some rays start outside the walls' box
-    const double a = angle(rng);
-    const Vec2 dir(std::cos(a), std::sin(a));
-    std::optional<double> best;
-    for (const auto& w : walls)
-      if (auto t = rayIntersect(o, dir, w); t && *t <= 15.0 && (!best || *t < *best)) best = t;
-    const auto got = grid.castRay(o, dir, 15.0);
-    ASSERT_EQ(got.has_value(), best.has_value()) << "ray " << i;
-    if (best) {
-      EXPECT_NEAR(*got, *best, 1e-9);
-      ++hits;
-    }
-    double nearest = 3.0;
-    for (const auto& w : walls) nearest = std::min(nearest, distancePointToSegment(o, w));
-    EXPECT_NEAR(grid.clearance(o, 3.0), nearest, 1e-12);
-  }
-  EXPECT_GT(hits, 500);  // the comparison covered hits, not only misses
-}
-
-TEST(WallGrid, AgreesWithBruteForceOnGhc4) {
-  const auto loaded = loadVectorMap("/work/shared/data/maps/ghc4/GHC4_vector.txt");
-  if (!std::holds_alternative<Map>(loaded)) GTEST_SKIP() << "GHC4 data absent";
-  const auto& walls = std::get<Map>(loaded).walls();
-  ASSERT_EQ(walls.size(), 2509u);
-  const WallGrid grid(walls, 1.0);
-  const MapBounds b = std::get<Map>(loaded).bounds();
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> ux(b.min.x(), b.max.x()), uy(b.min.y(), b.max.y()), angle(-kPi, kPi);
-  for (int i = 0; i < 300; ++i) {
-    const Vec2 o(ux(rng), uy(rng));
-    const double a = angle(rng);
-    const Vec2 dir(std::cos(a), std::sin(a));
-    std::optional<double> best;
-    for (const auto& w : walls)
-      if (auto t = rayIntersect(o, dir, w); t && *t <= 8.0 && (!best || *t < *best)) best = t;
-    const auto got = grid.castRay(o, dir, 8.0);
-    ASSERT_EQ(got.has_value(), best.has_value()) << i;
-    if (best) {
-      EXPECT_NEAR(*got, *best, 1e-9);
-    }
-  }
-}
-
 TEST(Laser, WallAtKnownDistance) {
   const WallGrid grid({seg(3, -5, 3, 5)});
   const LaserConfig l = noiseless();

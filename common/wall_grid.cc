@@ -1,11 +1,11 @@
-#include "sim/world/wall_grid.h"
+#include "common/wall_grid.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace cobot::sim {
+namespace cobot {
 
 WallGrid::WallGrid(std::vector<Segment> walls, double cell) : walls_(std::move(walls)), cell_(cell) {
   if (!(cell_ > 0.0)) throw std::invalid_argument("WallGrid: cell size must be positive");
@@ -18,6 +18,7 @@ WallGrid::WallGrid(std::vector<Segment> walls, double cell) : walls_(std::move(w
     }
   }
   origin_ = lo;
+  extent_max_ = hi;
   nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / cell_ + 1e-9)));
   ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_ + 1e-9)));
 
@@ -104,15 +105,18 @@ std::optional<double> WallGrid::castRay(const Vec2& origin, const Vec2& dir, dou
 
 double WallGrid::clearance(const Vec2& p, double limit) const {
   double best = limit;
-  const int x0 = cellX(p.x() - limit), x1 = cellX(p.x() + limit);
-  const int y0 = cellY(p.y() - limit), y1 = cellY(p.y() + limit);
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix) {
-      const std::size_t k = cellIndex(ix, iy);
-      for (std::uint32_t j = offsets_[k]; j < offsets_[k + 1]; ++j)
-        best = std::min(best, distancePointToSegment(p, walls_[indices_[j]]));
-    }
+  forWallsNear(p, limit, [&](std::uint32_t i) {
+    best = std::min(best, distancePointToSegment(p, walls_[i]));
+    return true;
+  });
   return best;
 }
 
-}  // namespace cobot::sim
+bool WallGrid::isMotionFree(const Vec2& a, const Vec2& b, double clearance) const {
+  const Segment path{a, b};
+  return forWallsAlong(a, b, clearance, [&](std::uint32_t i) {
+    return distanceSegmentToSegment(path, walls_[i]) >= clearance;
+  });
+}
+
+}  // namespace cobot

@@ -1,0 +1,131 @@
+// A uniform grid over a map's wall segments, so that a query looks only at the walls near it
+// instead of at every wall of a building-sized map. One index serves the simulator's laser
+// (castRay), the planner's and the travel oracle's clearance tests (clearance, isMotionFree)
+// and anyone who wants the walls near a point or a segment (forWallsNear, forWallsAlong).
+// The grid only picks candidates: every answer is exact segment geometry, never rasterized.
+// Immutable after construction; const member functions may be called concurrently.
+#pragma once
+
+#include "common/geometry.h"
+#include "common/map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace cobot {
+
+class WallGrid {
+ public:
+  // `cell` is the side of a grid cell in metres; about a metre suits office corridors.
+  // Throws std::invalid_argument unless cell > 0.
+  explicit WallGrid(std::vector<Segment> walls, double cell = 1.0);
+
+  // Calls f(i), i an index into walls(), for the walls listed in the cells within `reach` of p
+  // (a square of side 2 * reach): every wall within `reach` of p comes, and maybe some farther
+  // ones, so f does the exact test. A wall listed in several of those cells comes once per cell
+  // (finding it once only would cost a mark per wall and query); f's answer must not depend on
+  // that. f returns false to stop early; the call returns false when f stopped it.
+  template <class F>
+  bool forWallsNear(const Vec2& p, double reach, F&& f) const;
+  // The same for the walls within `reach` of the segment a -> b, cells near a first, so that a
+  // search for a blocking wall usually stops early.
+  template <class F>
+  bool forWallsAlong(const Vec2& a, const Vec2& b, double reach, F&& f) const;
+
+  // Distance along origin + t*dir (dir a unit vector) to the first wall with t <= max_range.
+  std::optional<double> castRay(const Vec2& origin, const Vec2& dir, double max_range) const;
+  // Distance from p to the nearest wall, or `limit` when no wall is closer than `limit`.
+  double clearance(const Vec2& p, double limit) const;
+  // True when every point of the straight motion a -> b is at least `clearance` from every wall.
+  bool isMotionFree(const Vec2& a, const Vec2& b, double clearance) const;
+
+  const std::vector<Segment>& walls() const { return walls_; }
+  double cellSize() const { return cell_; }
+  // The walls' bounding box (all zero without walls).
+  MapBounds extent() const { return {origin_, extent_max_}; }
+
+ private:
+  // The cell holding a coordinate, clamped into the grid.
+  int cellX(double x) const;
+  int cellY(double y) const;
+  // The cells of the grid that meet [lo, hi] along an axis (0: x, 1: y); false when none do.
+  bool cellSpan(int axis, double lo, double hi, int& first, int& last) const;
+  std::size_t cellIndex(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
+  // Calls f(i) for the walls listed in cell (ix, iy); false when f stopped.
+  template <class F>
+  bool visitCell(int ix, int iy, F& f) const;
+
+  std::vector<Segment> walls_;
+  double cell_;
+  Vec2 origin_{0, 0};  // lower corner of cell (0, 0): the walls' lower corner
+  Vec2 extent_max_{0, 0};
+  int nx_ = 1;
+  int ny_ = 1;
+  // Walls listed in cell k: indices_[offsets_[k] .. offsets_[k+1]).
+  std::vector<std::uint32_t> offsets_;
+  std::vector<std::uint32_t> indices_;
+};
+
+inline bool WallGrid::cellSpan(int axis, double lo, double hi, int& first, int& last) const {
+  const int n = axis == 0 ? nx_ : ny_;
+  // In doubles first: a far query must not overflow the int.
+  const double f = std::floor((lo - origin_[axis]) / cell_), l = std::floor((hi - origin_[axis]) / cell_);
+  if (!(f <= l) || l < 0 || f >= n) return false;
+  first = static_cast<int>(std::max(f, 0.0));
+  last = static_cast<int>(std::min(l, n - 1.0));
+  return true;
+}
+
+template <class F>
+bool WallGrid::visitCell(int ix, int iy, F& f) const {
+  const std::size_t k = cellIndex(ix, iy);
+  for (std::uint32_t j = offsets_[k]; j < offsets_[k + 1]; ++j)
+    if (!f(indices_[j])) return false;
+  return true;
+}
+
+template <class F>
+bool WallGrid::forWallsNear(const Vec2& p, double reach, F&& f) const {
+  int x0, x1, y0, y1;
+  if (!cellSpan(0, p.x() - reach, p.x() + reach, x0, x1) || !cellSpan(1, p.y() - reach, p.y() + reach, y0, y1))
+    return true;
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix)
+      if (!visitCell(ix, iy, f)) return false;
+  return true;
+}
+
+template <class F>
+bool WallGrid::forWallsAlong(const Vec2& a, const Vec2& b, double reach, F&& f) const {
+  // Row by row, the cells that meet the segment grown by `reach` into a square-ended band: the
+  // part of a -> b within `reach` of the row, widened by `reach` on both sides.
+  const Vec2 d = b - a;
+  int y0, y1;
+  if (!cellSpan(1, std::min(a.y(), b.y()) - reach, std::max(a.y(), b.y()) + reach, y0, y1)) return true;
+  if (d.y() < 0) std::swap(y0, y1);
+  for (int iy = y0;; iy += d.y() < 0 ? -1 : 1) {
+    double t0 = 0.0, t1 = 1.0;
+    if (d.y() != 0.0) {
+      const double lo = origin_.y() + iy * cell_ - reach, hi = lo + cell_ + 2 * reach;
+      const double ta = (lo - a.y()) / d.y(), tb = (hi - a.y()) / d.y();
+      t0 = std::max(0.0, std::min(ta, tb));
+      t1 = std::min(1.0, std::max(ta, tb));
+    }
+    const double xa = a.x() + t0 * d.x(), xb = a.x() + t1 * d.x();
+    int x0, x1;
+    if (t0 <= t1 && cellSpan(0, std::min(xa, xb) - reach, std::max(xa, xb) + reach, x0, x1)) {
+      if (d.x() < 0) std::swap(x0, x1);
+      for (int ix = x0;; ix += d.x() < 0 ? -1 : 1) {
+        if (!visitCell(ix, iy, f)) return false;
+        if (ix == x1) break;
+      }
+    }
+    if (iy == y1) break;
+  }
+  return true;
+}
+
+}  // namespace cobot
