@@ -198,9 +198,8 @@ void officeInstances(const Args& args) {
       std::printf("%zu robots %zu tasks: %s / %s\n", size.robots, size.tasks, describe(fast).c_str(), describe(slow).c_str());
       continue;
     }
-    std::printf("%zu robots %3zu tasks: objective 1 s %.0f, 20 s %.0f (1 s is %+.2f %%); mean delay per task 1 s %.1f s\n",
-                size.robots, size.tasks, f->objective, s->objective, 100 * (f->objective - s->objective) / s->objective,
-                f->objective / static_cast<double>(size.tasks) / 1000.0 / 2.0);
+    std::printf("%zu robots %3zu tasks: objective 1 s %.0f, 20 s %.0f (1 s is %+.2f %%)\n", size.robots, size.tasks,
+                f->objective, s->objective, 100 * (f->objective - s->objective) / s->objective);
     std::fflush(stdout);
   }
 }
