@@ -9,6 +9,8 @@ cobot_library(cobot_launcher_posix SRCS launcher/processes.cc DEPS cobot_launche
 cobot_library(cobot_launcher_dds SRCS launcher/dds/readiness.cc DEPS cobot_launcher cobot_dds)
 cobot_executable(cobot-launch SRCS launcher/main.cc
   DEPS cobot_launcher cobot_launcher_posix cobot_launcher_dds cobot_server_config CLI11::CLI11)
+# The discovery server the launcher starts for the discovery_client profile.
+cobot_executable(cobot-discovery SRCS dds/discovery_server.cc DEPS cobot_dds CLI11::CLI11)
 
 # tests/CMakeLists.txt does not list `deploy` among its areas; the deploy tests are added here.
 add_subdirectory(${PROJECT_SOURCE_DIR}/tests/deploy ${PROJECT_BINARY_DIR}/tests/deploy)

@@ -9,6 +9,8 @@
                       discovery, no shared memory (containers with separate IPC namespaces).
     discovery_client  beyond a LAN: discovery through a Fast DDS discovery server (started by the
                       launcher) at 127.0.0.1:11811 by default; change the address for real hosts.
+    discovery_server  that server (cobot-discovery, deploy/dds/discovery_server.cc): server id 0
+                      (the prefix below) listening on 127.0.0.1:11811, where discovery_client looks.
   All of them announce every 500 ms with a 2 s lease, so a killed robot is noticed in seconds.
 
   Endpoint QoS profiles (one per kind of topic, used by common/dds/qos.h):
@@ -98,6 +100,31 @@
             <leaseDuration><sec>2</sec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="discovery_server">
+      <rtps>
+        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>
+        <userTransports>
+          <transport_id>cobot_udp_lan</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SERVER</discoveryProtocol>
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+                <port>11811</port>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
         </builtin>
       </rtps>
     </participant>

@@ -48,11 +48,11 @@ FleetDds readDds(const ConfigNode& d, const fs::path& base, const FleetDefaults&
   if (d.has("discovery_server") || dds.profile == "discovery_client") {
     const ConfigNode s = d.child("discovery_server");
     DiscoveryServer server;
-    server.id = s.get("id", server.id);
-    server.listen = s.get("listen", server.listen);
-    server.port = s.get("port", server.port);
-    if (server.port <= 0 || server.port > 65535) throw ConfigError(s.where("port") + ": port must be 1..65535");
-    if (server.id < 0 || server.id > 255) throw ConfigError(s.where("id") + ": id must be 0..255");
+    server.profile = s.get("profile", server.profile);
+    server.address = s.get("address", server.address);
+    const auto colon = server.address.rfind(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == server.address.size())
+      throw ConfigError(s.where("address") + ": address must be HOST:PORT, got '" + server.address + "'");
     dds.discovery_server = server;
   }
   return dds;

@@ -33,12 +33,12 @@ struct FleetSim {
   std::filesystem::path picture;     // optional SVG picture of the world written by the sim
 };
 
-// A Fast DDS discovery server the launcher starts before everything else. Its address must be
-// the one the participant profile names (deploy/dds/profiles.xml: 127.0.0.1:11811, server id 0).
+// A Fast DDS discovery server (cobot-discovery) the launcher starts before everything else.
+// Every process gets ROS_DISCOVERY_SERVER=address, which turns a simple-discovery profile
+// (loopback, udp) into a client of it; the discovery_client profile names the same address.
 struct DiscoveryServer {
-  int id = 0;
-  std::string listen = "127.0.0.1";
-  int port = 11811;
+  std::string profile = "discovery_server";  // the server's participant profile
+  std::string address = "127.0.0.1:11811";   // where that profile listens
 };
 
 struct FleetDds {

@@ -192,6 +192,8 @@ int runUp(const Args& args) {
   }
   lock.writePid();
   installSignals();
+  // Set here, the environment reaches every child and the launcher's own participant.
+  for (const auto& [name, value] : fleetEnvironment(fleet)) ::setenv(name.c_str(), value.c_str(), 1);
 
   const std::string self = "launch";
   std::vector<std::string> names{self};
@@ -292,6 +294,7 @@ int runStatus(const Args& args) {
 int runConfig(const Args& args) {
   const Fleet fleet = loadFleetArgs(args);
   std::cout << "# fleet '" << fleet.name << "', data in " << fleet.data_dir.string() << "\n";
+  for (const auto& [name, value] : fleetEnvironment(fleet)) std::cout << "# environment: " << name << "=" << value << "\n";
   for (const auto& spec : planFleet(fleet, binaries(args))) {
     std::cout << spec.name << ":";
     if (!spec.after.empty()) {

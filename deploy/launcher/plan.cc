@@ -25,10 +25,10 @@ std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries)
   std::vector<std::string> before;  // what every later process waits for
 
   if (const auto& ds = fleet.dds.discovery_server) {
-    specs.push_back({.name = "discovery",
-                     .argv = {binaries.discovery_server.string(), "-i", std::to_string(ds->id), "-l", ds->listen, "-p",
-                              std::to_string(ds->port)},
-                     .readiness = Readiness::Started});
+    ProcessSpec discovery{.name = "discovery", .argv = {(binaries.dir / "cobot-discovery").string()},
+                          .readiness = Readiness::Started};
+    addDds(discovery.argv, {.domain = fleet.dds.domain, .profile = ds->profile, .profiles_file = fleet.dds.profiles_file});
+    specs.push_back(std::move(discovery));
     before.push_back("discovery");
   }
 
@@ -74,6 +74,11 @@ std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries)
 
   for (auto& spec : specs) spec.log_file = paths.logFile(spec.name);
   return specs;
+}
+
+std::vector<std::pair<std::string, std::string>> fleetEnvironment(const Fleet& fleet) {
+  if (!fleet.dds.discovery_server) return {};
+  return {{"ROS_DISCOVERY_SERVER", fleet.dds.discovery_server->address}};
 }
 
 std::string commandLine(const std::vector<std::string>& argv) {

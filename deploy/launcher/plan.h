@@ -7,12 +7,13 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cobot::deploy {
 
 enum class Readiness {
-  Started,      // ready once running (the discovery server)
+  Started,      // ready once running (cobot-discovery)
   ServerPing,   // cobot-server answers a Ping query
   SimClock,     // the simulator publishes its clock
   RobotStatus,  // the robot publishes its RobotStatus
@@ -28,8 +29,7 @@ struct ProcessSpec {
 };
 
 struct Binaries {
-  std::filesystem::path dir;  // cobot-server, cobot-sim, cobot-robot
-  std::filesystem::path discovery_server = "fast-discovery-server";
+  std::filesystem::path dir;  // cobot-discovery, cobot-server, cobot-sim, cobot-robot
 };
 
 // Where the launcher keeps its files in a fleet's data dir.
@@ -46,6 +46,9 @@ struct FleetPaths {
 
 // Discovery server, simulator, server, then the robots; each waits for the ones before.
 std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries);
+
+// The environment every process of the fleet (and the launcher's own probes) runs with.
+std::vector<std::pair<std::string, std::string>> fleetEnvironment(const Fleet& fleet);
 
 // "cobot-server --data-dir ... --domain 7" with arguments quoted where the shell needs it.
 std::string commandLine(const std::vector<std::string>& argv);

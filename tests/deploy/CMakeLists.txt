@@ -11,4 +11,4 @@ cobot_test(deploy_compose_test SRCS compose_test.cc DEPS cobot_common LABELS uni
 
 cobot_test(deploy_launch_test SRCS launch_test.cc DEPS cobot_common nlohmann_json::nlohmann_json
   LABELS e2e TIMEOUT 120)
-add_dependencies(deploy_launch_test cobot-launch cobot-server cobotctl)
+add_dependencies(deploy_launch_test cobot-launch cobot-discovery cobot-server cobotctl)

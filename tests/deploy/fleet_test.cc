@@ -62,7 +62,7 @@ data_dir: data
 dds:
   domain: 5
   profile: discovery_client
-  discovery_server: {id: 1, listen: 0.0.0.0, port: 14520}
+  discovery_server: {profile: my_server, address: '10.0.0.5:14520'}
 server:
   config: server.yaml
   users: /etc/users.yaml
@@ -87,9 +87,8 @@ restart:
   EXPECT_EQ(fleet.data_dir, fs::path("/base/data"));
   EXPECT_EQ(fleet.dds.domain, 5);
   ASSERT_TRUE(fleet.dds.discovery_server);
-  EXPECT_EQ(fleet.dds.discovery_server->id, 1);
-  EXPECT_EQ(fleet.dds.discovery_server->listen, "0.0.0.0");
-  EXPECT_EQ(fleet.dds.discovery_server->port, 14520);
+  EXPECT_EQ(fleet.dds.discovery_server->profile, "my_server");
+  EXPECT_EQ(fleet.dds.discovery_server->address, "10.0.0.5:14520");
   EXPECT_EQ(fleet.server.config, fs::path("/base/server.yaml"));
   EXPECT_EQ(fleet.server.users, fs::path("/etc/users.yaml"));
   EXPECT_EQ(fleet.server.smtp, "smtp://127.0.0.1:2525");
@@ -109,8 +108,10 @@ restart:
 TEST(FleetFile, DiscoveryClientProfileStartsADefaultServer) {
   const Fleet fleet = parse("dds: {profile: discovery_client}\n");
   ASSERT_TRUE(fleet.dds.discovery_server);
-  EXPECT_EQ(fleet.dds.discovery_server->listen, "127.0.0.1");
-  EXPECT_EQ(fleet.dds.discovery_server->port, 11811);
+  EXPECT_EQ(fleet.dds.discovery_server->profile, "discovery_server");
+  EXPECT_EQ(fleet.dds.discovery_server->address, "127.0.0.1:11811");
+  EXPECT_FALSE(parse("dds: {profile: udp}\n").dds.discovery_server);
+  EXPECT_TRUE(parse("dds: {profile: loopback, discovery_server: {}}\n").dds.discovery_server);
 }
 
 TEST(FleetFile, UnknownKeysNameFileLineAndKey) {
@@ -133,7 +134,8 @@ TEST(FleetFile, BadValuesNameTheirLine) {
   EXPECT_THAT(errorOf("restart:\n  backoff_initial_ms: 900\n  backoff_max_ms: 800\n"),
               HasSubstr("f.yaml:3 (restart): backoff_max_ms must be at least"));
   EXPECT_THAT(errorOf("name: a b\n"), HasSubstr("f.yaml:1: fleet name 'a b'"));
-  EXPECT_THAT(errorOf("dds:\n  discovery_server: {port: 70000}\n"), HasSubstr("port must be 1..65535"));
+  EXPECT_THAT(errorOf("dds:\n  discovery_server:\n    address: localhost\n"),
+              HasSubstr("f.yaml:3 (dds.discovery_server): address must be HOST:PORT, got 'localhost'"));
 }
 
 TEST(FleetFile, BadRobotsNameTheirLine) {

@@ -84,11 +84,7 @@ class LaunchTest : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("cobot_deploy_launch_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    fleet_ = dir_ / "lone.yaml";
-    std::ofstream(fleet_) << "name: lone\n"
-                          << "data_dir: data\n"
-                          << "dds: {domain: " << kDomain << "}\n"
-                          << "restart: {backoff_initial_ms: 200, stop_grace_ms: 3000}\n";
+    writeFleet("");
     ASSERT_TRUE(fs::exists(kBin + "/cobot-launch")) << "build cobot-launch first";
   }
 
@@ -102,6 +98,15 @@ class LaunchTest : public ::testing::Test {
       ::waitpid(launcher_, nullptr, 0);
     }
     fs::remove_all(dir_);
+  }
+
+  // A server-only fleet on the test's domain; `dds` adds to its dds section.
+  void writeFleet(const std::string& dds) {
+    fleet_ = dir_ / "lone.yaml";
+    std::ofstream(fleet_) << "name: lone\n"
+                          << "data_dir: data\n"
+                          << "dds: {domain: " << kDomain << dds << "}\n"
+                          << "restart: {backoff_initial_ms: 200, stop_grace_ms: 3000}\n";
   }
 
   void startLauncher() {
@@ -128,12 +133,24 @@ class LaunchTest : public ::testing::Test {
     }
   }
 
-  std::optional<json> server() {
+  std::optional<json> process(const std::string& name) {
     auto s = status();
     if (!s || !(*s)["running"].get<bool>() || (*s)["state"].is_null()) return std::nullopt;
     for (const auto& p : (*s)["state"]["processes"])
-      if (p["name"] == "server") return p;
+      if (p["name"] == name) return p;
     return std::nullopt;
+  }
+  std::optional<json> server() { return process("server"); }
+
+  // `cobot-launch down`, then the launcher gone with exit code 0 and nothing of the fleet left.
+  void downLeavesNothing() {
+    const auto down = run(kBin + "/cobot-launch down " + fleet_.string());
+    EXPECT_EQ(down.code, 0) << down.out;
+    int launcher_status = -1;
+    ASSERT_TRUE(eventually(15s, [&] { return ::waitpid(launcher_, &launcher_status, WNOHANG) == launcher_; }));
+    launcher_ = -1;
+    EXPECT_TRUE(WIFEXITED(launcher_status) && WEXITSTATUS(launcher_status) == 0) << upLog();
+    EXPECT_THAT(processesMentioning(dir_.string()), ::testing::IsEmpty());
   }
 
   std::string upLog() const {
@@ -169,14 +186,8 @@ TEST_F(LaunchTest, UpRestartsACrashedServerAndDownStopsEverything) {
   EXPECT_EQ((*second)["last_exit"], "killed by signal 9");
   EXPECT_FALSE(alive(first_pid));
 
-  const auto down = run(kBin + "/cobot-launch down " + fleet_.string());
-  EXPECT_EQ(down.code, 0) << down.out;
-  int launcher_status = -1;
-  ASSERT_TRUE(eventually(15s, [&] { return ::waitpid(launcher_, &launcher_status, WNOHANG) == launcher_; }));
-  launcher_ = -1;
-  EXPECT_TRUE(WIFEXITED(launcher_status) && WEXITSTATUS(launcher_status) == 0) << upLog();
+  downLeavesNothing();
   EXPECT_FALSE(alive(second_pid));
-  EXPECT_THAT(processesMentioning(dir_.string()), ::testing::IsEmpty());
 
   // After down: status says nothing runs, and the logs were prefixed and collected.
   const auto after = run(kBin + "/cobot-launch status " + fleet_.string());
@@ -187,6 +198,25 @@ TEST_F(LaunchTest, UpRestartsACrashedServerAndDownStopsEverything) {
   EXPECT_THAT(log, HasSubstr("launch | server: exited (killed by signal 9); restart in 0.2 s"));
   EXPECT_THAT(log, HasSubstr("launch | fleet 'lone' is down"));
   EXPECT_GT(fs::file_size(dir_ / "data" / "logs" / "server.log"), 0u);
+}
+
+// With a discovery server, cobot-discovery starts first and discovery goes through it: a client
+// of it (ROS_DISCOVERY_SERVER) reaches the server, which it could not on its own.
+TEST_F(LaunchTest, ADiscoveryServerComesFirstAndCarriesDiscovery) {
+  writeFleet(", discovery_server: {}");
+  startLauncher();
+  ASSERT_TRUE(eventually(45s, [&] {
+    auto s = server();
+    return s && (*s)["state"] == "running";
+  })) << "server never ready; launcher output:\n" << upLog();
+  const auto discovery = process("discovery");
+  ASSERT_TRUE(discovery);
+  EXPECT_EQ((*discovery)["state"], "running");
+  const auto ping =
+      run("ROS_DISCOVERY_SERVER=127.0.0.1:11811 " + kBin + "/cobotctl --timeout 10 --domain " + kDomain + " ping");
+  EXPECT_EQ(ping.code, 0) << ping.out;
+  downLeavesNothing();
+  EXPECT_THAT(upLog(), HasSubstr("launch    | discovery: started"));
 }
 
 TEST(LaunchCli, ConfigPrintsThePlanAndBadFilesNameTheirLine) {

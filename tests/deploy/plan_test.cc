@@ -83,12 +83,16 @@ TEST(Plan, DiscoveryServerComesFirst) {
                                           "ds.yaml", "/b", testDefaults()),
                                kBin);
   ASSERT_THAT(names(specs), ElementsAre("discovery", "server", "r"));
-  EXPECT_THAT(specs[0].argv, ElementsAre("fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", "11811"));
+  EXPECT_THAT(specs[0].argv, ElementsAre("/opt/cobot/bin/cobot-discovery", "--domain", "17", "--profile",
+                                         "discovery_server", "--profiles", "/b/p.xml"));
   EXPECT_EQ(specs[0].readiness, Readiness::Started);
   EXPECT_THAT(specs[1].after, ElementsAre("discovery"));
   EXPECT_THAT(specs[2].after, ElementsAre("discovery", "server"));
   EXPECT_EQ(flag(specs[1], "--profile"), "discovery_client");
   EXPECT_EQ(flag(specs[2], "--profiles"), "/b/p.xml");
+  EXPECT_THAT(fleetEnvironment(parseFleet("dds: {profile: discovery_client}\n", "ds.yaml", "/b", testDefaults())),
+              ElementsAre(std::pair<std::string, std::string>{"ROS_DISCOVERY_SERVER", "127.0.0.1:11811"}));
+  EXPECT_TRUE(fleetEnvironment(parseFleet("", "lone.yaml", "/b", testDefaults())).empty());
 }
 
 TEST(Plan, CommandLineQuotesWhatTheShellWould) {
