@@ -4,6 +4,11 @@
 // follower, obstacle stop), the pose source, and the dialog manager whose scheduling agent is
 // the fleet server (the paper's TrySchedule / AbortTask over FleetClient).
 //
+// Dialog input with the "Speak" button, or any words while no ask is pending, goes to the dialog
+// manager (the robot stops and is InDialog until the manager ends the dialog or times out);
+// outside a dialog, "yes", "thanks" or "I got it" while the robot asks answers that ask (or
+// ends a telepresence session).
+//
 // The process's control loop calls step() on the fleet clock; its dialog thread calls
 // dialogStep(), which may block on the server. The two meet only through a small locked
 // exchange: the dialog reads the robot's task status and tells it when it is in dialog, when a

@@ -28,6 +28,21 @@ nav::LaserScan scanWith(std::optional<double> ahead) {
   return scan;
 }
 
+// A scan of a round obstacle at `center` (world frame) seen from `pose`; nothing else returns.
+nav::LaserScan scanOfCircle(const Pose2& pose, const Vec2& center, double radius) {
+  nav::LaserScan scan = scanWith(std::nullopt);
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double a = pose.theta + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    const Vec2 d(std::cos(a), std::sin(a));
+    const Vec2 oc = pose.position() - center;
+    const double b = oc.dot(d), c = oc.squaredNorm() - radius * radius, disc = b * b - c;
+    if (disc < 0) continue;
+    const double t = -b - std::sqrt(disc);
+    if (t > 0 && t < scan.range_max) scan.ranges[i] = static_cast<float>(t);
+  }
+  return scan;
+}
+
 Pose2 integrate(const Pose2& p, const nav::Twist& v, double dt) {
   const double c = std::cos(p.theta), s = std::sin(p.theta);
   return {p.x + (c * v.vx - s * v.vy) * dt, p.y + (s * v.vx + c * v.vy) * dt, normalizeAngle(p.theta + v.omega * dt)};
@@ -83,6 +98,27 @@ TEST_F(NavigatorTest, StopsForSomethingInFrontAndGoesOnWhenItLeaves) {
   for (int i = 0; i < 2000 && s.feedback.state == NavFeedback::State::Working; ++i) s = step(d);
   EXPECT_EQ(s.feedback.state, NavFeedback::State::Arrived);
   EXPECT_EQ(navigator_.replans(), 0);
+}
+
+TEST_F(NavigatorTest, WaitsForABlockageThatStaysThenPlansAroundIt) {
+  const Vec2 person(8, 2);
+  const double radius = 0.25;
+  const Directive d = go(1, {12, 2, 0});
+  NavigatorStep s;
+  int blocked_steps = 0;
+  double closest = 1e9;
+  for (int i = 0; i < 4000 && s.feedback.state == NavFeedback::State::Working; ++i) {
+    const nav::LaserScan scan = scanOfCircle(pose_, person, radius);
+    s = navigator_.update(d, pose_, now_, &scan, now_);
+    blocked_steps += s.blocked;
+    pose_ = integrate(pose_, s.command, 0.05);
+    closest = std::min(closest, (pose_.position() - person).norm());
+    now_ += 50;
+  }
+  EXPECT_EQ(s.feedback.state, NavFeedback::State::Arrived);
+  EXPECT_GE(navigator_.replans(), 1);
+  EXPECT_GE(blocked_steps * 50, nav::ObstacleStopOptions{}.replan_after - 50);  // it waited first
+  EXPECT_GT(closest, radius + nav::ObstacleStopOptions{}.robot_radius);
 }
 
 TEST_F(NavigatorTest, ANewGoalIdReplansFromTheCurrentPoseAndHoldStops) {
