@@ -1,5 +1,7 @@
 #include "robot/localization/distance_field.h"
 
+#include "robot/localization/segment_index.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -12,11 +14,7 @@ DistanceField::DistanceField(const std::vector<Segment>& segments, double resolu
   if (!(resolution > 0.0) || !(max_distance > 0.0))
     throw std::invalid_argument("DistanceField: resolution and max_distance must be > 0");
   if (segments.empty()) return;
-  Vec2 lo = segments.front().a, hi = lo;
-  for (const auto& s : segments) {
-    lo = lo.cwiseMin(s.a).cwiseMin(s.b);
-    hi = hi.cwiseMax(s.a).cwiseMax(s.b);
-  }
+  const auto [lo, hi] = boundsOf(segments);
   origin_ = lo - Vec2(max_, max_);
   nx_ = static_cast<int>(std::ceil((hi.x() + max_ - origin_.x()) / res_)) + 1;
   ny_ = static_cast<int>(std::ceil((hi.y() + max_ - origin_.y()) / res_)) + 1;

@@ -7,15 +7,21 @@
 
 namespace cobot::localization {
 
+MapBounds boundsOf(const std::vector<Segment>& segments) {
+  if (segments.empty()) return {};
+  MapBounds b{segments.front().a, segments.front().a};
+  for (const auto& s : segments) {
+    b.min = b.min.cwiseMin(s.a).cwiseMin(s.b);
+    b.max = b.max.cwiseMax(s.a).cwiseMax(s.b);
+  }
+  return b;
+}
+
 SegmentIndex::SegmentIndex(std::vector<Segment> segments, double cell_size)
     : segments_(std::move(segments)), cell_(cell_size) {
   if (!(cell_size > 0.0)) throw std::invalid_argument("SegmentIndex: cell_size must be > 0");
   if (segments_.empty()) return;
-  Vec2 lo = segments_.front().a, hi = lo;
-  for (const auto& s : segments_) {
-    lo = lo.cwiseMin(s.a).cwiseMin(s.b);
-    hi = hi.cwiseMax(s.a).cwiseMax(s.b);
-  }
+  const auto [lo, hi] = boundsOf(segments_);
   origin_ = lo - Vec2(cell_, cell_);
   nx_ = static_cast<int>(std::ceil((hi.x() - origin_.x()) / cell_)) + 1;
   ny_ = static_cast<int>(std::ceil((hi.y() - origin_.y()) / cell_)) + 1;

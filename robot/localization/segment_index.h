@@ -3,11 +3,15 @@
 #pragma once
 
 #include "common/geometry.h"
+#include "common/map.h"
 
 #include <optional>
 #include <vector>
 
 namespace cobot::localization {
+
+// The bounding box of the segments (all zero for none).
+MapBounds boundsOf(const std::vector<Segment>& segments);
 
 struct RayHit {
   double range = 0.0;
