@@ -136,9 +136,9 @@ int main(int argc, char** argv) {
     if (!spawn.empty()) {
       processes = std::make_unique<cobot::sim::RobotProcesses>(spawn);
       for (const auto& [id, place] : fleet) {
-        std::vector<std::string> args{"--id",     id,          "--start",   place,         "--sim-clock",
-                                      "--domain", std::to_string(dds.domain), "--profile", dds.profile,
-                                      "--profiles", dds.profiles_file};
+        std::vector<std::string> args{"--id",      id,          "--sim-clock", "--domain", std::to_string(dds.domain),
+                                      "--profile", dds.profile, "--profiles",  dds.profiles_file};
+        if (!map_file.empty()) args.insert(args.end(), {"--map", map_file});
         args.insert(args.end(), robot_args.begin(), robot_args.end());
         processes->add(id, std::move(args));
       }
@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onStop);
     std::signal(SIGUSR1, onPicture);
     if (processes)
-      for (const auto& [id, place] : fleet) processes->start(id);
+      for (const auto& [id, place] : fleet) processes->start(id, {"--start", place});
     cobot::log::info("cobot-sim on domain {} (profile {}): map '{}', {} robots, seed {}, rate {}", dds.domain,
                      dds.profile, map.name(), fleet.size(), world_options.seed, rate);
 

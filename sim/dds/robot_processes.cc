@@ -28,13 +28,15 @@ bool RobotProcesses::running(const std::string& robot) {
   return it->second.pid > 0;
 }
 
-void RobotProcesses::start(const std::string& robot) {
+void RobotProcesses::start(const std::string& robot, const std::vector<std::string>& extra) {
   auto it = children_.find(robot);
   if (it == children_.end()) throw std::runtime_error("no process is configured for robot '" + robot + "'");
   if (running(robot)) return;
+  std::vector<std::string> args = it->second.args;
+  args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   argv.push_back(executable_.data());
-  for (auto& a : it->second.args) argv.push_back(a.data());
+  for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();

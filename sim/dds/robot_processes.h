@@ -18,10 +18,11 @@ class RobotProcesses {
   RobotProcesses(const RobotProcesses&) = delete;
   RobotProcesses& operator=(const RobotProcesses&) = delete;
 
-  // The arguments (after the executable) that start this robot's process.
+  // The arguments (after the executable) that every start of this robot's process gets.
   void add(const std::string& robot, std::vector<std::string> args);
-  // Starts the robot's process unless it runs; throws std::runtime_error when it cannot.
-  void start(const std::string& robot);
+  // Starts the robot's process with `extra` arguments unless it runs; throws
+  // std::runtime_error when it cannot.
+  void start(const std::string& robot, const std::vector<std::string>& extra = {});
   // SIGKILL and reap; nothing when it does not run.
   void kill(const std::string& robot);
   bool running(const std::string& robot);

@@ -84,7 +84,7 @@ void ScenarioExecutor::run(const TimedAction& action, World& world, FleetPort& f
                  },
                  [&](const RestartRobot& a) {
                    check("restart_robot", world.restartRobot(a.robot));
-                   fleet.startProcess(a.robot);
+                   if (const auto body = world.robot(a.robot)) fleet.startProcess(a.robot, body->pose);
                  },
              },
              action.action);

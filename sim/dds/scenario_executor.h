@@ -36,9 +36,10 @@ class FleetPort {
   // The server's reply, or nullopt when it did not answer.
   virtual std::optional<BookingReply> book(const BookingRequest& request) = 0;
   virtual void say(const Utterance& utterance, TimeMs fleet_time) = 0;
-  // Kills (starts) the robot's process when the simulator owns it; otherwise nothing.
+  // Kills (starts) the robot's process when the simulator owns it; otherwise nothing. A
+  // restarted process is told the pose its body is at, as an operator would set it.
   virtual void stopProcess(const std::string& robot) = 0;
-  virtual void startProcess(const std::string& robot) = 0;
+  virtual void startProcess(const std::string& robot, const Pose2& at) = 0;
 };
 
 class ScenarioExecutor {

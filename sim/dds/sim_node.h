@@ -46,6 +46,8 @@ class SimNode {
   std::vector<RobotReply> takeReplies();
   // Robots that published a status since the node started.
   std::set<std::string> robotsSeen() const;
+  // Writers of velocity commands that matched (robot processes that are up, clock or not).
+  int commandWriters() const;
 
   bool waitForServer(std::chrono::milliseconds timeout) const;
   std::optional<BookingReply> book(const BookingRequest& request, std::chrono::milliseconds timeout);

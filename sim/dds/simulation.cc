@@ -21,8 +21,8 @@ class Fleet final : public FleetPort {
   void stopProcess(const std::string& robot) override {
     if (processes_) processes_->kill(robot);
   }
-  void startProcess(const std::string& robot) override {
-    if (processes_) processes_->start(robot);
+  void startProcess(const std::string& robot, const Pose2& at) override {
+    if (processes_) processes_->start(robot, {"--pose", fmt::format("{:.3f},{:.3f},{:.4f}", at.x, at.y, at.theta)});
   }
 
  private:
@@ -56,8 +56,11 @@ Simulation::Simulation(World& world, SimNode& node, SimulationOptions options, S
 void Simulation::waitForFleet(const std::atomic<bool>& stop) {
   const auto deadline = std::chrono::steady_clock::now() + options_.wait_fleet;
   bool server = !options_.wait_for_server;
+  // A robot is up when it reported a status, or (robots report on the fleet clock, which is
+  // paused) when as many command writers as robots matched.
   auto missing = [&] {
     std::vector<std::string> out;
+    if (node_.commandWriters() >= static_cast<int>(options_.wait_for_robots.size())) return out;
     const auto seen = node_.robotsSeen();
     for (const auto& id : options_.wait_for_robots)
       if (!seen.count(id)) out.push_back(id);

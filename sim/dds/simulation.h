@@ -28,7 +28,7 @@ struct SimulationOptions {
   std::filesystem::path picture;    // empty: no pictures
   TimeMs picture_every_ms = 0;      // sim time; 0: only at the end and on request
   // Before the clock starts (it is published paused meanwhile), wait up to this long of wall
-  // time for the server (when `wait_for_server`) and for a status of each of `wait_for_robots`.
+  // time for the server (when `wait_for_server`) and for each of `wait_for_robots` to be up.
   std::chrono::milliseconds wait_fleet{0};
   bool wait_for_server = false;
   std::vector<std::string> wait_for_robots;

@@ -27,6 +27,7 @@ struct FakeFleet : FleetPort {
   std::vector<BookingRequest> booked;
   std::vector<std::pair<Utterance, TimeMs>> said;
   std::vector<std::string> stopped, started;
+  Pose2 started_at;
   std::optional<BookingReply> answer;
   std::optional<BookingReply> book(const BookingRequest& request) override {
     booked.push_back(request);
@@ -34,7 +35,10 @@ struct FakeFleet : FleetPort {
   }
   void say(const Utterance& u, TimeMs t) override { said.emplace_back(u, t); }
   void stopProcess(const std::string& robot) override { stopped.push_back(robot); }
-  void startProcess(const std::string& robot) override { started.push_back(robot); }
+  void startProcess(const std::string& robot, const Pose2& at) override {
+    started.push_back(robot);
+    started_at = at;
+  }
 };
 
 Scenario parse(const std::string& yaml) {
@@ -170,6 +174,7 @@ expect:
   EXPECT_FALSE(run.world.robot("r1")->running);
   run.until(24'000);
   EXPECT_EQ(run.fleet.started, std::vector<std::string>{"r1"});
+  EXPECT_EQ(run.fleet.started_at, run.world.robot("r1")->pose);
   EXPECT_TRUE(run.world.robot("r1")->running);
   run.until(25'000);
   ASSERT_EQ(run.executor.problems().size(), 1u);

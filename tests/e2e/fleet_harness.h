@@ -1,0 +1,206 @@
+// An end-to-end fleet for tests: cobot-server (task database in a temporary folder) and
+// cobot-sim, which spawns one cobot-robot per robot, all real processes on the test's DDS
+// domain and on the sim clock; plus a DDS participant of the test's own that follows the
+// clock, books through FleetClient, and watches robot status, task events and passers-by.
+// Every process is killed when the harness goes away, pass or fail.
+#pragma once
+
+#include "common/dds/clock_follower.h"
+#include "common/dds/convert.h"
+#include "common/dds/fleet_client.h"
+#include "common/dds/node.h"
+#include "common/dds/qos.h"
+#include "common/dds/topics.h"
+#include "server/store/task_store.h"
+#include "sim/dds/convert.h"
+#include "tests/simproc/process_guard.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace cobot::e2e {
+
+using namespace std::chrono_literals;
+
+constexpr TimeMs kEpoch = 1'767'603'600'000;  // 2026-01-05T09:00:00Z, a Monday morning
+inline const char* kEpochText = "2026-01-05T09:00:00Z";
+
+struct FleetSetup {
+  std::vector<std::pair<std::string, std::string>> robots;  // id, start place
+  double rate = 10.0;
+  std::string scenario;  // YAML; empty: no scenario, the simulation runs until the test ends
+  // Unanswered asks continue after this much sim time (the robots' default is 20 s).
+  double ask_timeout_s = 5.0;
+};
+
+class Fleet {
+ public:
+  explicit Fleet(FleetSetup setup)
+      : setup_(std::move(setup)),
+        dir_("e2e"),
+        node_(dds::defaultDdsOptions(), "e2e-test"),
+        client_(node_, "e2e"),
+        follower_(node_, clock_) {
+    status_reader_ = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
+                                                    [this](const msg::RobotStatus& m) {
+                                                      auto s = dds::fromWire<RobotStatus>(m);
+                                                      std::lock_guard lock(mutex_);
+                                                      statuses_.push_back(s);
+                                                    });
+    event_reader_ = node_.reader<msg::TaskEvent>(dds::topics::kTaskEvent, dds::qos::kRequest,
+                                                 [this](const msg::TaskEvent& m) {
+                                                   auto e = dds::fromWire<TaskEvent>(m);
+                                                   std::lock_guard lock(mutex_);
+                                                   events_.push_back(e);
+                                                 });
+    people_reader_ = node_.reader<msg::PasserbyState>(dds::topics::kPasserby, dds::qos::kStream,
+                                                      [this](const msg::PasserbyState& m) {
+                                                        auto p = dds::fromWire<sim::PersonState>(m);
+                                                        std::lock_guard lock(mutex_);
+                                                        people_[p.id] = p;
+                                                      });
+    truth_reader_ = node_.reader<msg::GroundTruthPose>(dds::topics::kGroundTruth, dds::qos::kStream,
+                                                       [this](const msg::GroundTruthPose& m) {
+                                                         auto g = dds::fromWire<sim::GroundTruth>(m);
+                                                         std::lock_guard lock(mutex_);
+                                                         truth_[g.robot_id] = g;
+                                                       });
+
+    const auto bin = testing::binDir();
+    const std::string domain = std::to_string(testing::testDomain());
+    std::vector<std::string> server_args{"--data-dir", data().string(), "--sim-clock", "--domain", domain};
+    std::vector<std::string> sim_args{"--rate", std::to_string(setup_.rate), "--start-time", kEpochText,
+                                      "--domain", domain, "--spawn-robots", (bin / "cobot-robot").string(),
+                                      "--picture", picture().string(), "--wait", "60",
+                                      "--robot-arg=--ask-timeout=" + std::to_string(setup_.ask_timeout_s)};
+    for (const auto& [id, place] : setup_.robots) {
+      server_args.insert(server_args.end(), {"--robot", id + "@" + place});
+      sim_args.insert(sim_args.end(), {"--robot", id + "@" + place});
+    }
+    if (!setup_.scenario.empty()) {
+      std::ofstream(dir_.path() / "scenario.yaml") << setup_.scenario;
+      sim_args.insert(sim_args.end(), {"--scenario", (dir_.path() / "scenario.yaml").string()});
+    }
+    server_ = std::make_unique<testing::ChildProcess>(bin / "cobot-server", server_args, dir_.path() / "server.log");
+    sim_ = std::make_unique<testing::ChildProcess>(bin / "cobot-sim", sim_args, dir_.path() / "sim.log");
+  }
+
+  ~Fleet() {
+    // Robots die with the simulator (it terminates them; PR_SET_PDEATHSIG if it is killed).
+    sim_->signal(SIGTERM);
+    sim_->waitExit(10s);
+    sim_.reset();
+    server_.reset();
+  }
+
+  std::filesystem::path data() const { return dir_.path() / "data"; }
+  std::filesystem::path picture() const { return dir_.path() / "run.svg"; }
+  testing::ChildProcess& sim() { return *sim_; }
+  testing::ChildProcess& server() { return *server_; }
+  dds::FleetClient& client() { return client_; }
+  const SimClock& clock() const { return clock_; }
+  // Scenario time: fleet time since the epoch.
+  TimeMs simNow() const { return clock_.now() - kEpoch; }
+
+  std::string logs() { return "--- sim:\n" + sim_->output() + "\n--- server:\n" + server_->output(); }
+
+  // Waits until `done` holds or the sim clock passes `sim_deadline` (scenario time); wall
+  // time only bounds the wait.
+  template <typename F>
+  bool until(F done, TimeMs sim_deadline, std::chrono::seconds wall_bound = 120s) {
+    const auto wall_deadline = std::chrono::steady_clock::now() + wall_bound;
+    while (!done()) {
+      if (simNow() > sim_deadline || std::chrono::steady_clock::now() > wall_deadline) return done();
+      std::this_thread::sleep_for(10ms);
+    }
+    return true;
+  }
+
+  // The fleet is up: the server answers and every robot reported on a running clock.
+  bool ready() {
+    if (!client_.waitForServer(60s) || !follower_.waitForClock(60s)) return false;
+    return until([&] {
+      for (const auto& [id, place] : setup_.robots)
+        if (!latestStatus(id)) return false;
+      return true;
+    }, 60'000);
+  }
+
+  std::optional<BookingReply> book(Task task, BookingMode mode = BookingMode::Window, std::string robot = {}) {
+    BookingRequest request;
+    request.mode = mode;
+    request.robot = std::move(robot);
+    request.task = std::move(task);
+    return client_.book(request, 20s);
+  }
+
+  std::vector<Task> tasks() {
+    QueryRequest q;
+    q.kind = QueryKind::Tasks;
+    const auto reply = client_.query(q, 20s);
+    return reply ? reply->tasks : std::vector<Task>{};
+  }
+
+  // The event log of a task, read from the server's database.
+  std::vector<TaskLogEntry> storedEvents(TaskId id) {
+    auto store = TaskStore::open(data() / "tasks.sqlite");
+    return store.events(id);
+  }
+
+  std::optional<RobotStatus> latestStatus(const std::string& robot) {
+    std::lock_guard lock(mutex_);
+    for (auto it = statuses_.rbegin(); it != statuses_.rend(); ++it)
+      if (it->robot == robot) return *it;
+    return std::nullopt;
+  }
+  std::vector<RobotStatus> statuses() {
+    std::lock_guard lock(mutex_);
+    return statuses_;
+  }
+  std::vector<TaskEvent> events() {
+    std::lock_guard lock(mutex_);
+    return events_;
+  }
+  std::optional<sim::PersonState> person(const std::string& id) {
+    std::lock_guard lock(mutex_);
+    auto it = people_.find(id);
+    return it == people_.end() ? std::nullopt : std::optional(it->second);
+  }
+  std::optional<sim::GroundTruth> truth(const std::string& robot) {
+    std::lock_guard lock(mutex_);
+    auto it = truth_.find(robot);
+    return it == truth_.end() ? std::nullopt : std::optional(it->second);
+  }
+
+ private:
+  FleetSetup setup_;
+  testing::TempDir dir_;
+  dds::Node node_;
+  dds::FleetClient client_;
+  SimClock clock_;
+  dds::ClockFollower follower_;
+  std::mutex mutex_;
+  std::vector<RobotStatus> statuses_;
+  std::vector<TaskEvent> events_;
+  std::map<std::string, sim::PersonState> people_;
+  std::map<std::string, sim::GroundTruth> truth_;
+  std::unique_ptr<dds::Reader<msg::RobotStatus>> status_reader_;
+  std::unique_ptr<dds::Reader<msg::TaskEvent>> event_reader_;
+  std::unique_ptr<dds::Reader<msg::PasserbyState>> people_reader_;
+  std::unique_ptr<dds::Reader<msg::GroundTruthPose>> truth_reader_;
+  std::unique_ptr<testing::ChildProcess> server_;
+  std::unique_ptr<testing::ChildProcess> sim_;
+};
+
+// The kinds of a task's stored events, in order ("booked", "started", ..., "completed").
+inline std::vector<std::string> kinds(const std::vector<TaskLogEntry>& log) {
+  std::vector<std::string> out;
+  for (const auto& e : log) out.push_back(e.kind);
+  return out;
+}
+
+}  // namespace cobot::e2e
