@@ -21,7 +21,7 @@ COPY tests /cobot/tests
 COPY benchmarks /cobot/benchmarks
 RUN cmake -S /cobot -B /cobot/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
  && cmake --build /cobot/build --parallel "$(nproc)" \
-      --target cobot-server cobotctl cobot-sim cobot-robot cobot-launch \
+      --target cobot-server cobotctl cobot-sim cobot-robot cobot-launch cobot-discovery \
  && mkdir -p /out/bin \
  && install -s /cobot/build/bin/* /out/bin/
 # The Debian packages that ship the libraries the executables load.
