@@ -305,6 +305,8 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
 
   say("", true);
   ASSERT_TRUE(waitFor([&] { return current().mode == RobotMode::InDialog; })) << logs();
+  const TimeMs entered = base_.now();
+  ASSERT_TRUE(waitFor([&] { return base_.now() > entered + kSecondMs; }));  // the stop command is through
   const Pose2 stopped = base_.pose();
   const TimeMs since = base_.now();
   ASSERT_TRUE(waitFor([&] { return base_.now() > since + 5 * kSecondMs; }));
