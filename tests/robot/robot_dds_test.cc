@@ -327,5 +327,47 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
   ASSERT_TRUE(waitFor([&] { return current().mode == RobotMode::Idle; })) << logs();
 }
 
+// NEW_TASK_NOW through the real server: the robot's GoToLocation is preempted, the new task is
+// done first, then the interrupted one resumes and completes.
+TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
+  std::mutex mutex;
+  std::vector<TaskId> current_tasks;  // the robot's current task, each time it changes
+  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
+                                                 [&](const msg::RobotStatus& w) {
+                                                   std::lock_guard lock(mutex);
+                                                   if (current_tasks.empty() || current_tasks.back() != w.current_task_id())
+                                                     current_tasks.push_back(w.current_task_id());
+                                                 });
+  auto seen = [&] {
+    std::lock_guard lock(mutex);
+    std::vector<TaskId> nonzero;
+    for (TaskId id : current_tasks)
+      if (id != 0) nonzero.push_back(id);
+    return nonzero;
+  };
+
+  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  const auto first = bookGoTo("7431", "Ann");  // 30 m away
+  ASSERT_TRUE(first && first->status == ReplyStatus::Success) << logs();
+  ASSERT_TRUE(waitFor([&] { return seen() == std::vector<TaskId>{first->task_id}; })) << logs();
+  ASSERT_TRUE(waitFor([&] { return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0; }));
+
+  BookingRequest now;
+  now.mode = BookingMode::Now;
+  now.robot = "cobot1";
+  now.task.type = TaskType::GoToLocation;
+  now.task.destination = "lobby";
+  now.task.owner_name = "Adam";
+  now.task.window_end = base_.now() + kHourMs;
+  const auto second = client_->book(now, 5s);
+  ASSERT_TRUE(second && second->status == ReplyStatus::Success) << (second ? second->reason : "") << logs();
+
+  ASSERT_TRUE(waitFor([&] { return ended(first->task_id) && ended(second->task_id); }, 10 * kMinuteMs)) << logs();
+  EXPECT_EQ(serverTask(second->task_id)->status, TaskStatus::Completed);
+  EXPECT_EQ(serverTask(first->task_id)->status, TaskStatus::Completed);
+  EXPECT_EQ(seen(), (std::vector<TaskId>{first->task_id, second->task_id, first->task_id})) << logs();
+  EXPECT_LT((base_.pose().position() - map_.findPlace("7431")->pose.position()).norm(), 0.2) << logs();
+}
+
 }  // namespace
 }  // namespace cobot
