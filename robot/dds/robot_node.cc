@@ -253,6 +253,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
       inputs.swap(heard);
     }
     for (const Heard& h : inputs) {
+      if (!h.nbest.empty()) log::info("{} hears {}: {}", config.id, h.speaker, h.nbest.front().text);
       if (!h.speak_button && !h.nbest.empty() && !manager.active() && answersAsk(h)) {
         {
           std::lock_guard lock(exchange_mutex);
