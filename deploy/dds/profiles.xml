@@ -136,7 +136,7 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos><max_samples>5000</max_samples><max_instances>0</max_instances><max_samples_per_instance>5000</max_samples_per_instance></resourceLimitsQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance></resourceLimitsQos>
       </topic>
     </data_writer>
     <data_reader profile_name="request">
@@ -146,7 +146,7 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos><max_samples>5000</max_samples><max_instances>0</max_instances><max_samples_per_instance>5000</max_samples_per_instance></resourceLimitsQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance></resourceLimitsQos>
       </topic>
     </data_reader>
 

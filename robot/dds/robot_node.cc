@@ -41,19 +41,6 @@ localization::ScanData toScanData(const msg::LaserScan& in) {
   return {in.stamp_ms(), in.angle_min(), in.angle_increment(), in.ranges(), in.range_min(), in.range_max()};
 }
 
-// The dialog topics are keyed by robot; deploy/dds/profiles.xml's "request" profile bounds
-// max_samples with unbounded instances, which Fast DDS 2.9 rejects for keyed topics. Until the
-// profile is fixed, such an endpoint falls back to "stream" (reliable, newest 4 per robot).
-template <typename Make>
-auto withKeyedFallback(const char* topic, Make make) {
-  try {
-    return make(dds::qos::kRequest);
-  } catch (const dds::DdsError&) {
-    log::warn("{} (QoS profile '{}' refused for a keyed topic): using '{}'", topic, dds::qos::kRequest, dds::qos::kStream);
-    return make(dds::qos::kStream);
-  }
-}
-
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
@@ -88,9 +75,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
     status_writer = node.writer<msg::RobotStatus>(topics::kRobotStatus, qos::kStatus);
     event_writer = node.writer<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest);
     command_writer = node.writer<msg::VelocityCommand>(topics::kVelocityCommand, qos::kStream);
-    say_writer = withKeyedFallback(topics::kDialogOutput, [&](const char* profile) {
-      return node.writer<msg::DialogOutput>(topics::kDialogOutput, profile);
-    });
+    say_writer = node.writer<msg::DialogOutput>(topics::kDialogOutput, qos::kRequest);
     // Ids are checked in code too: a filter is an optimization, not a guarantee of every vendor.
     schedule_reader = node.reader<msg::RobotSchedule>(topics::kRobotSchedule, qos::kSchedule,
         [this](const msg::RobotSchedule& w) {
@@ -110,14 +95,12 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
           std::lock_guard lock(inbox_mutex);
           scans.push_back(w);
         }, filter, me);
-    dialog_reader = withKeyedFallback(topics::kDialogInput, [&](const char* profile) {
-      return node.reader<msg::DialogInput>(topics::kDialogInput, profile,
-          [this](const msg::DialogInput& w) {
-            if (w.robot_id().to_string() != config.id) return;
-            std::lock_guard lock(inbox_mutex);
-            heard.push_back(heardFrom(w));
-          }, filter, me);
-    });
+    dialog_reader = node.reader<msg::DialogInput>(topics::kDialogInput, qos::kRequest,
+        [this](const msg::DialogInput& w) {
+          if (w.robot_id().to_string() != config.id) return;
+          std::lock_guard lock(inbox_mutex);
+          heard.push_back(heardFrom(w));
+        }, filter, me);
   }
 
   // ---- control thread ----

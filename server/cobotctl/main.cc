@@ -244,6 +244,7 @@ int main(int argc, char** argv) {
       "Times: ISO 8601 (2026-12-12T14:30, UTC unless an offset is given) or relative to the fleet's "
       "clock (+10m, +1h30m, now)."};
   app.require_subcommand(1);
+  app.fallthrough();  // global options may follow the verb: `cobotctl places --json`
   Common c;
   cobot::dds::addDdsOptions(app, c.dds);
   app.add_option("--timeout", c.timeout_s, "seconds to wait for the server")->capture_default_str();

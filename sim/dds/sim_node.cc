@@ -11,24 +11,6 @@
 #include <mutex>
 
 namespace cobot::sim {
-namespace {
-
-// deploy/dds/profiles.xml's "request" profile bounds max_samples with unbounded instances,
-// which Fast DDS 2.9 rejects for keyed topics (the dialog's). Until the profile is fixed, such
-// an endpoint falls back to "stream" (reliable and volatile too, so it matches either way), as
-// cobot-robot's does.
-template <typename Make>
-auto keyedRequest(const char* topic, Make make) {
-  try {
-    return make(dds::qos::kRequest);
-  } catch (const dds::DdsError&) {
-    log::warn("{}: QoS profile '{}' refused for a keyed topic; using '{}'", topic, dds::qos::kRequest, dds::qos::kStream);
-    return make(dds::qos::kStream);
-  }
-}
-
-}  // namespace
-
 struct SimNode::Impl {
   explicit Impl(const dds::DdsOptions& options)
       : node(options, "cobot-sim"),
@@ -37,8 +19,7 @@ struct SimNode::Impl {
         scans(node.writer<msg::LaserScan>(dds::topics::kLaserScan, dds::qos::kStream)),
         ground_truth(node.writer<msg::GroundTruthPose>(dds::topics::kGroundTruth, dds::qos::kStream)),
         people(node.writer<msg::PasserbyState>(dds::topics::kPasserby, dds::qos::kStream)),
-        dialog(keyedRequest(dds::topics::kDialogInput,
-                            [&](const char* qos) { return node.writer<msg::DialogInput>(dds::topics::kDialogInput, qos); })),
+        dialog(node.writer<msg::DialogInput>(dds::topics::kDialogInput, dds::qos::kRequest)),
         fleet(node, "cobot-sim") {
     commands_reader = node.reader<msg::VelocityCommand>(
         dds::topics::kVelocityCommand, dds::qos::kStream, [this](const msg::VelocityCommand& m) {
@@ -51,12 +32,11 @@ struct SimNode::Impl {
                                                   std::lock_guard lock(mutex);
                                                   events.push_back(std::move(e));
                                                 });
-    replies_reader = keyedRequest(dds::topics::kDialogOutput, [this](const char* qos) {
-      return node.reader<msg::DialogOutput>(dds::topics::kDialogOutput, qos, [this](const msg::DialogOutput& m) {
-        std::lock_guard lock(mutex);
-        replies.push_back({m.robot_id().to_string(), m.text(), m.stamp_ms()});
-      });
-    });
+    replies_reader = node.reader<msg::DialogOutput>(dds::topics::kDialogOutput, dds::qos::kRequest,
+                                                    [this](const msg::DialogOutput& m) {
+                                                      std::lock_guard lock(mutex);
+                                                      replies.push_back({m.robot_id().to_string(), m.text(), m.stamp_ms()});
+                                                    });
     status_reader = node.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
                                                   [this](const msg::RobotStatus& m) {
                                                     std::lock_guard lock(mutex);
