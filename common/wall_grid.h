@@ -30,8 +30,8 @@ class WallGrid {
   // that. f returns false to stop early; the call returns false when f stopped it.
   template <class F>
   bool forWallsNear(const Vec2& p, double reach, F&& f) const;
-  // The same for the walls within `reach` of the segment a -> b, cells near a first, so that a
-  // search for a blocking wall usually stops early.
+  // The same for the walls within `reach` of the segment a -> b, taking the cells from a's end,
+  // so that a search for a blocking wall near a stops early.
   template <class F>
   bool forWallsAlong(const Vec2& a, const Vec2& b, double reach, F&& f) const;
 
@@ -100,30 +100,34 @@ bool WallGrid::forWallsNear(const Vec2& p, double reach, F&& f) const {
 
 template <class F>
 bool WallGrid::forWallsAlong(const Vec2& a, const Vec2& b, double reach, F&& f) const {
-  // Row by row, the cells that meet the segment grown by `reach` into a square-ended band: the
-  // part of a -> b within `reach` of the row, widened by `reach` on both sides.
+  // Slice by slice, the cells that meet the segment grown by `reach` into a square-ended band:
+  // the part of a -> b within `reach` of the slice, widened by `reach` on both sides. Slices are
+  // rows when the segment runs more along x, columns otherwise, so they are few and each is a
+  // long run of cells (fewer divisions per cell); slices and cells go from a's end.
   const Vec2 d = b - a;
-  int y0, y1;
-  if (!cellSpan(1, std::min(a.y(), b.y()) - reach, std::max(a.y(), b.y()) + reach, y0, y1)) return true;
-  if (d.y() < 0) std::swap(y0, y1);
-  for (int iy = y0;; iy += d.y() < 0 ? -1 : 1) {
+  const int slice_axis = std::abs(d.x()) >= std::abs(d.y()) ? 1 : 0, run_axis = 1 - slice_axis;
+  int s0, s1;
+  if (!cellSpan(slice_axis, std::min(a[slice_axis], b[slice_axis]) - reach, std::max(a[slice_axis], b[slice_axis]) + reach, s0, s1))
+    return true;
+  if (d[slice_axis] < 0) std::swap(s0, s1);
+  for (int s = s0;; s += d[slice_axis] < 0 ? -1 : 1) {
     double t0 = 0.0, t1 = 1.0;
-    if (d.y() != 0.0) {
-      const double lo = origin_.y() + iy * cell_ - reach, hi = lo + cell_ + 2 * reach;
-      const double ta = (lo - a.y()) / d.y(), tb = (hi - a.y()) / d.y();
+    if (d[slice_axis] != 0.0) {
+      const double lo = origin_[slice_axis] + s * cell_ - reach, hi = lo + cell_ + 2 * reach;
+      const double ta = (lo - a[slice_axis]) / d[slice_axis], tb = (hi - a[slice_axis]) / d[slice_axis];
       t0 = std::max(0.0, std::min(ta, tb));
       t1 = std::min(1.0, std::max(ta, tb));
     }
-    const double xa = a.x() + t0 * d.x(), xb = a.x() + t1 * d.x();
-    int x0, x1;
-    if (t0 <= t1 && cellSpan(0, std::min(xa, xb) - reach, std::max(xa, xb) + reach, x0, x1)) {
-      if (d.x() < 0) std::swap(x0, x1);
-      for (int ix = x0;; ix += d.x() < 0 ? -1 : 1) {
-        if (!visitCell(ix, iy, f)) return false;
-        if (ix == x1) break;
+    const double ua = a[run_axis] + t0 * d[run_axis], ub = a[run_axis] + t1 * d[run_axis];
+    int c0, c1;
+    if (t0 <= t1 && cellSpan(run_axis, std::min(ua, ub) - reach, std::max(ua, ub) + reach, c0, c1)) {
+      if (d[run_axis] < 0) std::swap(c0, c1);
+      for (int c = c0;; c += d[run_axis] < 0 ? -1 : 1) {
+        if (!(slice_axis == 0 ? visitCell(s, c, f) : visitCell(c, s, f))) return false;
+        if (c == c1) break;
       }
     }
-    if (iy == y1) break;
+    if (s == s1) break;
   }
   return true;
 }
