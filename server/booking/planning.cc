@@ -50,8 +50,8 @@ PlanningProblem Planner::build(TimeMs now, const std::vector<RobotState>& robots
   for (std::size_t r = 0; r < alive.size(); ++r) {
     const Location from = places + r;
     p.travel.ms[from][from] = 0;
-    for (std::size_t j = 0; j < places; ++j)
-      p.travel.ms[from][j] = oracle_.travelTime(alive[r]->pose.position(), map.places()[j].pose.position()).value_or(kNoPath);
+    const auto& row = travelFrom(*alive[r]);
+    std::copy(row.begin(), row.end(), p.travel.ms[from].begin());
     p.robots.push_back({alive[r]->id, from, now, std::nullopt, std::numeric_limits<TimeMs>::max()});
   }
 
@@ -129,6 +129,18 @@ PlanningProblem Planner::build(TimeMs now, const std::vector<RobotState>& robots
     p.tasks.push_back(st);
   }
   return out;
+}
+
+const std::vector<TimeMs>& Planner::travelFrom(const RobotState& robot) const {
+  const Vec2 from = robot.pose.position();
+  auto& row = robot_rows_[robot.id];
+  if (!row.ms.empty() && row.from == from) return row.ms;
+  const auto& places = oracle_.map().places();
+  row.from = from;
+  row.ms.resize(places.size());
+  for (std::size_t j = 0; j < places.size(); ++j)
+    row.ms[j] = oracle_.travelTime(from, places[j].pose.position()).value_or(kNoPath);
+  return row.ms;
 }
 
 std::vector<Task> Planner::apply(const scheduling::Schedule& schedule, std::vector<Task> tasks) {

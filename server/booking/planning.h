@@ -12,6 +12,7 @@
 
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <variant>
 #include <vector>
 
@@ -29,6 +30,7 @@ struct PlanningProblem {
   std::map<TaskId, std::string> unplannable;
 };
 
+// Not thread-safe: build() caches robots' travel rows.
 class Planner {
  public:
   Planner(const TravelOracle& oracle, scheduling::ServiceTimes times);
@@ -48,8 +50,17 @@ class Planner {
   const scheduling::ServiceTimes& serviceTimes() const { return times_; }
 
  private:
+  // Travel times from where a robot is to every place: the oracle's point queries are the
+  // costly part of a build, and a robot's pose only changes with its status.
+  const std::vector<TimeMs>& travelFrom(const RobotState& robot) const;
+
   const TravelOracle& oracle_;
   scheduling::ServiceTimes times_;
+  struct RobotRow {
+    Vec2 from;
+    std::vector<TimeMs> ms;
+  };
+  mutable std::unordered_map<std::string, RobotRow> robot_rows_;
 };
 
 }  // namespace cobot::server

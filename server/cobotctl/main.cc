@@ -61,20 +61,28 @@ int invalid(const std::string& what) {
   return cobot::kExitInvalid;
 }
 
-// The fleet's clock as the server sees it (the sim clock in simulation): relative times such as
-// "+10m" are taken from it.
-std::optional<cobot::TimeMs> fleetNow(cobot::dds::FleetClient& client, const Common& c) {
-  auto pong = client.query({.kind = cobot::QueryKind::Ping}, c.timeout());
-  if (!pong) return std::nullopt;
-  return pong->server_time;
+// Waits until the server answers a ping, within the timeout; the pong carries the fleet's clock
+// (the sim clock in simulation), from which relative times such as "+10m" are taken. Pings are
+// repeated: waitForServer() sees only our side of the match, and a request written before the
+// server's reader matched our writer is lost (volatile reader), which made a first request
+// time out now and then with the server running.
+std::optional<cobot::QueryReply> connect(cobot::dds::FleetClient& client, const Common& c) {
+  const auto deadline = std::chrono::steady_clock::now() + c.timeout();
+  const auto left = [&] {
+    return std::max(0ms, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+  };
+  if (!client.waitForServer(left())) return std::nullopt;
+  do {
+    if (auto pong = client.query({.kind = cobot::QueryKind::Ping}, std::min(left(), 500ms))) return pong;
+  } while (left() > 0ms);
+  return std::nullopt;
 }
 
 int runPing(const Common& c) {
   cobot::dds::Node node(c.dds, "cobotctl");
   cobot::dds::FleetClient client(node, "cobotctl");
   const auto start = std::chrono::steady_clock::now();
-  if (!client.waitForServer(c.timeout())) return noServer(c);
-  auto reply = client.query({.kind = cobot::QueryKind::Ping}, c.timeout());
+  auto reply = connect(client, c);
   if (!reply) return noServer(c);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   printOrJson(c, {{"server", reply->server_name}, {"server_time", cobot::formatIso8601(reply->server_time)},
@@ -113,9 +121,9 @@ int runBook(const Common& c, const BookArgs& a) {
 
   cobot::dds::Node node(c.dds, "cobotctl");
   cobot::dds::FleetClient client(node, "cobotctl");
-  if (!client.waitForServer(c.timeout())) return noServer(c);
-  auto now = fleetNow(client, c);
-  if (!now) return noServer(c);
+  auto pong = connect(client, c);
+  if (!pong) return noServer(c);
+  const std::optional<cobot::TimeMs> now = pong->server_time;
 
   cobot::BookingRequest request;
   request.mode = a.now ? cobot::BookingMode::Now : a.after_current ? cobot::BookingMode::AfterCurrent : cobot::BookingMode::Window;
@@ -153,7 +161,7 @@ int runCancel(const Common& c, cobot::TaskId id, const std::string& robot, const
   if (id == 0 && robot.empty()) return invalid("give a task id, or --robot R to cancel its current task");
   cobot::dds::Node node(c.dds, "cobotctl");
   cobot::dds::FleetClient client(node, "cobotctl");
-  if (!client.waitForServer(c.timeout())) return noServer(c);
+  if (!connect(client, c)) return noServer(c);
   auto reply = client.cancel({.task_id = id, .robot = robot, .requester = as}, c.timeout());
   if (!reply) return noServer(c);
   std::cout << cobot::ctl::formatCancelReply(*reply, c.json);
@@ -165,7 +173,7 @@ int runQuery(const Common& c, cobot::QueryKind kind, const std::string& robot, c
     return invalid("--status: unknown status '" + status + "' (pending, scheduled, active, completed, cancelled, failed)");
   cobot::dds::Node node(c.dds, "cobotctl");
   cobot::dds::FleetClient client(node, "cobotctl");
-  if (!client.waitForServer(c.timeout())) return noServer(c);
+  if (!connect(client, c)) return noServer(c);
   auto reply = client.query({.kind = kind, .robot_filter = robot, .status_filter = status}, c.timeout());
   if (!reply) return noServer(c);
   if (reply->status != cobot::ReplyStatus::Success) {

@@ -106,6 +106,14 @@ class Child {
   std::optional<int> status_;
 };
 
+// Pings until the server answers: the first requests of a new participant can be lost while the
+// server's readers have not yet matched its writers (waitForServer() sees only the client's side).
+std::optional<QueryReply> connect(dds::FleetClient& client) {
+  std::optional<QueryReply> pong;
+  waitFor([&] { return client.waitForServer(1s) && (pong = client.query({.kind = QueryKind::Ping}, 1s)); }, 30s);
+  return pong;
+}
+
 struct CtlRun {
   int rc = -1;
   std::string out, err;
@@ -175,8 +183,7 @@ class ServerTest : public ::testing::Test {
                                       dir_ / ("server" + std::to_string(starts_) + ".err"));
     dds::Node node(dds::defaultDdsOptions(), "server-test-ready");
     dds::FleetClient client(node, "ready");
-    const bool up = client.waitForServer(30s) && client.query({.kind = QueryKind::Ping}, 20s).has_value();
-    ASSERT_TRUE(up) << "cobot-server did not answer: " << serverLog();
+    ASSERT_TRUE(connect(client)) << "cobot-server did not answer: " << serverLog();
   }
   void stopServer() {
     if (!server_) return;
@@ -295,13 +302,12 @@ TEST_F(ServerTest, ADuplicateRequestGetsTheSameReplyAndOneTask) {
   startServer();
   dds::Node node(dds::defaultDdsOptions(), "server-test");
   dds::FleetClient client(node, "dup");
-  ASSERT_TRUE(client.waitForServer(20s));
   BookingRequest request;
   request.request_id = "duplicate-1";
   request.task.type = TaskType::GoToLocation;
   request.task.destination = "7405";
   request.task.owner_name = "Brian Coltin";
-  const auto now = client.query({.kind = QueryKind::Ping}, 10s);
+  const auto now = connect(client);
   ASSERT_TRUE(now);
   request.task.window_start = now->server_time;
   request.task.window_end = now->server_time + kHourMs;
@@ -361,8 +367,7 @@ TEST_F(ServerTest, NoAcceptedBookingIsLostToKillNine) {
     dds::Node node(dds::defaultDdsOptions(), "server-test");
     ScheduleWatch watch(node);
     dds::FleetClient client(node, "kill9");
-    ASSERT_TRUE(client.waitForServer(20s));
-    const auto now = client.query({.kind = QueryKind::Ping}, 10s);
+    const auto now = connect(client);
     ASSERT_TRUE(now);
     const char* places[] = {"7401", "7402", "7403", "7404", "7405", "7406", "7407", "7408"};
     for (int i = 0; i < kBookings; ++i) {
@@ -389,7 +394,7 @@ TEST_F(ServerTest, NoAcceptedBookingIsLostToKillNine) {
   dds::Node node(dds::defaultDdsOptions(), "server-test-after");
   ScheduleWatch watch(node);
   dds::FleetClient client(node, "kill9-after");
-  ASSERT_TRUE(client.waitForServer(20s));
+  ASSERT_TRUE(connect(client));
   const auto listed = client.query({.kind = QueryKind::Tasks}, 10s);
   ASSERT_TRUE(listed);
   std::set<TaskId> found;
