@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -118,13 +119,15 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
     nodes.push_back(std::make_unique<cobot::dds::Node>(dds, "booking-load-" + std::to_string(c)));
     fleet.push_back(std::make_unique<cobot::dds::FleetClient>(*nodes.back(), "load" + std::to_string(c)));
   }
-  for (auto& f : fleet)
-    if (!f->waitForServer(30s)) throw std::runtime_error("cobot-server not discovered; see " + (data_dir / "server.out").string());
-  const auto pong = fleet[0]->query({.kind = cobot::QueryKind::Ping}, 20s);
-  if (!pong) throw std::runtime_error("cobot-server does not answer a ping");
-  // Let every client's reply reader match before the clock starts (a ping per client).
-  for (auto& f : fleet)
-    if (!f->query({.kind = cobot::QueryKind::Ping}, 10s)) throw std::runtime_error("a client gets no ping reply");
+  // Every client pings until answered before the clock starts: a fresh participant's first
+  // requests can be lost until the server's readers have matched its writers.
+  std::optional<cobot::QueryReply> pong;
+  for (auto& f : fleet) {
+    pong.reset();
+    for (int attempt = 0; attempt < 60 && !pong; ++attempt)
+      if (f->waitForServer(500ms)) pong = f->query({.kind = cobot::QueryKind::Ping}, 500ms);
+    if (!pong) throw std::runtime_error("cobot-server does not answer; see " + (data_dir / "server.out").string());
+  }
 
   const char* places[] = {"7401", "7402", "7403", "7404", "7405", "7406", "7407", "7408", "7409", "7410",
                           "7411", "7412", "7413", "7414", "7415", "7416", "7417", "7418", "7419", "7420"};
