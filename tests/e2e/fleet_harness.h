@@ -145,6 +145,23 @@ class Fleet {
     return reply ? reply->tasks : std::vector<Task>{};
   }
 
+  // The task as the server has it now (a query over DDS).
+  std::optional<Task> task(TaskId id) {
+    for (auto& t : tasks())
+      if (t.id == id) return t;
+    return std::nullopt;
+  }
+  // Waits (on the sim clock, up to `sim_deadline`) until the task is finished; its last status.
+  std::optional<TaskStatus> finished(TaskId id, TimeMs sim_deadline) {
+    std::optional<TaskStatus> status;
+    until([&] {
+      const auto t = task(id);
+      if (t) status = t->status;
+      return status && isTerminal(*status);
+    }, sim_deadline);
+    return status;
+  }
+
   // The event log of a task, read from the server's database.
   std::vector<TaskLogEntry> storedEvents(TaskId id) {
     auto store = TaskStore::open(data() / "tasks.sqlite");
