@@ -13,8 +13,10 @@ endforeach()
 # would write the same outputs.
 add_custom_command(
   OUTPUT ${gen_sources}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
-  COMMAND ${FASTDDSGEN} -replace -cs -typeobject -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_sources}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir} ${gen_dir}.tmp
+  # -t: fastddsgen's preprocessed files otherwise go to /tmp/<name>.idl.cc, which two builds
+  # running at once (two checkouts, CI beside a developer) overwrite in each other's hands.
+  COMMAND ${FASTDDSGEN} -replace -cs -typeobject -t ${gen_dir}.tmp -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_sources}
   DEPENDS ${idl_sources}
   COMMENT "fastddsgen: generating wire types"
   VERBATIM)
