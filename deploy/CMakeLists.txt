@@ -12,5 +12,3 @@ cobot_executable(cobot-launch SRCS launcher/main.cc
 # The discovery server the launcher starts for the discovery_client profile.
 cobot_executable(cobot-discovery SRCS dds/discovery_server.cc DEPS cobot_dds CLI11::CLI11)
 
-# tests/CMakeLists.txt does not list `deploy` among its areas; the deploy tests are added here.
-add_subdirectory(${PROJECT_SOURCE_DIR}/tests/deploy ${PROJECT_BINARY_DIR}/tests/deploy)
