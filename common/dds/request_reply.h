@@ -42,6 +42,11 @@ class RequestClient {
 
   // Sends the request (client_id and, when empty, request_id filled in) and waits for its
   // reply. nullopt when no reply came within `timeout`.
+  //
+  // The request is sent again, with the same id, while no reply has come: right after
+  // discovery the server's reply writer may not have matched our reader yet, and a volatile
+  // reply written then is lost. The server answers a repeated id with the reply it already
+  // gave, so a repeat never books twice.
   std::optional<WireReply> call(WireRequest request, std::chrono::milliseconds timeout) {
     request.client_id(client_id_);
     if (request.request_id().empty()) request.request_id(client_id_ + "-" + std::to_string(++counter_));
@@ -50,10 +55,20 @@ class RequestClient {
       std::lock_guard lock(mutex_);
       waiting_[id];
     }
-    if (!writer_->write(request)) return std::nullopt;
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    auto resend_after = std::chrono::milliseconds(250);
     std::unique_lock lock(mutex_);
-    const bool got = arrived_.wait_for(lock, timeout, [&] { return waiting_[id].has_value(); });
-    std::optional<WireReply> reply = got ? waiting_[id] : std::nullopt;
+    while (true) {
+      lock.unlock();
+      const bool sent = writer_->write(request);
+      lock.lock();
+      if (!sent) break;
+      const auto wake = std::min(deadline, std::chrono::steady_clock::now() + resend_after);
+      if (arrived_.wait_until(lock, wake, [&] { return waiting_[id].has_value(); })) break;
+      if (std::chrono::steady_clock::now() >= deadline) break;
+      resend_after = std::min(resend_after * 2, std::chrono::milliseconds(2000));
+    }
+    std::optional<WireReply> reply = waiting_[id];
     waiting_.erase(id);
     return reply;
   }
