@@ -102,9 +102,12 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onSignal);
 
     // Notices leave on their own thread: a slow or dead mail server never delays a booking.
+    // The same thread forgets remembered replies a day old: a client repeats a request within
+    // seconds, never a day later.
     std::thread mailer([&] {
-      while (!g_stop) {
+      for (int round = 0; !g_stop; ++round) {
         dispatcher.dispatchDue(clock->now());
+        if (round % 600 == 0) store.forgetRepliesBefore(clock->now() - 24 * cobot::kHourMs);
         for (int i = 0; i < 10 && !g_stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
       }
     });
