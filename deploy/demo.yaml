@@ -1,7 +1,7 @@
 # The README's demo: three robots (cobot1@lobby, cobot2@elevator, cobot3@7441 on the server's
 # and the simulator's command lines) get a few window bookings of different types; a
 # passer-by steps in front of cobot1 on its way, presses Speak, asks what it is doing, gets a
-# delivery booked for now on it, and walks away. Every task must complete.
+# delivery booked for now on it, and walks away to the lobby. Every task must complete.
 # Format: sim/scenarios/README.md.
 name: demo
 description: Three robots, bookings of four types, an interruption by a passer-by with a NEW_TASK_NOW booking.
@@ -68,8 +68,9 @@ actions:
       mode: now
       robot: cobot1
       window: {end: "+12m"}
+  # Not back to 7407: she would stand on the coffee's destination, where the robot stops for her.
   - at: +2s
-    leave: {person: ana, place: "7407"}
+    leave: {person: ana, place: lobby}
 
 expect:
   - reply_contains: {robot: cobot1, phrase: "on my way", by: 1m}
