@@ -52,7 +52,8 @@ int WallGrid::cellY(double y) const {
   return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / cell_)), 0, ny_ - 1);
 }
 
-std::optional<double> WallGrid::castRay(const Vec2& origin, const Vec2& dir, double max_range) const {
+std::optional<WallGrid::Hit> WallGrid::castRayHit(const Vec2& origin, const Vec2& dir, double max_range,
+                                                  double min_range) const {
   if (walls_.empty()) return std::nullopt;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // Clip the ray to the grid's box (slab method), so a sensor outside the walls' extent works.
@@ -83,10 +84,14 @@ std::optional<double> WallGrid::castRay(const Vec2& origin, const Vec2& dir, dou
   const double t_delta_y = std::abs(dir.y()) < 1e-15 ? kInf : cell_ / std::abs(dir.y());
 
   double best = kInf;
+  std::size_t best_wall = 0;
   while (true) {
     const std::size_t k = cellIndex(ix, iy);
     for (std::uint32_t j = offsets_[k]; j < offsets_[k + 1]; ++j)
-      if (auto t = rayIntersect(origin, dir, walls_[indices_[j]]); t && *t < best) best = *t;
+      if (auto t = rayIntersect(origin, dir, walls_[indices_[j]]); t && *t >= min_range && *t < best) {
+        best = *t;
+        best_wall = indices_[j];
+      }
     const double t_exit = std::min(t_max_x, t_max_y);
     // A hit before this cell's exit cannot be beaten by a wall in a later cell.
     if (best <= t_exit || t_exit > t_leave) break;
@@ -99,7 +104,7 @@ std::optional<double> WallGrid::castRay(const Vec2& origin, const Vec2& dir, dou
     }
     if (ix < 0 || ix >= nx_ || iy < 0 || iy >= ny_) break;
   }
-  if (best <= max_range) return best;
+  if (best <= max_range) return Hit{best, best_wall};
   return std::nullopt;
 }
 

@@ -35,8 +35,18 @@ class WallGrid {
   template <class F>
   bool forWallsAlong(const Vec2& a, const Vec2& b, double reach, F&& f) const;
 
-  // Distance along origin + t*dir (dir a unit vector) to the first wall with t <= max_range.
-  std::optional<double> castRay(const Vec2& origin, const Vec2& dir, double max_range) const;
+  struct Hit {
+    double range = 0.0;
+    std::size_t wall = 0;  // index into walls()
+  };
+  // The first wall hit along origin + t*dir (dir a unit vector) with min_range <= t <= max_range.
+  std::optional<Hit> castRayHit(const Vec2& origin, const Vec2& dir, double max_range,
+                                double min_range = 0.0) const;
+  // Its distance only.
+  std::optional<double> castRay(const Vec2& origin, const Vec2& dir, double max_range) const {
+    const auto hit = castRayHit(origin, dir, max_range);
+    return hit ? std::optional<double>(hit->range) : std::nullopt;
+  }
   // Distance from p to the nearest wall, or `limit` when no wall is closer than `limit`.
   double clearance(const Vec2& p, double limit) const;
   // True when every point of the straight motion a -> b is at least `clearance` from every wall.

@@ -19,7 +19,7 @@ constexpr TimeMs kPeoplePause = 2 * kSecondMs;
 
 // A pose with room around it and walls all around within sight, so that the robot starts
 // inside the building rather than in a wall or outside it.
-bool roomy(const sim::WallGrid& walls, const Vec2& p, double clearance) {
+bool roomy(const WallGrid& walls, const Vec2& p, double clearance) {
   if (walls.clearance(p, clearance) < clearance) return false;
   for (int k = 0; k < 8; ++k) {
     const double a = k * std::numbers::pi / 4;
@@ -28,7 +28,7 @@ bool roomy(const sim::WallGrid& walls, const Vec2& p, double clearance) {
   return true;
 }
 
-Pose2 randomStart(const Map& map, const sim::WallGrid& walls, std::mt19937_64& rng) {
+Pose2 randomStart(const Map& map, const WallGrid& walls, std::mt19937_64& rng) {
   const auto b = map.bounds();
   std::uniform_real_distribution<double> ux(b.min.x(), b.max.x()), uy(b.min.y(), b.max.y()),
       ua(-std::numbers::pi, std::numbers::pi);

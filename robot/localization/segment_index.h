@@ -1,9 +1,10 @@
-// A uniform grid over wall segments, answering the localizer's two questions about a map:
-// which segments lie near a point, and which segment a ray from the sensor hits first.
+// The localizer's questions about a map's segments — which lie near a point, which one a ray
+// from the sensor hits first, whether a point is visible — answered over the shared WallGrid.
 #pragma once
 
 #include "common/geometry.h"
 #include "common/map.h"
+#include "common/wall_grid.h"
 
 #include <optional>
 #include <vector>
@@ -23,7 +24,7 @@ class SegmentIndex {
   // cell_size > 0 (metres); an empty segment list gives an index that finds nothing.
   SegmentIndex(std::vector<Segment> segments, double cell_size);
 
-  const std::vector<Segment>& segments() const { return segments_; }
+  const std::vector<Segment>& segments() const { return grid_.walls(); }
 
   // Indices of the segments that may lie within `radius` of p: a sorted superset that the
   // caller measures exactly.
@@ -37,15 +38,7 @@ class SegmentIndex {
   bool visible(const Vec2& from, const Vec2& to, int except) const;
 
  private:
-  bool cellOf(const Vec2& p, int& ix, int& iy) const;
-  const std::vector<int>& cell(int ix, int iy) const { return cells_[iy * nx_ + ix]; }
-
-  std::vector<Segment> segments_;
-  double cell_ = 1.0;
-  Vec2 origin_{0, 0};
-  int nx_ = 0;
-  int ny_ = 0;
-  std::vector<std::vector<int>> cells_;
+  WallGrid grid_;
 };
 
 }  // namespace cobot::localization

@@ -24,10 +24,6 @@
 
 namespace cobot::sim {
 
-// The grid is common now (cobot::WallGrid); benchmarks/localization/sim_run.cc still names it
-// sim::WallGrid.
-using cobot::WallGrid;
-
 struct RobotConfig {
   std::string id;
   Pose2 start;
