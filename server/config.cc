@@ -34,6 +34,7 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
   if (config.travel.speed <= 0) throw ConfigError(s.where("speed") + ": speed must be positive");
   config.service.booking_budget = std::chrono::milliseconds(s.get<long>("booking_budget_ms", config.service.booking_budget.count()));
   config.service.replan_budget = std::chrono::milliseconds(s.get<long>("replan_budget_ms", config.service.replan_budget.count()));
+  config.service.robot_lost_grace = s.get<TimeMs>("robot_lost_grace_ms", config.service.robot_lost_grace);
 
   const ConfigNode service = s.child("service_times");
   auto& t = config.service.service_times;

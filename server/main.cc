@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   app.add_option("--robot", robots, "a robot id and start place, ID@PLACE (repeat); adds to the config's robots");
   app.add_option("--smtp", smtp_url, "SMTP server URL for notices (smtp://host:port); default: spool .eml files");
   app.add_flag("--sim-clock", sim_clock, "follow the simulator's clock topic instead of wall time");
+  double lost_grace_s = -1;
+  app.add_option("--robot-lost-grace", lost_grace_s,
+                 "seconds (fleet time) a silent robot keeps its tasks before they are re-planned (default 15)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -55,6 +59,7 @@ int main(int argc, char** argv) {
     if (!users_file.empty()) config.users_file = users_file;
     if (!smtp_url.empty()) config.notify.smtp.url = smtp_url;
     if (sim_clock) config.sim_clock = true;
+    if (lost_grace_s >= 0) config.service.robot_lost_grace = static_cast<cobot::TimeMs>(lost_grace_s * 1000);
     if (config.notify.spool_dir.is_relative()) config.notify.spool_dir = config.data_dir / config.notify.spool_dir;
     for (const auto& r : robots) {
       const auto at = r.find('@');

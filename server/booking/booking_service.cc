@@ -467,6 +467,8 @@ void BookingService::onStatus(const RobotStatus& status, TimeMs now) {
   auto [it, added] = robots_.try_emplace(status.robot, RobotState{.id = status.robot});
   RobotState& r = it->second;
   const bool revived = !r.alive;
+  if (r.silent_since) log::info("robot {} is back within its grace period; it keeps its tasks", status.robot);
+  r.silent_since.reset();
   r.pose = status.pose;
   r.alive = true;
   r.seen = true;
@@ -560,12 +562,25 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
 
 void BookingService::onRobotLost(const std::string& robot, TimeMs now) {
   auto it = robots_.find(robot);
-  if (it == robots_.end() || !it->second.alive) return;
-  it->second.alive = false;
-  log::warn("robot {} is gone (liveliness lost): re-planning its tasks", robot);
+  if (it == robots_.end() || !it->second.alive || it->second.silent_since) return;
+  it->second.silent_since = now;
+  log::warn("robot {} went silent (liveliness lost): its tasks move to others unless it is back within {} s",
+            robot, options_.robot_lost_grace / kSecondMs);
+}
+
+void BookingService::tick(TimeMs now) {
+  for (auto& [id, r] : robots_)
+    if (r.silent_since && now - *r.silent_since >= options_.robot_lost_grace) giveUpRobot(r, now);
+}
+
+void BookingService::giveUpRobot(RobotState& r, TimeMs now) {
+  const std::string robot = r.id;
+  r.silent_since.reset();
+  r.alive = false;
+  log::warn("robot {} is gone: re-planning its tasks", robot);
   for (auto& [id, o] : std::map<TaskId, OpenTask>(open_)) {
     if (o.task.robot != robot && o.pin_robot != robot) continue;
-    if (o.task.status == TaskStatus::Active && !it->second.carrying.empty()) {
+    if (o.task.status == TaskStatus::Active && !r.carrying.empty()) {
       failTask(id, "robot " + robot + " went away while carrying its object", now, false);
       continue;
     }

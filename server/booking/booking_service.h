@@ -42,6 +42,9 @@ struct ServiceOptions {
   TimeMs late_threshold = 60 * kSecondMs;
   // Window end given to NEW_TASK_NOW / NEW_TASK_LATER bookings that come without one.
   TimeMs default_window = kHourMs;
+  // A robot whose liveliness is lost keeps its tasks this long (fleet time): a robot process
+  // that restarts picks its schedule up again; one that stays away has its tasks re-planned.
+  TimeMs robot_lost_grace = 15 * kSecondMs;
 };
 
 class BookingService {
@@ -59,7 +62,10 @@ class BookingService {
 
   void onStatus(const RobotStatus& status, TimeMs now);
   void onEvent(const TaskEvent& event, TimeMs now);
+  // Starts the grace period of a robot that went silent; tick() ends it.
   void onRobotLost(const std::string& robot, TimeMs now);
+  // Periodic work: robots silent for longer than the grace period are given up.
+  void tick(TimeMs now);
 
   // Runs the exact/automatic solver on the whole open set; keeps the result if it is better.
   // The adapter calls it when requests are quiet and something changed since the last call,
@@ -92,6 +98,7 @@ class BookingService {
              const std::string& why);
   void failTask(TaskId id, const std::string& reason, TimeMs now, bool infeasible);
   void removeOpen(TaskId id);
+  void giveUpRobot(RobotState& robot, TimeMs now);
   std::vector<RobotState> robotList() const;
 
   const TravelOracle& oracle_;

@@ -16,6 +16,7 @@ struct RobotState {
   Pose2 pose;                        // last reported (or configured start) pose
   bool alive = true;                 // configured robots count as available until seen lost
   bool seen = false;                 // a status has arrived
+  std::optional<TimeMs> silent_since; // liveliness lost at this time; given up after a grace
   TaskId current_task = 0;           // what the robot says it executes
   std::vector<std::string> carrying; // objects on board: that task cannot be preempted
   TimeMs last_status = 0;

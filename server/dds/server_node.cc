@@ -142,6 +142,7 @@ void ServerNode::run(const std::atomic<bool>& stop) {
         log::error("request failed: {}", e.what());
       }
     }
+    impl_->service.tick(impl_->clock.now());
     impl_->publishChanged();
     if (batch.empty() && impl_->service.wantsImprovement()) {
       impl_->interrupt = false;

@@ -455,6 +455,10 @@ TEST_F(BookingTest, ALostRobotsPendingTasksMoveToTheOther) {
   }
   ASSERT_FALSE(on_cobot1.empty());
   s.onRobotLost("cobot1", kT0 + 1000);
+  s.tick(kT0 + 1000 + ServiceOptions{}.robot_lost_grace - 1);
+  EXPECT_TRUE(s.robots().at("cobot1").alive) << "given up before its grace period ended";
+  for (TaskId id : on_cobot1) EXPECT_EQ(stored(id).robot, "cobot1") << id;
+  s.tick(kT0 + 1000 + ServiceOptions{}.robot_lost_grace);
   EXPECT_FALSE(s.robots().at("cobot1").alive);
   for (TaskId id : on_cobot1) {
     EXPECT_EQ(stored(id).robot, "cobot2") << id;
@@ -473,10 +477,27 @@ TEST_F(BookingTest, ALostRobotsTasksFailWithANoticeWhenNobodyCanTakeThem) {
   const auto a = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
   const auto b = s.book(window(go("7430", kT0, kT0 + kHourMs)), kT0);
   s.onRobotLost("cobot1", kT0 + 1000);
+  s.tick(kT0 + 1000 + ServiceOptions{}.robot_lost_grace);
   EXPECT_EQ(stored(a.task_id).status, TaskStatus::Failed);
   EXPECT_EQ(stored(b.task_id).status, TaskStatus::Failed);
   EXPECT_EQ(notices().size(), 2u);
   EXPECT_TRUE(store_->openTasks().empty());
+}
+
+TEST_F(BookingTest, ARobotBackWithinItsGracePeriodKeepsItsTasks) {
+  auto& s = start();
+  std::vector<TaskId> on_cobot1;
+  for (const auto& place : {"7402", "7404", "7406", "7430"}) {
+    const auto r = s.book(window(go(place, kT0, kT0 + 2 * kHourMs)), kT0);
+    if (r.robot == "cobot1") on_cobot1.push_back(r.task_id);
+  }
+  ASSERT_FALSE(on_cobot1.empty());
+  s.onRobotLost("cobot1", kT0 + 1000);
+  RobotStatus back{.robot = "cobot1", .stamp = kT0 + 5000, .pose = robotAt("cobot1", "elevator").pose};
+  s.onStatus(back, kT0 + 5000);
+  s.tick(kT0 + 1000 + 2 * ServiceOptions{}.robot_lost_grace);
+  EXPECT_TRUE(s.robots().at("cobot1").alive);
+  for (TaskId id : on_cobot1) EXPECT_EQ(stored(id).robot, "cobot1") << id;
 }
 
 // --- restore and publishing ---------------------------------------------------------------------

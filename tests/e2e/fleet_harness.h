@@ -35,6 +35,7 @@ struct FleetSetup {
   std::string scenario;  // YAML; empty: no scenario, the simulation runs until the test ends
   // Unanswered asks continue after this much sim time (the robots' default is 20 s).
   double ask_timeout_s = 5.0;
+  std::vector<std::string> server_args;  // extra flags for cobot-server
 };
 
 class Fleet {
@@ -81,6 +82,7 @@ class Fleet {
       server_args.insert(server_args.end(), {"--robot", id + "@" + place});
       sim_args.insert(sim_args.end(), {"--robot", id + "@" + place});
     }
+    server_args.insert(server_args.end(), setup_.server_args.begin(), setup_.server_args.end());
     if (!setup_.scenario.empty()) {
       std::ofstream(dir_.path() / "scenario.yaml") << setup_.scenario;
       sim_args.insert(sim_args.end(), {"--scenario", (dir_.path() / "scenario.yaml").string()});

@@ -1,0 +1,54 @@
+// A robot process killed with SIGKILL mid-task is started again; the new process picks its
+// schedule up and completes the task. The server keeps a silent robot's tasks for a grace
+// period (generous here: at 15x a process start of a wall second is 15 s of fleet time).
+#include "tests/e2e/fleet_harness.h"
+
+namespace cobot::e2e {
+namespace {
+
+TEST(EndToEnd, KilledRobotRestartsAndCompletesItsTask) {
+  Fleet fleet({.robots = {{"cobot2", "7441"}}, .rate = 15, .scenario = R"(
+name: restart
+duration: 6m
+actions:
+  - at: 0
+    book: {label: trip, type: GoToLocation, destination: "7431", owner: Ana Lima, mode: after_current,
+           robot: cobot2, window: {end: "+6m"}}
+  - at: 15s
+    stop_robot: cobot2
+  - at: +20s
+    restart_robot: cobot2
+expect:
+  - task_completes: {label: trip, by: 5m}
+  - reaches_place: {robot: cobot2, place: "7431", by: 5m}
+)", .server_args = {"--robot-lost-grace", "120"}});
+  ASSERT_EQ(fleet.sim().waitExit(120s), 0) << fleet.logs();
+
+  const auto tasks = fleet.tasks();
+  ASSERT_EQ(tasks.size(), 1u);
+  EXPECT_EQ(tasks[0].status, TaskStatus::Completed);
+  EXPECT_EQ(tasks[0].robot, "cobot2");
+
+  // The process was really gone (no status for most of the 20 s) and the new one reported the
+  // same task under way.
+  std::optional<RobotStatus> before_gap, after_gap;
+  std::optional<RobotStatus> last;
+  for (const auto& s : fleet.statuses()) {
+    if (s.robot != "cobot2") continue;
+    if (last && s.stamp - last->stamp > 10 * kSecondMs && !before_gap) before_gap = last, after_gap = s;
+    last = s;
+  }
+  ASSERT_TRUE(before_gap) << "no gap in cobot2's status";
+  EXPECT_EQ(before_gap->current_task, tasks[0].id);
+  bool resumed = false;
+  for (const auto& s : fleet.statuses())
+    resumed = resumed || (s.robot == "cobot2" && s.stamp >= after_gap->stamp && s.current_task == tasks[0].id &&
+                          s.mode == RobotMode::Executing);
+  EXPECT_TRUE(resumed);
+  const auto log = kinds(fleet.storedEvents(tasks[0].id));
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back(), "completed");
+}
+
+}  // namespace
+}  // namespace cobot::e2e
