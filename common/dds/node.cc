@@ -27,7 +27,7 @@ void loadOnce(const std::string& file) {
   static bool types_registered = false;
   std::lock_guard lock(mutex);
   if (!types_registered) {
-    // Content-filtered topics need the TypeObjects registered first (FASTDDS.md).
+    // TypeObjects let tools and discovery servers see the types.
     ::registerCommonTypes();
     ::registerBookingTypes();
     ::registerFleetTypes();
@@ -83,15 +83,6 @@ fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
   if (!t) throw DdsError("cannot create DDS topic '" + name + "'");
   topics_[name] = t;
   return t;
-}
-
-fdds::TopicDescription* Node::filtered(fdds::Topic* topic, const std::string& expression,
-                                       const std::vector<std::string>& parameters) {
-  std::lock_guard lock(mutex_);
-  const std::string name = topic->get_name() + "/filtered/" + std::to_string(++filtered_count_);
-  auto* cft = participant_->create_contentfilteredtopic(name, topic, expression, parameters);
-  if (!cft) throw DdsError("cannot create content filter '" + expression + "' on " + topic->get_name());
-  return cft;
 }
 
 void MatchWaiter::update(int current_count) {

@@ -14,7 +14,6 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -57,16 +56,15 @@ class Node {
   template <typename T>
   std::unique_ptr<Writer<T>> writer(const std::string& topic, const std::string& qos_profile);
 
-  // `filter`: an optional SQL content filter ("client_id = %0") with its parameters.
+  // Readers take every sample of their topic; callers keep the ones they want (a robot its
+  // own, a client its replies). No content-filtered topics: Fast DDS 2.9 evaluates filters on
+  // the writer's side, and that crashes the writer while filtered readers come and go
+  // (eProsima/Fast-DDS#4878: seen here in the simulator when a robot process restarted).
   template <typename T>
   std::unique_ptr<Reader<T>> reader(const std::string& topic, const std::string& qos_profile,
-                                    std::function<void(const T&)> on_sample,
-                                    const std::string& filter = {},
-                                    const std::vector<std::string>& parameters = {});
+                                    std::function<void(const T&)> on_sample);
 
   fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
-  fdds::TopicDescription* filtered(fdds::Topic* topic, const std::string& expression,
-                                   const std::vector<std::string>& parameters);
   fdds::Publisher& publisher() { return *publisher_; }
   fdds::Subscriber& subscriber() { return *subscriber_; }
 
@@ -77,7 +75,6 @@ class Node {
   fdds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
-  int filtered_count_ = 0;
 };
 
 // Counts matched remote endpoints and lets callers wait for the first match: a write before a
@@ -129,13 +126,10 @@ template <typename T>
 class Reader : private fdds::DataReaderListener {
  public:
   Reader(Node& node, const std::string& topic, const std::string& qos_profile,
-         std::function<void(const T&)> on_sample, const std::string& filter,
-         const std::vector<std::string>& parameters)
+         std::function<void(const T&)> on_sample)
       : node_(node), on_sample_(std::move(on_sample)) {
     auto* t = node.topic(topic, fdds::TypeSupport(new typename PubSubTypeOf<T>::type()));
-    fdds::TopicDescription* description = t;
-    if (!filter.empty()) description = node.filtered(t, filter, parameters);
-    reader_ = node.subscriber().create_datareader_with_profile(description, qos_profile, this);
+    reader_ = node.subscriber().create_datareader_with_profile(t, qos_profile, this);
     if (!reader_) throw DdsError("cannot create reader on '" + topic + "' with QoS profile '" + qos_profile + "'");
   }
   ~Reader() override {
@@ -204,10 +198,8 @@ std::unique_ptr<Writer<T>> Node::writer(const std::string& topic, const std::str
 
 template <typename T>
 std::unique_ptr<Reader<T>> Node::reader(const std::string& topic, const std::string& qos_profile,
-                                        std::function<void(const T&)> on_sample,
-                                        const std::string& filter,
-                                        const std::vector<std::string>& parameters) {
-  return std::make_unique<Reader<T>>(*this, topic, qos_profile, std::move(on_sample), filter, parameters);
+                                        std::function<void(const T&)> on_sample) {
+  return std::make_unique<Reader<T>>(*this, topic, qos_profile, std::move(on_sample));
 }
 
 }  // namespace cobot::dds

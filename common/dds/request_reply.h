@@ -1,5 +1,5 @@
-// Request/reply over a pair of topics, correlated by (client_id, request_id). The client's
-// reply reader filters on its own client_id, so it never sees other clients' replies.
+// Request/reply over a pair of topics, correlated by (client_id, request_id). Every client
+// hears every reply and keeps its own (see node.h on why no content filter does it).
 #pragma once
 
 #include "common/dds/node.h"
@@ -26,9 +26,7 @@ class RequestClient {
                 std::string client_id)
       : client_id_(std::move(client_id)),
         writer_(node.writer<WireRequest>(request_topic, qos::kRequest)),
-        reader_(node.reader<WireReply>(
-            reply_topic, qos::kRequest, [this](const WireReply& r) { onReply(r); },
-            "client_id = %0", {"'" + client_id_ + "'"})) {}
+        reader_(node.reader<WireReply>(reply_topic, qos::kRequest, [this](const WireReply& r) { onReply(r); })) {}
 
   const std::string& clientId() const { return client_id_; }
 
@@ -75,6 +73,7 @@ class RequestClient {
 
  private:
   void onReply(const WireReply& reply) {
+    if (reply.client_id() != client_id_) return;
     {
       std::lock_guard lock(mutex_);
       auto it = waiting_.find(reply.request_id());

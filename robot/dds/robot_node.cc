@@ -70,37 +70,37 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
     using namespace dds;
     context.robot = config.id;
     context.here = nearestPlace(map, config.start.position());
-    const std::string filter = "robot_id = %0";
-    const std::vector<std::string> me = {"'" + config.id + "'"};
     status_writer = node.writer<msg::RobotStatus>(topics::kRobotStatus, qos::kStatus);
     event_writer = node.writer<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest);
     command_writer = node.writer<msg::VelocityCommand>(topics::kVelocityCommand, qos::kStream);
     say_writer = node.writer<msg::DialogOutput>(topics::kDialogOutput, qos::kRequest);
-    // Ids are checked in code too: a filter is an optimization, not a guarantee of every vendor.
+    // Each reader keeps this robot's samples only. Not with a content-filtered topic: Fast DDS
+    // 2.9's writer-side filter evaluation crashes the writer (the simulator, the server) while
+    // filtered readers come and go (eProsima/Fast-DDS#4878; seen here on a robot restart).
     schedule_reader = node.reader<msg::RobotSchedule>(topics::kRobotSchedule, qos::kSchedule,
         [this](const msg::RobotSchedule& w) {
           if (w.robot_id().to_string() != config.id) return;
           std::lock_guard lock(inbox_mutex);
           schedules.push_back(dds::fromWire<RobotSchedule>(w));
-        }, filter, me);
+        });
     odometry_reader = node.reader<msg::Odometry>(topics::kOdometry, qos::kStream,
         [this](const msg::Odometry& w) {
           if (w.robot_id().to_string() != config.id) return;
           std::lock_guard lock(inbox_mutex);
           odometry.push_back({dds::fromWire<Pose2>(w.pose()), w.stamp_ms()});
-        }, filter, me);
+        });
     scan_reader = node.reader<msg::LaserScan>(topics::kLaserScan, qos::kStream,
         [this](const msg::LaserScan& w) {
           if (w.robot_id().to_string() != config.id) return;
           std::lock_guard lock(inbox_mutex);
           scans.push_back(w);
-        }, filter, me);
+        });
     dialog_reader = node.reader<msg::DialogInput>(topics::kDialogInput, qos::kRequest,
         [this](const msg::DialogInput& w) {
           if (w.robot_id().to_string() != config.id) return;
           std::lock_guard lock(inbox_mutex);
           heard.push_back(heardFrom(w));
-        }, filter, me);
+        });
   }
 
   // ---- control thread ----

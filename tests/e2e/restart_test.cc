@@ -14,7 +14,7 @@ actions:
   - at: 0
     book: {label: trip, type: GoToLocation, destination: "7431", owner: Ana Lima, mode: after_current,
            robot: cobot2, window: {end: "+6m"}}
-  - at: 15s
+  - at: 40s
     stop_robot: cobot2
   - at: +20s
     restart_robot: cobot2
@@ -33,9 +33,12 @@ expect:
   // same task under way.
   std::optional<RobotStatus> before_gap, after_gap;
   std::optional<RobotStatus> last;
+  // The longest silence is the one between the kill and the new process (a loaded machine
+  // may pause a process for shorter spells too).
+  TimeMs longest = 10 * kSecondMs;
   for (const auto& s : fleet.statuses()) {
     if (s.robot != "cobot2") continue;
-    if (last && s.stamp - last->stamp > 10 * kSecondMs && !before_gap) before_gap = last, after_gap = s;
+    if (last && s.stamp - last->stamp > longest) longest = s.stamp - last->stamp, before_gap = last, after_gap = s;
     last = s;
   }
   ASSERT_TRUE(before_gap) << "no gap in cobot2's status";
