@@ -58,7 +58,10 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
     return out;
   }
   const bool fresh = scan && now - scan_stamp <= options_.scan_max_age;
-  const bool blocked = fresh && nav::checkAhead(*scan, follow.command, options_.stop).blocked;
+  const nav::AheadCheck ahead = fresh ? nav::checkAhead(*scan, follow.command, options_.stop) : nav::AheadCheck{};
+  // Stopped for something: go on only once the way is clear by the resume distance.
+  const bool blocked = ahead.blocked || (held_ && ahead.gap && *ahead.gap < options_.stop.resume_distance);
+  held_ = blocked;
   switch (monitor_.update(now, blocked)) {
     case nav::StopAction::Go: out.command = follow.command; break;
     case nav::StopAction::Wait:

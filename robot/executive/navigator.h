@@ -51,6 +51,7 @@ class Navigator {
   nav::GlobalPlanner& planner_;
   NavigatorOptions options_;
   nav::BlockageMonitor monitor_;
+  bool held_ = false;  // stopped for an obstacle at the last update
   std::uint64_t goal_id_ = 0;
   Pose2 goal_;
   std::optional<nav::PathFollower> follower_;

@@ -47,6 +47,7 @@ void ObstacleStopOptions::validate() const {
   require(replan_after >= 0, "replan_after must not be negative");
   require(obstacle_radius >= 0, "obstacle_radius must not be negative");
   require(blockage_range >= 0, "blockage_range must not be negative");
+  require(resume_distance >= min_stop_distance, "resume_distance must be at least min_stop_distance");
 }
 
 std::vector<Vec2> scanPoints(const LaserScan& scan) {

@@ -33,6 +33,10 @@ struct ObstacleStopOptions {
   TimeMs replan_after = 5 * kSecondMs;  // a blockage lasting this long is planned around
   double obstacle_radius = 0.15;   // m: each blocking laser point becomes a circle this big
   double blockage_range = 2.0;     // m ahead of the front: points up to here count as the blockage
+  // Once stopped, the robot goes on only when the way is this clear ahead of its front: the
+  // stopping distance at a standstill is short, and without this margin a robot that braked
+  // for a person would creep up to them and past them.
+  double resume_distance = 1.0;    // m
 
   // Free distance needed ahead of the front when moving at `speed` (m/s).
   double stopDistance(double speed) const;

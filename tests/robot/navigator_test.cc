@@ -100,6 +100,24 @@ TEST_F(NavigatorTest, StopsForSomethingInFrontAndGoesOnWhenItLeaves) {
   EXPECT_EQ(navigator_.replans(), 0);
 }
 
+TEST_F(NavigatorTest, OnceStoppedForSomeoneItDoesNotCreepUpToThem) {
+  const Directive d = go(1, {12, 2, 0});
+  for (int i = 0; i < 60; ++i) step(d);  // at cruise speed
+  // Someone 0.8 m ahead (0.55 m from the front): inside the stopping distance at speed, outside
+  // the one at a standstill. The robot brakes and must then stay put until they go.
+  int blocked = 0;
+  for (int i = 0; i < 10; ++i) blocked += step(d, 0.8).blocked;
+  ASSERT_GT(blocked, 0);
+  const Vec2 held = pose_.position();
+  for (int i = 0; i < 60; ++i) {  // 3 s, less than the replan wait
+    EXPECT_TRUE(step(d, 0.8).blocked) << "step " << i;
+  }
+  EXPECT_LT((pose_.position() - held).norm(), 0.02) << "crept towards the person";
+  NavigatorStep s;
+  for (int i = 0; i < 2000 && s.feedback.state == NavFeedback::State::Working; ++i) s = step(d);
+  EXPECT_EQ(s.feedback.state, NavFeedback::State::Arrived);
+}
+
 TEST_F(NavigatorTest, WaitsForABlockageThatStaysThenPlansAroundIt) {
   const Vec2 person(8, 2);
   const double radius = 0.25;
