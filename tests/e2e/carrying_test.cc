@@ -20,7 +20,7 @@ Task task(TaskType type, std::string start, std::string destination, std::string
 }
 
 TEST(EndToEnd, CarryingRobotIsNotPreempted) {
-  Fleet fleet({.robots = {{"cobot1", "lobby"}, {"cobot2", "7441"}}, .rate = 15});
+  Fleet fleet({.robots = {{"cobot1", "lobby"}, {"cobot2", "7441"}}, .rate = 10});
   ASSERT_TRUE(fleet.ready()) << fleet.logs();
 
   const auto delivery = fleet.book(task(TaskType::DeliverObject, "7443", "7410", "paper"),

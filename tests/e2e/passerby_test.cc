@@ -8,7 +8,7 @@ namespace cobot::e2e {
 namespace {
 
 TEST(EndToEnd, PasserbyInFrontStopsTheRobotUntilTheyLeave) {
-  Fleet fleet({.robots = {{"cobot1", "lobby"}, {"cobot2", "7441"}}, .rate = 15, .scenario = R"(
+  Fleet fleet({.robots = {{"cobot1", "lobby"}, {"cobot2", "7441"}}, .rate = 10, .scenario = R"(
 name: passerby
 duration: 6m
 people:

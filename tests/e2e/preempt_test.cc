@@ -18,7 +18,7 @@ Task goTo(std::string destination) {
 }
 
 TEST(EndToEnd, NowBookingPreemptsGoToWhichResumes) {
-  Fleet fleet({.robots = {{"cobot1", "lobby"}, {"cobot2", "7441"}}, .rate = 15});
+  Fleet fleet({.robots = {{"cobot1", "lobby"}, {"cobot2", "7441"}}, .rate = 10});
   ASSERT_TRUE(fleet.ready()) << fleet.logs();
 
   const auto first = fleet.book(goTo("7431"), BookingMode::AfterCurrent, "cobot1");
