@@ -15,24 +15,10 @@
 namespace cobot::scheduling {
 namespace {
 
-// Horizon and slack grow with the tasks per robot, so that instances stay feasible.
-RandomProblemOptions sized(std::size_t robots, std::size_t tasks, std::uint64_t seed) {
-  const TimeMs per_robot = static_cast<TimeMs>(tasks / robots + 1);
-  RandomProblemOptions o;
-  o.robots = robots;
-  o.tasks = tasks;
-  o.locations = std::min<std::size_t>(60, tasks + 5);
-  o.horizon = per_robot * 3 * kMinuteMs;
-  o.min_slack = 10 * kMinuteMs;
-  o.max_slack = 10 * kMinuteMs + per_robot * 2 * kMinuteMs;
-  o.seed = seed;
-  return o;
-}
-
 // The first of a few seeds whose instance the heuristic can solve.
 Problem feasible(std::size_t robots, std::size_t tasks) {
   for (std::uint64_t seed = 1; seed <= 50; ++seed) {
-    Problem p = randomProblem(sized(robots, tasks, seed));
+    Problem p = randomProblem(sizedOfficeInstance(robots, tasks, seed));
     SolveOptions o;
     o.solver = SolverKind::Heuristic;
     o.max_iterations = 200;
@@ -75,7 +61,7 @@ void BM_MipVsHeuristic(benchmark::State& state) {
   std::vector<Problem> problems;
   for (int k = 0; k < kInstances; ++k) {
     for (std::uint64_t seed = 1 + 100 * static_cast<std::uint64_t>(k); problems.size() < static_cast<std::size_t>(k + 1); ++seed) {
-      Problem p = randomProblem(sized(robots, tasks, seed));
+      Problem p = randomProblem(sizedOfficeInstance(robots, tasks, seed));
       SolveOptions h;
       h.solver = SolverKind::Heuristic;
       h.max_iterations = 200;

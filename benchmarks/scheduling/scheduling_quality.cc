@@ -141,19 +141,6 @@ void smallPublicInstances(const Args& args) {
   std::printf("heuristic optimal on %d of %d\n", equal, total);
 }
 
-RandomProblemOptions office(std::size_t robots, std::size_t tasks, std::uint64_t seed) {
-  const TimeMs per_robot = static_cast<TimeMs>(tasks / robots + 1);
-  RandomProblemOptions o;
-  o.robots = robots;
-  o.tasks = tasks;
-  o.locations = std::min<std::size_t>(60, tasks + 5);
-  o.horizon = per_robot * 3 * kMinuteMs;
-  o.min_slack = 10 * kMinuteMs;
-  o.max_slack = 10 * kMinuteMs + per_robot * 2 * kMinuteMs;
-  o.seed = seed;
-  return o;
-}
-
 void officeInstances(const Args& args) {
   if (!args.only.empty()) return;
   std::printf("\n== office-like, CoBot objective: heuristic (1000 iterations) vs CBC proven optimum (10 s budget)\n");
@@ -164,7 +151,7 @@ void officeInstances(const Args& args) {
     int proven = 0, optimal = 0, n = 0;
     double worst = 1, mip_max_s = 0;
     for (std::uint64_t seed = 1; n < 3 && seed < 50; ++seed) {
-      const Problem p = randomProblem(office(size.robots, size.tasks, seed + 100 * size.tasks));
+      const Problem p = randomProblem(sizedOfficeInstance(size.robots, size.tasks, seed + 100 * size.tasks));
       SolveOptions h = heuristic(10, seed);
       h.max_iterations = 1000;
       const SolveResult hr = solve(p, h);
@@ -191,7 +178,7 @@ void officeInstances(const Args& args) {
 
   std::printf("\n== office-like, CoBot objective: 1 s answer vs 20 s answer of the heuristic\n");
   for (Size size : {Size{5, 50}, Size{10, 200}}) {
-    const Problem p = randomProblem(office(size.robots, size.tasks, 7));
+    const Problem p = randomProblem(sizedOfficeInstance(size.robots, size.tasks, 7));
     const SolveResult fast = solve(p, heuristic(1)), slow = solve(p, heuristic(20));
     const Solution *f = solutionOf(fast), *s = solutionOf(slow);
     if (!f || !s) {

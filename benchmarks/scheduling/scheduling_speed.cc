@@ -21,20 +21,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Horizon and slack grow with the tasks per robot, so that instances stay feasible.
-RandomProblemOptions sized(std::size_t robots, std::size_t tasks, std::uint64_t seed) {
-  const TimeMs per_robot = static_cast<TimeMs>(tasks / robots + 1);
-  RandomProblemOptions o;
-  o.robots = robots;
-  o.tasks = tasks;
-  o.locations = std::min<std::size_t>(60, tasks + 5);
-  o.horizon = per_robot * 3 * kMinuteMs;
-  o.min_slack = 10 * kMinuteMs;
-  o.max_slack = 10 * kMinuteMs + per_robot * 2 * kMinuteMs;
-  o.seed = seed;
-  return o;
-}
-
 SolveOptions heuristic(std::size_t iterations) {
   SolveOptions o;
   o.solver = SolverKind::Heuristic;
@@ -64,7 +50,7 @@ Timed timeSolve(const Problem& p, const SolveOptions& o) {
 Series sweep(const char* what, std::size_t iterations, const std::vector<std::pair<std::size_t, std::size_t>>& sizes, bool by_tasks) {
   Series series{std::string(what), {}, {}};
   for (auto [robots, tasks] : sizes) {
-    const Problem p = randomProblem(sized(robots, tasks, 1));
+    const Problem p = randomProblem(sizedOfficeInstance(robots, tasks, 1));
     const Timed t = timeSolve(p, heuristic(iterations));
     std::printf("%4zu robots %5zu tasks: %9.1f ms %s%s\n", robots, tasks, t.ms, t.solved ? "solved" : "not all placed",
                 t.violations ? " CHECK FAILED" : "");
@@ -76,7 +62,7 @@ Series sweep(const char* what, std::size_t iterations, const std::vector<std::pa
 }
 
 void insertion(std::size_t robots, std::size_t open, std::size_t bookings) {
-  Problem p = randomProblem(sized(robots, open + bookings, 1));
+  Problem p = randomProblem(sizedOfficeInstance(robots, open + bookings, 1));
   const std::vector<Task> candidates(p.tasks.end() - static_cast<std::ptrdiff_t>(bookings), p.tasks.end());
   p.tasks.resize(open - 1);
   const SolveResult base = solve(p, heuristic(500));

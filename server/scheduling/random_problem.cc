@@ -40,4 +40,17 @@ Problem randomProblem(const RandomProblemOptions& o) {
   return p;
 }
 
+RandomProblemOptions sizedOfficeInstance(std::size_t robots, std::size_t tasks, std::uint64_t seed) {
+  const TimeMs per_robot = static_cast<TimeMs>(tasks / robots + 1);
+  RandomProblemOptions o;
+  o.robots = robots;
+  o.tasks = tasks;
+  o.locations = std::min<std::size_t>(60, tasks + 5);
+  o.horizon = per_robot * 3 * kMinuteMs;
+  o.min_slack = 10 * kMinuteMs;
+  o.max_slack = 10 * kMinuteMs + per_robot * 2 * kMinuteMs;
+  o.seed = seed;
+  return o;
+}
+
 }  // namespace cobot::scheduling

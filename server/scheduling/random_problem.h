@@ -26,4 +26,8 @@ struct RandomProblemOptions {
 
 Problem randomProblem(const RandomProblemOptions& options);
 
+// Options for an office-like instance of `tasks` tasks on `robots` robots whose horizon and
+// window slack grow with the tasks per robot, so that instances stay feasible as they grow.
+RandomProblemOptions sizedOfficeInstance(std::size_t robots, std::size_t tasks, std::uint64_t seed);
+
 }  // namespace cobot::scheduling
