@@ -1,3 +1,4 @@
+#include "tests/testing/ports.h"
 #include "server/notify/dispatcher.h"
 #include "server/notify/message.h"
 #include "server/notify/notices.h"
@@ -441,30 +442,6 @@ TEST(NotifyOptions, RejectsBadValuesAndUnknownKeys) {
 
 // --- SMTP against a real server ------------------------------------------------------------
 
-int freePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t size = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &size);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
-bool accepts(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  ::close(fd);
-  return ok;
-}
-
 // aiosmtpd in a child process, saving every message it accepts into a Maildir.
 class SmtpServer {
  public:
@@ -491,7 +468,7 @@ class SmtpServer {
   bool waitUntilListening() {
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (std::chrono::steady_clock::now() < give_up) {
-      if (accepts(port_)) return true;
+      if (testing::acceptsConnections(port_)) return true;
       if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
         pid_ = -1;
         return false;
@@ -519,7 +496,7 @@ class SmtpTest : public DispatchTest {
   void SetUp() override {
     python_ = findPython("aiosmtpd");
     if (python_.empty()) GTEST_SKIP() << "python3 -m aiosmtpd is not available";
-    port_ = freePort();
+    port_ = testing::freeLoopbackPort();
     options_.from = {"CoBot Fleet", "cobot@example.org"};
     options_.smtp.url = "smtp://127.0.0.1:" + std::to_string(port_);
     options_.smtp.connect_timeout_ms = 1000;

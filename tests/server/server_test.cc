@@ -3,6 +3,7 @@
 // of every task type, infeasible and invalid input, duplicate requests, cancel by the owner and
 // refused cancels, no server, restart after kill -9, and cancel notices over SMTP (a real
 // aiosmtpd) and into the spool folder. Every wait is on a condition and bounded.
+#include "tests/testing/ports.h"
 #include "common/dds/convert.h"
 #include "common/dds/fleet_client.h"
 #include "common/dds/qos.h"
@@ -409,29 +410,6 @@ TEST_F(ServerTest, NoAcceptedBookingIsLostToKillNine) {
 
 // --- notices --------------------------------------------------------------------------------
 
-int freePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t size = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &size);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
-bool accepts(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  ::close(fd);
-  return ok;
-}
-
 std::vector<fs::path> filesIn(const fs::path& folder, const std::string& extension = {}) {
   std::vector<fs::path> files;
   std::error_code ec;
@@ -444,12 +422,12 @@ std::vector<fs::path> filesIn(const fs::path& folder, const std::string& extensi
 TEST_F(ServerTest, ACancelNoticeIsDeliveredOverSmtp) {
   if (std::system("/usr/bin/python3 -c 'import aiosmtpd' >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "/usr/bin/python3 -m aiosmtpd is not available";
-  const int port = freePort();
+  const int port = testing::freeLoopbackPort();
   const fs::path maildir = dir_ / "maildir";
   Child smtpd({"/usr/bin/python3", "-m", "aiosmtpd", "-n", "-l", "127.0.0.1:" + std::to_string(port), "-c",
                "aiosmtpd.handlers.Mailbox", maildir.string()},
               dir_ / "smtpd.out", dir_ / "smtpd.err");
-  ASSERT_TRUE(waitFor([&] { return accepts(port); }, 20s)) << readFile(dir_ / "smtpd.err");
+  ASSERT_TRUE(waitFor([&] { return testing::acceptsConnections(port); }, 20s)) << readFile(dir_ / "smtpd.err");
   startServer({"--smtp", "smtp://127.0.0.1:" + std::to_string(port)});
 
   const std::string id = bookAndCancel();
