@@ -234,6 +234,88 @@ int runStatus(const Common& c) {
   return cobot::kExitSuccess;
 }
 
+// Talking to a robot: DialogInput out (the Speak button, or words), the robot's DialogOutput
+// printed as it comes. The robot answers on the fleet's clock; `listen` is wall time.
+class Conversation {
+ public:
+  Conversation(const Common& c, std::string robot, std::string speaker)
+      : node_(c.dds, "cobotctl"), robot_(std::move(robot)), speaker_(std::move(speaker)) {
+    input_ = node_.writer<cobot::msg::DialogInput>(cobot::dds::topics::kDialogInput, cobot::dds::qos::kRequest);
+    output_ = node_.reader<cobot::msg::DialogOutput>(cobot::dds::topics::kDialogOutput, cobot::dds::qos::kRequest,
+                                                     [this](const cobot::msg::DialogOutput& o) {
+                                                       if (o.robot_id().to_string() != robot_) return;
+                                                       std::lock_guard lock(mutex_);
+                                                       heard_.push_back(o.text());
+                                                       ended_ = ended_ || o.end_of_dialog();
+                                                     });
+  }
+  bool connect(std::chrono::milliseconds timeout) {
+    return input_->waitForReaders(1, timeout) && output_->waitForWriters(1, timeout);
+  }
+  void send(const std::string& text, bool press_speak) {
+    cobot::msg::DialogInput in;
+    in.robot_id(robot_);
+    in.speaker_id(speaker_);
+    in.speak_button(press_speak);
+    in.text(text);
+    input_->write(in);
+  }
+  // Prints what the robot says until it has been quiet for `quiet` (or the dialog ended).
+  std::vector<std::string> listen(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most) {
+    std::vector<std::string> said;
+    const auto deadline = std::chrono::steady_clock::now() + at_most;
+    auto last = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() < deadline && std::chrono::steady_clock::now() - last < quiet) {
+      std::this_thread::sleep_for(50ms);
+      std::lock_guard lock(mutex_);
+      for (auto& line : heard_) {
+        std::cout << robot_ << ": " << line << "\n" << std::flush;
+        said.push_back(line);
+        last = std::chrono::steady_clock::now();
+      }
+      heard_.clear();
+      if (ended_) break;
+    }
+    return said;
+  }
+
+ private:
+  cobot::dds::Node node_;
+  std::string robot_, speaker_;
+  std::unique_ptr<cobot::dds::Writer<cobot::msg::DialogInput>> input_;
+  std::unique_ptr<cobot::dds::Reader<cobot::msg::DialogOutput>> output_;
+  std::mutex mutex_;
+  std::vector<std::string> heard_;
+  bool ended_ = false;
+};
+
+int runTalk(const Common& c, const std::string& robot, const std::string& speaker, const std::string& text,
+            bool interactive) {
+  if (robot.empty()) return invalid("name the robot to talk to");
+  Conversation talk(c, robot, speaker);
+  if (!talk.connect(c.timeout())) {
+    std::cerr << "cobotctl: robot '" << robot << "' does not listen on DDS domain " << c.dds.domain << "\n";
+    return cobot::kExitNoServer;
+  }
+  talk.send("", true);  // the Speak button
+  talk.listen(1500ms, c.timeout());
+  if (!interactive) {
+    if (!text.empty()) {
+      talk.send(text, false);
+      if (talk.listen(2000ms, c.timeout()).empty()) std::cerr << "cobotctl: " << robot << " said nothing\n";
+    }
+    return cobot::kExitSuccess;
+  }
+  std::string line;
+  std::cout << "(talking to " << robot << "; an empty line or end of input stops)\n> " << std::flush;
+  while (std::getline(std::cin, line) && !line.empty()) {
+    talk.send(line, false);
+    talk.listen(2000ms, c.timeout());
+    std::cout << "> " << std::flush;
+  }
+  return cobot::kExitSuccess;
+}
+
 int runSolve(const Common& c, const std::string& file) {
   std::ifstream in(file);
   if (!in) return invalid("cannot open problem file '" + file + "'");
@@ -300,6 +382,17 @@ int main(int argc, char** argv) {
   auto* solve = app.add_subcommand("solve", "solve a scheduling problem file offline and print the schedule as JSON");
   solve->add_option("file", problem_file, "problem JSON (see server/scheduling/README.md)")->required();
 
+  std::string talk_robot, talk_text, talk_as = "cobotctl";
+  auto* say = app.add_subcommand("say", "press a robot's Speak button, say one utterance, print its replies");
+  say->add_option("robot", talk_robot, "robot id")->required();
+  say->add_option("text", talk_text, "what to say")->required();
+  say->add_option("--as", talk_as, "speaker id")->capture_default_str();
+  auto* interrupt = app.add_subcommand("interrupt", "press a robot's Speak button and print what it says");
+  interrupt->add_option("robot", talk_robot, "robot id")->required();
+  auto* dialog = app.add_subcommand("dialog", "an interactive conversation with a robot in the terminal");
+  dialog->add_option("robot", talk_robot, "robot id")->required();
+  dialog->add_option("--as", talk_as, "speaker id")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -317,6 +410,9 @@ int main(int argc, char** argv) {
     if (*schedule) return runSchedule(c, schedule_robot);
     if (*status) return runStatus(c);
     if (*solve) return runSolve(c, problem_file);
+    if (*say) return runTalk(c, talk_robot, talk_as, talk_text, false);
+    if (*interrupt) return runTalk(c, talk_robot, talk_as, "", false);
+    if (*dialog) return runTalk(c, talk_robot, talk_as, "", true);
   } catch (const std::exception& e) {
     std::cerr << "cobotctl: " << e.what() << "\n";
     return cobot::kExitError;
