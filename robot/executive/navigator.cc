@@ -1,6 +1,9 @@
 #include "robot/executive/navigator.h"
 
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace cobot::exec {
 
@@ -9,6 +12,8 @@ void NavigatorOptions::validate() const {
   stop.validate();
   if (max_step <= 0) throw std::invalid_argument("max_step must be positive");
   if (scan_max_age <= 0) throw std::invalid_argument("scan_max_age must be positive");
+  if (stall_after <= 0) throw std::invalid_argument("stall_after must be positive");
+  if (max_stall_replans < 0) throw std::invalid_argument("max_stall_replans must not be negative");
 }
 
 Navigator::Navigator(nav::GlobalPlanner& planner, NavigatorOptions options)
@@ -46,6 +51,9 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
     state_ = {goal_id_, NavFeedback::State::Working, ""};
     monitor_.reset();
     plan(pose, {});
+    best_remaining_ = std::numeric_limits<double>::infinity();
+    progress_at_ = now;
+    stall_replans_ = 0;
   }
   out.feedback = state_;
   if (!follower_ || state_.state != NavFeedback::State::Working) return out;
@@ -76,8 +84,33 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
       out.blocked = true;
       break;
   }
+  watchStall(pose, now, follow.remaining, out);
   out.feedback = state_;
   return out;
+}
+
+void Navigator::watchStall(const Pose2& pose, TimeMs now, double remaining, NavigatorStep& out) {
+  constexpr double kProgress = 0.2;  // m
+  if (out.blocked || remaining < best_remaining_ - kProgress) {
+    best_remaining_ = std::min(best_remaining_, remaining);
+    progress_at_ = now;
+    return;
+  }
+  if (now - progress_at_ < options_.stall_after) return;
+  if (stall_replans_ >= options_.max_stall_replans) {
+    follower_.reset();
+    state_.state = NavFeedback::State::Failed;
+    state_.reason = "no progress towards the goal for " +
+                    std::to_string((options_.max_stall_replans + 1) * options_.stall_after / kSecondMs) + " s";
+    out.command = {};
+    return;
+  }
+  ++stall_replans_;
+  ++replans_;
+  plan(pose, {});
+  if (follower_) follower_->resetMotion();
+  best_remaining_ = std::numeric_limits<double>::infinity();
+  progress_at_ = now;
 }
 
 }  // namespace cobot::exec

@@ -24,6 +24,11 @@ struct NavigatorOptions {
   nav::ObstacleStopOptions stop;
   TimeMs max_step = 200;        // ms: a longer gap between updates is taken as this (a stalled clock)
   TimeMs scan_max_age = 1000;   // ms: an older scan does not count for the obstacle stop
+  // No progress (0.2 m less to go) for this long while not stopped for an obstacle: plan again
+  // from where the robot is; after max_stall_replans such plans the navigation fails with a
+  // reason instead of hanging (a robot wedged against a wall corner, a follower that circles).
+  TimeMs stall_after = 30 * kSecondMs;
+  int max_stall_replans = 3;
   void validate() const;        // throws std::invalid_argument naming the bad field
 };
 
@@ -51,7 +56,13 @@ class Navigator {
   nav::GlobalPlanner& planner_;
   NavigatorOptions options_;
   nav::BlockageMonitor monitor_;
+  // Replans, then fails, a navigation that stopped making progress.
+  void watchStall(const Pose2& pose, TimeMs now, double remaining, NavigatorStep& out);
+
   bool held_ = false;  // stopped for an obstacle at the last update
+  double best_remaining_ = 0.0;  // least distance to go seen since the last progress
+  TimeMs progress_at_ = 0;
+  int stall_replans_ = 0;
   std::uint64_t goal_id_ = 0;
   Pose2 goal_;
   std::optional<nav::PathFollower> follower_;

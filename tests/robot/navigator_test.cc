@@ -118,6 +118,26 @@ TEST_F(NavigatorTest, OnceStoppedForSomeoneItDoesNotCreepUpToThem) {
   EXPECT_EQ(s.feedback.state, NavFeedback::State::Arrived);
 }
 
+TEST_F(NavigatorTest, ANavigationThatMakesNoProgressReplansThenFailsWithAReason) {
+  const Directive d = go(1, {12, 2, 0});
+  step(d);
+  const NavigatorOptions options;
+  // The base does not move whatever it is told (wedged): the pose stays where it is.
+  const Pose2 wedged = pose_;
+  NavigatorStep s;
+  int steps = 0;
+  for (; steps < 4000 && s.feedback.state == NavFeedback::State::Working; ++steps) {
+    const nav::LaserScan scan = scanWith(std::nullopt);
+    s = navigator_.update(d, wedged, now_, &scan, now_);
+    now_ += 50;
+  }
+  ASSERT_EQ(s.feedback.state, NavFeedback::State::Failed);
+  EXPECT_NE(s.feedback.reason.find("no progress"), std::string::npos) << s.feedback.reason;
+  EXPECT_EQ(navigator_.replans(), options.max_stall_replans);
+  EXPECT_GE(steps * 50, (options.max_stall_replans + 1) * options.stall_after - 100);
+  EXPECT_EQ(s.command, nav::Twist{});
+}
+
 TEST_F(NavigatorTest, WaitsForABlockageThatStaysThenPlansAroundIt) {
   const Vec2 person(8, 2);
   const double radius = 0.25;
