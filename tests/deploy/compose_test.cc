@@ -1,5 +1,6 @@
 // deploy/compose.yaml: Debian's `docker-compose config` accepts it (skipped when docker-compose
 // is not installed), and it runs the same processes as the launcher, all on the udp profile.
+#include "tests/testing/shell.h"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -18,21 +19,9 @@ using ::testing::Contains;
 
 const std::string kCompose = COBOT_SOURCE_DIR "/deploy/compose.yaml";
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
+using cobot::testing::CommandResult;
 
-Result run(const std::string& command) {
-  Result r;
-  std::FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) r.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CommandResult run(const std::string& command) { return cobot::testing::runCommand(command); }
 
 bool haveDockerCompose() { return run("command -v docker-compose").code == 0; }
 

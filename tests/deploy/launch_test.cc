@@ -1,6 +1,7 @@
 // One real fleet: `cobot-launch up` on a server-only fleet file, the server ready and answering
 // `cobotctl ping`, a SIGKILLed server restarted by the launcher, and `cobot-launch down` leaving
 // no process behind.
+#include "tests/testing/shell.h"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -36,22 +37,9 @@ std::string env(const char* name, const std::string& fallback) {
 const std::string kBin = env("COBOT_BIN_DIR", COBOT_BINARY_DIR "/bin");
 const std::string kDomain = env("COBOT_DOMAIN", "97");
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
+using cobot::testing::CommandResult;
 
-// Runs a command line through the shell and collects stdout and stderr.
-Result run(const std::string& command) {
-  Result r;
-  std::FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) r.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CommandResult run(const std::string& command) { return cobot::testing::runCommand(command); }
 
 // Polls `condition` every 100 ms until it holds or `timeout` passes.
 bool eventually(std::chrono::milliseconds timeout, const std::function<bool()>& condition) {

@@ -1,3 +1,4 @@
+#include "tests/testing/shell.h"
 #include "tests/testing/ports.h"
 #include "server/notify/dispatcher.h"
 #include "server/notify/message.h"
@@ -31,23 +32,10 @@ constexpr TimeMs kT0 = 1'800'000'000'000;  // 2027-01-15T08:00:00Z, a Friday
 
 const fs::path kParser = fs::path(COBOT_SOURCE_DIR) / "tests/notify/parse_eml.py";
 
-std::string run(const std::string& command, int* status = nullptr) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return out;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
-  const int rc = ::pclose(pipe);
-  if (status) *status = rc;
-  return out;
-}
-
 // The first python3 that can import `module`, or "".
 std::string findPython(const std::string& module) {
   for (const std::string candidate : {"/usr/bin/python3", "python3"}) {
-    int status = -1;
-    run(candidate + " -c 'import " + module + "' >/dev/null 2>&1", &status);
-    if (status == 0) return candidate;
+    if (testing::runCommand(candidate + " -c 'import " + module + "' >/dev/null 2>&1").code == 0) return candidate;
   }
   return {};
 }
@@ -56,10 +44,9 @@ std::string findPython(const std::string& module) {
 json parseEml(const fs::path& file) {
   const std::string python = findPython("email");
   if (python.empty()) return nullptr;
-  int status = -1;
-  const std::string out = run(python + " '" + kParser.string() + "' '" + file.string() + "'", &status);
-  if (status != 0) return nullptr;
-  return json::parse(out);
+  const auto parsed = testing::runCommand(python + " '" + kParser.string() + "' '" + file.string() + "'", false);
+  if (parsed.code != 0) return nullptr;
+  return json::parse(parsed.out);
 }
 
 std::string readFile(const fs::path& file) {

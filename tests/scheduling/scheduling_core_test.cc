@@ -1,5 +1,6 @@
 // The scheduler core without CBC: service blocks, stop ordering, the checker, the heuristic,
 // the booking fast path, pinned/first rules, infeasibility reasons, the problem JSON.
+#include "tests/scheduling/solution_checks.h"
 #include "server/scheduling/checker.h"
 #include "server/scheduling/problem_json.h"
 #include "server/scheduling/random_problem.h"
@@ -44,19 +45,6 @@ Task block(TaskId id, Location at, TimeMs duration, TimeMs start, TimeMs end) {
   t.window_start = start;
   t.window_end = end;
   return t;
-}
-
-const Solution& solved(const SolveResult& result) {
-  if (const auto* i = std::get_if<Infeasible>(&result)) ADD_FAILURE() << "infeasible: " << i->reason;
-  if (const auto* v = std::get_if<Invalid>(&result)) ADD_FAILURE() << "invalid: " << v->message();
-  static const Solution none;
-  const auto* s = std::get_if<Solution>(&result);
-  return s ? *s : none;
-}
-
-void expectValid(const Problem& p, const Solution& s) {
-  EXPECT_THAT(checkSchedule(p, s.schedule), ::testing::IsEmpty());
-  EXPECT_NEAR(objectiveOf(p, s.schedule), s.objective, 1e-6 * std::max(1.0, std::abs(s.objective)));
 }
 
 SolveOptions heuristicOptions(std::uint64_t seed = 1) {

@@ -1,6 +1,7 @@
 // Loads and pickup-and-delivery pairs in the scheduler core: validation, the checker catching
 // each violation, the heuristic's schedules passing it and agreeing with brute force on tiny
 // instances, interleaved pairs, the booking fast path with a new pair, the problem JSON.
+#include "tests/scheduling/solution_checks.h"
 #include "server/scheduling/checker.h"
 #include "server/scheduling/problem_json.h"
 #include "server/scheduling/random_problem.h"
@@ -47,19 +48,6 @@ Robot depotRobot(std::string id, std::int64_t capacity) {
   Robot r{std::move(id), 0, 0, Location{0}};
   r.capacity = capacity;
   return r;
-}
-
-const Solution& solved(const SolveResult& result) {
-  if (const auto* i = std::get_if<Infeasible>(&result)) ADD_FAILURE() << "infeasible: " << i->reason;
-  if (const auto* v = std::get_if<Invalid>(&result)) ADD_FAILURE() << "invalid: " << v->message();
-  static const Solution none;
-  const auto* s = std::get_if<Solution>(&result);
-  return s ? *s : none;
-}
-
-void expectValid(const Problem& p, const Solution& s) {
-  EXPECT_THAT(checkSchedule(p, s.schedule), IsEmpty());
-  EXPECT_NEAR(objectiveOf(p, s.schedule), s.objective, 1e-6 * std::max(1.0, std::abs(s.objective)));
 }
 
 SolveOptions heuristicOptions(std::uint64_t seed = 1, std::size_t iterations = 300) {
