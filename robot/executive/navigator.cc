@@ -14,6 +14,7 @@ void NavigatorOptions::validate() const {
   if (scan_max_age <= 0) throw std::invalid_argument("scan_max_age must be positive");
   if (stall_after <= 0) throw std::invalid_argument("stall_after must be positive");
   if (max_stall_replans < 0) throw std::invalid_argument("max_stall_replans must not be negative");
+  if (give_up_blocked_after <= 0) throw std::invalid_argument("give_up_blocked_after must be positive");
 }
 
 Navigator::Navigator(nav::GlobalPlanner& planner, NavigatorOptions options)
@@ -50,6 +51,7 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
     goal_ = directive.goal;
     state_ = {goal_id_, NavFeedback::State::Working, ""};
     monitor_.reset();
+    blocked_since_.reset();
     plan(pose, {});
     best_remaining_ = std::numeric_limits<double>::infinity();
     progress_at_ = now;
@@ -66,7 +68,9 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
     return out;
   }
   const bool fresh = scan && now - scan_stamp <= options_.scan_max_age;
-  const nav::AheadCheck ahead = fresh ? nav::checkAhead(*scan, follow.command, options_.stop) : nav::AheadCheck{};
+  const WallGrid& walls = planner_.clearanceMap().wallGrid();
+  const nav::KnownWalls known{walls, pose};
+  const nav::AheadCheck ahead = fresh ? nav::checkAhead(*scan, follow.command, options_.stop, &known) : nav::AheadCheck{};
   // Stopped for something: go on only once the way is clear by the resume distance.
   const bool blocked = ahead.blocked || (held_ && ahead.gap && *ahead.gap < options_.stop.resume_distance);
   held_ = blocked;
@@ -79,14 +83,29 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
     case nav::StopAction::Replan:
       ++replans_;
       monitor_.reset();
-      plan(pose, nav::blockageObstacles(*scan, follow.command, pose, options_.stop));
+      plan(pose, nav::blockageObstacles(*scan, follow.command, pose, options_.stop, &walls));
       if (follower_) follower_->resetMotion();
       out.blocked = true;
       break;
   }
   watchStall(pose, now, follow.remaining, out);
+  watchBlockage(now, out);
   out.feedback = state_;
   return out;
+}
+
+void Navigator::watchBlockage(TimeMs now, NavigatorStep& out) {
+  if (!out.blocked) {
+    blocked_since_.reset();
+    return;
+  }
+  if (!blocked_since_) blocked_since_ = now;
+  if (now - *blocked_since_ < options_.give_up_blocked_after || state_.state != NavFeedback::State::Working) return;
+  follower_.reset();
+  state_.state = NavFeedback::State::Failed;
+  state_.reason = "blocked by an obstacle ahead for " + std::to_string(options_.give_up_blocked_after / kSecondMs) +
+                  " s, with no way around it";
+  out.command = {};
 }
 
 void Navigator::watchStall(const Pose2& pose, TimeMs now, double remaining, NavigatorStep& out) {

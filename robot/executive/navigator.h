@@ -29,6 +29,9 @@ struct NavigatorOptions {
   // reason instead of hanging (a robot wedged against a wall corner, a follower that circles).
   TimeMs stall_after = 30 * kSecondMs;
   int max_stall_replans = 3;
+  // Stopped for an obstacle this long without a way around it (someone standing in a door, a
+  // corridor closed off): the navigation fails with a reason, so the schedule can move on.
+  TimeMs give_up_blocked_after = 120 * kSecondMs;
   void validate() const;        // throws std::invalid_argument naming the bad field
 };
 
@@ -58,8 +61,11 @@ class Navigator {
   nav::BlockageMonitor monitor_;
   // Replans, then fails, a navigation that stopped making progress.
   void watchStall(const Pose2& pose, TimeMs now, double remaining, NavigatorStep& out);
+  // Fails a navigation held by an obstacle for give_up_blocked_after.
+  void watchBlockage(TimeMs now, NavigatorStep& out);
 
   bool held_ = false;  // stopped for an obstacle at the last update
+  std::optional<TimeMs> blocked_since_;  // stopped for an obstacle without a break since
   double best_remaining_ = 0.0;  // least distance to go seen since the last progress
   TimeMs progress_at_ = 0;
   int stall_replans_ = 0;

@@ -39,6 +39,7 @@ class ClearanceMap {
   bool isMotionFreeOfObstacles(const Vec2& a, const Vec2& b, double clearance) const;
 
   const std::vector<Segment>& walls() const { return grid_.walls(); }
+  const WallGrid& wallGrid() const { return grid_; }
   // The walls' bounding box grown by one cell at the low sides, one to two at the high ones.
   MapBounds bounds() const { return bounds_; }
 

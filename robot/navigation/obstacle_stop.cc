@@ -29,6 +29,12 @@ std::optional<double> gapTo(const Vec2& p, const Corridor& c) {
   return along - c.front;
 }
 
+// True when the robot-frame point p, seen from `pose`, lies on a mapped wall.
+bool onWall(const Vec2& p, const Pose2& pose, const WallGrid& walls, double tolerance) {
+  const Vec2 world = compose(pose, Pose2{p.x(), p.y(), 0.0}).position();
+  return walls.clearance(world, tolerance) < tolerance;
+}
+
 }  // namespace
 
 double ObstacleStopOptions::stopDistance(double speed) const {
@@ -48,6 +54,7 @@ void ObstacleStopOptions::validate() const {
   require(obstacle_radius >= 0, "obstacle_radius must not be negative");
   require(blockage_range >= 0, "blockage_range must not be negative");
   require(resume_distance >= min_stop_distance, "resume_distance must be at least min_stop_distance");
+  require(map_tolerance >= 0, "map_tolerance must not be negative");
 }
 
 std::vector<Vec2> scanPoints(const LaserScan& scan) {
@@ -62,23 +69,29 @@ std::vector<Vec2> scanPoints(const LaserScan& scan) {
   return points;
 }
 
-AheadCheck checkAhead(const LaserScan& scan, const Twist& motion, const ObstacleStopOptions& options) {
+AheadCheck checkAhead(const LaserScan& scan, const Twist& motion, const ObstacleStopOptions& options,
+                      const KnownWalls* known) {
   AheadCheck out;
   const auto corridor = corridorOf(motion, options);
   if (!corridor) return out;
-  for (const Vec2& p : scanPoints(scan))
-    if (const auto gap = gapTo(p, *corridor); gap && (!out.gap || *gap < *out.gap)) out.gap = gap;
+  for (const Vec2& p : scanPoints(scan)) {
+    const auto gap = gapTo(p, *corridor);
+    if (!gap || (out.gap && *gap >= *out.gap)) continue;
+    if (known && onWall(p, known->pose, known->walls, options.map_tolerance)) continue;
+    out.gap = gap;
+  }
   out.blocked = out.gap && *out.gap <= options.stopDistance(std::hypot(motion.vx, motion.vy));
   return out;
 }
 
 std::vector<Circle> blockageObstacles(const LaserScan& scan, const Twist& motion, const Pose2& pose,
-                                      const ObstacleStopOptions& options) {
+                                      const ObstacleStopOptions& options, const WallGrid* walls) {
   std::vector<Circle> out;
   const auto corridor = corridorOf(motion, options);
   if (!corridor) return out;
   for (const Vec2& p : scanPoints(scan))
-    if (const auto gap = gapTo(p, *corridor); gap && *gap <= options.blockage_range) {
+    if (const auto gap = gapTo(p, *corridor);
+        gap && *gap <= options.blockage_range && !(walls && onWall(p, pose, *walls, options.map_tolerance))) {
       const Pose2 world = compose(pose, Pose2{p.x(), p.y(), 0.0});
       out.push_back({world.position(), options.obstacle_radius});
     }

@@ -1,11 +1,13 @@
 // Obstacle stop: is anything the laser sees within stopping distance in the corridor the
 // robot is about to sweep (its width, in the direction of the commanded motion)? The caller
 // stops and waits while it is; a blockage that stays for a configurable time is handed to the
-// planner as round obstacles for a replan around it. Pure: scans, commands and `now` come in.
+// planner as round obstacles for a replan around it. Returns the map explains (a wall, where the
+// pose estimate puts it) are not obstacles. Pure: scans, commands and `now` come in.
 #pragma once
 
 #include "common/geometry.h"
 #include "common/time.h"
+#include "common/wall_grid.h"
 #include "robot/navigation/clearance_map.h"
 #include "robot/navigation/path_follower.h"
 
@@ -37,6 +39,9 @@ struct ObstacleStopOptions {
   // stopping distance at a standstill is short, and without this margin a robot that braked
   // for a person would creep up to them and past them.
   double resume_distance = 1.0;    // m
+  // A return this close to a mapped wall is that wall: it covers the range noise and the pose
+  // estimate's error, and is well below a person's reach from a wall they stand at.
+  double map_tolerance = 0.15;     // m
 
   // Free distance needed ahead of the front when moving at `speed` (m/s).
   double stopDistance(double speed) const;
@@ -51,14 +56,25 @@ struct AheadCheck {
 // Laser returns as points in the robot's frame.
 std::vector<Vec2> scanPoints(const LaserScan& scan);
 
+// The map, for telling walls from obstacles. The planner already keeps the robot's clearance
+// from walls; stopping for them would hold the robot at every door jamb it turns past (and a
+// replan around a jamb's points finds no way through the door).
+struct KnownWalls {
+  const WallGrid& walls;
+  Pose2 pose;  // the robot's pose estimate on the map
+};
+
 // Checks the corridor in the direction of `motion`'s translation (a rotation in place sweeps
 // nothing). Pass the motion the robot wants to make, also while it is stopped and waiting.
-AheadCheck checkAhead(const LaserScan& scan, const Twist& motion, const ObstacleStopOptions& options);
+// With `known`, returns within options.map_tolerance of a mapped wall are not obstacles.
+AheadCheck checkAhead(const LaserScan& scan, const Twist& motion, const ObstacleStopOptions& options,
+                      const KnownWalls* known = nullptr);
 
 // The laser points that block `motion` (in the corridor, up to blockage_range ahead of the
-// front), in the world frame of `pose`, as circles for the planner.
+// front), in the world frame of `pose`, as circles for the planner; with `walls`, not those
+// the map explains.
 std::vector<Circle> blockageObstacles(const LaserScan& scan, const Twist& motion, const Pose2& pose,
-                                      const ObstacleStopOptions& options);
+                                      const ObstacleStopOptions& options, const WallGrid* walls = nullptr);
 
 enum class StopAction {
   Go,      // clear: follow the path

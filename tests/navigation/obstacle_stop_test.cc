@@ -73,6 +73,25 @@ TEST(ObstacleStop, BlockagePointsGoToTheWorldFrame) {
   EXPECT_DOUBLE_EQ(circles[0].radius, kOptions.obstacle_radius);
 }
 
+TEST(ObstacleStop, TheMapsWallsAreNotObstacles) {
+  // The robot at (10, 20) faces +y; a wall runs across its way at y = 20.5 and a door jamb ends
+  // at x = 10.2: a return on either, where the pose puts it, is the map.
+  const WallGrid walls({{{5, 20.5}, {15, 20.5}}, {{10.2, 19}, {10.2, 20.4}}});
+  const Pose2 pose{10, 20, std::numbers::pi / 2};
+  const KnownWalls known{walls, pose};
+  const LaserScan wall_ahead = scanOf({{0.5, 0.0}, {0.35, -0.2}});  // the wall; the jamb beside
+  EXPECT_TRUE(checkAhead(wall_ahead, kForward, kOptions).blocked);
+  EXPECT_FALSE(checkAhead(wall_ahead, kForward, kOptions, &known).blocked);
+  EXPECT_TRUE(blockageObstacles(wall_ahead, kForward, pose, kOptions, &walls).empty());
+  // Someone in the way, 0.2 m off the wall, is not.
+  const LaserScan person = scanOf({{0.3, 0.1}});
+  EXPECT_TRUE(checkAhead(person, kForward, kOptions, &known).blocked);
+  EXPECT_EQ(blockageObstacles(person, kForward, pose, kOptions, &walls).size(), 1u);
+  // A pose estimate off by more than the tolerance no longer explains the wall.
+  const KnownWalls lost{walls, Pose2{10, 19.7, std::numbers::pi / 2}};
+  EXPECT_TRUE(checkAhead(wall_ahead, kForward, kOptions, &lost).blocked);
+}
+
 TEST(BlockageMonitor, WaitsThenReplansWhileTheBlockageStays) {
   BlockageMonitor monitor(5000);
   EXPECT_EQ(monitor.update(0, false), StopAction::Go);

@@ -1,4 +1,5 @@
-# The robot: executive unit tests (pure), and the DDS integration of a real cobot-robot with a
+# The robot: executive unit tests (pure), its navigation in closed loop with the simulated world
+# (pure, deterministic), and the DDS integration of a real cobot-robot with a
 # real cobot-server and a fake base in the test.
 cobot_test(executive_test
   SRCS executive_test.cc navigator_test.cc
@@ -13,3 +14,8 @@ if(TARGET cobot-robot AND TARGET cobot-server)
     TIMEOUT 90)
   add_dependencies(robot_dds_test cobot-robot cobot-server)
 endif()
+
+cobot_test(closed_loop_test
+  SRCS closed_loop_test.cc
+  DEPS cobot_executive cobot_localization cobot_sim_world
+  TIMEOUT 300)

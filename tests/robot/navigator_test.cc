@@ -159,6 +159,30 @@ TEST_F(NavigatorTest, WaitsForABlockageThatStaysThenPlansAroundIt) {
   EXPECT_GT(closest, radius + nav::ObstacleStopOptions{}.robot_radius);
 }
 
+TEST(NavigatorBlocked, ABlockageWithNoWayAroundFailsTheNavigationWithAReason) {
+  // A corridor 1.2 m wide: something standing in its middle leaves no way past.
+  const Map corridor("corridor", {{{0, 0}, {20, 0}}, {{20, 0}, {20, 1.2}}, {{20, 1.2}, {0, 1.2}}, {{0, 1.2}, {0, 0}}}, {});
+  nav::GlobalPlanner planner(corridor);
+  const NavigatorOptions options;
+  Navigator navigator(planner, options);
+  const Directive d{Directive::Kind::Navigate, 1, "end", {18, 0.6, 0}};
+  const Vec2 person(6, 0.6);
+  Pose2 pose{2, 0.6, 0};
+  NavigatorStep s;
+  TimeMs now = 0, blocked_ms = 0;
+  for (; now < 400'000 && s.feedback.state == NavFeedback::State::Working; now += 50) {
+    const nav::LaserScan scan = scanOfCircle(pose, person, 0.25);
+    s = navigator.update(d, pose, now, &scan, now);
+    blocked_ms += s.blocked ? 50 : 0;
+    pose = integrate(pose, s.command, 0.05);
+  }
+  ASSERT_EQ(s.feedback.state, NavFeedback::State::Failed);
+  EXPECT_NE(s.feedback.reason.find("blocked by an obstacle"), std::string::npos) << s.feedback.reason;
+  EXPECT_GE(blocked_ms, options.give_up_blocked_after);
+  EXPECT_GT((pose.position() - person).norm(), 0.5);
+  EXPECT_EQ(s.command, nav::Twist{});
+}
+
 TEST_F(NavigatorTest, ANewGoalIdReplansFromTheCurrentPoseAndHoldStops) {
   for (int i = 0; i < 40; ++i) step(go(1, {12, 2, 0}));
   EXPECT_EQ(step({Directive::Kind::Hold}).command, nav::Twist{});
