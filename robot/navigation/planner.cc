@@ -159,6 +159,7 @@ void PlannerOptions::validate() const {
     if (!ok) throw std::invalid_argument(std::string("PlannerOptions: ") + what);
   };
   require(robot_radius > 0, "robot_radius must be positive");
+  require(start_tolerance >= 0 && start_tolerance < robot_radius, "start_tolerance must be in [0, robot_radius)");
   require(margin >= 0, "margin must not be negative");
   require(milestones_per_m2 >= 0, "milestones_per_m2 must not be negative");
   require(corner_offset > 0, "corner_offset must be positive");
@@ -358,10 +359,10 @@ struct GlobalPlanner::Impl {
     if (!inBounds(goal)) return PlanFailure{PlanError::GoalInCollision, "the goal is off the map"};
     // The robot may have been pushed closer than the clearance: it leaves with what it has.
     const double start_clearance = map.distance(start, clearance);
-    if (start_clearance < options.robot_radius)
+    if (start_clearance < options.robot_radius - options.start_tolerance)
       return PlanFailure{PlanError::StartInCollision,
                          "the start is " + metres(start_clearance) + " from a wall or obstacle, less than the robot's radius " +
-                             metres(options.robot_radius)};
+                             metres(options.robot_radius) + " less the tolerance " + metres(options.start_tolerance)};
     const double goal_clearance = map.distance(goal, clearance);
     if (goal_clearance < clearance)
       return PlanFailure{PlanError::GoalInCollision,

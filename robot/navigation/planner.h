@@ -22,8 +22,12 @@
 namespace cobot::nav {
 
 struct PlannerOptions {
-  double robot_radius = 0.25;  // m; a start may be this close to a wall (it is where it is)
+  double robot_radius = 0.25;  // m
   double margin = 0.1;         // m; plans keep robot_radius + margin from walls and obstacles
+  // A start (the pose estimate) may be closer to a wall than the clearance, by up to this much
+  // even closer than robot_radius (the estimate's error; a robot that was pushed): the plan
+  // leaves keeping the clearance the start has. Closer still is StartInCollision.
+  double start_tolerance = 0.1;  // m
   // Uniform milestones per square metre of the map's bounding box, on top of those around wall
   // ends.
   double milestones_per_m2 = 0.3;

@@ -132,6 +132,16 @@ TEST(GlobalPlanner, StartCloserThanTheMarginStillLeaves) {
   EXPECT_GE(minClearance(plan.points, map.walls(), 1), o.clearance() - 1e-9);
 }
 
+TEST(GlobalPlanner, AStartEstimateSlightlyInsideTheRadiusStillLeaves) {
+  const Map map = uShape();
+  const PlannerOptions o;
+  GlobalPlanner planner(map, o);
+  // 0.2 m from the U's base: the estimate puts the robot's edge 5 cm into the wall.
+  const Plan plan = expectPlan(planner.plan({8.2, 5, 0}, {1, 1, 0}));
+  ASSERT_GE(plan.points.size(), 2u);
+  EXPECT_GE(minClearance(plan.points, map.walls(), 1), o.clearance() - 1e-9);
+}
+
 TEST(GlobalPlanner, PlansAroundExtraObstaclesOnlyWhenGiven) {
   std::vector<Segment> walls = testing::box(0, 0, 20, 6);
   const Map map("hall", walls, {});
