@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace cobot::sim {
@@ -178,8 +179,31 @@ Outcome World::removePerson(std::string_view id) {
   return std::nullopt;
 }
 
+std::optional<Vec2> World::routableNear(const Vec2& p) const {
+  const auto taken = [&](const Vec2& q) { return router_(q, q).has_value(); };
+  if (taken(p)) return p;
+  constexpr int kDirections = 16;
+  constexpr double kStep = 0.05, kReach = 0.6;  // metres
+  for (double r = kStep; r <= kReach + 1e-9; r += kStep)
+    for (int k = 0; k < kDirections; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / kDirections;
+      const Vec2 dir(std::cos(a), std::sin(a));
+      const Vec2 q = p + r * dir;
+      if (!grid_.castRay(p, dir, r) && taken(q)) return q;
+    }
+  return std::nullopt;
+}
+
 Outcome World::startRoute(Person& person, const Vec2& goal, Activity activity) {
-  auto route = router_(person.pose.position(), goal);
+  const Vec2 from = person.pose.position();
+  auto route = router_(from, goal);
+  if (!route) {
+    const auto start = routableNear(from), end = routableNear(goal);
+    if (start && end && (route = router_(*start, *end))) {
+      if (*start != from) route->insert(route->begin(), from);
+      if (*end != goal) route->push_back(goal);
+    }
+  }
   if (!route || route->empty())
     return Refusal{"no route for '" + person.config.id + "' to (" + std::to_string(goal.x()) + ", " +
                    std::to_string(goal.y()) + ")"};

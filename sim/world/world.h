@@ -61,7 +61,10 @@ struct WorldOptions {
 };
 
 // A walking route for a person from `from` to `to` (a polyline that starts at `from` and ends
-// at `to`), or nullopt when there is none. A TravelOracle's path() fits.
+// at `to`), or nullopt when there is none. A TravelOracle's path() fits. A router may keep a
+// robot's clearance from walls and refuse an end inside it (router(p, p) is nullopt): people are
+// narrower, so the world joins such an end to the nearest point the router takes by a short
+// straight step (a spot in front of a robot that runs along a wall).
 using Router = std::function<std::optional<std::vector<Vec2>>(const Vec2& from, const Vec2& to)>;
 // The straight segment between the two points (walls are not considered).
 Router straightLineRouter();
@@ -185,6 +188,9 @@ class World {
   Person* findPerson(std::string_view id);
   bool overlapsAnything(const Vec2& p, double radius) const;
   Outcome startRoute(Person& person, const Vec2& goal, Activity activity);
+  // The nearest point to p the router takes as an end, reached from p in a straight step
+  // through no wall; p itself when it is taken.
+  std::optional<Vec2> routableNear(const Vec2& p) const;
   void advance(double dt);
   void movePerson(Person& person, double dt);
   void moveRobot(Robot& robot, double dt);

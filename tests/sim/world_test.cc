@@ -590,6 +590,26 @@ TEST(Passerby, WalksAroundWallsAlongTheTravelOraclesRoute) {
   EXPECT_GT(highest, 7.0);  // went round the partition's end
 }
 
+TEST(Passerby, StepsInFrontOfARobotThatRunsAlongAWallInsideTheRoutersClearance) {
+  // The oracle keeps 0.35 m from walls; the robot runs east 0.32 m from the north wall, so the
+  // spot in front of it is one the oracle refuses as an end. She gets there all the same, and
+  // back to a spot by the wall when she leaves.
+  const std::vector<Segment> walls{seg(0, 0, 20, 0), seg(20, 0, 20, 3), seg(20, 3, 0, 3), seg(0, 3, 0, 0)};
+  const Map map("corridor", walls, {place("a", "A", {2, 1.5, 0})});
+  const TravelOracle oracle(map);
+  World world(map, {}, [&](const Vec2& from, const Vec2& to) { return oracle.path(from, to); });
+  ASSERT_FALSE(world.addRobot(robotAt("r1", {5, 2.68, 0})));
+  ASSERT_FALSE(oracle.isFree({5.8, 2.68}));
+  ASSERT_FALSE(world.addPerson({.id = "p", .start = {15, 2.75, 0}}));
+  ASSERT_FALSE(world.stepInFront("p", "r1"));
+  for (int i = 0; i < 300 && world.people()[0].activity != Activity::InFront; ++i) world.step(100);
+  ASSERT_EQ(world.people()[0].activity, Activity::InFront);
+  EXPECT_NEAR((world.people()[0].pose.position() - Vec2(5.8, 2.68)).norm(), 0.0, 1e-6);
+  ASSERT_FALSE(world.leave("p"));
+  for (int i = 0; i < 300 && world.people()[0].activity != Activity::Standing; ++i) world.step(100);
+  EXPECT_NEAR((world.people()[0].pose.position() - Vec2(15, 2.75)).norm(), 0.0, 1e-6);
+}
+
 TEST(OfficeFloor, RobotsAtEveryPlaceSeeWallsAndAPasserbyCrossesNoWall) {
   const auto loaded = loadMap(defaultMapPath());
   if (!std::holds_alternative<Map>(loaded)) GTEST_SKIP() << std::get<MapError>(loaded).message();
