@@ -83,6 +83,22 @@ std::string pinDetail(Pin pin, const std::string& robot) {
   return "pin=none";
 }
 
+bool movedBy(TimeMs a, TimeMs b, TimeMs tolerance) { return (a > b ? a - b : b - a) >= std::max<TimeMs>(tolerance, 1); }
+
+// Whether a robot would act differently on `next` than on `sent`: other tasks, another order,
+// another field, or a planned time moved by `tolerance` or more.
+bool scheduleMoved(const std::vector<Task>& sent, const std::vector<Task>& next, TimeMs tolerance) {
+  if (sent.size() != next.size()) return true;
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    Task a = sent[i];
+    const Task& b = next[i];
+    if (!movedBy(a.planned_start, b.planned_start, tolerance)) a.planned_start = b.planned_start;
+    if (!movedBy(a.planned_end, b.planned_end, tolerance)) a.planned_end = b.planned_end;
+    if (!(a == b)) return true;
+  }
+  return false;
+}
+
 std::pair<Pin, std::string> parsePinDetail(const std::string& detail) {
   const auto robot_at = detail.find("robot=");
   const std::string robot = robot_at == std::string::npos ? "" : detail.substr(robot_at + 6);
@@ -115,10 +131,14 @@ std::vector<PlannedTaskInput> BookingService::inputs(const std::map<TaskId, Open
   return out;
 }
 
+BookingService::SavedPlan BookingService::planOf(const Task& task) {
+  return {task.status, task.robot, task.planned_start, task.planned_end};
+}
+
 void BookingService::restore(TimeMs now) {
   open_.clear();
   for (const auto& stored : store_.openTasks()) {
-    OpenTask o{stored.task, Pin::None, ""};
+    OpenTask o{stored.task, Pin::None, "", planOf(stored.task)};
     for (const auto& e : store_.events(stored.task.id)) {
       if (e.kind == "booked" || e.kind == "preempted" || e.kind == "unpinned") {
         auto [pin, robot] = parsePinDetail(e.detail);
@@ -159,6 +179,61 @@ std::optional<TaskId> BookingService::currentTaskOf(const std::string& robot) co
 }
 
 BookingReply BookingService::book(const BookingRequest& request, TimeMs now) {
+  return bookBatch({request}, now).front();
+}
+
+std::vector<BookingReply> BookingService::bookBatch(const std::vector<BookingRequest>& requests, TimeMs now) {
+  std::string failure;
+  if (auto replies = commitBatch(requests, now, failure)) return *replies;
+  std::vector<BookingReply> replies;
+  if (requests.size() == 1) {
+    replies.push_back(makeReply(requests.front(), ReplyStatus::Error, "server error: " + failure));
+    return replies;
+  }
+  // One request may be what broke the batch: each gets its own commit, so only the requests
+  // that fail on their own are refused.
+  log::warn("a batch of {} bookings could not be committed ({}); booking them one at a time", requests.size(), failure);
+  for (const auto& request : requests) {
+    auto one = commitBatch({request}, now, failure);
+    replies.push_back(one ? one->front() : makeReply(request, ReplyStatus::Error, "server error: " + failure));
+  }
+  return replies;
+}
+
+std::optional<std::vector<BookingReply>> BookingService::commitBatch(const std::vector<BookingRequest>& requests,
+                                                                     TimeMs now, std::string& failure) {
+  // What the batch changes in memory, to put back if its transaction does not commit.
+  const std::map<TaskId, OpenTask> open_before = open_;
+  const scheduling::Schedule schedule_before = schedule_;
+  const std::string solver_before = last_solver_;
+  const bool dirty_before = dirty_since_improve_;
+  std::vector<BookingReply> replies;
+  try {
+    store_.transaction([&] {
+      for (const auto& request : requests) replies.push_back(decide(request, now));
+      savePlan(now);
+    });
+  } catch (const std::exception& e) {
+    open_ = open_before;
+    schedule_ = schedule_before;
+    last_solver_ = solver_before;
+    dirty_since_improve_ = dirty_before;
+    failure = e.what();
+    log::error("bookings not committed, nothing of them kept: {}", failure);
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    const auto& r = replies[i];
+    if (r.status != ReplyStatus::Success) continue;
+    const Task& t = requests[i].task;
+    log::info("booked task {} ({} to {}) for {} on {}, planned {} .. {}", r.task_id, toString(t.type),
+              t.destination.empty() ? std::string("stops") : t.destination, t.owner_name, r.robot,
+              formatIso8601(r.planned_start), formatIso8601(r.planned_end));
+  }
+  return replies;
+}
+
+BookingReply BookingService::decide(const BookingRequest& request, TimeMs now) {
   if (auto again = rememberedBooking(request)) return *again;
 
   Task task = request.task;
@@ -195,10 +270,9 @@ BookingReply BookingService::book(const BookingRequest& request, TimeMs now) {
 }
 
 BookingReply BookingService::bookValidated(const BookingRequest& request, Task task, TimeMs now) {
-  std::map<TaskId, OpenTask> trial = open_;
-  std::optional<TaskId> preempted;
   OpenTask fresh{task, Pin::None, ""};
   fresh.task.id = kTrialId;
+  std::optional<TaskId> preempted;
 
   if (request.mode == BookingMode::Now) {
     const RobotState& robot = robots_.at(request.robot);
@@ -213,10 +287,6 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
                                              "book it after the current task instead"), now);
       }
       preempted = *current;
-      auto& old = trial.at(*current);
-      old.task.status = TaskStatus::Scheduled;
-      old.pin = Pin::Robot;
-      old.pin_robot = request.robot;
     }
     fresh.pin = Pin::RobotFirst;
     fresh.pin_robot = request.robot;
@@ -224,25 +294,41 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     fresh.pin = Pin::Robot;
     fresh.pin_robot = request.robot;
   }
-  trial[kTrialId] = fresh;
 
-  PlanningProblem built = planner_.build(now, robotList(), inputs(trial));
+  // The trial goes into open_ itself (copying every open task per booking was the costly
+  // part); a refusal takes it out again.
+  std::optional<OpenTask> preempted_before;
+  if (preempted) {
+    auto& old = open_.at(*preempted);
+    preempted_before = old;
+    old.task.status = TaskStatus::Scheduled;
+    old.pin = Pin::Robot;
+    old.pin_robot = request.robot;
+  }
+  open_[kTrialId] = fresh;
+  const auto refuse = [&](BookingReply reply) {
+    open_.erase(kTrialId);
+    if (preempted_before) open_.at(*preempted) = *preempted_before;
+    return finish(request, std::move(reply), now);
+  };
+
+  PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
   if (built.unplannable.count(kTrialId))
-    return finish(request, makeReply(request, ReplyStatus::Infeasible, built.unplannable.at(kTrialId)), now);
-  if (built.problem.robots.empty())
-    return finish(request, makeReply(request, ReplyStatus::Infeasible, "no robot is available"), now);
+    return refuse(makeReply(request, ReplyStatus::Infeasible, built.unplannable.at(kTrialId)));
+  if (built.problem.robots.empty()) return refuse(makeReply(request, ReplyStatus::Infeasible, "no robot is available"));
   built.problem.new_task = kTrialId;
 
   scheduling::SolveOptions solve_options;
   solve_options.budget = options_.booking_budget;
-  solve_options.previous = schedule_;
-  // A preemption changes the robot's first task, so the current orders cannot simply be kept.
+  // A preemption changes the robot's first task, so the current orders cannot simply be kept:
+  // a re-solve that starts from them. Otherwise the new task is inserted into them.
+  if (preempted) solve_options.previous = schedule_;
   auto result = preempted ? scheduling::solve(built.problem, solve_options)
                           : scheduling::insertTask(built.problem, schedule_, kTrialId, solve_options);
 
   if (auto* invalid = std::get_if<scheduling::Invalid>(&result)) {
     log::error("scheduler rejected its own problem: {}", invalid->message());
-    return finish(request, makeReply(request, ReplyStatus::Error, "internal scheduling error: " + invalid->message()), now);
+    return refuse(makeReply(request, ReplyStatus::Error, "internal scheduling error: " + invalid->message()));
   }
   if (auto* infeasible = std::get_if<scheduling::Infeasible>(&result)) {
     std::string reason = infeasible->reason;
@@ -250,65 +336,64 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     for (std::string::size_type at; (at = reason.find("task -1")) != std::string::npos;) reason.replace(at, 7, "this task");
     BookingReply reply = makeReply(request, ReplyStatus::Infeasible, reason);
     reply.earliest_fit = infeasible->earliest_start.value_or(0);
-    return finish(request, reply, now);
+    return refuse(std::move(reply));
   }
 
-  const auto& solution = std::get<scheduling::Solution>(result);
+  auto& solution = std::get<scheduling::Solution>(result);
+  // Stored with the batch's transaction (decide() runs inside it): the row, its events, the
+  // plan and the remembered reply commit together or not at all.
+  const TaskId id = store_.insertTask(fresh.task, now);
+  // Re-key the trial task under its real id everywhere.
+  auto node = open_.extract(kTrialId);
+  node.key() = id;
+  OpenTask& entry = node.mapped();
+  entry.task.id = id;
+  entry.saved = planOf(fresh.task);
+  open_.insert(std::move(node));
+  for (auto& plan : solution.schedule.robots)
+    for (auto& pt : plan.tasks)
+      if (pt.id == kTrialId) pt.id = id;
+  const OpenTask& booked = open_.at(id);
+  store_.appendEvent(id, now, "booked", "", pinDetail(booked.pin, booked.pin_robot) + " mode=" +
+                                                 std::string(toString(request.mode)) + " by=" + task.owner_name);
+  if (preempted)
+    store_.appendEvent(*preempted, now, "preempted", request.robot, pinDetail(Pin::Robot, request.robot));
+  adopt(solution, "booking of task " + std::to_string(id));
+  const Task& planned = booked.task;
   BookingReply reply = makeReply(request, ReplyStatus::Success, "");
-  store_.transaction([&] {
-    Task stored = fresh.task;
-    const TaskId id = store_.insertTask(stored, now);
-    // Re-key the trial task under its real id everywhere.
-    OpenTask entry = trial.at(kTrialId);
-    trial.erase(kTrialId);
-    entry.task.id = id;
-    trial[id] = entry;
-    scheduling::Solution renamed = solution;
-    for (auto& plan : renamed.schedule.robots)
-      for (auto& pt : plan.tasks)
-        if (pt.id == kTrialId) pt.id = id;
-    store_.appendEvent(id, now, "booked", "", pinDetail(entry.pin, entry.pin_robot) + " mode=" +
-                                                   std::string(toString(request.mode)) + " by=" + task.owner_name);
-    if (preempted)
-      store_.appendEvent(*preempted, now, "preempted", request.robot, pinDetail(Pin::Robot, request.robot));
-    adopt(renamed, std::move(trial), now, "booking of task " + std::to_string(id));
-    const Task& planned = open_.at(id).task;
-    reply.task_id = id;
-    reply.robot = planned.robot;
-    reply.planned_start = planned.planned_start;
-    reply.planned_end = planned.planned_end;
-    if (!request.client_id.empty() && !request.request_id.empty())
-      store_.rememberReply(request.client_id, replyKey("book", request.request_id), toJson(reply).dump(), now);
-  });
-  log::info("booked task {} ({} to {}) for {} on {}, planned {} .. {} [{}]", reply.task_id, toString(task.type),
-            task.destination.empty() ? std::string("stops") : task.destination, task.owner_name, reply.robot,
-            formatIso8601(reply.planned_start), formatIso8601(reply.planned_end), solution.solver);
-  return reply;
+  reply.task_id = id;
+  reply.robot = planned.robot;
+  reply.planned_start = planned.planned_start;
+  reply.planned_end = planned.planned_end;
+  return finish(request, reply, now);
 }
 
-void BookingService::adopt(const scheduling::Solution& solution, std::map<TaskId, OpenTask> open, TimeMs now,
-                           const std::string& why) {
-  std::vector<Task> tasks;
-  for (const auto& [id, o] : open) tasks.push_back(o.task);
-  const auto planned = Planner::apply(solution.schedule, tasks);
-  store_.transaction([&] {
-    for (const auto& t : planned) {
-      auto& entry = open.at(t.id);
-      const bool changed = entry.task.robot != t.robot || entry.task.planned_start != t.planned_start ||
-                           entry.task.planned_end != t.planned_end || entry.task.status != t.status;
-      entry.task = t;
-      if (!changed) continue;
-      auto stored = store_.getTask(t.id);
-      if (!stored) continue;
-      stored->task = t;
-      store_.updateTask(*stored, now);
-    }
+void BookingService::adopt(const scheduling::Solution& solution, const std::string& why) {
+  Planner::applyTo(solution.schedule, [&](TaskId id) {
+    auto it = open_.find(id);
+    return it == open_.end() ? nullptr : &it->second.task;
   });
-  open_ = std::move(open);
   schedule_ = solution.schedule;
   last_solver_ = solution.solver;
   dirty_since_improve_ = true;
   log::debug("plan adopted after {}: objective {:.1f} by {}", why, solution.objective, solution.solver);
+}
+
+void BookingService::savePlan(TimeMs now) {
+  const TimeMs tolerance = options_.plan_tolerance;
+  std::vector<OpenTask*> moved;
+  for (auto& [id, o] : open_) {
+    const SavedPlan& saved = o.saved;
+    if (saved.status != o.task.status || saved.robot != o.task.robot ||
+        movedBy(saved.planned_start, o.task.planned_start, tolerance) ||
+        movedBy(saved.planned_end, o.task.planned_end, tolerance))
+      moved.push_back(&o);
+  }
+  if (moved.empty()) return;
+  store_.transaction([&] {
+    for (const OpenTask* o : moved) store_.updatePlan(o->task, now);
+  });
+  for (OpenTask* o : moved) o->saved = planOf(o->task);
 }
 
 void BookingService::replan(TimeMs now, const std::string& why, bool exact) {
@@ -333,7 +418,8 @@ void BookingService::replan(TimeMs now, const std::string& why, bool exact) {
     solve_options.previous = schedule_;
     auto result = scheduling::solve(built.problem, solve_options);
     if (auto* solution = std::get_if<scheduling::Solution>(&result)) {
-      adopt(*solution, open_, now, why);
+      adopt(*solution, why);
+      savePlan(now);
       return;
     }
     if (auto* invalid = std::get_if<scheduling::Invalid>(&result)) {
@@ -524,6 +610,7 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
       });
       if (open_.count(t.id)) {
         open_[t.id].task = t;
+        open_[t.id].saved = planOf(t);
         open_[t.id].pin = Pin::Robot;
         open_[t.id].pin_robot = event.robot;
       }
@@ -536,6 +623,7 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
       });
       if (open_.count(t.id)) {
         open_[t.id].task.status = TaskStatus::Scheduled;
+        open_[t.id].saved = planOf(t);
         open_[t.id].pin = Pin::Robot;
         open_[t.id].pin_robot = event.robot;
       }
@@ -611,7 +699,8 @@ bool BookingService::improve(TimeMs now, const std::atomic<bool>* stop) {
     dirty_since_improve_ = false;
     return false;
   }
-  adopt(*solution, open_, now, "improvement");
+  adopt(*solution, "improvement");
+  savePlan(now);
   dirty_since_improve_ = false;
   return true;
 }
@@ -624,7 +713,7 @@ std::vector<RobotSchedule> BookingService::takeChangedSchedules(TimeMs now) {
   for (const auto& [id, r] : robots_) {
     const auto& list = per_robot[id];
     auto it = published_.find(id);
-    if (it != published_.end() && it->second == list) continue;
+    if (it != published_.end() && !scheduleMoved(it->second, list, options_.plan_tolerance)) continue;
     published_[id] = list;
     const std::int64_t revision = std::max(revisions_[id] + 1, revision_base_);
     revisions_[id] = revision;

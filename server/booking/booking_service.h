@@ -1,7 +1,8 @@
 // The scheduling agent's core (the paper's sections Task Execution and Interruption, Dealing
 // with Interruption, Task Rescheduling): validates and books tasks in the three modes
-// (window, NEW_TASK_NOW, NEW_TASK_LATER), stores them durably before replying, re-solves the
-// schedule on every booking, cancel, completion, failure, lost robot and late robot, decides
+// (window, NEW_TASK_NOW, NEW_TASK_LATER), stores them durably before replying (the bookings
+// that arrive together share one commit), inserts each booking into the schedule and re-solves
+// it on every cancel, completion, failure, lost robot and late robot, decides
 // who may cancel (owner or administrator), and queues the owner's email notices. It hands out
 // each robot's schedule with a rising revision whenever it changed.
 //
@@ -45,6 +46,11 @@ struct ServiceOptions {
   // A robot whose liveliness is lost keeps its tasks this long (fleet time): a robot process
   // that restarts picks its schedule up again; one that stays away has its tasks re-planned.
   TimeMs robot_lost_grace = 15 * kSecondMs;
+  // A planned time that moved by less than this is neither written to the store again nor sent
+  // to the robot again. A plan starts at `now`, so every re-plan moves every planned time of a
+  // busy or idle robot a little; rewriting all open tasks and schedules for that made each
+  // booking cost a write per open task. Robots time their departure to the second anyway.
+  TimeMs plan_tolerance = kSecondMs;
 };
 
 class BookingService {
@@ -56,6 +62,17 @@ class BookingService {
   // robot's schedule for publishing.
   void restore(TimeMs now);
 
+  // Books the requests in their order, each decided exactly as book() would decide it after
+  // the ones before it, and stores all of their tasks, events, plan changes and remembered
+  // replies in ONE durable transaction; the replies (in request order) are returned only once
+  // it has committed, so an accepted booking is on disk before anybody can hear of it.
+  // If that commit fails, nothing of the batch is kept (store and memory are as before it) and
+  // its requests are booked again one at a time: a request whose own commit fails gets an Error
+  // reply, is not stored and not remembered (the client's repeat is a fresh try). A request id
+  // seen before -- earlier in the same batch or in an earlier one -- gets the reply its first
+  // copy got.
+  std::vector<BookingReply> bookBatch(const std::vector<BookingRequest>& requests, TimeMs now);
+  // A batch of one.
   BookingReply book(const BookingRequest& request, TimeMs now);
   CancelReply cancel(const CancelRequest& request, TimeMs now);
   QueryReply query(const QueryRequest& request, TimeMs now) const;
@@ -81,21 +98,39 @@ class BookingService {
   const std::string& lastSolver() const { return last_solver_; }
 
  private:
+  // What the store holds of a task's plan (savePlan() compares the plan in memory with it).
+  struct SavedPlan {
+    TaskStatus status = TaskStatus::Pending;
+    std::string robot;
+    TimeMs planned_start = 0;
+    TimeMs planned_end = 0;
+  };
   struct OpenTask {
     Task task;
     Pin pin = Pin::None;
     std::string pin_robot;
+    SavedPlan saved;
   };
 
+  static SavedPlan planOf(const Task& task);
   std::optional<BookingReply> rememberedBooking(const BookingRequest& request) const;
+  // bookBatch's one attempt: the replies, or nullopt (with `failure` set) after a rollback.
+  std::optional<std::vector<BookingReply>> commitBatch(const std::vector<BookingRequest>& requests, TimeMs now,
+                                                       std::string& failure);
+  // One booking's decision and its writes, inside the batch's transaction.
+  BookingReply decide(const BookingRequest& request, TimeMs now);
   BookingReply finish(const BookingRequest& request, BookingReply reply, TimeMs now);
   BookingReply bookValidated(const BookingRequest& request, Task task, TimeMs now);
   std::optional<TaskId> currentTaskOf(const std::string& robot) const;
   std::vector<PlannedTaskInput> inputs(const std::map<TaskId, OpenTask>& open) const;
   // Re-solves all open tasks; tasks that no longer fit are failed with a notice.
   void replan(TimeMs now, const std::string& why, bool exact);
-  void adopt(const scheduling::Solution& solution, std::map<TaskId, OpenTask> open, TimeMs now,
-             const std::string& why);
+  // Takes the solution (of the tasks in open_) as the plan in memory; savePlan() writes it.
+  void adopt(const scheduling::Solution& solution, const std::string& why);
+  // Writes the plan of every open task whose plan differs from the saved one (by the robot, the
+  // status or a planned time moved by plan_tolerance or more), in one transaction or as part of
+  // the caller's: a batch of bookings writes a task that moved several times only once.
+  void savePlan(TimeMs now);
   void failTask(TaskId id, const std::string& reason, TimeMs now, bool infeasible);
   void removeOpen(TaskId id);
   void giveUpRobot(RobotState& robot, TimeMs now);

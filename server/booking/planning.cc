@@ -144,20 +144,28 @@ const std::vector<TimeMs>& Planner::travelFrom(const RobotState& robot) const {
 }
 
 std::vector<Task> Planner::apply(const scheduling::Schedule& schedule, std::vector<Task> tasks) {
-  std::unordered_map<TaskId, std::pair<std::string, scheduling::PlannedTask>> planned;
-  for (const auto& plan : schedule.robots)
-    for (const auto& pt : plan.tasks) planned[pt.id] = {plan.robot, pt};
-  for (auto& t : tasks) {
-    auto it = planned.find(t.id);
-    if (it == planned.end()) continue;
-    t.robot = it->second.first;
-    if (t.status != TaskStatus::Active) {
-      t.planned_start = it->second.second.start;
-      t.status = TaskStatus::Scheduled;
-    }
-    t.planned_end = it->second.second.end;
-  }
+  std::unordered_map<TaskId, Task*> by_id;
+  for (auto& t : tasks) by_id[t.id] = &t;
+  applyTo(schedule, [&](TaskId id) {
+    auto it = by_id.find(id);
+    return it == by_id.end() ? nullptr : it->second;
+  });
   return tasks;
+}
+
+void Planner::applyTo(const scheduling::Schedule& schedule, const std::function<Task*(TaskId)>& task_of) {
+  for (const auto& plan : schedule.robots) {
+    for (const auto& pt : plan.tasks) {
+      Task* t = task_of(pt.id);
+      if (!t) continue;
+      t->robot = plan.robot;
+      if (t->status != TaskStatus::Active) {
+        t->planned_start = pt.start;
+        t->status = TaskStatus::Scheduled;
+      }
+      t->planned_end = pt.end;
+    }
+  }
 }
 
 std::map<std::string, std::vector<Task>> Planner::perRobot(const scheduling::Schedule& schedule,

@@ -10,6 +10,7 @@
 #include "server/scheduling/problem.h"
 #include "server/scheduling/service.h"
 
+#include <functional>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -42,6 +43,8 @@ class Planner {
   // Writes robot, planned start/end and status (scheduled, or kept active) from the solution.
   // Tasks the solution does not mention are returned unchanged.
   static std::vector<Task> apply(const scheduling::Schedule& schedule, std::vector<Task> tasks);
+  // The same in place: `task_of` gives the task of a planned id (nullptr: not one of ours).
+  static void applyTo(const scheduling::Schedule& schedule, const std::function<Task*(TaskId)>& task_of);
 
   // The schedule a solution gives each robot (in execution order), for publishing.
   static std::map<std::string, std::vector<Task>> perRobot(const scheduling::Schedule& schedule,

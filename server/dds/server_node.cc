@@ -8,12 +8,17 @@
 
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <variant>
 
 namespace cobot::server {
 
 namespace {
+// The most booking requests one commit covers: a long queue is answered in several commits
+// rather than all at the end of one.
+constexpr std::size_t kMaxBookingBatch = 64;
+
 struct RobotLost {
   std::string robot;
 };
@@ -59,9 +64,9 @@ struct ServerNode::Impl {
           using T = std::decay_t<decltype(item)>;
           // Every request gets exactly one reply, also when the core fails (a broken database).
           if constexpr (std::is_same_v<T, BookingRequest>) {
-            BookingReply reply{.client_id = item.client_id, .request_id = item.request_id};
-            answer(reply, [&] { reply = service.book(item, now); });
-            booking_replies->write(dds::toWire<msg::BookingReply>(reply));
+            // Answered with the other bookings waiting with it, after their commit.
+            bookings.push_back(item);
+            if (bookings.size() >= kMaxBookingBatch) flushBookings();
           } else if constexpr (std::is_same_v<T, CancelRequest>) {
             CancelReply reply{.client_id = item.client_id, .request_id = item.request_id};
             answer(reply, [&] { reply = service.cancel(item, now); });
@@ -69,7 +74,8 @@ struct ServerNode::Impl {
           } else if constexpr (std::is_same_v<T, QueryRequest>) {
             QueryReply reply{.client_id = item.client_id, .request_id = item.request_id};
             answer(reply, [&] { reply = service.query(item, now); });
-            query_replies->write(dds::toWire<msg::QueryReply>(reply));
+            dds::convert(reply, query_wire);
+            query_replies->write(query_wire);
           } else if constexpr (std::is_same_v<T, RobotStatus>) {
             service.onStatus(item, now);
           } else if constexpr (std::is_same_v<T, TaskEvent>) {
@@ -79,6 +85,47 @@ struct ServerNode::Impl {
           }
         },
         work);
+  }
+
+  // Books the waiting booking requests as one batch and writes their replies, which the core
+  // hands out only after the batch's commit.
+  void flushBookings() {
+    if (bookings.empty()) return;
+    std::vector<BookingReply> replies;
+    try {
+      replies = service.bookBatch(bookings, clock.now());
+    } catch (const std::exception& e) {
+      log::error("a batch of {} bookings failed: {}", bookings.size(), e.what());
+    }
+    for (std::size_t i = 0; i < bookings.size(); ++i) {
+      BookingReply reply;
+      if (i < replies.size()) {
+        reply = std::move(replies[i]);
+      } else {
+        reply = {.client_id = bookings[i].client_id, .request_id = bookings[i].request_id};
+        reply.status = ReplyStatus::Error;
+        reply.reason = "server error: the booking could not be processed";
+      }
+      dds::convert(reply, booking_wire);
+      booking_replies->write(booking_wire);
+    }
+    bookings.clear();
+  }
+
+  // Everything drained from the queue, in order: consecutive booking requests become one
+  // batch; any other item first flushes the bookings before it, so each item sees the state
+  // the items before it left.
+  void handleAll(const std::deque<Work>& batch) {
+    for (const auto& work : batch) {
+      if (!std::holds_alternative<BookingRequest>(work)) flushBookings();
+      try {
+        handle(work);
+      } catch (const std::exception& e) {
+        // A broken database or an internal error must not take the server down silently.
+        log::error("request failed: {}", e.what());
+      }
+    }
+    flushBookings();
   }
 
   template <typename Reply, typename Body>
@@ -94,7 +141,9 @@ struct ServerNode::Impl {
 
   void publishChanged() {
     for (const auto& schedule : service.takeChangedSchedules(clock.now())) {
-      if (!schedules->write(dds::toWire<msg::RobotSchedule>(schedule)))
+      auto& wire = schedule_wire[schedule.robot];
+      dds::convert(schedule, wire);
+      if (!schedules->write(wire))
         log::error("could not publish the schedule of {}", schedule.robot);
       else
         log::info("schedule of {} -> revision {} ({} tasks)", schedule.robot, schedule.revision, schedule.tasks.size());
@@ -107,6 +156,13 @@ struct ServerNode::Impl {
   std::mutex mutex;
   std::condition_variable ready;
   std::deque<Work> queue;
+  std::vector<BookingRequest> bookings;  // taken from the queue, not yet booked (worker only)
+  // Wire samples refilled for every write (worker only): constructing a generated type
+  // registers every TypeObject of its IDL files again (fastddsgen 2.3 with -typeobject), tens
+  // of microseconds each -- per reply, and per task of every schedule published.
+  msg::BookingReply booking_wire;
+  msg::QueryReply query_wire;
+  std::map<std::string, msg::RobotSchedule> schedule_wire;
   std::atomic<bool> interrupt{false};
   std::unique_ptr<dds::Writer<msg::BookingReply>> booking_replies;
   std::unique_ptr<dds::Writer<msg::CancelReply>> cancel_replies;
@@ -134,14 +190,7 @@ void ServerNode::run(const std::atomic<bool>& stop) {
       impl_->ready.wait_for(lock, 200ms, [&] { return !impl_->queue.empty() || stop; });
       batch.swap(impl_->queue);
     }
-    for (const auto& work : batch) {
-      try {
-        impl_->handle(work);
-      } catch (const std::exception& e) {
-        // A broken database or an internal error must not take the server down silently.
-        log::error("request failed: {}", e.what());
-      }
-    }
+    impl_->handleAll(batch);
     impl_->service.tick(impl_->clock.now());
     impl_->publishChanged();
     if (batch.empty() && impl_->service.wantsImprovement()) {

@@ -1,6 +1,8 @@
 // cobot-server's DDS adapter: takes booking, cancel and query requests, robot status, task
-// events and lost robots off the wire, feeds them one at a time to the BookingService on a
-// worker thread, writes the replies, and publishes every schedule that changed.
+// events and lost robots off the wire and feeds them, in the order they came, to the
+// BookingService on one worker thread: the booking requests that are waiting together go in as
+// one batch (one durable commit, then their replies), everything else one at a time. It writes
+// the replies and publishes every schedule that changed.
 #pragma once
 
 #include "common/dds/options.h"

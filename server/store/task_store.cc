@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <unordered_map>
 
 namespace cobot {
 namespace {
@@ -89,13 +90,22 @@ constexpr const char* kNoticeColumns =
 
 // The open SQLite connection and the file it belongs to, for error messages.
 struct Database {
+  // A prepared statement kept for the connection's life: parsing a statement cost more than
+  // running it (a booking runs the same few statements every time).
+  struct Cached {
+    sqlite3_stmt* stmt = nullptr;
+    bool in_use = false;
+  };
+
   std::filesystem::path path;
   sqlite3* db = nullptr;
+  mutable std::unordered_map<std::string, Cached> statements;
 
   Database() = default;
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
   ~Database() {
+    for (auto& [sql, cached] : statements) sqlite3_finalize(cached.stmt);
     if (db) sqlite3_close_v2(db);
   }
 
@@ -114,17 +124,40 @@ struct Database {
   }
 };
 
-// A prepared statement with positional binding and typed column access.
+// A prepared statement with positional binding and typed column access. It is taken from the
+// connection's cache (and reset into it afterwards) unless that one is in use already.
 class Statement {
  public:
   Statement(const Database& store, const std::string& sql) : store_(store) {
+    auto [it, added] = store.statements.try_emplace(sql);
+    if (!added && !it->second.in_use) {
+      cached_ = &it->second;
+      cached_->in_use = true;
+      stmt_ = cached_->stmt;
+      return;
+    }
     if (sqlite3_prepare_v2(store.db, sql.c_str(), static_cast<int>(sql.size()), &stmt_, nullptr) !=
-        SQLITE_OK)
+        SQLITE_OK) {
+      if (added) store.statements.erase(it);
       store.fail("cannot prepare '" + sql.substr(0, 60) + "'");
+    }
+    if (added) {
+      cached_ = &it->second;
+      cached_->stmt = stmt_;
+      cached_->in_use = true;
+    }
   }
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
-  ~Statement() { sqlite3_finalize(stmt_); }
+  ~Statement() {
+    if (!cached_) {
+      sqlite3_finalize(stmt_);
+      return;
+    }
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+    cached_->in_use = false;
+  }
 
   Statement& bind(std::int64_t value) {
     check(sqlite3_bind_int64(stmt_, ++next_, value));
@@ -175,6 +208,7 @@ class Statement {
 
   const Database& store_;
   sqlite3_stmt* stmt_ = nullptr;
+  Database::Cached* cached_ = nullptr;  // null: a statement of its own, finalized at the end
   int next_ = 0;
 };
 
@@ -395,6 +429,19 @@ bool TaskStore::updateTask(const StoredTask& record, TimeMs now) {
               "actual_start = ?, actual_end = ?, updated = ? WHERE id = ?");
   bindTaskFields(s, record.task);
   s.bind(record.actual_start).bind(record.actual_end).bind(now).bind(record.task.id).run();
+  return sqlite3_changes(impl_->db) > 0;
+}
+
+bool TaskStore::updatePlan(const Task& task, TimeMs now) {
+  std::lock_guard lock(impl_->mutex);
+  Statement(*impl_, "UPDATE tasks SET status = ?, robot = ?, planned_start = ?, planned_end = ?, updated = ? WHERE id = ?")
+      .bind(toString(task.status))
+      .bind(task.robot)
+      .bind(task.planned_start)
+      .bind(task.planned_end)
+      .bind(now)
+      .bind(task.id)
+      .run();
   return sqlite3_changes(impl_->db) > 0;
 }
 

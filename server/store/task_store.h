@@ -127,6 +127,9 @@ class TaskStore {
   // Writes every field of record.task (found by its id) and the actual times; updated = now,
   // created is kept. False if there is no such task.
   bool updateTask(const StoredTask& record, TimeMs now);
+  // Writes only a task's plan -- status, robot, planned start and end -- and updated = now;
+  // everything the booking said and the actual times are kept. False if there is no such task.
+  bool updatePlan(const Task& task, TimeMs now);
   std::optional<StoredTask> getTask(TaskId id) const;
   std::vector<StoredTask> listTasks(const TaskFilter& filter = {}) const;  // by id
   // Pending, scheduled and active tasks: what the scheduler works on after a restart.

@@ -1,13 +1,15 @@
 // BookingService and Planner on the real default map and travel oracle, with a real TaskStore in
 // a temporary file: the booking modes, preemption and carried objects, duplicate requests,
-// infeasible windows, authorized cancel with notices, robot events, lost robots, restore after
-// reopening the store, and schedule publishing. No DDS, no clock: every call takes `now`.
+// infeasible windows, batches of bookings with one commit (and a commit that fails),
+// authorized cancel with notices, robot events, lost robots, restore after reopening the
+// store, and schedule publishing. No DDS, no clock: every call takes `now`.
 #include "server/booking/booking_service.h"
 
 #include "common/map.h"
 #include "common/travel_oracle.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -65,6 +67,31 @@ TaskEvent event(const std::string& robot, TaskId id, TaskEventKind kind, TimeMs 
   return TaskEvent{.robot = robot, .task_id = id, .kind = kind, .stamp = stamp};
 }
 
+void removeDatabaseFiles(const fs::path& path) {
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path.string() + suffix);
+}
+
+// Runs `sql` on a connection of its own to the database file, as another program would.
+void execOn(const fs::path& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* error = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
+  const std::string message = error ? error : "";
+  sqlite3_free(error);
+  sqlite3_close(db);
+  ASSERT_EQ(rc, SQLITE_OK) << message;
+}
+
+// Makes every commit that includes a new task to `place` fail -- at COMMIT, not before: the
+// task row adds a row that breaks a deferred foreign key.
+void failCommitsOfTasksTo(const fs::path& path, const std::string& place) {
+  execOn(path, "CREATE TABLE guard_parent (id INTEGER PRIMARY KEY);"
+               "CREATE TABLE guard (parent INTEGER REFERENCES guard_parent(id) DEFERRABLE INITIALLY DEFERRED);"
+               "CREATE TRIGGER refuse_place AFTER INSERT ON tasks WHEN NEW.destination = '" + place + "' "
+               "BEGIN INSERT INTO guard (parent) VALUES (1); END;");
+}
+
 class BookingTest : public ::testing::Test {
  protected:
   BookingTest()
@@ -81,9 +108,7 @@ class BookingTest : public ::testing::Test {
     store_.reset();
     removeDatabase();
   }
-  void removeDatabase() {
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path_.string() + suffix);
-  }
+  void removeDatabase() { removeDatabaseFiles(path_); }
 
   BookingService& start(std::vector<RobotState> robots = {robotAt("cobot1", "elevator"), robotAt("cobot2", "lobby")}) {
     robots_ = robots;
@@ -290,6 +315,160 @@ TEST_F(BookingTest, ADuplicateRequestIdGetsTheSameReplyAndNoSecondTask) {
   const auto second = again_service.book(other, kT0 + 7000);
   ASSERT_EQ(second.status, ReplyStatus::Success) << second.reason;
   EXPECT_NE(second.task_id, first.task_id);
+}
+
+// --- batches: one commit for the bookings that arrive together -------------------------------
+
+TEST_F(BookingTest, ABatchDecidesAsOneAtATimeWouldAndIsCommittedWhenItAnswers) {
+  // Every plan change written, so that the two databases can be compared field by field.
+  options_.plan_tolerance = 0;
+  const std::vector<BookingRequest> requests = {
+      window(go("7405", kT0, kT0 + kHourMs), "a"),
+      window(go("7430", kT0, kT0 + 2 * kHourMs), "b"),
+      onRobot(BookingMode::Now, "cobot1", go("7402", 0, 0)),
+      window(go("Room 9999", kT0, kT0 + kHourMs), "bad"),
+      window(go("7430", kT0, kT0 + 5 * kSecondMs), "short"),
+      onRobot(BookingMode::AfterCurrent, "cobot2", go("7410", kT0, kT0 + 2 * kHourMs)),
+      window(go("7405", kT0, kT0 + kHourMs), "a"),
+      window(go("7420", kT0, kT0 + 3 * kHourMs), "c"),
+  };
+  auto& batched = start();
+  const auto replies = batched.bookBatch(requests, kT0);
+
+  // The same requests one at a time, on a database of their own.
+  const fs::path other = path_.string() + ".one-at-a-time";
+  removeDatabaseFiles(other);
+  {
+    auto other_store = TaskStore::open(other);
+    BookingService single(oracle(), other_store, robots_, options_);
+    single.restore(kT0);
+    ASSERT_EQ(replies.size(), requests.size());
+    for (std::size_t i = 0; i < requests.size(); ++i)
+      EXPECT_EQ(replies[i], single.book(requests[i], kT0)) << "request " << i;
+    EXPECT_EQ(store_->listTasks(), other_store.listTasks());
+    for (const auto& t : other_store.listTasks()) EXPECT_EQ(store_->events(t.task.id), other_store.events(t.task.id));
+    EXPECT_EQ(orderOn("cobot1", kT0), [&] {
+      std::vector<TaskId> ids;
+      for (const auto& sc : single.takeChangedSchedules(kT0))
+        if (sc.robot == "cobot1")
+          for (const auto& t : sc.tasks) ids.push_back(t.id);
+      return ids;
+    }());
+  }
+  removeDatabaseFiles(other);
+
+  EXPECT_EQ(replies[0].status, ReplyStatus::Success) << replies[0].reason;
+  EXPECT_EQ(replies[2].status, ReplyStatus::Success) << replies[2].reason;
+  EXPECT_EQ(replies[3].status, ReplyStatus::Invalid);
+  EXPECT_EQ(replies[4].status, ReplyStatus::Infeasible);
+  EXPECT_EQ(replies[6], replies[0]);
+  // What was answered is committed: another connection to the file sees every accepted task
+  // and every remembered reply.
+  auto reader = TaskStore::open(path_);
+  std::size_t accepted = 0;
+  for (std::size_t i = 0; i < replies.size(); ++i) {
+    if (replies[i].status == ReplyStatus::Success) {
+      ++accepted;
+      const auto t = reader.getTask(replies[i].task_id);
+      ASSERT_TRUE(t) << "request " << i;
+      EXPECT_EQ(t->task.robot, replies[i].robot);
+    }
+    if (!requests[i].request_id.empty()) {
+      EXPECT_TRUE(reader.findReply("test-client", "book:" + requests[i].request_id)) << "request " << i;
+    }
+  }
+  EXPECT_EQ(reader.listTasks().size(), accepted - 1);  // "a" twice is one task
+}
+
+TEST_F(BookingTest, AFailedCommitAcknowledgesNothingOfItAndKeepsNothing) {
+  auto& s = start();
+  failCommitsOfTasksTo(path_, "7430");
+  const auto a = window(go("7405", kT0, kT0 + kHourMs), "a");
+  const auto b = window(go("7430", kT0, kT0 + kHourMs), "b");
+  const auto c = window(go("7410", kT0, kT0 + kHourMs), "c");
+
+  // The batch cannot commit; each request is tried on its own, and only b's own commit fails.
+  const auto replies = s.bookBatch({a, b, c, a}, kT0);
+  ASSERT_EQ(replies.size(), 4u);
+  EXPECT_EQ(replies[0].status, ReplyStatus::Success) << replies[0].reason;
+  EXPECT_EQ(replies[1].status, ReplyStatus::Error);
+  EXPECT_NE(replies[1].reason.find("FOREIGN KEY"), std::string::npos) << replies[1].reason;
+  EXPECT_EQ(replies[1].task_id, 0);
+  EXPECT_EQ(replies[2].status, ReplyStatus::Success) << replies[2].reason;
+  EXPECT_EQ(replies[3], replies[0]);
+  const std::set<TaskId> kept{replies[0].task_id, replies[2].task_id};
+  std::set<TaskId> stored_ids;
+  for (const auto& t : store_->listTasks()) stored_ids.insert(t.task.id);
+  EXPECT_EQ(stored_ids, kept);
+  EXPECT_FALSE(store_->findReply("test-client", "book:b")) << "an error is not remembered";
+  // Nor is anything of b in the plan the robots get.
+  std::set<TaskId> planned;
+  for (const auto& robot : {"cobot1", "cobot2"})
+    for (TaskId id : orderOn(robot, kT0)) planned.insert(id);
+  EXPECT_EQ(planned, kept);
+
+  // A batch of one that fails leaves nothing either, and the service carries on.
+  const auto lone = s.book(window(go("7430", kT0, kT0 + 2 * kHourMs), "d"), kT0);
+  EXPECT_EQ(lone.status, ReplyStatus::Error);
+  EXPECT_EQ(store_->listTasks().size(), 2u);
+  EXPECT_EQ(s.book(window(go("7404", kT0, kT0 + kHourMs), "e"), kT0).status, ReplyStatus::Success);
+
+  // Once the database takes it, b's repeat is a fresh try and is booked.
+  execOn(path_, "DROP TRIGGER refuse_place;");
+  const auto retried = s.book(b, kT0 + 1000);
+  ASSERT_EQ(retried.status, ReplyStatus::Success) << retried.reason;
+  EXPECT_FALSE(kept.count(retried.task_id));
+  EXPECT_EQ(stored(retried.task_id).destination, "7430");
+  EXPECT_EQ(s.book(b, kT0 + 2000), retried);
+}
+
+TEST_F(BookingTest, ARepeatedRequestIdGetsTheSameReplyWithinABatchAndAcrossBatches) {
+  auto& s = start();
+  const auto one = window(go("7405", kT0, kT0 + kHourMs), "one");
+  const auto bad = window(go("nowhere", kT0, kT0 + kHourMs), "bad");
+  const auto first = s.bookBatch({one, bad, one, bad}, kT0);
+  ASSERT_EQ(first.size(), 4u);
+  ASSERT_EQ(first[0].status, ReplyStatus::Success) << first[0].reason;
+  EXPECT_EQ(first[1].status, ReplyStatus::Invalid);
+  EXPECT_EQ(first[2], first[0]);
+  EXPECT_EQ(first[3], first[1]);
+  EXPECT_EQ(store_->listTasks().size(), 1u);
+
+  const auto later = s.bookBatch({bad, window(go("7410", kT0, kT0 + kHourMs), "two"), one}, kT0 + 1000);
+  EXPECT_EQ(later[0], first[1]);
+  EXPECT_EQ(later[1].status, ReplyStatus::Success) << later[1].reason;
+  EXPECT_EQ(later[2], first[0]);
+  EXPECT_EQ(store_->listTasks().size(), 2u);
+}
+
+TEST_F(BookingTest, APlanThatOnlyDriftsWithTheClockIsNotRewrittenOrResent) {
+  // The plan starts at `now`: while nobody moves, every re-plan moves a waiting task a little.
+  auto& s = start();
+  const auto a = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
+  ASSERT_EQ(a.status, ReplyStatus::Success) << a.reason;
+  const std::string robot = a.robot;
+  const std::string other = robot == "cobot1" ? "cobot2" : "cobot1";
+  s.takeChangedSchedules(kT0);
+
+  const TimeMs soon = kT0 + options_.plan_tolerance / 2;
+  ASSERT_EQ(s.book(onRobot(BookingMode::AfterCurrent, other, go("7410", soon, soon + kHourMs)), soon).status,
+            ReplyStatus::Success);
+  auto changed = s.takeChangedSchedules(soon);
+  ASSERT_EQ(changed.size(), 1u);
+  EXPECT_EQ(changed[0].robot, other);
+  EXPECT_EQ(stored(a.task_id).planned_start, a.planned_start);
+
+  const TimeMs later = kT0 + 2 * options_.plan_tolerance;
+  ASSERT_EQ(s.book(onRobot(BookingMode::AfterCurrent, other, go("7412", later, later + kHourMs)), later).status,
+            ReplyStatus::Success);
+  changed = s.takeChangedSchedules(later);
+  ASSERT_EQ(changed.size(), 2u);
+  for (const auto& sc : changed)
+    if (sc.robot == robot) {
+      ASSERT_EQ(sc.tasks.size(), 1u);
+      EXPECT_EQ(sc.tasks[0].planned_start, a.planned_start + 2 * options_.plan_tolerance);
+    }
+  EXPECT_EQ(stored(a.task_id).planned_start, a.planned_start + 2 * options_.plan_tolerance);
 }
 
 TEST_F(BookingTest, InvalidRequestsNameTheField) {

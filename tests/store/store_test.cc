@@ -119,6 +119,38 @@ TEST_F(StoreTest, TaskRoundTripsEveryField) {
   EXPECT_FALSE(store.updateTask(missing, 3000));
 }
 
+TEST_F(StoreTest, UpdatePlanWritesOnlyThePlan) {
+  auto store = TaskStore::open(db());
+  const TaskId id = store.insertTask(everyField(), 1000);
+  StoredTask with_actual = *store.getTask(id);
+  with_actual.actual_start = 1'800'000'150'000;
+  ASSERT_TRUE(store.updateTask(with_actual, 1500));
+
+  Task plan = with_actual.task;
+  plan.status = TaskStatus::Active;
+  plan.robot = "cobot1";
+  plan.planned_start = 1'800'000'200'000;
+  plan.planned_end = 1'800'000'500'000;
+  plan.destination = "7499";  // not part of the plan: kept as booked
+  plan.owner_name = "Mallory";
+  ASSERT_TRUE(store.updatePlan(plan, 2000));
+
+  const auto got = store.getTask(id);
+  ASSERT_TRUE(got);
+  Task expected = with_actual.task;
+  expected.status = TaskStatus::Active;
+  expected.robot = "cobot1";
+  expected.planned_start = plan.planned_start;
+  expected.planned_end = plan.planned_end;
+  EXPECT_EQ(got->task, expected);
+  EXPECT_EQ(got->actual_start, with_actual.actual_start);
+  EXPECT_EQ(got->created, 1000);
+  EXPECT_EQ(got->updated, 2000);
+
+  plan.id = id + 100;
+  EXPECT_FALSE(store.updatePlan(plan, 3000));
+}
+
 TEST_F(StoreTest, EveryTypeAndStatusRoundTrips) {
   auto store = TaskStore::open(db());
   for (const TaskType type : kAllTaskTypes)
