@@ -1,7 +1,9 @@
 // What the server and the robots tell each other, as core types: each robot's schedule
-// (with a rising revision), its live status, and the events of the tasks it carries out.
+// (with a rising revision), its live status, and the events of the tasks it carries out; and
+// what an operator tells a robot directly: where it is.
 #pragma once
 
+#include "common/booking.h"
 #include "common/geometry.h"
 #include "common/task.h"
 
@@ -50,6 +52,29 @@ struct TaskEvent {
   std::string detail;
   TimeMs stamp = 0;
   bool operator==(const TaskEvent&) const = default;
+};
+
+// An operator's word on where a robot is (`cobotctl pose`): the robot starts its localization
+// again there and answers with its estimate right after. Correlated like the booking requests
+// (client_id, request_id); a repeated request id is answered again, not applied twice.
+struct SetPoseRequest {
+  std::string client_id;
+  std::string request_id;
+  std::string robot;
+  Pose2 pose;                // map frame
+  double sigma_xy = 0.0;     // metres, how far off the pose may be; 0: the robot's default
+  double sigma_theta = 0.0;  // radians; 0: the robot's default
+  bool operator==(const SetPoseRequest&) const = default;
+};
+
+struct SetPoseReply {
+  std::string client_id;
+  std::string request_id;
+  std::string robot;
+  ReplyStatus status = ReplyStatus::Success;  // Invalid with a reason: off the map, bad sigma
+  std::string reason;
+  Pose2 pose;  // the robot's estimate right after the reset
+  bool operator==(const SetPoseReply&) const = default;
 };
 
 }  // namespace cobot

@@ -15,10 +15,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <iostream>
+#include <map>
 #include <thread>
 
 namespace {
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
   cobot::dds::DdsOptions dds;
   cobot::dds::addDdsOptions(app, dds);
   std::string map_file, scenario_file, picture, start_time = "now", spawn, log_level = "info";
-  std::vector<std::string> robots, robot_args;
+  std::vector<std::string> robots, robot_args, told_starts;
   std::optional<std::uint64_t> seed;
   double rate = 1.0, picture_every = 0.0, wait_s = 30.0;
   std::optional<double> duration;
@@ -61,6 +63,9 @@ int main(int argc, char** argv) {
   app.add_option("--spawn-robots", spawn, "start one robot process per robot with this cobot-robot executable")
       ->check(CLI::ExistingFile);
   app.add_option("--robot-arg", robot_args, "an extra argument for every spawned robot process (repeat)");
+  app.add_option("--tell-start", told_starts,
+                 "ID@PLACE: the spawned robot ID is told it starts at PLACE, not where it is (a wrong start in a "
+                 "fleet file; repeat)");
   app.add_option("--wait", wait_s, "with a scenario or spawned robots: wall seconds to wait for the server and "
                                    "the robots before the clock starts")
       ->check(CLI::NonNegativeNumber)
@@ -125,6 +130,20 @@ int main(int argc, char** argv) {
       fleet.emplace_back(id, place->id);
     }
 
+    std::map<std::string, std::string> told;  // id -> the start place its process is told
+    for (const auto& t : told_starts) {
+      const auto at = t.find('@');
+      const cobot::Place* place = at == std::string::npos ? nullptr : map.findPlace(t.substr(at + 1));
+      const bool known = at != std::string::npos &&
+                         std::any_of(fleet.begin(), fleet.end(), [&](const auto& f) { return f.first == t.substr(0, at); });
+      if (!place || !known) {
+        std::cerr << "cobot-sim: --tell-start wants ID@PLACE with a robot of --robot and a place on the map, got '" << t
+                  << "'\n";
+        return 2;
+      }
+      told[t.substr(0, at)] = place->id;
+    }
+
     std::unique_ptr<cobot::sim::ScenarioExecutor> executor;
     if (scenario) {
       executor = std::make_unique<cobot::sim::ScenarioExecutor>(*scenario, map, *epoch);
@@ -162,7 +181,7 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onStop);
     std::signal(SIGUSR1, onPicture);
     if (processes)
-      for (const auto& [id, place] : fleet) processes->start(id, {"--start", place});
+      for (const auto& [id, place] : fleet) processes->start(id, {"--start", told.contains(id) ? told[id] : place});
     cobot::log::info("cobot-sim on domain {} (profile {}): map '{}', {} robots, seed {}, rate {}", dds.domain,
                      dds.profile, map.name(), fleet.size(), world_options.seed, rate);
 

@@ -275,4 +275,40 @@ void convert(const msg::TaskEvent& in, TaskEvent& out) {
   out.stamp = in.stamp_ms();
 }
 
+void convert(const SetPoseRequest& in, msg::SetPoseRequest& out) {
+  out.client_id(in.client_id);
+  out.request_id(in.request_id);
+  out.robot_id(in.robot);
+  convert(in.pose, out.pose());
+  out.sigma_xy(in.sigma_xy);
+  out.sigma_theta(in.sigma_theta);
+}
+
+void convert(const msg::SetPoseRequest& in, SetPoseRequest& out) {
+  out.client_id = in.client_id();
+  out.request_id = in.request_id();
+  out.robot = in.robot_id();
+  convert(in.pose(), out.pose);
+  out.sigma_xy = in.sigma_xy();
+  out.sigma_theta = in.sigma_theta();
+}
+
+void convert(const SetPoseReply& in, msg::SetPoseReply& out) {
+  out.client_id(in.client_id);
+  out.request_id(in.request_id);
+  out.robot_id(in.robot);
+  out.status(static_cast<msg::ReplyStatus>(in.status));
+  out.reason(in.reason);
+  convert(in.pose, out.pose());
+}
+
+void convert(const msg::SetPoseReply& in, SetPoseReply& out) {
+  out.client_id = in.client_id();
+  out.request_id = in.request_id();
+  out.robot = in.robot_id();
+  out.status = enumFromWire(in.status(), ReplyStatus::Error, ReplyStatus::Error);
+  out.reason = in.reason();
+  convert(in.pose(), out.pose);
+}
+
 }  // namespace cobot::dds

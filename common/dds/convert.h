@@ -37,6 +37,10 @@ void convert(const RobotStatus& in, msg::RobotStatus& out);
 void convert(const msg::RobotStatus& in, RobotStatus& out);
 void convert(const TaskEvent& in, msg::TaskEvent& out);
 void convert(const msg::TaskEvent& in, TaskEvent& out);
+void convert(const SetPoseRequest& in, msg::SetPoseRequest& out);
+void convert(const msg::SetPoseRequest& in, SetPoseRequest& out);
+void convert(const SetPoseReply& in, msg::SetPoseReply& out);
+void convert(const msg::SetPoseReply& in, SetPoseReply& out);
 
 void convert(const Pose2& in, msg::Pose2D& out);
 void convert(const msg::Pose2D& in, Pose2& out);

@@ -13,6 +13,8 @@ inline constexpr const char* kQueryReply = "cobot/query/reply";
 inline constexpr const char* kRobotSchedule = "cobot/fleet/schedule";
 inline constexpr const char* kRobotStatus = "cobot/fleet/status";
 inline constexpr const char* kTaskEvent = "cobot/fleet/task_event";
+inline constexpr const char* kSetPoseRequest = "cobot/fleet/set_pose/request";
+inline constexpr const char* kSetPoseReply = "cobot/fleet/set_pose/reply";
 
 inline constexpr const char* kDialogInput = "cobot/dialog/input";
 inline constexpr const char* kDialogOutput = "cobot/dialog/output";

@@ -27,6 +27,8 @@ COBOT_DDS_TYPE(QueryReply);
 COBOT_DDS_TYPE(RobotSchedule);
 COBOT_DDS_TYPE(RobotStatus);
 COBOT_DDS_TYPE(TaskEvent);
+COBOT_DDS_TYPE(SetPoseRequest);
+COBOT_DDS_TYPE(SetPoseReply);
 COBOT_DDS_TYPE(DialogInput);
 COBOT_DDS_TYPE(DialogOutput);
 COBOT_DDS_TYPE(SimClock);

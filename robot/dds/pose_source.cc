@@ -2,11 +2,27 @@
 
 #include "robot/localization/localizer.h"
 
+#include <cmath>
+#include <spdlog/fmt/fmt.h>
+
 namespace cobot::robot {
 
 std::optional<PoseSourceKind> parsePoseSourceKind(std::string_view text) {
   if (text == "odometry") return PoseSourceKind::Odometry;
   if (text == "localization") return PoseSourceKind::Localization;
+  return std::nullopt;
+}
+
+std::optional<std::string> checkGivenPose(const Map& map, const Pose2& pose, double sigma_xy, double sigma_theta) {
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta))
+    return "the pose must be numbers, got (" + fmt::format("{}, {}, {}", pose.x, pose.y, pose.theta) + ")";
+  const MapBounds b = map.bounds();
+  if (pose.x < b.min.x() || pose.x > b.max.x() || pose.y < b.min.y() || pose.y > b.max.y())
+    return fmt::format("({:.2f}, {:.2f}) is off map '{}', which spans x {:.2f}..{:.2f} and y {:.2f}..{:.2f} m",
+                       pose.x, pose.y, map.name(), b.min.x(), b.max.x(), b.min.y(), b.max.y());
+  if (!(sigma_xy >= 0.0 && std::isfinite(sigma_xy))) return fmt::format("sigma_xy must be >= 0 m, got {}", sigma_xy);
+  if (!(sigma_theta >= 0.0 && std::isfinite(sigma_theta)))
+    return fmt::format("sigma_theta must be >= 0 rad, got {}", sigma_theta);
   return std::nullopt;
 }
 
@@ -17,9 +33,15 @@ class OdometryPose final : public PoseSource {
   explicit OdometryPose(const Pose2& start) : pose_(start), start_(start) {}
   void addOdometry(const Pose2& odom, TimeMs) override {
     if (!first_) first_ = odom;
+    last_ = odom;
     pose_ = compose(start_, between(*first_, odom));
   }
   void addScan(const localization::ScanData&, TimeMs) override {}
+  void setPose(const Pose2& pose, TimeMs, double, double) override {
+    start_ = pose;
+    first_ = last_;
+    pose_ = pose;
+  }
   Pose2 pose() const override { return pose_; }
   double confidence() const override { return 1.0; }  // dead reckoning claims nothing better
   bool lost() const override { return false; }
@@ -28,6 +50,7 @@ class OdometryPose final : public PoseSource {
   Pose2 pose_;
   Pose2 start_;
   std::optional<Pose2> first_;
+  std::optional<Pose2> last_;
 };
 
 class LocalizerPose final : public PoseSource {
@@ -35,6 +58,12 @@ class LocalizerPose final : public PoseSource {
   LocalizerPose(const Map& map, const Pose2& start, TimeMs now) : localizer_(map) { localizer_.setPose(start, now); }
   void addOdometry(const Pose2& odom, TimeMs stamp) override { localizer_.addOdometry(odom, stamp); }
   void addScan(const localization::ScanData& scan, TimeMs now) override { localizer_.addScan(scan, now); }
+  void setPose(const Pose2& pose, TimeMs now, double sigma_xy, double sigma_theta) override {
+    const auto& o = localizer_.options();
+    localizer_.setPose(pose, now,
+                       localization::PoseSigma{sigma_xy > 0.0 ? sigma_xy : o.initial_xy,
+                                               sigma_theta > 0.0 ? sigma_theta : o.initial_theta});
+  }
   Pose2 pose() const override { return localizer_.estimate().pose; }
   double confidence() const override {
     switch (localizer_.estimate().state) {

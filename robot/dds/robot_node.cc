@@ -14,6 +14,8 @@
 #include <deque>
 #include <limits>
 #include <mutex>
+#include <numbers>
+#include <optional>
 
 namespace cobot::robot {
 
@@ -61,8 +63,9 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
       : config(std::move(cfg)),
         map(oracle.map()),
         client(client),
+        planner(planner),
         executive(config.id, oracle, config.executive),
-        navigator(planner, config.navigator),
+        navigator(std::in_place, planner, config.navigator),
         pose(config.pose_source == PoseSourceKind::Localization ? makeLocalizerPose(map, config.start, now)
                                                                 : makeOdometryPose(config.start)),
         handler(*this, map, config.handler),
@@ -95,6 +98,13 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
           std::lock_guard lock(inbox_mutex);
           scans.push_back(w);
         });
+    set_pose_reply_writer = node.writer<msg::SetPoseReply>(topics::kSetPoseReply, qos::kRequest);
+    set_pose_reader = node.reader<msg::SetPoseRequest>(topics::kSetPoseRequest, qos::kRequest,
+        [this](const msg::SetPoseRequest& w) {
+          if (w.robot_id() != config.id) return;
+          std::lock_guard lock(inbox_mutex);
+          pose_requests.push_back(dds::fromWire<SetPoseRequest>(w));
+        });
     dialog_reader = node.reader<msg::DialogInput>(topics::kDialogInput, qos::kRequest,
         [this](const msg::DialogInput& w) {
           if (w.robot_id().to_string() != config.id) return;
@@ -109,11 +119,13 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
     std::vector<RobotSchedule> new_schedules;
     std::vector<std::pair<Pose2, TimeMs>> odom;
     std::vector<msg::LaserScan> new_scans;
+    std::vector<SetPoseRequest> new_pose_requests;
     {
       std::lock_guard lock(inbox_mutex);
       new_schedules.swap(schedules);
       odom.swap(odometry);
       new_scans.swap(scans);
+      new_pose_requests.swap(pose_requests);
     }
     for (const auto& s : new_schedules) {
       log::info("{}: schedule revision {} ({} tasks)", config.id, s.revision, s.tasks.size());
@@ -126,6 +138,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
       last_scan_stamp = s.stamp_ms();
       have_scan = true;
     }
+    for (const auto& r : new_pose_requests) answerSetPose(r, now);
 
     int responses = 0;
     bool complete = false;
@@ -149,7 +162,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
 
     const Pose2 here = pose->pose();
     const exec::Directive directive = executive.tick(now, here, feedback);
-    const exec::NavigatorStep nav = navigator.update(directive, here, now, have_scan ? &last_scan : nullptr,
+    const exec::NavigatorStep nav = navigator->update(directive, here, now, have_scan ? &last_scan : nullptr,
                                                      last_scan_stamp);
     if (nav.feedback.state == exec::NavFeedback::State::Failed && feedback.state != nav.feedback.state)
       log::warn("{}: navigation to {} failed: {}", config.id, directive.place, nav.feedback.reason);
@@ -171,6 +184,35 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
     context.carrying = !s.carried.empty();
     context.here = nearestPlace(map, here.position());
     asking = s.asking;
+  }
+
+  // An operator's pose: the pose source starts again there, and a navigation in progress plans
+  // again from it (a fresh navigator: the old plan started where the robot wrongly thought it
+  // was). The reply carries the estimate right after; a repeated request (the client resends
+  // until it hears a reply) gets the same reply and is not applied again.
+  void answerSetPose(const SetPoseRequest& r, TimeMs now) {
+    const auto same = [&](const SetPoseReply& a) { return a.client_id == r.client_id && a.request_id == r.request_id; };
+    if (auto it = std::find_if(pose_replies.begin(), pose_replies.end(), same); it != pose_replies.end()) {
+      set_pose_reply_writer->write(dds::toWire<msg::SetPoseReply>(*it));
+      return;
+    }
+    SetPoseReply reply{r.client_id, r.request_id, config.id};
+    if (auto why = checkGivenPose(map, r.pose, r.sigma_xy, r.sigma_theta)) {
+      reply.status = ReplyStatus::Invalid;
+      reply.reason = *why;
+      log::warn("{}: refused a set-pose from {}: {}", config.id, r.client_id, *why);
+    } else {
+      const Pose2 before = pose->pose();
+      pose->setPose(r.pose, now, r.sigma_xy, r.sigma_theta);
+      navigator.emplace(planner, config.navigator);
+      reply.pose = pose->pose();
+      log::info("{}: pose set to ({:.2f}, {:.2f}, {:.1f} deg) by {}; was ({:.2f}, {:.2f}, {:.1f} deg)", config.id,
+                r.pose.x, r.pose.y, r.pose.theta * 180.0 / std::numbers::pi, r.client_id, before.x, before.y,
+                before.theta * 180.0 / std::numbers::pi);
+    }
+    pose_replies.push_back(reply);
+    if (pose_replies.size() > 32) pose_replies.pop_front();
+    set_pose_reply_writer->write(dds::toWire<msg::SetPoseReply>(reply));
   }
 
   void sendCommand(const nav::Twist& v, TimeMs now, bool force = false) {
@@ -323,8 +365,9 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   RobotConfig config;
   const Map& map;
   dds::FleetClient& client;
+  nav::GlobalPlanner& planner;
   exec::Executive executive;
-  exec::Navigator navigator;
+  std::optional<exec::Navigator> navigator;  // always set; a pose reset makes a fresh one
   std::unique_ptr<PoseSource> pose;
   dialog::RequestHandler handler;
   dialog::DialogManager manager;
@@ -337,6 +380,8 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   std::unique_ptr<dds::Reader<msg::Odometry>> odometry_reader;
   std::unique_ptr<dds::Reader<msg::LaserScan>> scan_reader;
   std::unique_ptr<dds::Reader<msg::DialogInput>> dialog_reader;
+  std::unique_ptr<dds::Writer<msg::SetPoseReply>> set_pose_reply_writer;
+  std::unique_ptr<dds::Reader<msg::SetPoseRequest>> set_pose_reader;
 
   // Middleware threads -> control and dialog.
   std::mutex inbox_mutex;
@@ -344,6 +389,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   std::vector<std::pair<Pose2, TimeMs>> odometry;
   std::vector<msg::LaserScan> scans;
   std::deque<Heard> heard;
+  std::vector<SetPoseRequest> pose_requests;
 
   // Control <-> dialog.
   std::mutex exchange_mutex;
@@ -361,6 +407,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   bool have_scan = false;
   exec::NavFeedback feedback;
   bool blocked = false;
+  std::deque<SetPoseReply> pose_replies;  // the latest answered, for repeated requests
   nav::Twist last_command;
   TimeMs last_command_sent = std::numeric_limits<TimeMs>::min() / 2;
   RobotStatus last_status{.stamp = std::numeric_limits<TimeMs>::min() / 2};

@@ -1,6 +1,8 @@
-// One robot on DDS. In: its schedule, odometry, laser scans and dialog input (content-filtered
-// on its id). Out: status (5 Hz and on every change), task events, velocity commands and the
-// robot's words. In between: the executive (tasks -> actions), the navigator (OMPL plan, path
+// One robot on DDS. In: its schedule, odometry, laser scans, dialog input and an operator's
+// set-pose requests (each reader keeps its own robot's samples). Out: status (5 Hz and on
+// every change), task events, velocity commands, the robot's words and set-pose replies. A
+// set-pose restarts the pose source at the given pose and replans a navigation in progress
+// from there. In between: the executive (tasks -> actions), the navigator (OMPL plan, path
 // follower, obstacle stop), the pose source, and the dialog manager whose scheduling agent is
 // the fleet server (the paper's TrySchedule / AbortTask over FleetClient).
 //

@@ -88,6 +88,7 @@ struct Localizer::Impl {
       : options(validated(std::move(o))),
         index(map.walls(), options.grid_cell),
         field(map.walls(), options.field_resolution, options.field_max_distance) {
+    given = {options.initial_xy, options.initial_theta};
     covariance = initialCovariance();
   }
 
@@ -105,6 +106,7 @@ struct Localizer::Impl {
   LocalizationState state = LocalizationState::Lost;
   TimeMs last_good = 0;
   TimeMs stamp = 0;
+  PoseSigma given;  // how far off the pose of the last setPose() may be
 
   // A whole-floor search in progress, for the scan it started with.
   std::unique_ptr<CorrelativeSearch> global;
@@ -112,9 +114,7 @@ struct Localizer::Impl {
   Pose2 global_odom;
 
   Eigen::Matrix3d initialCovariance() const {
-    return Eigen::Vector3d(options.initial_xy * options.initial_xy, options.initial_xy * options.initial_xy,
-                           options.initial_theta * options.initial_theta)
-        .asDiagonal();
+    return Eigen::Vector3d(given.xy * given.xy, given.xy * given.xy, given.theta * given.theta).asDiagonal();
   }
 
   Eigen::Vector3d motionSigma(const Pose2& delta) const {
@@ -175,7 +175,7 @@ struct Localizer::Impl {
     const Pose2 delta = between(anchor_odom, odom);
     const Pose2 predicted = compose(anchor, delta);
     Eigen::Vector3d sigma = motionSigma(delta);
-    sigma += fresh ? Eigen::Vector3d(options.initial_xy, options.initial_xy, options.initial_theta)
+    sigma += fresh ? Eigen::Vector3d(given.xy, given.xy, given.theta)
                    : Eigen::Vector3d(options.window_prior_xy, options.window_prior_xy,
                                      options.window_prior_theta);
     const auto match =
@@ -307,9 +307,15 @@ Localizer::~Localizer() = default;
 
 const LocalizerOptions& Localizer::options() const { return impl_->options; }
 
-void Localizer::setPose(const Pose2& pose, TimeMs now) {
+void Localizer::setPose(const Pose2& pose, TimeMs now, std::optional<PoseSigma> sigma) {
   auto& s = *impl_;
-  s.reset(pose, s.latestOdom(), now);
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta))
+    throw std::invalid_argument("Localizer::setPose: the pose must be finite");
+  const PoseSigma given = sigma.value_or(PoseSigma{s.options.initial_xy, s.options.initial_theta});
+  if (!(given.xy > 0.0 && std::isfinite(given.xy)) || !(given.theta > 0.0 && std::isfinite(given.theta)))
+    throw std::invalid_argument("Localizer::setPose: sigma.xy and sigma.theta must be > 0");
+  s.given = given;
+  s.reset({pose.x, pose.y, normalizeAngle(pose.theta)}, s.latestOdom(), now);
   s.covariance = s.initialCovariance();
   s.quality = {};
   s.state = LocalizationState::Uncertain;

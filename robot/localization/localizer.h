@@ -42,7 +42,7 @@ struct LocalizerOptions {
   std::size_t window_size = 6;  // nodes (>= 1); the oldest is held by a prior when it slides
   double window_prior_xy = 0.02;     // metres, sigma of that prior and of a node's pose
   double window_prior_theta = 0.01;  // radians
-  double initial_xy = 0.5;           // metres, sigma of a pose given by setPose()
+  double initial_xy = 0.5;           // metres, sigma of a pose given by setPose() without one
   double initial_theta = 0.3;        // radians
 
   // Odometry noise for a motion of d metres turning a radians:
@@ -88,6 +88,12 @@ struct LocalizerOptions {
   std::optional<std::string> validate() const;
 };
 
+// How far off a given pose may be: standard deviations of position and heading (both > 0).
+struct PoseSigma {
+  double xy = 0.0;     // metres
+  double theta = 0.0;  // radians
+};
+
 struct Estimate {
   Pose2 pose;                 // at the latest odometry time
   Eigen::Matrix3d covariance; // of (x, y, theta)
@@ -104,9 +110,12 @@ class Localizer {
   Localizer(const Localizer&) = delete;
   Localizer& operator=(const Localizer&) = delete;
 
-  // Starts from a known pose (the fleet file or an operator), forgetting the window. Without
-  // it, the first scans start a whole-floor search.
-  void setPose(const Pose2& pose, TimeMs now);
+  // Starts again from a known pose (the fleet file or an operator) at the latest odometry time,
+  // forgetting the window, any recovery in progress and the old estimate: the next scans are
+  // matched near `pose`, within `sigma` (default: options().initial_xy / initial_theta).
+  // Without a pose, the first scans start a whole-floor search. Throws std::invalid_argument
+  // for a non-finite pose or a sigma that is not > 0.
+  void setPose(const Pose2& pose, TimeMs now, std::optional<PoseSigma> sigma = std::nullopt);
   // The wheel odometry's pose (any fixed frame) at `stamp`; stamps must not go backwards.
   void addOdometry(const Pose2& odom_pose, TimeMs stamp);
   // A laser scan; its odometry pose is interpolated at scan.stamp.

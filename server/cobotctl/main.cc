@@ -1,11 +1,13 @@
 // cobotctl: the command-line client of the fleet. It talks to cobot-server over DDS (book,
-// cancel, tasks, users, ping), listens to the fleet's topics (schedule, status), and works
-// offline on the map (places) and on scheduling problem files (solve).
+// cancel, tasks, users, ping), listens to the fleet's topics (schedule, status), talks to one
+// robot (say, interrupt, dialog; pose: where it is), and works offline on the map (places) and
+// on scheduling problem files (solve).
 #include "common/booking.h"
 #include "common/dds/convert.h"
 #include "common/dds/fleet_client.h"
 #include "common/dds/options.h"
 #include "common/dds/qos.h"
+#include "common/dds/request_reply.h"
 #include "common/dds/topics.h"
 #include "common/map.h"
 #include "common/time.h"
@@ -14,11 +16,15 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <mutex>
+#include <numbers>
 #include <sstream>
 #include <thread>
 
@@ -316,6 +322,94 @@ int runTalk(const Common& c, const std::string& robot, const std::string& speake
   return cobot::kExitSuccess;
 }
 
+std::optional<double> parseNumber(const std::string& text) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data() + (text.starts_with('+') ? 1 : 0), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+struct PoseArgs {
+  std::string robot;
+  std::vector<std::string> where;  // a place, or x y theta_deg
+  double sigma_xy = 0.0;           // 0: the robot's default
+  double sigma_deg = 0.0;
+};
+
+// `cobotctl pose ROBOT (PLACE | X Y THETA_DEG)`: waits until the robot's status is seen (so an
+// unknown or absent robot is named as such), then asks the robot to localize again from the
+// pose and prints its answer.
+int runPose(const Common& c, const PoseArgs& a) {
+  cobot::Pose2 told;
+  if (a.where.size() == 1) {
+    auto loaded = cobot::loadMap(c.map_file);
+    if (auto* error = std::get_if<cobot::MapError>(&loaded)) return invalid(error->message());
+    const auto& map = std::get<cobot::Map>(loaded);
+    const cobot::Place* place = map.findPlace(a.where[0]);
+    if (!place)
+      return invalid("unknown place '" + a.where[0] + "' on map '" + map.name() + "' (`cobotctl places` lists them; " +
+                     "or give x y theta_deg)");
+    told = place->pose;
+  } else if (a.where.size() == 3) {
+    const char* names[] = {"x", "y", "theta_deg"};
+    double v[3];
+    for (int i = 0; i < 3; ++i) {
+      auto n = parseNumber(a.where[i]);
+      if (!n) return invalid(std::string(names[i]) + " must be a number, got '" + a.where[i] + "'");
+      v[i] = *n;
+    }
+    told = {v[0], v[1], cobot::normalizeAngle(v[2] * std::numbers::pi / 180.0)};
+  } else {
+    return invalid("give a place or x y theta_deg after the robot, got " + std::to_string(a.where.size()) + " values");
+  }
+  if (a.sigma_xy < 0.0 || a.sigma_deg < 0.0) return invalid("--sigma-xy and --sigma-deg must not be negative");
+
+  cobot::dds::Node node(c.dds, "cobotctl");
+  std::mutex mutex;
+  std::set<std::string> seen;
+  auto status = node.reader<cobot::msg::RobotStatus>(cobot::dds::topics::kRobotStatus, cobot::dds::qos::kStatus,
+                                                     [&](const cobot::msg::RobotStatus& s) {
+                                                       std::lock_guard lock(mutex);
+                                                       seen.insert(s.robot_id().to_string());
+                                                     });
+  cobot::dds::RequestClient<cobot::msg::SetPoseRequest, cobot::msg::SetPoseReply> client(
+      node, cobot::dds::topics::kSetPoseRequest, cobot::dds::topics::kSetPoseReply,
+      cobot::dds::makeClientId("cobotctl"));
+  const auto deadline = std::chrono::steady_clock::now() + c.timeout();
+  const auto isSeen = [&] {
+    std::lock_guard lock(mutex);
+    return seen.contains(a.robot);
+  };
+  while (!isSeen() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(20ms);
+  if (!isSeen()) {
+    std::string others;
+    {
+      std::lock_guard lock(mutex);
+      for (const auto& id : seen) others += (others.empty() ? "" : ", ") + id;
+    }
+    std::cerr << "cobotctl: robot '" << a.robot << "' was not seen: no status from it on DDS domain " << c.dds.domain
+              << " within " << c.timeout_s << " s (" << (others.empty() ? "no robot seen" : "seen: " + others) << ")\n";
+    return cobot::kExitNotFound;
+  }
+
+  cobot::SetPoseRequest request;
+  request.robot = a.robot;
+  request.pose = told;
+  request.sigma_xy = a.sigma_xy;
+  request.sigma_theta = a.sigma_deg * std::numbers::pi / 180.0;
+  const auto left = std::max(0ms, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+  const auto wire = client.call(cobot::dds::toWire<cobot::msg::SetPoseRequest>(request), std::max(left, 1000ms));
+  if (!wire) {
+    std::cerr << "cobotctl: robot '" << a.robot << "' publishes status but did not answer the pose request\n";
+    return cobot::kExitError;
+  }
+  const auto reply = cobot::dds::fromWire<cobot::SetPoseReply>(*wire);
+  (reply.status == cobot::ReplyStatus::Success ? std::cout : std::cerr)
+      << cobot::ctl::formatSetPoseReply(reply, told, c.json);
+  return cobot::exitCodeFor(reply.status);
+}
+
 int runSolve(const Common& c, const std::string& file) {
   std::ifstream in(file);
   if (!in) return invalid("cannot open problem file '" + file + "'");
@@ -393,6 +487,18 @@ int main(int argc, char** argv) {
   dialog->add_option("robot", talk_robot, "robot id")->required();
   dialog->add_option("--as", talk_as, "speaker id")->capture_default_str();
 
+  PoseArgs pose_args;
+  auto* pose = app.add_subcommand(
+      "pose", "tell a robot where it is (a place, or x y theta_deg on the map); it localizes again from there and "
+              "a navigation in progress replans. Waits for the robot's status (exit 6 if it is not seen).");
+  pose->add_option("robot", pose_args.robot, "robot id")->required();
+  pose->add_option("where", pose_args.where, "a place (id, name or alias), or X Y THETA_DEG (m, m, degrees)")
+      ->expected(1, 3)
+      ->type_name("PLACE|X Y THETA_DEG")
+      ->required();
+  pose->add_option("--sigma-xy", pose_args.sigma_xy, "metres the position may be off (default: the robot's own)");
+  pose->add_option("--sigma-deg", pose_args.sigma_deg, "degrees the heading may be off (default: the robot's own)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -413,6 +519,7 @@ int main(int argc, char** argv) {
     if (*say) return runTalk(c, talk_robot, talk_as, talk_text, false);
     if (*interrupt) return runTalk(c, talk_robot, talk_as, "", false);
     if (*dialog) return runTalk(c, talk_robot, talk_as, "", true);
+    if (*pose) return runPose(c, pose_args);
   } catch (const std::exception& e) {
     std::cerr << "cobotctl: " << e.what() << "\n";
     return cobot::kExitError;

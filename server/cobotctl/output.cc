@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <iomanip>
+#include <numbers>
 #include <sstream>
 
 namespace cobot::ctl {
@@ -143,6 +144,21 @@ std::string formatSchedules(const std::vector<RobotSchedule>& schedules, bool as
     for (const auto& t : s.tasks) out += "  " + taskLine(t);
   }
   return out;
+}
+
+std::string formatSetPoseReply(const SetPoseReply& r, const Pose2& told, bool as_json) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const auto pose = [&](const Pose2& p) { return json{{"x", p.x}, {"y", p.y}, {"theta_deg", p.theta * kDeg}}; };
+  if (as_json) {
+    json j{{"robot", r.robot}, {"status", toString(r.status)}, {"told", pose(told)}, {"reason", r.reason}};
+    if (r.status == ReplyStatus::Success) j["pose"] = pose(r.pose);
+    return j.dump(2) + "\n";
+  }
+  if (r.status != ReplyStatus::Success) return std::string(toString(r.status)) + ": " + r.reason + "\n";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2) << r.robot << " localizes again from (" << r.pose.x << ", " << r.pose.y
+      << ", " << std::setprecision(1) << r.pose.theta * kDeg << " deg)\n";
+  return out.str();
 }
 
 std::string formatStatuses(const std::vector<RobotStatus>& statuses, bool as_json) {

@@ -19,6 +19,8 @@ std::string formatTasks(const std::vector<Task>& tasks, bool json);
 std::string formatUsers(const std::vector<UserInfo>& users, bool json);
 std::string formatSchedules(const std::vector<RobotSchedule>& schedules, bool json);
 std::string formatStatuses(const std::vector<RobotStatus>& statuses, bool json);
+// `cobotctl pose`: the robot's answer, with the pose it was told.
+std::string formatSetPoseReply(const SetPoseReply& reply, const Pose2& told, bool json);
 
 // `cobotctl solve`: solves a problem file's text and prints the result as JSON on `out`;
 // returns the exit code (0 solved, 3 infeasible, 2 invalid file, naming the problem on `err`).

@@ -67,6 +67,12 @@ TEST(Convert, FleetRoundTrips) {
   expectRoundTrip<msg::TaskEvent>(TaskEvent{"cobot1", 42, TaskEventKind::Failed, 2, "ask", "timed out", 77});
 }
 
+TEST(Convert, SetPoseRoundTrips) {
+  expectRoundTrip<msg::SetPoseRequest>(SetPoseRequest{"cli", "r4", "cobot2", {18.5, 21.2, 1.5707963}, 0.25, 0.1});
+  expectRoundTrip<msg::SetPoseReply>(
+      SetPoseReply{"cli", "r4", "cobot2", ReplyStatus::Invalid, "x = 80 m is off the map", {-3.0, 4.5, -0.75}});
+}
+
 TEST(Convert, OverlongKeysAreRejectedNotTruncated) {
   RobotSchedule s;
   s.robot = std::string(65, 'r');

@@ -36,6 +36,8 @@ struct FleetSetup {
   // Unanswered asks continue after this much sim time (the robots' default is 20 s).
   double ask_timeout_s = 5.0;
   std::vector<std::string> server_args;  // extra flags for cobot-server
+  // id -> the start place its robot process is told instead of its true one (a wrong start).
+  std::map<std::string, std::string> told_starts;
 };
 
 class Fleet {
@@ -82,6 +84,7 @@ class Fleet {
       server_args.insert(server_args.end(), {"--robot", id + "@" + place});
       sim_args.insert(sim_args.end(), {"--robot", id + "@" + place});
     }
+    for (const auto& [id, place] : setup_.told_starts) sim_args.insert(sim_args.end(), {"--tell-start", id + "@" + place});
     server_args.insert(server_args.end(), setup_.server_args.begin(), setup_.server_args.end());
     if (!setup_.scenario.empty()) {
       std::ofstream(dir_.path() / "scenario.yaml") << setup_.scenario;

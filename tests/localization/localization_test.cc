@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -181,6 +182,9 @@ TEST(LocalizerOptions, RejectsBadValues) {
 // range noise, feeding the localizer at 10 Hz; returns the worst position and heading errors
 // over the steps after `settle`.
 struct Drive {
+  Drive() = default;
+  explicit Drive(Map m) : map(std::move(m)) {}
+
   Map map = testkit::oddRoom();
   Localizer localizer{map};
   Pose2 truth{2.0, 1.5, 0.3};
@@ -252,6 +256,55 @@ TEST(Localizer, FindsItselfWithoutAnInitialPose) {
   const auto e = drive.localizer.estimate();
   EXPECT_LT(positionError(e.pose, drive.truth), 0.05);
   EXPECT_LT(headingError(e.pose, drive.truth), 1.0 * kDeg);
+}
+
+// An operator's pose (cobotctl pose) fixes what scans cannot: a robot told the wrong one of
+// two identical rooms tracks happily in the wrong one until it is told the right one.
+TEST(Localizer, SetPoseMovesAConfidentlyWrongEstimateToTheGivenPose) {
+  Drive drive(testkit::twinRooms());
+  const Pose2 twin{20.0, 0.0, 0.0};
+  drive.localizer.setPose(compose(twin, drive.truth), 0);
+  for (int i = 0; i < 20; ++i) drive.step({0.04, 0, 0.01});
+  auto e = drive.localizer.estimate();
+  ASSERT_EQ(e.state, LocalizationState::Ok);
+  ASSERT_GT(positionError(e.pose, drive.truth), 19.0);  // in the twin room, and sure of it
+
+  const Pose2 told = compose(drive.truth, Pose2{0.2, -0.15, 5 * kDeg});
+  drive.localizer.setPose(told, drive.t, PoseSigma{0.3, 0.15});
+  e = drive.localizer.estimate();
+  EXPECT_EQ(e.state, LocalizationState::Uncertain);  // until a scan confirms it
+  EXPECT_LT(positionError(e.pose, told), 1e-9);
+  EXPECT_NEAR(e.covariance(0, 0), 0.09, 1e-9);
+  EXPECT_NEAR(e.covariance(2, 2), 0.0225, 1e-9);
+  for (int i = 0; i < 20; ++i) {
+    drive.step({0.04, 0, -0.01});
+    if (i >= 2) EXPECT_EQ(drive.localizer.estimate().state, LocalizationState::Ok) << "step " << i;
+  }
+  e = drive.localizer.estimate();
+  EXPECT_LT(positionError(e.pose, drive.truth), 0.05);
+  EXPECT_LT(headingError(e.pose, drive.truth), 1.0 * kDeg);
+}
+
+TEST(Localizer, SetPoseEndsAWholeFloorSearchThatCannotChoose) {
+  Drive drive(testkit::twinRooms());
+  for (int i = 0; i < 30; ++i) drive.step({0.0, 0, 0.0});
+  ASSERT_EQ(drive.localizer.estimate().state, LocalizationState::Recovering);  // two equal answers
+  drive.localizer.setPose(drive.truth, drive.t);
+  for (int i = 0; i < 5; ++i) drive.step({0.03, 0, 0.0});
+  const auto e = drive.localizer.estimate();
+  EXPECT_EQ(e.state, LocalizationState::Ok);
+  EXPECT_LT(positionError(e.pose, drive.truth), 0.05);
+  EXPECT_LT(headingError(e.pose, drive.truth), 1.0 * kDeg);
+}
+
+TEST(Localizer, SetPoseRejectsANonFinitePoseOrSigma) {
+  Localizer localizer(testkit::oddRoom());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(localizer.setPose({nan, 1.0, 0.0}, 0), std::invalid_argument);
+  EXPECT_THROW(localizer.setPose({1.0, 1.0, std::numeric_limits<double>::infinity()}, 0), std::invalid_argument);
+  EXPECT_THROW(localizer.setPose({1.0, 1.0, 0.0}, 0, PoseSigma{0.0, 0.1}), std::invalid_argument);
+  EXPECT_THROW(localizer.setPose({1.0, 1.0, 0.0}, 0, PoseSigma{0.1, -1.0}), std::invalid_argument);
+  EXPECT_EQ(localizer.estimate().state, LocalizationState::Lost);  // nothing was taken
 }
 
 TEST(ScanOdometry, FitsOneSegmentPerStraightPieceOfAScan) {

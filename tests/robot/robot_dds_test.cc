@@ -1,11 +1,13 @@
 // A real cobot-server and a real cobot-robot over DDS, with a fake base in this test: it
 // publishes the fleet clock (20x real time), integrates the robot's velocity commands into
-// odometry and publishes empty laser scans. A GoToLocation booked with FleetClient must be
-// completed in the server's database, with the base at the destination.
+// odometry and publishes empty laser scans; it can be carried off (a kidnap the wheels do not
+// see). A GoToLocation booked with FleetClient must be completed in the server's database,
+// with the base at the destination.
 #include "common/dds/convert.h"
 #include "common/dds/fleet_client.h"
 #include "common/dds/node.h"
 #include "common/dds/qos.h"
+#include "common/dds/request_reply.h"
 #include "common/dds/topics.h"
 #include "common/map.h"
 
@@ -84,9 +86,11 @@ class Process {
 };
 
 // The simulator's part, minimally: clock, odometry from the commands, scans with no returns.
+// carry() puts the base somewhere else and holds it there until release(): odometry only ever
+// integrates the commands, so the robot does not know. track() is where it drove since.
 class FakeBase {
  public:
-  FakeBase(dds::Node& node, std::string robot, Pose2 start) : robot_(std::move(robot)), pose_(start), start_(start) {
+  FakeBase(dds::Node& node, std::string robot, Pose2 start) : robot_(std::move(robot)), pose_(start) {
     clock_ = node.writer<msg::SimClock>(dds::topics::kSimClock, dds::qos::kClock);
     odometry_ = node.writer<msg::Odometry>(dds::topics::kOdometry, dds::qos::kStream);
     scans_ = node.writer<msg::LaserScan>(dds::topics::kLaserScan, dds::qos::kStream);
@@ -112,6 +116,20 @@ class FakeBase {
     std::lock_guard lock(mutex_);
     return commands_seen_;
   }
+  void carry(const Pose2& to) {
+    std::lock_guard lock(mutex_);
+    pose_ = to;
+    held_ = true;
+    track_ = {to.position()};
+  }
+  std::vector<Vec2> track() const {
+    std::lock_guard lock(mutex_);
+    return track_;
+  }
+  void release() {
+    std::lock_guard lock(mutex_);
+    held_ = false;
+  }
 
  private:
   void run() {
@@ -123,18 +141,20 @@ class FakeBase {
       c.rate(20.0);
       c.paused(false);
       clock_->write(c);
-      Pose2 p;
+      Pose2 odom;
       {
         std::lock_guard lock(mutex_);
-        const double dt = kStep / 1000.0, cs = std::cos(pose_.theta), sn = std::sin(pose_.theta);
-        pose_ = {pose_.x + (cs * command_.x() - sn * command_.y()) * dt,
-                 pose_.y + (sn * command_.x() + cs * command_.y()) * dt, normalizeAngle(pose_.theta + command_.z() * dt)};
-        p = pose_;
+        const double dt = kStep / 1000.0;
+        const Pose2 moved = held_ ? Pose2{} : Pose2{command_.x() * dt, command_.y() * dt, command_.z() * dt};
+        pose_ = compose(pose_, moved);
+        odom_ = compose(odom_, moved);
+        odom = odom_;
+        if (moved != Pose2{}) track_.push_back(pose_.position());
       }
       msg::Odometry o;  // in a frame of its own: where the base started is its origin
       o.robot_id() = robot_;
       o.stamp_ms(now);
-      dds::convert(between(start_, p), o.pose());
+      dds::convert(odom, o.pose());
       odometry_->write(o);
       if (now % 100 == 0) {
         msg::LaserScan s;
@@ -154,7 +174,9 @@ class FakeBase {
   std::string robot_;
   mutable std::mutex mutex_;
   Pose2 pose_;
-  Pose2 start_;
+  Pose2 odom_;  // what the wheels measured since the start
+  bool held_ = false;
+  std::vector<Vec2> track_;  // positions, every step it moved
   Eigen::Vector3d command_ = Eigen::Vector3d::Zero();
   int commands_seen_ = 0;
   std::atomic<TimeMs> now_{kEpoch};
@@ -367,6 +389,51 @@ TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
   EXPECT_EQ(serverTask(first->task_id)->status, TaskStatus::Completed);
   EXPECT_EQ(seen(), (std::vector<TaskId>{first->task_id, second->task_id, first->task_id})) << logs();
   EXPECT_LT((base_.pose().position() - map_.findPlace("7431")->pose.position()).norm(), 0.2) << logs();
+}
+
+// Carried off mid-way into the other corridor (the wheels do not know) and told where it is
+// now (what `cobotctl pose` sends): the navigation plans again from there, around the offices
+// between the corridors. The old plan's carrot, in the south corridor, is straight through
+// them: this fake base has no walls, so only the track tells.
+TEST_F(RobotOverDds, ANavigationInProgressReplansFromAPoseAnOperatorSets) {
+  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  const Pose2 goal = map_.findPlace("7431")->pose;
+  const auto trip = bookGoTo("7431", "Ann");  // 30 m down the south corridor
+  ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << logs();
+  ASSERT_TRUE(waitFor([&] { return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0; }))
+      << logs();
+
+  const Pose2 there{52.0, 18.9, 0.0};  // in the north corridor
+  base_.carry(there);
+  dds::RequestClient<msg::SetPoseRequest, msg::SetPoseReply> operator_(
+      node_, dds::topics::kSetPoseRequest, dds::topics::kSetPoseReply, dds::makeClientId("robot-dds-test"));
+  SetPoseRequest request;
+  request.robot = "cobot1";
+  request.pose = there;
+  const auto answer = operator_.call(dds::toWire<msg::SetPoseRequest>(request), 10s);
+  ASSERT_TRUE(answer) << logs();
+  const auto reply = dds::fromWire<SetPoseReply>(*answer);
+  EXPECT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
+  EXPECT_EQ(reply.robot, "cobot1");
+  EXPECT_LT((reply.pose.position() - there.position()).norm(), 0.01);
+  base_.release();
+
+  ASSERT_TRUE(waitFor([&] { return ended(trip->task_id); })) << logs();
+  EXPECT_EQ(serverTask(trip->task_id)->status, TaskStatus::Completed) << logs();
+  EXPECT_LT((base_.pose().position() - goal.position()).norm(), 0.2) << logs();
+  const auto track = base_.track();
+  ASSERT_GT(track.size(), 100u);
+  for (std::size_t i = 1; i < track.size(); ++i)
+    for (const auto& wall : map_.walls())
+      ASSERT_FALSE(segmentsIntersect({track[i - 1], track[i]}, wall))
+          << "drove through a wall at (" << track[i].x() << ", " << track[i].y() << ")";
+
+  // A pose off the map is refused with the reason, and the robot stays where it was.
+  request.pose = {500.0, 3.0, 0.0};
+  const auto refused = operator_.call(dds::toWire<msg::SetPoseRequest>(request), 10s);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(dds::fromWire<SetPoseReply>(*refused).status, ReplyStatus::Invalid);
+  EXPECT_NE(refused->reason().find("off map"), std::string::npos) << refused->reason();
 }
 
 }  // namespace

@@ -77,6 +77,13 @@ Map oddRoom() {
   return Map("odd room", std::move(w), {});
 }
 
+Map twinRooms() {
+  std::vector<Segment> w = oddRoom().walls();
+  const std::size_t n = w.size();
+  for (std::size_t i = 0; i < n; ++i) w.push_back({w[i].a + Vec2(20, 0), w[i].b + Vec2(20, 0)});
+  return Map("twin rooms", std::move(w), {});
+}
+
 Map officeFloor() {
   std::vector<Segment> w;
   addBox(w, 0, 0, 40, 22);

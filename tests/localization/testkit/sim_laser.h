@@ -34,6 +34,10 @@ ScanData simulateScan(const std::vector<Segment>& walls, const std::vector<Disc>
 // A 12 x 8 m room with a wall stub, an alcove and a pillar: no symmetry, so one true pose.
 Map oddRoom();
 
+// Two copies of oddRoom(), the second 20 m east of the first: a scan cannot tell them apart,
+// so a localizer told the wrong room stays there, and a whole-floor search cannot choose.
+Map twinRooms();
+
 // A 40 x 22 m office floor: two corridors joined by lobbies, rooms with open doors on both sides.
 Map officeFloor();
 
