@@ -54,10 +54,10 @@ BENCHMARK(BM_Heuristic)
 
 // The automatic solver on sizes the MIP takes: time to a proven optimum and its objective
 // against the heuristic's (ratio 1 = the heuristic found the optimum).
-void BM_MipVsHeuristic(benchmark::State& state) {
-  const auto robots = static_cast<std::size_t>(state.range(0));
-  const auto tasks = static_cast<std::size_t>(state.range(1));
-  constexpr int kInstances = 3;
+constexpr int kInstances = 3;
+
+// The first kInstances office-like instances of that size the heuristic can schedule.
+std::vector<Problem> scheduledInstances(std::size_t robots, std::size_t tasks) {
   std::vector<Problem> problems;
   for (int k = 0; k < kInstances; ++k) {
     for (std::uint64_t seed = 1 + 100 * static_cast<std::uint64_t>(k); problems.size() < static_cast<std::size_t>(k + 1); ++seed) {
@@ -68,6 +68,13 @@ void BM_MipVsHeuristic(benchmark::State& state) {
       if (std::holds_alternative<Solution>(solve(p, h))) problems.push_back(std::move(p));
     }
   }
+  return problems;
+}
+
+void BM_MipVsHeuristic(benchmark::State& state) {
+  const auto robots = static_cast<std::size_t>(state.range(0));
+  const auto tasks = static_cast<std::size_t>(state.range(1));
+  const std::vector<Problem> problems = scheduledInstances(robots, tasks);
   SolveOptions mip;
   mip.solver = SolverKind::Mip;
   mip.budget = std::chrono::seconds(10);
@@ -102,6 +109,46 @@ void BM_MipVsHeuristic(benchmark::State& state) {
 BENCHMARK(BM_MipVsHeuristic)
     ->ArgNames({"robots", "tasks"})
     ->Args({1, 10})->Args({1, 15})->Args({1, 20})->Args({2, 8})->Args({2, 10})->Args({3, 8})
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The one-robot dynamic program (what Auto runs for one robot) on the same instances as
+// above: time to the proven optimum, and its objective against the MIP's where the MIP
+// proves its own within its budget (ratio 1 = the same optimum).
+void BM_OneRobotExact(benchmark::State& state) {
+  const auto tasks = static_cast<std::size_t>(state.range(0));
+  const std::vector<Problem> problems = scheduledInstances(1, tasks);
+  SolveOptions dp, mip;
+  dp.solver = SolverKind::Dp;
+  dp.budget = std::chrono::seconds(10);
+  mip.solver = SolverKind::Mip;
+  mip.budget = std::chrono::seconds(10);
+  int proven = 0, compared = 0;
+  double slowest_ms = 0, mean_ms = 0, worst = 1;
+  for (auto _ : state) {
+    proven = compared = 0;
+    slowest_ms = mean_ms = 0;
+    worst = 1;
+    for (const Problem& p : problems) {
+      const Solution d = mustSolve(solve(p, dp));
+      proven += d.proven_optimal ? 1 : 0;
+      slowest_ms = std::max(slowest_ms, d.elapsed_ms);
+      mean_ms += d.elapsed_ms / kInstances;
+      if (tasks > 20) continue;  // the MIP needs more than its budget beyond
+      const Solution m = mustSolve(solve(p, mip));
+      if (!m.proven_optimal) continue;
+      ++compared;
+      worst = std::max(worst, std::max(d.objective, m.objective) / std::max(std::min(d.objective, m.objective), 1e-9));
+    }
+  }
+  state.counters["proven_of_3"] = proven;
+  state.counters["dp_max_ms"] = slowest_ms;
+  state.counters["dp_mean_ms"] = mean_ms;
+  state.counters["mip_proven_compared"] = compared;
+  state.counters["dp_vs_mip_worst"] = worst;
+}
+BENCHMARK(BM_OneRobotExact)
+    ->ArgNames({"tasks"})
+    ->Args({10})->Args({15})->Args({20})->Args({22})->Args({24})->Args({26})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // One booking into a solved schedule of 199 open tasks on 10 robots; each iteration inserts

@@ -59,6 +59,15 @@ struct MipOutcome {
 std::optional<std::string> mipUnsupported(const Problem& problem);
 MipOutcome solveMip(const RouteEvaluator& evaluator, const Routes* warm_start, const Deadline& deadline);
 
+// Exact search for a one-robot problem (dynamic_program.cc): dynamic programming over the
+// subsets of tasks done, cut by `incumbent` (the cost of a known schedule, or kInfeasibleCost).
+// Returns nullopt when it gave up (the deadline, more than max_labels labels, too many tasks);
+// else the optimal route if one costs less than the incumbent, or an empty optional, which
+// proves that none does (the incumbent is optimal; without one, the problem is infeasible).
+inline constexpr std::size_t kSingleRobotMaxTasks = 26;
+std::optional<std::optional<Route>> solveSingleRobot(const RouteEvaluator& evaluator, double incumbent,
+                                                     const Deadline& deadline, std::size_t max_labels = 4'000'000);
+
 // Exhaustive search over every assignment and order; nullopt: infeasible. Tiny sizes only.
 inline constexpr std::size_t kBruteForceMaxTasks = 8;
 std::optional<Routes> bruteForce(const RouteEvaluator& evaluator);

@@ -259,7 +259,7 @@ class Parser {
     SolveOptions out;
     if (o.contains("solver")) {
       const auto kind = parseSolverKind(stringAt(o["solver"], "options.solver"));
-      if (!kind) fail("options.solver", "expected auto, heuristic, mip or brute-force");
+      if (!kind) fail("options.solver", "expected auto, heuristic, mip, brute-force or dp");
       out.solver = *kind;
     }
     if (o.contains("budget_ms")) {

@@ -122,10 +122,61 @@ class BruteForceSolver final : public Solver {
   }
 };
 
+class DpSolver final : public Solver {
+ public:
+  std::string_view name() const override { return "dp"; }
+  SolveResult solve(const Problem& problem, const SolveOptions& options) const override {
+    const auto start = SteadyClock::now();
+    if (problem.robots.size() != 1) return Invalid{"robots", "the dynamic program plans exactly one robot"};
+    if (problem.tasks.size() > detail::kSingleRobotMaxTasks)
+      return Invalid{"tasks", "the dynamic program handles at most " + std::to_string(detail::kSingleRobotMaxTasks) + " tasks"};
+    const RouteEvaluator ev(problem);
+    if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
+    // The heuristic's schedule is the incumbent that cuts the search; a tenth of the budget.
+    const auto previous = previousRoutes(ev, options);
+    const auto warm = detail::runHeuristic(ev, options, {start + options.budget / 10, options.stop},
+                                           previous ? &*previous : nullptr);
+    const bool warm_ok = warm.unassigned.empty();
+    const auto exact = detail::solveSingleRobot(ev, warm_ok ? warm.cost : detail::kInfeasibleCost,
+                                                deadlineOf(options, start));
+    if (!exact) {  // gave up: the incumbent, unproven
+      if (warm_ok) return solution(ev, warm.routes, "heuristic", start);
+      return finish(detail::explain(ev, warm.routes, warm.unassigned), name(), start);
+    }
+    if (!*exact && !warm_ok) {
+      Infeasible out = detail::explain(ev, warm.routes, warm.unassigned);
+      out.proven = true;
+      return finish(std::move(out), name(), start);
+    }
+    Solution out = solution(ev, *exact ? Routes{**exact} : warm.routes, std::string(name()), start);
+    out.proven_optimal = true;
+    out.gap = 0.0;
+    return out;
+  }
+};
+
 class AutoSolver final : public Solver {
  public:
   std::string_view name() const override { return "auto"; }
   SolveResult solve(const Problem& problem, const SolveOptions& options) const override {
+    // One robot: the dynamic program with half the budget; what it cannot prove in time goes
+    // on as below with the rest.
+    if (problem.robots.size() == 1 && problem.tasks.size() <= detail::kSingleRobotMaxTasks &&
+        options.budget >= std::chrono::milliseconds(100)) {
+      SolveOptions half = options;
+      half.budget = options.budget / 2;
+      SolveResult dp = DpSolver().solve(problem, half);
+      const auto* s = std::get_if<Solution>(&dp);
+      const auto* i = std::get_if<Infeasible>(&dp);
+      if ((s && s->proven_optimal) || (i && i->proven) || std::holds_alternative<Invalid>(dp)) return dp;
+      half.budget = options.budget - options.budget / 2;
+      return rest(problem, half);
+    }
+    return rest(problem, options);
+  }
+
+ private:
+  static SolveResult rest(const Problem& problem, const SolveOptions& options) {
     const bool exact = mipFits(problem.robots.size(), problem.tasks.size()) &&
                        options.budget >= std::chrono::milliseconds(100) && !detail::mipUnsupported(problem);
     if (exact) return MipSolver().solve(problem, options);
@@ -141,12 +192,13 @@ std::string_view toString(SolverKind kind) {
     case SolverKind::Heuristic: return "heuristic";
     case SolverKind::Mip: return "mip";
     case SolverKind::BruteForce: return "brute-force";
+    case SolverKind::Dp: return "dp";
   }
   return "?";
 }
 
 std::optional<SolverKind> parseSolverKind(std::string_view text) {
-  for (SolverKind kind : {SolverKind::Auto, SolverKind::Heuristic, SolverKind::Mip, SolverKind::BruteForce}) {
+  for (SolverKind kind : {SolverKind::Auto, SolverKind::Heuristic, SolverKind::Mip, SolverKind::BruteForce, SolverKind::Dp}) {
     if (text == toString(kind)) return kind;
   }
   return std::nullopt;
@@ -157,6 +209,7 @@ std::unique_ptr<Solver> makeSolver(SolverKind kind) {
     case SolverKind::Heuristic: return std::make_unique<HeuristicSolver>();
     case SolverKind::Mip: return std::make_unique<MipSolver>();
     case SolverKind::BruteForce: return std::make_unique<BruteForceSolver>();
+    case SolverKind::Dp: return std::make_unique<DpSolver>();
     case SolverKind::Auto: break;
   }
   return std::make_unique<AutoSolver>();

@@ -1,7 +1,8 @@
 // The scheduler's solvers behind one interface: a heuristic (cheapest insertion, local
 // search, ruin-and-recreate under a time budget with a fixed seed), an exact MIP (CBC,
-// warm-started from the heuristic, bounded by a deadline of its own), a brute force for tiny
-// instances (tests), and an automatic choice by size and budget. Also the booking fast path:
+// warm-started from the heuristic, bounded by a deadline of its own), an exact dynamic
+// program for one robot, a brute force for tiny instances (tests), and an automatic choice by
+// size and budget. Also the booking fast path:
 // insert one new task into the current schedule.
 #pragma once
 
@@ -16,8 +17,10 @@
 
 namespace cobot::scheduling {
 
-enum class SolverKind { Auto, Heuristic, Mip, BruteForce };
-std::string_view toString(SolverKind kind);  // "auto", "heuristic", "mip", "brute-force"
+// Dp: the exact one-robot search (dynamic programming over subsets of tasks), proven optimal
+// within seconds where the MIP needs many (SCHEDULING.md); Auto takes it for one robot.
+enum class SolverKind { Auto, Heuristic, Mip, BruteForce, Dp };
+std::string_view toString(SolverKind kind);  // "auto", "heuristic", "mip", "brute-force", "dp"
 std::optional<SolverKind> parseSolverKind(std::string_view text);
 
 struct SolveOptions {

@@ -1,5 +1,7 @@
-// The exact solvers against each other on small seeded instances: the MIP (CBC) matches the
-// brute-force optimum and is never worse than the heuristic; infeasibility agrees.
+// The exact solvers against each other on small seeded instances: the MIP (CBC) and the
+// one-robot dynamic program match the brute-force optimum and are never worse than the
+// heuristic; the dynamic program matches the MIP where brute force cannot go; infeasibility
+// agrees.
 #include "server/scheduling/checker.h"
 #include "server/scheduling/random_problem.h"
 #include "server/scheduling/solver.h"
@@ -89,6 +91,80 @@ INSTANTIATE_TEST_SUITE_P(Sizes, ExactTest,
                                   (s.pinned_share > 0 ? "Pinned" : "") + (s.depot ? "Depot" : "");
                          });
 
+Problem oneRobot(std::size_t tasks, std::uint64_t seed, TimeMs max_slack = 25 * kMinuteMs) {
+  return randomProblem({.robots = 1, .tasks = tasks, .locations = 12, .horizon = 40 * kMinuteMs,
+                        .min_slack = 2 * kMinuteMs, .max_slack = max_slack, .seed = seed});
+}
+
+void expectSameOptimum(const Problem& p, const SolveResult& reference, const SolveResult& dp, const std::string& what) {
+  ASSERT_EQ(std::holds_alternative<Infeasible>(reference), std::holds_alternative<Infeasible>(dp)) << what;
+  if (const auto* i = std::get_if<Infeasible>(&dp)) {
+    EXPECT_TRUE(i->proven) << what;
+    EXPECT_FALSE(i->reason.empty()) << what;
+    return;
+  }
+  ASSERT_TRUE(std::holds_alternative<Solution>(dp)) << what;
+  const Solution& best = std::get<Solution>(reference);
+  const Solution& d = std::get<Solution>(dp);
+  EXPECT_TRUE(d.proven_optimal) << what;
+  EXPECT_EQ(d.solver, "dp") << what;
+  const double tolerance = 1e-6 * std::max(1.0, std::abs(best.objective));
+  EXPECT_NEAR(d.objective, best.objective, tolerance) << what;
+  EXPECT_TRUE(checkSchedule(p, d.schedule).empty()) << what;
+  EXPECT_NEAR(objectiveOf(p, d.schedule), d.objective, tolerance) << what;
+}
+
+TEST(DynamicProgram, MatchesBruteForceWithWindowsDepotsAndAFirstTask) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    Problem p = oneRobot(8, seed * 13);
+    if (seed % 3 == 1) {
+      p.robots[0].end_location = p.robots[0].location;
+      p.robots[0].end_by = 2 * kHourMs;
+      p.objective = Objective::vehiclesThenDistance(1e6);
+    }
+    if (seed % 3 == 2) {
+      p.tasks[3].robot = p.robots[0].id;
+      p.tasks[3].first = true;
+    }
+    expectSameOptimum(p, solve(p, optionsFor(SolverKind::BruteForce, seed)), solve(p, optionsFor(SolverKind::Dp, seed)),
+                      "seed " + std::to_string(seed));
+  }
+}
+
+TEST(DynamicProgram, MatchesTheProvenMipBeyondBruteForce) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Problem p = oneRobot(13, seed * 7);
+    const auto mip = solve(p, optionsFor(SolverKind::Mip, seed));
+    if (const auto* s = std::get_if<Solution>(&mip)) {
+      ASSERT_TRUE(s->proven_optimal) << "seed " << seed;
+    }
+    expectSameOptimum(p, mip, solve(p, optionsFor(SolverKind::Dp, seed)), "seed " + std::to_string(seed));
+  }
+}
+
+TEST(DynamicProgram, AutoProvesOneRobotWithTwentyTasks) {
+  const Problem p = randomProblem(sizedOfficeInstance(1, 20, 3));
+  SolveOptions o;
+  o.budget = std::chrono::milliseconds(60000);
+  const auto result = solve(p, o);
+  ASSERT_TRUE(std::holds_alternative<Solution>(result));
+  const Solution& s = std::get<Solution>(result);
+  EXPECT_EQ(s.solver, "dp");
+  EXPECT_TRUE(s.proven_optimal);
+  EXPECT_TRUE(checkSchedule(p, s.schedule).empty());
+  o.solver = SolverKind::Heuristic;
+  const auto h = solve(p, o);
+  ASSERT_TRUE(std::holds_alternative<Solution>(h));
+  EXPECT_LE(s.objective, std::get<Solution>(h).objective + 1e-6 * std::max(1.0, s.objective));
+}
+
+TEST(DynamicProgram, RefusesMoreThanOneRobot) {
+  const Problem p = randomProblem({.robots = 2, .tasks = 4, .seed = 1});
+  const auto result = solve(p, optionsFor(SolverKind::Dp, 1));
+  ASSERT_TRUE(std::holds_alternative<Invalid>(result));
+  EXPECT_EQ(std::get<Invalid>(result).field, "robots");
+}
+
 TEST(ExactTest, MipProvesADeadlineConflictInfeasible) {
   Problem p = randomProblem({.robots = 1, .tasks = 6, .locations = 8, .seed = 5});
   // Every task at once, each with little slack: no order fits all of them.
@@ -102,6 +178,9 @@ TEST(ExactTest, MipProvesADeadlineConflictInfeasible) {
   EXPECT_TRUE(i.proven);
   EXPECT_GE(i.tasks.size(), 1u);
   EXPECT_TRUE(std::holds_alternative<Infeasible>(solve(p, optionsFor(SolverKind::BruteForce, 1))));
+  const auto dp = solve(p, optionsFor(SolverKind::Dp, 1));
+  ASSERT_TRUE(std::holds_alternative<Infeasible>(dp));
+  EXPECT_TRUE(std::get<Infeasible>(dp).proven);
 }
 
 }  // namespace

@@ -221,6 +221,28 @@ TEST(LoadsHeuristicTest, AgreesWithBruteForceOnTinyInstances) {
   EXPECT_GE(compared, 6) << infeasible << " infeasible";
 }
 
+TEST(LoadsDynamicProgramTest, AgreesWithBruteForceOnOneRobotWithPairsAndCapacity) {
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Problem p = pickupDeliveryProblem(1, 3, 2, 3, seed * 17);
+    p.objective = seed % 2 ? Objective::vehiclesThenDistance(1e6) : Objective::cobot();
+    SolveOptions brute_options, dp_options;
+    brute_options.solver = SolverKind::BruteForce;
+    dp_options.solver = SolverKind::Dp;
+    const auto brute = solve(p, brute_options);
+    const auto dp = solve(p, dp_options);
+    ASSERT_EQ(std::holds_alternative<Infeasible>(brute), std::holds_alternative<Infeasible>(dp)) << "seed " << seed;
+    if (std::holds_alternative<Infeasible>(brute)) continue;
+    const Solution& b = solved(brute);
+    const Solution& d = solved(dp);
+    expectValid(p, d);
+    EXPECT_TRUE(d.proven_optimal);
+    EXPECT_NEAR(d.objective, b.objective, 1e-6 * std::max(1.0, b.objective)) << "seed " << seed;
+    ++compared;
+  }
+  EXPECT_GE(compared, 6);
+}
+
 TEST(LoadsHeuristicTest, DemandOverEveryCapacityIsProvenInfeasible) {
   Problem p;
   p.travel = lineMatrix(3);
@@ -235,15 +257,20 @@ TEST(LoadsHeuristicTest, DemandOverEveryCapacityIsProvenInfeasible) {
   EXPECT_EQ(i->tasks, (std::vector<TaskId>{1, 2}));
 }
 
-TEST(LoadsHeuristicTest, MipAndAutoHandPairsToTheHeuristic) {
-  const Problem p = pickupDeliveryProblem(1, 3, 0, 4, 5);
-  for (SolverKind kind : {SolverKind::Mip, SolverKind::Auto}) {
-    SolveOptions o = heuristicOptions();
-    o.solver = kind;
-    const SolveResult result = solve(p, o);
-    const Solution& s = solved(result);
-    expectValid(p, s);
-    EXPECT_EQ(s.solver, "heuristic");
+TEST(LoadsHeuristicTest, MipAndAutoHandPairsToTheHeuristicButAutoProvesOneRobot) {
+  // The MIP does not model loads and pairs; Auto gives one robot to the dynamic program, which does.
+  for (std::size_t robots : {1, 2}) {
+    const Problem p = pickupDeliveryProblem(robots, 3, 0, 4, 5);
+    for (SolverKind kind : {SolverKind::Mip, SolverKind::Auto}) {
+      SolveOptions o = heuristicOptions();
+      o.solver = kind;
+      const SolveResult result = solve(p, o);
+      const Solution& s = solved(result);
+      expectValid(p, s);
+      const bool dp = kind == SolverKind::Auto && robots == 1;
+      EXPECT_EQ(s.solver, dp ? "dp" : "heuristic") << robots << " robots, " << toString(kind);
+      EXPECT_EQ(s.proven_optimal, dp);
+    }
   }
 }
 
