@@ -4,6 +4,7 @@
 // on scheduling problem files (solve).
 #include "common/booking.h"
 #include "common/dds/convert.h"
+#include "common/dds/dialog_link.h"
 #include "common/dds/fleet_client.h"
 #include "common/dds/options.h"
 #include "common/dds/qos.h"
@@ -245,26 +246,18 @@ int runStatus(const Common& c) {
 class Conversation {
  public:
   Conversation(const Common& c, std::string robot, std::string speaker)
-      : node_(c.dds, "cobotctl"), robot_(std::move(robot)), speaker_(std::move(speaker)) {
-    input_ = node_.writer<cobot::msg::DialogInput>(cobot::dds::topics::kDialogInput, cobot::dds::qos::kRequest);
-    output_ = node_.reader<cobot::msg::DialogOutput>(cobot::dds::topics::kDialogOutput, cobot::dds::qos::kRequest,
-                                                     [this](const cobot::msg::DialogOutput& o) {
-                                                       if (o.robot_id().to_string() != robot_) return;
-                                                       std::lock_guard lock(mutex_);
-                                                       heard_.push_back(o.text());
-                                                       ended_ = ended_ || o.end_of_dialog();
-                                                     });
-  }
-  bool connect(std::chrono::milliseconds timeout) {
-    return input_->waitForReaders(1, timeout) && output_->waitForWriters(1, timeout);
-  }
+      : node_(c.dds, "cobotctl"),
+        robot_(std::move(robot)),
+        link_(node_, std::move(speaker), [this](const cobot::dds::RobotWords& w) {
+          if (w.robot != robot_) return;
+          std::lock_guard lock(mutex_);
+          heard_.push_back(w.text);
+          ended_ = ended_ || w.end_of_dialog;
+        }) {}
+  bool connect(std::chrono::milliseconds timeout) { return link_.waitForRobots(1, timeout); }
   void send(const std::string& text, bool press_speak) {
-    cobot::msg::DialogInput in;
-    in.robot_id(robot_);
-    in.speaker_id(speaker_);
-    in.speak_button(press_speak);
-    in.text(text);
-    input_->write(in);
+    if (press_speak) link_.pressSpeak(robot_);
+    else link_.say(robot_, text);
   }
   // Prints what the robot says until it has been quiet for `quiet` (or the dialog ended).
   std::vector<std::string> listen(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most) {
@@ -287,12 +280,11 @@ class Conversation {
 
  private:
   cobot::dds::Node node_;
-  std::string robot_, speaker_;
-  std::unique_ptr<cobot::dds::Writer<cobot::msg::DialogInput>> input_;
-  std::unique_ptr<cobot::dds::Reader<cobot::msg::DialogOutput>> output_;
+  std::string robot_;
   std::mutex mutex_;
   std::vector<std::string> heard_;
   bool ended_ = false;
+  cobot::dds::DialogLink link_;  // last: its callback uses the members above
 };
 
 int runTalk(const Common& c, const std::string& robot, const std::string& speaker, const std::string& text,

@@ -8,7 +8,7 @@ endif()
 
 # Each test binary is its own fleet on its own DDS domain; they need all three executables.
 if(TARGET cobot-robot AND TARGET cobot-server AND TARGET cobot-sim)
-  foreach(test task_types preempt carrying passerby restart pose)
+  foreach(test task_types preempt carrying passerby restart demonstrations pose)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.cc)
       cobot_test(e2e_${test}_test SRCS ${test}_test.cc DEPS cobot_sim_dds cobot_store LABELS e2e TIMEOUT 180)
       add_dependencies(e2e_${test}_test cobot-robot cobot-server cobot-sim)

@@ -1,12 +1,14 @@
 // An end-to-end fleet for tests: cobot-server (task database in a temporary folder) and
 // cobot-sim, which spawns one cobot-robot per robot, all real processes on the test's DDS
 // domain and on the sim clock; plus a DDS participant of the test's own that follows the
-// clock, books through FleetClient, and watches robot status, task events and passers-by.
+// clock, books through FleetClient, watches robot status, task events and passers-by, and
+// talks to the robots over the dialog topics as a passer-by would (DialogLink).
 // Every process is killed when the harness goes away, pass or fail.
 #pragma once
 
 #include "common/dds/clock_follower.h"
 #include "common/dds/convert.h"
+#include "common/dds/dialog_link.h"
 #include "common/dds/fleet_client.h"
 #include "common/dds/node.h"
 #include "common/dds/qos.h"
@@ -18,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -28,6 +31,13 @@ using namespace std::chrono_literals;
 
 constexpr TimeMs kEpoch = 1'767'603'600'000;  // 2026-01-05T09:00:00Z, a Monday morning
 inline const char* kEpochText = "2026-01-05T09:00:00Z";
+
+// What a robot answered to one utterance: the lines of the dialog step that heard it.
+struct DialogReply {
+  std::vector<std::string> say;
+  std::string state;   // the dialog state the robot rests in ("anything_else", "ended", ...)
+  bool ended = false;  // the dialog ended: the robot goes back to its schedule
+};
 
 struct FleetSetup {
   std::vector<std::pair<std::string, std::string>> robots;  // id, start place
@@ -47,7 +57,11 @@ class Fleet {
         dir_("e2e"),
         node_(dds::defaultDdsOptions(), "e2e-test"),
         client_(node_, "e2e"),
-        follower_(node_, clock_) {
+        follower_(node_, clock_),
+        dialog_(node_, "e2e-passerby", [this](const dds::RobotWords& w) {
+          std::lock_guard lock(mutex_);
+          words_.push_back(w);
+        }) {
     status_reader_ = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
                                                     [this](const msg::RobotStatus& m) {
                                                       auto s = dds::fromWire<RobotStatus>(m);
@@ -125,9 +139,11 @@ class Fleet {
     return true;
   }
 
-  // The fleet is up: the server answers and every robot reported on a running clock.
+  // The fleet is up: the server answers, every robot reported on a running clock and hears
+  // the dialog topic.
   bool ready() {
     if (!client_.waitForServer(60s) || !follower_.waitForClock(60s)) return false;
+    if (!dialog_.waitForRobots(static_cast<int>(setup_.robots.size()), 60s)) return false;
     return until([&] {
       for (const auto& [id, place] : setup_.robots)
         if (!latestStatus(id)) return false;
@@ -187,6 +203,45 @@ class Fleet {
     std::lock_guard lock(mutex_);
     return events_;
   }
+
+  // ---- talking to a robot, as a passer-by ----
+
+  // Presses `robot`'s Speak button; its greeting.
+  DialogReply pressSpeak(const std::string& robot) {
+    return exchange(robot, [&] { dialog_.pressSpeak(robot, clock_.now()); });
+  }
+  // Says `text` to `robot` in a dialog and waits, up to `sim_wait` of fleet time, for the
+  // dialog step that answers it; its lines. No answer: an empty reply.
+  DialogReply talk(const std::string& robot, const std::string& text, TimeMs sim_wait = 30 * kSecondMs) {
+    return exchange(robot, [&] { dialog_.say(robot, text, clock_.now()); }, sim_wait);
+  }
+  // Says `text` to `robot` without waiting for an answer (e.g. "done" to the ask it makes).
+  void tell(const std::string& robot, const std::string& text) { dialog_.say(robot, text, clock_.now()); }
+  // Waits (on the sim clock, up to `sim_deadline`) until `robot` has said a line containing `part`.
+  bool hasSaid(const std::string& robot, const std::string& part, TimeMs sim_deadline) {
+    return until([&] {
+      for (const auto& w : words())
+        if (w.robot == robot && w.text.find(part) != std::string::npos) return true;
+      return false;
+    }, sim_deadline);
+  }
+  // Every line the robots said, in the order heard.
+  std::vector<dds::RobotWords> words() {
+    std::lock_guard lock(mutex_);
+    return words_;
+  }
+  // The cancel and failure notices the server spooled for the owners (.eml files' texts).
+  std::vector<std::string> notices() {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (const auto& f : std::filesystem::directory_iterator(data() / "notices", ec)) {
+      if (f.path().extension() != ".eml") continue;
+      std::ifstream in(f.path(), std::ios::binary);
+      out.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    return out;
+  }
+
   std::optional<sim::PersonState> person(const std::string& id) {
     std::lock_guard lock(mutex_);
     auto it = people_.find(id);
@@ -199,6 +254,43 @@ class Fleet {
   }
 
  private:
+  // A line of `robot`'s dialog (not what its tasks make it say).
+  static bool inDialog(const dds::RobotWords& w, const std::string& robot) {
+    return w.robot == robot && w.state != "executing";
+  }
+
+  template <typename Send>
+  DialogReply exchange(const std::string& robot, Send send, TimeMs sim_wait = 30 * kSecondMs) {
+    std::size_t from = 0;
+    {
+      std::lock_guard lock(mutex_);
+      from = words_.size();
+    }
+    send();
+    // The first dialog line after the sending; the step's other lines carry its stamp.
+    std::optional<TimeMs> step;
+    until([&] {
+      std::lock_guard lock(mutex_);
+      for (std::size_t i = from; i < words_.size() && !step; ++i)
+        if (inDialog(words_[i], robot)) step = words_[i].stamp;
+      return step.has_value();
+    }, simNow() + sim_wait);
+    DialogReply reply;
+    if (!step) return reply;
+    // A step's lines leave together; a few dialog periods of fleet time later they are all here.
+    const TimeMs heard_at = simNow();
+    until([&] { return simNow() > heard_at + 500; }, heard_at + 10 * kSecondMs);
+    std::lock_guard lock(mutex_);
+    for (std::size_t i = from; i < words_.size(); ++i) {
+      const auto& w = words_[i];
+      if (!inDialog(w, robot) || w.stamp != *step) continue;
+      if (!w.text.empty()) reply.say.push_back(w.text);
+      reply.state = w.state;
+      reply.ended = reply.ended || w.end_of_dialog;
+    }
+    return reply;
+  }
+
   FleetSetup setup_;
   testing::TempDir dir_;
   dds::Node node_;
@@ -210,6 +302,8 @@ class Fleet {
   std::vector<TaskEvent> events_;
   std::map<std::string, sim::PersonState> people_;
   std::map<std::string, sim::GroundTruth> truth_;
+  std::vector<dds::RobotWords> words_;
+  dds::DialogLink dialog_;  // after what its callback uses
   std::unique_ptr<dds::Reader<msg::RobotStatus>> status_reader_;
   std::unique_ptr<dds::Reader<msg::TaskEvent>> event_reader_;
   std::unique_ptr<dds::Reader<msg::PasserbyState>> people_reader_;
