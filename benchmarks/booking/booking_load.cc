@@ -2,11 +2,17 @@
 // fresh temporary folder) on the given domain, then K concurrent clients -- threads, each with
 // its own DDS participant and FleetClient -- book window tasks as fast as the replies come,
 // until the schedule holds --tasks open tasks. Reports sustained bookings/s and reply latency
-// p50/p99/max, overall and per band of schedule size, for each client count; then checks with
-// a tasks query that nothing was lost or duplicated (count == accepted, ids distinct).
-// Loopback only, bounded in count (--tasks per run) and time (--time-limit per run).
+// p50/p99/max, overall and per band of schedule size, for each client count and schedule size
+// (--runs times each, with the load average of the machine before and after); then checks with
+// a tasks query that nothing was lost or duplicated (count == accepted, ids distinct). Ends
+// with a table of the median run of each (by bookings/s) and, with --svg DIR, two figures:
+// DIR/booking_throughput.svg (bookings/s against clients, per schedule size) and
+// DIR/booking_latency.svg (reply p50 and p99 against open tasks, per client count, for the
+// largest schedule). Loopback only, bounded in count (--tasks per run) and time (--time-limit
+// per run).
 //
-//   COBOT_DOMAIN=91 build/benchmarks/booking_load --clients 1,4,16 --tasks 200 --robots 10
+//   COBOT_DOMAIN=91 build/benchmarks/booking_load --clients 1,4,16 --tasks 200,1000 --robots 10 --runs 3 --svg DIR
+#include "benchmarks/scheduling/svg_chart.h"
 #include "common/dds/fleet_client.h"
 #include "common/dds/options.h"
 #include "common/time.h"
@@ -23,6 +29,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -97,8 +104,19 @@ class Server {
   pid_t pid_ = -1;
 };
 
+// The machine's 1-minute load average (/proc/loadavg): other work on the shared machine shows
+// in the figures.
+double loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double one = -1;
+  in >> one;
+  return one;
+}
+
 struct RunResult {
   int clients = 0;
+  int tasks = 0;
+  double load_before = 0, load_after = 0;
   double seconds = 0;
   std::size_t accepted = 0, refused = 0, unanswered = 0;
   std::size_t stored = 0, distinct = 0;  // tasks the server holds; distinct task ids in replies
@@ -110,6 +128,8 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
                   const std::vector<std::string>& robots, int clients, int tasks, std::chrono::seconds limit) {
   RunResult result;
   result.clients = clients;
+  result.tasks = tasks;
+  result.load_before = loadAverage();
   Server server(server_bin, data_dir, robots);
 
   // Every client has its own participant, as separate processes would.
@@ -185,6 +205,7 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
   for (const auto& t : listed->tasks) stored.insert(t.id);
   for (auto id : ids) result.lost += !stored.count(id);
   for (auto id : stored) result.extra += !ids.count(id);
+  result.load_after = loadAverage();
   return result;
 }
 
@@ -192,25 +213,74 @@ bool good(const RunResult& r) {
   return r.stored == r.accepted && r.distinct == r.accepted && r.lost == 0 && r.extra == 0 && r.unanswered == 0;
 }
 
-void print(const RunResult& r, int band) {
-  std::vector<double> all;
+double throughput(const RunResult& r) { return static_cast<double>(r.accepted) / r.seconds; }
+
+Stats latency(const RunResult& r, int from = 0, int to = std::numeric_limits<int>::max()) {
+  std::vector<double> ms;
   for (const auto& s : r.samples)
-    if (s.replied) all.push_back(s.latency_ms);
-  const Stats total = stats(all);
-  std::printf("clients %2d: %4zu accepted, %zu refused, %zu unanswered in %.2f s = %7.1f bookings/s; "
-              "latency p50 %6.2f ms  p99 %6.2f ms  max %6.2f ms; stored %zu, lost %zu, extra %zu -> %s\n",
-              r.clients, r.accepted, r.refused, r.unanswered, r.seconds, static_cast<double>(r.accepted) / r.seconds,
-              total.p50, total.p99, total.max, r.stored, r.lost, r.extra, good(r) ? "nothing lost or duplicated" : "MISMATCH");
-  int highest = 0;
-  for (const auto& s : r.samples) highest = std::max(highest, s.index);
-  for (int from = 0; from <= highest; from += band) {
-    std::vector<double> ms;
-    for (const auto& s : r.samples)
-      if (s.replied && s.index >= from && s.index < from + band) ms.push_back(s.latency_ms);
-    const Stats b = stats(ms);
+    if (s.replied && s.index >= from && s.index < to) ms.push_back(s.latency_ms);
+  return stats(ms);
+}
+
+void print(const RunResult& r, int band) {
+  const Stats total = latency(r);
+  std::printf("tasks %4d, clients %2d: %4zu accepted, %zu refused, %zu unanswered in %.2f s = %7.1f bookings/s; "
+              "latency p50 %6.2f ms  p99 %6.2f ms  max %6.2f ms; stored %zu, lost %zu, extra %zu -> %s; "
+              "load average %.2f -> %.2f\n",
+              r.tasks, r.clients, r.accepted, r.refused, r.unanswered, r.seconds, throughput(r), total.p50, total.p99,
+              total.max, r.stored, r.lost, r.extra, good(r) ? "nothing lost or duplicated" : "MISMATCH", r.load_before,
+              r.load_after);
+  for (int from = 0; from < r.tasks; from += band) {
+    const Stats b = latency(r, from, from + band);
     std::printf("    open tasks %3d..%3d: p50 %6.2f ms  p99 %6.2f ms  max %6.2f ms  (%zu)\n", from, from + band - 1,
                 b.p50, b.p99, b.max, b.n);
   }
+  std::fflush(stdout);
+}
+
+// The run of the middle throughput among repeats of one configuration.
+const RunResult& median(std::vector<const RunResult*> runs) {
+  std::sort(runs.begin(), runs.end(), [](auto* a, auto* b) { return throughput(*a) < throughput(*b); });
+  return *runs[runs.size() / 2];
+}
+
+void writeFigures(const fs::path& dir, const std::vector<const RunResult*>& medians, int band) {
+  namespace chart = cobot::scheduling::bench;
+  fs::create_directories(dir);
+  std::vector<chart::Series> rates;
+  int largest = 0;
+  for (const auto* r : medians) {
+    largest = std::max(largest, r->tasks);
+    const std::string name = std::to_string(r->tasks) + " bookings (open tasks 0.." + std::to_string(r->tasks - 1) + ")";
+    if (rates.empty() || rates.back().name != name) rates.push_back({name, {}, {}});
+    rates.back().x.push_back(r->clients);
+    rates.back().y.push_back(throughput(*r));
+  }
+  chart::writeLineChart(dir / "booking_throughput.svg",
+                        {"Durable bookings per second over DDS (median run; target 2000)", "concurrent clients",
+                         "bookings/s", true, false},
+                        rates);
+  std::vector<chart::Series> lines;
+  for (const auto* r : medians) {
+    if (r->tasks != largest) continue;
+    chart::Series p50{std::to_string(r->clients) + " clients p50", {}, {}};
+    chart::Series p99{std::to_string(r->clients) + " clients p99", {}, {}};
+    for (int from = 0; from < r->tasks; from += band) {
+      const Stats b = latency(*r, from, from + band);
+      if (b.n == 0) continue;
+      p50.x.push_back(from + band / 2.0);
+      p50.y.push_back(b.p50);
+      p99.x.push_back(from + band / 2.0);
+      p99.y.push_back(b.p99);
+    }
+    lines.push_back(p50);
+    lines.push_back(p99);
+  }
+  chart::writeLineChart(dir / "booking_latency.svg",
+                        {"Booking reply latency against open tasks (median run; target p99 5 ms)",
+                         "open tasks when booked (band midpoint)", "ms", false, true},
+                        lines);
+  std::printf("figures: %s, %s\n", (dir / "booking_throughput.svg").c_str(), (dir / "booking_latency.svg").c_str());
 }
 
 std::vector<int> parseList(const std::string& text) {
@@ -226,12 +296,16 @@ int main(int argc, char** argv) {
   CLI::App app{"booking_load: concurrent DDS clients booking against a real cobot-server"};
   cobot::dds::DdsOptions dds;
   cobot::dds::addDdsOptions(app, dds);
-  std::string clients_text = "1,4,16";
-  int tasks = 200, robots = 10, band = 50, limit_s = 60;
+  std::string clients_text = "1,4,16", tasks_text = "200";
+  int robots = 10, band = 50, limit_s = 60, runs = 1;
+  fs::path svg_dir;
   fs::path server_bin = fs::canonical("/proc/self/exe").parent_path().parent_path() / "bin" / "cobot-server";
   fs::path work = fs::temp_directory_path() / ("cobot_booking_load_" + std::to_string(::getpid()));
   app.add_option("--clients", clients_text, "client counts to run, comma-separated")->capture_default_str();
-  app.add_option("--tasks", tasks, "bookings per run (the schedule grows from 0 to this)")->capture_default_str();
+  app.add_option("--tasks", tasks_text, "bookings per run (the schedule grows from 0 to this), comma-separated for "
+                                        "several schedule sizes")->capture_default_str();
+  app.add_option("--runs", runs, "runs of each client count and schedule size")->capture_default_str()->check(CLI::Range(1, 20));
+  app.add_option("--svg", svg_dir, "write booking_throughput.svg and booking_latency.svg into this folder");
   app.add_option("--robots", robots, "robots of the fleet (1..20)")->capture_default_str()->check(CLI::Range(1, 20));
   app.add_option("--band", band, "report latency per this many open tasks")->capture_default_str();
   app.add_option("--time-limit", limit_s, "seconds per run at most")->capture_default_str();
@@ -244,20 +318,43 @@ int main(int argc, char** argv) {
   std::vector<std::string> fleet;
   for (int r = 0; r < robots; ++r) fleet.push_back("cobot" + std::to_string(r + 1) + "@" + starts[r]);
 
-  std::printf("booking load: domain %d, %d robots, %d bookings per run, server %s\n", dds.domain, robots, tasks,
-              server_bin.c_str());
+  std::printf("booking load: domain %d, %d robots, bookings per run %s, clients %s, %d run(s) each, server %s\n",
+              dds.domain, robots, tasks_text.c_str(), clients_text.c_str(), runs, server_bin.c_str());
   bool ok = true;
+  std::vector<RunResult> results;
+  std::vector<const RunResult*> medians;
   try {
-    for (int clients : parseList(clients_text)) {
-      const auto result = runOnce(dds, server_bin, work / ("clients" + std::to_string(clients)), fleet, clients, tasks,
-                                  std::chrono::seconds(limit_s));
-      print(result, band);
-      ok = ok && good(result);
+    for (int tasks : parseList(tasks_text)) {
+      for (int clients : parseList(clients_text)) {
+        for (int run = 1; run <= runs; ++run) {
+          const std::string name = "t" + std::to_string(tasks) + "_c" + std::to_string(clients) + "_r" + std::to_string(run);
+          results.push_back(runOnce(dds, server_bin, work / name, fleet, clients, tasks, std::chrono::seconds(limit_s)));
+          print(results.back(), band);
+          ok = ok && good(results.back());
+        }
+      }
     }
   } catch (const std::exception& e) {
     std::cerr << "booking_load: " << e.what() << "\n";
     return 1;
   }
+  // The runs of one configuration follow each other in `results`.
+  for (std::size_t i = 0; i < results.size(); i += static_cast<std::size_t>(runs)) {
+    std::vector<const RunResult*> repeats;
+    for (int k = 0; k < runs; ++k) repeats.push_back(&results[i + static_cast<std::size_t>(k)]);
+    medians.push_back(&median(repeats));
+  }
+  std::printf("\nmedian of %d run(s) by bookings/s:\n"
+              "| bookings | clients | bookings/s | p50 ms | p99 ms | max ms | p50 first / last %d open | lost / duplicated | load avg |\n"
+              "|---------:|--------:|-----------:|-------:|-------:|-------:|--------------------:|------------------:|---------:|\n",
+              runs, band);
+  for (const auto* r : medians) {
+    const Stats all = latency(*r), first = latency(*r, 0, band), last = latency(*r, r->tasks - band, r->tasks);
+    std::printf("| %8d | %7d | %10.0f | %6.1f | %6.1f | %6.1f | %8.1f / %-8.1f | %8zu / %-6zu | %4.1f-%-4.1f |\n", r->tasks,
+                r->clients, throughput(*r), all.p50, all.p99, all.max, first.p50, last.p50, r->lost,
+                r->extra + (r->accepted - r->distinct), r->load_before, r->load_after);
+  }
+  if (!svg_dir.empty()) writeFigures(svg_dir, medians, band);
   fs::remove_all(work);
   return ok ? 0 : 1;
 }

@@ -147,7 +147,11 @@ class Reader : private fdds::DataReaderListener {
 
  private:
   void on_data_available(fdds::DataReader* reader) override {
-    T sample;
+    // One sample per reader, refilled by every take: constructing a generated type registers
+    // every TypeObject of its IDL files again (fastddsgen 2.3 with -typeobject), tens of
+    // microseconds -- per sample, and a client hears every reply to every client.
+    std::lock_guard taking(take_mutex_);
+    T& sample = sample_;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) {
@@ -185,6 +189,8 @@ class Reader : private fdds::DataReaderListener {
   Node& node_;
   fdds::DataReader* reader_ = nullptr;
   std::function<void(const T&)> on_sample_;
+  std::mutex take_mutex_;
+  T sample_;  // under take_mutex_
   std::mutex mutex_;
   std::function<void(const T&)> on_lost_;
   std::map<fdds::InstanceHandle_t, T> last_by_writer_;
