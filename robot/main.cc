@@ -1,6 +1,8 @@
 // cobot-robot: one robot (or several, `--id a,b,c`) of the fleet. Flags -> options -> map,
 // travel oracle, planner, knowledge base -> DDS node, fleet client, clock -> one RobotNode per
 // robot -> a control loop on the fleet clock and a dialog thread -> run until SIGINT/SIGTERM.
+// With --stats-every, each robot logs a self-measurement line (control ticks and how late they
+// ran, scans localized, their age and CPU time) for benchmarks/fleet.
 #include "common/dds/clock_follower.h"
 #include "common/dds/convert.h"
 #include "common/dds/fleet_client.h"
@@ -13,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -76,7 +79,7 @@ int main(int argc, char** argv) {
   std::string ids, map_file, start, pose, data_dir, pose_source = "localization", on_ask_timeout = "continue",
                                                      log_level = "info";
   bool sim_clock = false;
-  double ask_timeout_s = 20.0;
+  double ask_timeout_s = 20.0, stats_every_s = 0.0;
   unsigned seed = 1;
   app.add_option("--id", ids, "the robot's id; a comma-separated list hosts several robots in this process")
       ->required();
@@ -95,6 +98,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"continue", "fail"}))
       ->capture_default_str();
   app.add_option("--seed", seed, "seed of the planner's random roadmap")->capture_default_str();
+  app.add_option("--stats-every", stats_every_s,
+                 "log a self-measurement line per robot (control ticks, scan age and localization time) every "
+                 "this many seconds of fleet time; 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -184,13 +192,32 @@ int main(int argc, char** argv) {
         clock->waitUntil(now + 100, std::chrono::milliseconds(100));
       }
     });
-    // The control loop ticks every 50 ms of fleet time, woken by the clock.
+    // The control loop ticks every 50 ms of fleet time, woken by the clock. A tick that starts
+    // a whole period or more after it was due is late (a tick was missed).
     constexpr cobot::TimeMs kTick = 50;
+    const auto stats_every = static_cast<cobot::TimeMs>(stats_every_s * cobot::kSecondMs);
+    std::int64_t ticks = 0, late_ticks = 0;
+    cobot::TimeMs tick_late_max = 0;
     cobot::TimeMs next = clock->now();
+    cobot::TimeMs next_stats = next + stats_every;
     while (!g_stop) {
       if (!clock->waitUntil(next, std::chrono::milliseconds(100))) continue;
       const cobot::TimeMs now = clock->now();
+      ++ticks;
+      if (now - next >= kTick) ++late_ticks;
+      tick_late_max = std::max(tick_late_max, now - next);
       for (auto& r : robots) r->step(now);
+      if (stats_every > 0 && now >= next_stats) {
+        for (auto& r : robots) {
+          const auto s = r->takeScanStats();
+          cobot::log::info("self-measurement robot={} fleet_ms={} ticks={} late_ticks={} tick_late_max_ms={} scans={} "
+                           "late_scans={} scan_age_max_ms={} scan_cpu_ms={:.1f} scan_cpu_max_ms={:.2f}",
+                           r->id(), now, ticks, late_ticks, tick_late_max, s.scans, s.late, s.age_max, s.cpu_ms,
+                           s.cpu_max_ms);
+        }
+        tick_late_max = 0;
+        next_stats = now + stats_every;
+      }
       next = now + kTick;
     }
     dialogs.join();

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cctype>
 #include <condition_variable>
+#include <ctime>
 #include <deque>
 #include <limits>
 #include <mutex>
@@ -41,6 +42,12 @@ nav::LaserScan toScan(const msg::LaserScan& in) {
 
 localization::ScanData toScanData(const msg::LaserScan& in) {
   return {in.stamp_ms(), in.angle_min(), in.angle_increment(), in.ranges(), in.range_min(), in.range_max()};
+}
+
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
 
 std::string lower(std::string s) {
@@ -133,7 +140,15 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
     }
     for (const auto& [p, stamp] : odom) pose->addOdometry(p, stamp);
     for (const auto& s : new_scans) {
+      const double cpu_before = threadCpuMs();
       pose->addScan(toScanData(s), now);
+      const double cpu = threadCpuMs() - cpu_before;
+      const TimeMs age = now - s.stamp_ms();
+      ++scan_stats.scans;
+      if (age > config.scan_late_after) ++scan_stats.late;
+      scan_stats.age_max = std::max(scan_stats.age_max, age);
+      scan_stats.cpu_ms += cpu;
+      scan_stats.cpu_max_ms = std::max(scan_stats.cpu_max_ms, cpu);
       last_scan = toScan(s);
       last_scan_stamp = s.stamp_ms();
       have_scan = true;
@@ -402,6 +417,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   std::optional<bool> complete_result;
 
   // Control state.
+  ScanStats scan_stats;
   nav::LaserScan last_scan;
   TimeMs last_scan_stamp = 0;
   bool have_scan = false;
@@ -423,5 +439,12 @@ const std::string& RobotNode::id() const { return impl_->config.id; }
 void RobotNode::step(TimeMs now) { impl_->step(now); }
 void RobotNode::dialogStep(TimeMs now) { impl_->dialogStep(now); }
 void RobotNode::halt(TimeMs now) { impl_->sendCommand({}, now, true); }
+
+ScanStats RobotNode::takeScanStats() {
+  const ScanStats out = impl_->scan_stats;
+  impl_->scan_stats.age_max = 0;
+  impl_->scan_stats.cpu_max_ms = 0.0;
+  return out;
+}
 
 }  // namespace cobot::robot

@@ -28,6 +28,7 @@
 #include "robot/executive/navigator.h"
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -49,6 +50,17 @@ struct RobotConfig {
   TimeMs status_period = 200;   // ms of fleet time between status samples (and on every change)
   TimeMs command_period = 200;  // an unchanged velocity command is repeated this often
   std::chrono::milliseconds server_timeout{3000};  // wall time a booking or cancel may take
+  TimeMs scan_late_after = 100;  // a scan older than this (fleet ms) when localized counts as late
+};
+
+// What the robot measures of its own scan processing, for benchmarks (cobot-robot
+// --stats-every): counts and CPU totals since the start, maxima since the previous take.
+struct ScanStats {
+  std::int64_t scans = 0;   // scans given to the pose source
+  std::int64_t late = 0;    // of them, older than RobotConfig::scan_late_after by then
+  TimeMs age_max = 0;       // fleet ms from a scan's stamp to its processing, worst
+  double cpu_ms = 0.0;      // thread CPU time spent in the pose source on scans
+  double cpu_max_ms = 0.0;  // worst single scan
 };
 
 class RobotNode {
@@ -67,6 +79,8 @@ class RobotNode {
   void dialogStep(TimeMs now);
   // Stops the base (on shutdown).
   void halt(TimeMs now);
+  // The scan processing measured so far (control thread); resets the maxima.
+  ScanStats takeScanStats();
 
  private:
   struct Impl;

@@ -80,10 +80,15 @@ void SimNode::publishClock(TimeMs fleet_time, double rate, bool paused) {
 
 namespace {
 
+// One wire sample per call, refilled for each: constructing a generated type registers every
+// TypeObject of its IDL files again (fastddsgen 2.3 with -typeobject, ~10 us CPU here), and a
+// large fleet publishes thousands of samples a second.
 template <typename Wire, typename Core>
 void writeAll(dds::Writer<Wire>& writer, const std::vector<Core>& samples, TimeMs epoch) {
+  if (samples.empty()) return;
+  Wire wire;
   for (const auto& s : samples) {
-    Wire wire = dds::toWire<Wire>(s);
+    convert(s, wire);
     wire.stamp_ms(wire.stamp_ms() + epoch);
     writer.write(wire);
   }
