@@ -20,7 +20,9 @@
 namespace cobot::server {
 
 struct PlannedTaskInput {
-  Task task;          // canonical place ids; status pending/scheduled/active
+  // Canonical place ids; status pending/scheduled/active. The caller's task, not a copy (a
+  // booking builds a problem of every open task): it must outlive build().
+  std::reference_wrapper<const Task> task;
   Pin pin = Pin::None;
   std::string pin_robot;
 };
