@@ -148,6 +148,21 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
       if (f->waitForServer(500ms)) pong = f->query({.kind = cobot::QueryKind::Ping}, 500ms);
     if (!pong) throw std::runtime_error("cobot-server does not answer; see " + (data_dir / "server.out").string());
   }
+  // ... and books once with a place that does not exist (refused, nothing stored): the ping
+  // proves the query topics both ways, this the booking topics, whose first reply is otherwise
+  // lost now and then (the server's writer had not matched the new reader yet) and only its
+  // repeat, 250 ms later, would have been measured.
+  for (auto& f : fleet) {
+    cobot::BookingRequest warm_up;
+    warm_up.task.type = cobot::TaskType::GoToLocation;
+    warm_up.task.destination = "warm-up: no such place";
+    warm_up.task.owner_name = "load";
+    warm_up.task.window_start = pong->server_time;
+    warm_up.task.window_end = pong->server_time + cobot::kHourMs;
+    const auto refused = f->book(warm_up, 30s);
+    if (!refused || refused->status != cobot::ReplyStatus::Invalid)
+      throw std::runtime_error("the warm-up booking was not refused as invalid; see " + (data_dir / "server.out").string());
+  }
 
   const char* places[] = {"7401", "7402", "7403", "7404", "7405", "7406", "7407", "7408", "7409", "7410",
                           "7411", "7412", "7413", "7414", "7415", "7416", "7417", "7418", "7419", "7420"};
