@@ -54,14 +54,30 @@ void picture(const Map& map, const RunResult& run, const std::filesystem::path& 
             Panel{"error over time", "t (s)", "error", {pos, head}, {}, false}});
 }
 
-void summarize(const std::string& tag, const char* what, int recovered, int runs, int within5,
+// True when, after the localizer noticed the kidnap (or, without an initial pose, at any time),
+// it claimed state ok while farther than kDivergence from the truth: it accepted a wrong pose.
+bool acceptedWrong(const RunResult& run) {
+  const TimeMs from = run.kidnapped_at.value_or(0);
+  bool noticed = false;
+  for (const auto& s : run.samples) {
+    if (s.t < from) continue;
+    noticed = noticed || s.state != LocalizationState::Ok;
+    if (noticed && s.state == LocalizationState::Ok &&
+        std::hypot(s.truth.x - s.estimate.x, s.truth.y - s.estimate.y) > kDivergence)
+      return true;
+  }
+  return false;
+}
+
+void summarize(const std::string& tag, const char* what, int recovered, int runs, int within5, int wrong,
                const std::vector<double>& recovery, const std::vector<double>& scan_ms) {
   double mean = 0.0;
   for (double t : recovery) mean += t;
-  std::printf("[%s] %s: recovered %d/%d (within 5 s: %d), time to recover mean %.2f s, median %.2f s, "
-              "max %.2f s; time per scan meanwhile max %.1f ms\n",
-              tag.c_str(), what, recovered, runs, within5, recovery.empty() ? 0.0 : mean / recovery.size(),
-              percentile(recovery, 0.5), percentile(recovery, 1.0), percentile(scan_ms, 1.0));
+  std::printf("[%s] %s: recovered %d/%d (within 5 s: %d), accepted a wrong pose in %d, time to recover mean "
+              "%.2f s, median %.2f s, max %.2f s; time per scan meanwhile p95 %.1f ms, max %.1f ms\n",
+              tag.c_str(), what, recovered, runs, within5, wrong, recovery.empty() ? 0.0 : mean / recovery.size(),
+              percentile(recovery, 0.5), percentile(recovery, 1.0), percentile(scan_ms, 0.95),
+              percentile(scan_ms, 1.0));
 }
 
 void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_runs, int global_runs, TimeMs duration,
@@ -104,7 +120,7 @@ void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_r
               tag.c_str(), mean / static_cast<double>(times.size()), percentile(times, 0.5), percentile(times, 0.95),
               percentile(times, 0.99), percentile(times, 1.0));
 
-  int recovered = 0, within5 = 0;
+  int recovered = 0, within5 = 0, wrong = 0;
   std::vector<double> recovery;
   std::vector<double> kidnap_times;
   for (int r = 0; r < kidnap_runs; ++r) {
@@ -118,14 +134,15 @@ void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_r
       recovery.push_back(static_cast<double>(*run.recovered_after) / 1000.0);
       within5 += *run.recovered_after <= 5 * kSecondMs ? 1 : 0;
     }
+    wrong += acceptedWrong(run) ? 1 : 0;
     for (const auto& s : run.samples)
       if (s.t > *run.kidnapped_at) kidnap_times.push_back(s.scan_ms);
     if (r == 0) picture(map, run, out / ("localization_" + tag + "_kidnap.svg"), "Kidnap 1 m / 30 deg at t = 10 s on " + map.name());
   }
-  summarize(tag, "kidnap 1 m / 30 deg", recovered, kidnap_runs, within5, recovery, kidnap_times);
+  summarize(tag, "kidnap 1 m / 30 deg", recovered, kidnap_runs, within5, wrong, recovery, kidnap_times);
 
   // Without an initial pose: the whole-floor search, a slice per scan.
-  recovered = within5 = 0;
+  recovered = within5 = wrong = 0;
   recovery.clear();
   kidnap_times.clear();
   for (int r = 0; r < global_runs; ++r) {
@@ -139,9 +156,10 @@ void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_r
       recovery.push_back(static_cast<double>(*run.recovered_after) / 1000.0);
       within5 += *run.recovered_after <= 5 * kSecondMs ? 1 : 0;
     }
+    wrong += acceptedWrong(run) ? 1 : 0;
     for (const auto& s : run.samples) kidnap_times.push_back(s.scan_ms);
   }
-  summarize(tag, "no initial pose (whole floor)", recovered, global_runs, within5, recovery, kidnap_times);
+  summarize(tag, "no initial pose (whole floor)", recovered, global_runs, within5, wrong, recovery, kidnap_times);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <deque>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace cobot::localization {
 
@@ -60,7 +61,11 @@ std::optional<std::string> LocalizerOptions::validate() const {
     return "search steps and sigmas must be > 0";
   if (global_budget < 1) return "global_budget must be >= 1";
   if (refine_candidates < 1) return "refine_candidates must be >= 1";
-  if (!fraction(global_margin)) return "global_margin must be in [0, 1]";
+  if (!fraction(global_margin) || !fraction(hypothesis_margin)) return "global_margin and hypothesis_margin must be in [0, 1]";
+  if (hypothesis_strikes < 1 || verify_scans < 1) return "hypothesis_strikes and verify_scans must be >= 1";
+  if (!positive(verify_distance) || !positive(verify_angle)) return "verify_distance and verify_angle must be > 0";
+  if (!fraction(verify_beyond)) return "verify_beyond must be in [0, 1]";
+  if (verify_timeout <= 0) return "verify_timeout must be > 0";
   return std::nullopt;
 }
 
@@ -113,6 +118,22 @@ struct Localizer::Impl {
   std::vector<Vec2> global_points;
   Pose2 global_odom;
 
+  // The whole-floor search's answers being told apart on later scans.
+  struct Hypothesis {
+    Pose2 pose;  // at `odom`
+    Pose2 odom;
+    int strikes = 0;
+    int scans = 0;          // matched on since the search
+    double beyond = 0.0;    // sum over those scans of the fraction seen through walls
+  };
+  std::vector<Hypothesis> hypotheses;
+  std::vector<Hypothesis> carried;  // still undecided when the time was up: kept for the next search
+  bool unique_answer = false;  // the search's best beat every other answer by global_margin
+  bool contested = false;      // a hypothesis was dropped that fit about as well as those left
+  TimeMs verifying_since = 0;
+  Pose2 verify_odom;           // odometry at the latest verification
+  double verify_travelled = 0.0, verify_turned = 0.0;
+
   Eigen::Matrix3d initialCovariance() const {
     return Eigen::Vector3d(given.xy * given.xy, given.xy * given.xy, given.theta * given.theta).asDiagonal();
   }
@@ -145,6 +166,8 @@ struct Localizer::Impl {
   void reset(const Pose2& p, const Pose2& odom, TimeMs now) {
     window.clear();
     global.reset();
+    hypotheses.clear();
+    carried.clear();
     pose = p;
     pose_odom = odom;
     have_pose = true;
@@ -229,25 +252,112 @@ struct Localizer::Impl {
     return q.inlier_fraction >= options.recovered_inlier_fraction && q.beyond_fraction <= options.max_beyond_fraction;
   }
 
-  // The best of the search's candidates after refinement by the matcher, if it fits well enough
-  // and beats every distinct runner-up by `margin`.
-  std::optional<ScanMatch> refine(const CorrelativeSearch& search, const std::vector<Vec2>& points,
-                                  double margin) const {
+  static double fit(const ScanMatch& m) { return m.quality.inlier_fraction; }
+  static bool distinct(const Pose2& a, const Pose2& b) {
+    return (a.position() - b.position()).norm() > kCandidateSeparation ||
+           std::abs(normalizeAngle(a.theta - b.theta)) > kCandidateAngleSeparation;
+  }
+
+  // The search's candidates after refinement by the matcher, best first: the best one if it
+  // fits well enough, and every distinct other within `margin` of it. Empty if the best does
+  // not fit well enough.
+  std::vector<ScanMatch> candidates(const CorrelativeSearch& search, const std::vector<Vec2>& points,
+                                    double margin) const {
     std::vector<ScanMatch> refined;
     for (const auto& c : search.best(options.refine_candidates, kCandidateSeparation, kCandidateAngleSeparation))
       refined.push_back(matchScan(index, points, c.pose, std::nullopt, options.sensor, options.match));
-    if (refined.empty()) return std::nullopt;
-    const auto fit = [](const ScanMatch& m) { return m.quality.inlier_fraction; };
-    const auto best = *std::max_element(refined.begin(), refined.end(),
-                                        [&](const auto& a, const auto& b) { return fit(a) < fit(b); });
-    if (!acceptable(best.quality)) return std::nullopt;
+    std::stable_sort(refined.begin(), refined.end(), [](const auto& a, const auto& b) { return fit(a) > fit(b); });
+    if (refined.empty() || !acceptable(refined.front().quality)) return {};
+    std::vector<ScanMatch> out;
     for (const auto& m : refined) {
-      const bool distinct = (m.pose.position() - best.pose.position()).norm() > kCandidateSeparation ||
-                            std::abs(normalizeAngle(m.pose.theta - best.pose.theta)) > kCandidateAngleSeparation;
-      if (distinct && fit(m) > fit(best) - margin) return std::nullopt;
+      if (fit(m) < fit(refined.front()) - margin) break;
+      if (std::all_of(out.begin(), out.end(), [&](const auto& o) { return distinct(o.pose, m.pose); })) out.push_back(m);
     }
-    return best;
+    return out;
   }
+
+  // The best candidate if it fits well enough and no distinct other fits as well.
+  std::optional<ScanMatch> refine(const CorrelativeSearch& search, const std::vector<Vec2>& points) const {
+    auto found = candidates(search, points, 0.0);
+    if (found.size() != 1) return std::nullopt;
+    return found.front();
+  }
+
+  // Follows the whole-floor hypotheses to this scan; accepts the last one left once it has
+  // proved itself, gives up on all of them when none is left, when the last one only outlived
+  // rivals that fit about as well (it did not clearly win), or when the time is up.
+  void verify(std::vector<Vec2> points, const Pose2& odom, TimeMs now) {
+    const Pose2 moved = between(verify_odom, odom);
+    verify_travelled += std::hypot(moved.x, moved.y);
+    verify_turned += std::abs(moved.theta);
+    verify_odom = odom;
+    std::vector<ScanMatch> matched;
+    double best = 0.0;
+    for (const auto& h : hypotheses) {
+      // Held by odometry like a tracked pose, so that none slides along a corridor.
+      const Pose2 delta = between(h.odom, odom);
+      const Pose2 predicted = compose(h.pose, delta);
+      const Eigen::Vector3d sigma = motionSigma(delta) + Eigen::Vector3d(options.window_prior_xy, options.window_prior_xy,
+                                                                         options.window_prior_theta);
+      matched.push_back(
+          matchScan(index, points, predicted, PosePrior{0, predicted, sigma}, options.sensor, options.match));
+      best = std::max(best, fit(matched.back()));
+    }
+    std::vector<Hypothesis> kept;
+    std::vector<ScanMatch> kept_matches;
+    std::vector<MatchQuality> dropped;
+    for (std::size_t i = 0; i < hypotheses.size(); ++i) {
+      Hypothesis h = hypotheses[i];
+      const MatchQuality& q = matched[i].quality;
+      h.pose = matched[i].pose;
+      h.odom = odom;
+      ++h.scans;
+      h.beyond += q.beyond_fraction;
+      // People hide walls but never show what is behind one: seeing through walls speaks
+      // against a pose whatever the others do.
+      if (q.inlier_fraction < best - options.global_margin || q.beyond_fraction > options.max_beyond_fraction ||
+          q.inlier_fraction < options.poor_inlier_fraction)
+        ++h.strikes;
+      if (h.strikes >= options.hypothesis_strikes) {
+        dropped.push_back(q);
+        continue;
+      }
+      // Two that have come to the same pose are one.
+      auto same = std::find_if(kept.begin(), kept.end(), [&](const auto& k) { return !distinct(k.pose, h.pose); });
+      if (same != kept.end()) {
+        same->strikes = std::min(same->strikes, h.strikes);
+        continue;
+      }
+      kept.push_back(h);
+      kept_matches.push_back(matched[i]);
+    }
+    hypotheses = std::move(kept);
+    if (hypotheses.empty()) return;  // the next scan starts a new search
+    const auto lead = std::max_element(kept_matches.begin(), kept_matches.end(),
+                                       [](const auto& a, const auto& b) { return fit(a) < fit(b); })->quality;
+    for (const auto& q : dropped)
+      contested = contested || (q.inlier_fraction >= lead.inlier_fraction - options.global_margin &&
+                                q.beyond_fraction <= lead.beyond_fraction + options.max_beyond_fraction);
+    if (hypotheses.size() == 1) {
+      const Hypothesis& h = hypotheses.front();
+      if (contested) {
+        hypotheses.clear();  // a look-alike family thinned out, not a winner: search again
+        return;
+      }
+      const bool proved = (unique_answer && h.scans >= options.verify_scans) ||
+                          verify_travelled >= options.verify_distance || verify_turned >= options.verify_angle;
+      // A true pose sees through walls only by noise; a look-alike now and then.
+      const bool clear = h.beyond <= options.verify_beyond * h.scans;
+      if (proved && clear && acceptable(kept_matches.front().quality)) {
+        accept(kept_matches.front(), std::move(points), odom, now);
+        return;
+      }
+    }
+    // Time is up and several are left: a new search from a newer scan, these kept beside its
+    // answers (the truth is often among them, and a search alone may not find it again).
+    if (now - verifying_since >= options.verify_timeout) carried = std::exchange(hypotheses, {});
+  }
+
 
   void accept(const ScanMatch& m, std::vector<Vec2> points, const Pose2& odom, TimeMs now) {
     reset(m.pose, odom, now);
@@ -271,12 +381,16 @@ struct Localizer::Impl {
       CorrelativeSearch local(field, thinned(points, options.search_points), region, options.local_sigma,
                               options.min_clearance);
       local.run(local.size());
-      if (auto found = refine(local, points, 0.0)) {
+      if (auto found = refine(local, points)) {
         accept(*found, std::move(points), odom, now);
         return;
       }
     }
     state = LocalizationState::Recovering;
+    if (!hypotheses.empty()) {
+      verify(std::move(points), odom, now);
+      return;
+    }
     if (!global) {
       SearchRegion region;
       region.min = field.min();
@@ -290,14 +404,21 @@ struct Localizer::Impl {
                                                    options.global_sigma, options.min_clearance);
     }
     if (!global->run(options.global_budget)) return;
-    auto found = refine(*global, global_points, options.global_margin);
-    const Pose2 found_odom = global_odom;
-    global.reset();  // success or not, the next search starts from a newer scan
-    if (!found) return;
-    // The robot moved while the search ran: carry the answer forward and check it on this scan.
-    const Pose2 now_pose = compose(found->pose, between(found_odom, odom));
-    auto m = matchScan(index, points, now_pose, std::nullopt, options.sensor, options.match);
-    if (acceptable(m.quality)) accept(m, std::move(points), odom, now);
+    const auto found = candidates(*global, global_points, options.hypothesis_margin);
+    global.reset();  // whatever it found, a next search starts from a newer scan
+    // The robot moved while the search ran: each answer is carried forward and told apart from
+    // the others on this scan and the next ones.
+    for (const auto& m : found) hypotheses.push_back({m.pose, global_odom, 0, 0});
+    // The old rule's answer: one clearly better than the rest.
+    unique_answer = carried.empty() &&
+                    (found.size() == 1 || (found.size() > 1 && fit(found[1]) < fit(found[0]) - options.global_margin));
+    if (!hypotheses.empty())
+      for (auto& h : std::exchange(carried, {})) hypotheses.push_back({h.pose, h.odom, 0, 0});
+    verifying_since = now;
+    verify_odom = odom;  // what the robot did while the search ran does not test its answers
+    verify_travelled = verify_turned = 0.0;
+    contested = false;
+    if (!hypotheses.empty()) verify(std::move(points), odom, now);
   }
 };
 

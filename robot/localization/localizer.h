@@ -2,7 +2,9 @@
 // against the walls, a short sliding window of recent poses joined by odometry is solved with
 // Ceres (SuiteSparse), and between scans the estimate follows odometry. It reports how sure it
 // is, notices when it is lost (poor matches for a while) and recovers by searching for the pose
-// near the last good one, then over the whole floor. A pure core: the caller passes time in.
+// near the last good one, then over the whole floor; the whole floor's answers that fit about
+// equally well (offices repeat) are followed over the next scans until one is left. A pure
+// core: the caller passes time in.
 #pragma once
 
 #include "common/geometry.h"
@@ -25,7 +27,7 @@ enum class LocalizationState {
   Ok,          // the latest scans fit the map well
   Uncertain,   // recent scans fit poorly, or the pose has not been confirmed by a scan yet
   Lost,        // no good fit for a while; recovery starts with the next scan
-  Recovering,  // searching the whole floor, a slice per scan
+  Recovering,  // searching the whole floor, a slice per scan, then telling its answers apart
 };
 
 std::string_view toString(LocalizationState state);
@@ -79,10 +81,28 @@ struct LocalizerOptions {
   double global_angle_step = 0.087; // radians
   double global_sigma = 0.35;       // metres, wider to match the coarser grid
   std::size_t global_budget = 60000;   // candidate poses scored per scan while recovering
-  std::size_t refine_candidates = 10;  // best distinct candidates refined by the matcher
-  // A whole-floor answer must beat every distinct runner-up by this inlier fraction; offices
-  // repeat, and a look-alike room is worse than searching again from a later scan.
+  std::size_t refine_candidates = 20;  // best distinct candidates refined by the matcher
+  // Offices repeat, and a look-alike room is worse than searching on. Every distinct answer of
+  // the whole-floor search within hypothesis_margin (inlier fraction) of the best one is kept
+  // as a hypothesis, followed by odometry and matched on each later scan. A scan strikes a
+  // hypothesis that fits global_margin worse than the best one then, sees through walls (more
+  // than max_beyond_fraction) or fits below poor_inlier_fraction; one with hypothesis_strikes
+  // strikes is dropped. The last one left is accepted when it fits as recovered_inlier_fraction
+  // asks, has seen through walls no more than verify_beyond on average, and either beat every
+  // other answer of the search by global_margin and has been matched on verify_scans scans, or
+  // kept fitting while the robot drove verify_distance or turned verify_angle after the search
+  // (the truth may not be among the answers on a floor of many look-alikes: new views test the
+  // one left). If it only outlived rivals that fitted about as well (within global_margin, and
+  // within max_beyond_fraction in what they saw through walls), or none is left, the search
+  // starts again; still several after verify_timeout, a new search whose answers join them.
   double global_margin = 0.1;
+  double hypothesis_margin = 0.25;
+  int hypothesis_strikes = 2;
+  int verify_scans = 5;
+  double verify_distance = 1.0;   // metres of odometry since the search
+  double verify_angle = 1.57;     // radians
+  double verify_beyond = 0.01;    // mean fraction of the points seen through walls
+  TimeMs verify_timeout = 15000;  // ms
 
   // Why these options cannot work, or nothing if they can.
   std::optional<std::string> validate() const;

@@ -170,6 +170,12 @@ TEST(LocalizerOptions, RejectsBadValues) {
   o.poor_inlier_fraction = 0.9;
   EXPECT_TRUE(o.validate().has_value());
   o = {};
+  o.verify_scans = 0;
+  EXPECT_TRUE(o.validate().has_value());
+  o = {};
+  o.hypothesis_margin = 1.5;
+  EXPECT_TRUE(o.validate().has_value());
+  o = {};
   o.window_size = 0;
   EXPECT_THROW(Localizer(testkit::oddRoom(), o), std::invalid_argument);
   ScanOdometryOptions so;
@@ -278,7 +284,9 @@ TEST(Localizer, SetPoseMovesAConfidentlyWrongEstimateToTheGivenPose) {
   EXPECT_NEAR(e.covariance(2, 2), 0.0225, 1e-9);
   for (int i = 0; i < 20; ++i) {
     drive.step({0.04, 0, -0.01});
-    if (i >= 2) EXPECT_EQ(drive.localizer.estimate().state, LocalizationState::Ok) << "step " << i;
+    if (i >= 2) {
+      EXPECT_EQ(drive.localizer.estimate().state, LocalizationState::Ok) << "step " << i;
+    }
   }
   e = drive.localizer.estimate();
   EXPECT_LT(positionError(e.pose, drive.truth), 0.05);
@@ -293,6 +301,35 @@ TEST(Localizer, SetPoseEndsAWholeFloorSearchThatCannotChoose) {
   for (int i = 0; i < 5; ++i) drive.step({0.03, 0, 0.0});
   const auto e = drive.localizer.estimate();
   EXPECT_EQ(e.state, LocalizationState::Ok);
+  EXPECT_LT(positionError(e.pose, drive.truth), 0.05);
+  EXPECT_LT(headingError(e.pose, drive.truth), 1.0 * kDeg);
+}
+
+// Two look-alike rooms, told apart only by a box in the second one, behind the robot where
+// its laser does not look: the whole-floor search cannot choose and accepts neither; once the
+// robot turns and the box is not where the second room has it, the first room is taken.
+TEST(Localizer, AWholeFloorSearchFollowsLookAlikesUntilOneIsLeft) {
+  std::vector<Segment> walls = testkit::twinRooms().walls();
+  const std::vector<Segment> box = {{{20.75, 0.75}, {21.25, 0.75}}, {{21.25, 0.75}, {21.25, 1.25}},
+                                    {{21.25, 1.25}, {20.75, 1.25}}, {{20.75, 1.25}, {20.75, 0.75}}};
+  walls.insert(walls.end(), box.begin(), box.end());
+  Drive drive(Map("twin rooms, a box in one", std::move(walls), {}));
+  auto wrongAndSure = [&] {
+    const auto e = drive.localizer.estimate();
+    return e.state == LocalizationState::Ok && positionError(e.pose, drive.truth) > 0.5;
+  };
+  for (int i = 0; i < 40; ++i) {
+    drive.step({0.0, 0, 0.0});
+    ASSERT_NE(drive.localizer.estimate().state, LocalizationState::Ok) << "step " << i;  // it cannot know yet
+  }
+  bool recovered = false;
+  for (int i = 0; i < 30 && !recovered; ++i) {
+    drive.step({0.0, 0, 0.1});
+    ASSERT_FALSE(wrongAndSure()) << "turn step " << i;
+    recovered = drive.localizer.estimate().state == LocalizationState::Ok;
+  }
+  ASSERT_TRUE(recovered);
+  const auto e = drive.localizer.estimate();
   EXPECT_LT(positionError(e.pose, drive.truth), 0.05);
   EXPECT_LT(headingError(e.pose, drive.truth), 1.0 * kDeg);
 }
