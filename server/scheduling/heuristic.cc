@@ -19,10 +19,18 @@ struct Insertion {
   double delta = kInfeasibleCost;
 };
 
+using Profiles = std::vector<RouteProfile>;  // one per route, kept up to date with it
+
+void profileAll(const RouteEvaluator& ev, const Routes& routes, Profiles& profiles) {
+  profiles.resize(routes.size());
+  for (std::size_t r = 0; r < routes.size(); ++r) ev.profile(r, routes[r], profiles[r]);
+}
+
 // The cheapest place of `task`, or with `with_partner` of its whole pickup-and-delivery pair,
 // on a robot not marked in `closed` (if given).
-Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const std::vector<double>& costs,
-                        std::size_t task, bool with_partner = false, const std::vector<bool>* closed = nullptr) {
+Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const Profiles& profiles,
+                        const std::vector<double>& costs, std::size_t task, bool with_partner = false,
+                        const std::vector<bool>* closed = nullptr) {
   Insertion best;
   std::size_t pickup = task;
   std::optional<std::size_t> delivery;
@@ -38,13 +46,13 @@ Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const st
     const std::size_t last = first ? 0 : route.size();
     for (std::size_t pos = 0; pos <= last; ++pos) {
       if (!delivery) {
-        const double c = ev.costWithInsert(r, route, pos, pickup);
+        const double c = ev.costWithInsert(profiles[r], route, pos, pickup);
         if (c != kInfeasibleCost && c - costs[r] < best.delta) best = {r, pos, pickup, std::nullopt, 0, c - costs[r]};
         continue;
       }
       for (std::size_t dpos = pos; dpos <= route.size(); ++dpos) {
         std::size_t failed_at = 0;
-        const double c = ev.costWithInsertPair(r, route, pos, pickup, dpos, *delivery, &failed_at);
+        const double c = ev.costWithInsertPair(profiles[r], route, pos, pickup, dpos, *delivery, &failed_at);
         if (c != kInfeasibleCost) {
           if (c - costs[r] < best.delta) best = {r, pos, pickup, delivery, dpos, c - costs[r]};
           continue;
@@ -58,11 +66,12 @@ Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const st
   return best;
 }
 
-void apply(const Insertion& at, Routes& routes, std::vector<double>& costs) {
+void apply(const RouteEvaluator& ev, const Insertion& at, Routes& routes, Profiles& profiles, std::vector<double>& costs) {
   Route& route = routes[at.robot];
   if (at.delivery) route.insert(route.begin() + static_cast<std::ptrdiff_t>(at.delivery_pos), *at.delivery);
   route.insert(route.begin() + static_cast<std::ptrdiff_t>(at.pos), at.task);
   costs[at.robot] += at.delta;
+  ev.profile(at.robot, route, profiles[at.robot]);
 }
 
 // The state the search moves through: routes with their cached costs, and what is left out.
@@ -126,19 +135,20 @@ class Search {
   // in together with it.
   void insertAll(State& s, const std::vector<std::size_t>& tasks) {
     for (std::size_t task : tasks) pending_[task] = true;
+    profileAll(ev_, s.routes, profiles_);
     for (std::size_t task : tasks) {
       if (!pending_[task]) continue;
       const auto partner = ev_.partner(task);
       const bool with_partner = partner && pending_[*partner];
       pending_[task] = false;
       if (with_partner) pending_[*partner] = false;
-      const Insertion at = bestInsertion(ev_, s.routes, s.costs, task, with_partner, &closed_);
+      const Insertion at = bestInsertion(ev_, s.routes, profiles_, s.costs, task, with_partner, &closed_);
       if (at.delta == kInfeasibleCost) {
         s.unassigned.push_back(task);
         if (with_partner) s.unassigned.push_back(*partner);
         continue;
       }
-      apply(at, s.routes, s.costs);
+      apply(ev_, at, s.routes, profiles_, s.costs);
     }
     total(s);
   }
@@ -238,6 +248,7 @@ class Search {
 
   bool relocate(State& s) {
     bool any = false;
+    profileAll(ev_, s.routes, profiles_);
     for (std::size_t r = 0; r < s.routes.size(); ++r) {
       for (std::size_t p = 0; p < s.routes[r].size(); ++p) {
         const std::size_t task = s.routes[r][p];
@@ -253,12 +264,15 @@ class Search {
         const double saved = s.costs[r] - removed_cost;
         const double old_cost = s.costs[r];
         s.costs[r] = removed_cost;
-        const Insertion at = bestInsertion(ev_, s.routes, s.costs, task, partner.has_value(), &closed_);
+        std::swap(profiles_[r], spare_profile_);
+        ev_.profile(r, s.routes[r], profiles_[r]);
+        const Insertion at = bestInsertion(ev_, s.routes, profiles_, s.costs, task, partner.has_value(), &closed_);
         if (at.delta < saved - kEpsilon * std::max(1.0, std::abs(old_cost))) {
-          apply(at, s.routes, s.costs);
+          apply(ev_, at, s.routes, profiles_, s.costs);
           any = true;
         } else {
           std::swap(s.routes[r], without);
+          std::swap(profiles_[r], spare_profile_);
           s.costs[r] = old_cost;
         }
       }
@@ -433,20 +447,24 @@ class Search {
   SteadyClock::time_point began_;
   std::vector<bool> pending_;  // insertAll's scratch: tasks still to insert
   std::vector<bool> closed_;   // robots no task may be inserted on (route elimination)
+  Profiles profiles_;          // of the routes being inserted into
+  RouteProfile spare_profile_;  // relocate's: the route before the task left it
 };
 
 }  // namespace
 
 bool insertCheapest(const RouteEvaluator& ev, Routes& routes, std::size_t task) {
+  Profiles profiles;
+  profileAll(ev, routes, profiles);
   std::vector<double> costs(routes.size());
-  for (std::size_t r = 0; r < routes.size(); ++r) costs[r] = ev.cost(r, routes[r]);
+  for (std::size_t r = 0; r < routes.size(); ++r) costs[r] = profiles[r].cost;
   const auto partner = ev.partner(task);
   const bool with_partner = partner && std::none_of(routes.begin(), routes.end(), [&](const Route& route) {
     return std::find(route.begin(), route.end(), *partner) != route.end();
   });
-  const Insertion at = bestInsertion(ev, routes, costs, task, with_partner);
+  const Insertion at = bestInsertion(ev, routes, profiles, costs, task, with_partner);
   if (at.delta == kInfeasibleCost) return false;
-  apply(at, routes, costs);
+  apply(ev, at, routes, profiles, costs);
   return true;
 }
 

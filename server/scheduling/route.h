@@ -3,6 +3,9 @@
 // Objective (all weights are non-negative), so evaluating a route is one linear pass; the
 // pass also follows the load (demands against the robot's capacity) and checks that each
 // pickup-and-delivery pair is complete on the route with its pickup first.
+// A RouteProfile keeps what such a pass finds along a feasible route (times, loads, prefix
+// costs, forward time slack in the manner of Savelsbergh), so that inserting a task or a pair
+// into it is evaluated without walking the route again.
 #pragma once
 
 #include "server/scheduling/problem.h"
@@ -18,6 +21,38 @@ using Route = std::vector<std::size_t>;  // task indices in execution order
 using Routes = std::vector<Route>;       // one per robot, in Problem::robots order
 
 inline constexpr double kInfeasibleCost = std::numeric_limits<double>::infinity();
+
+// What the pass over one route leaves behind; built by RouteEvaluator::profile, valid until
+// the route changes. If the route is infeasible, insertions into it are evaluated by a full
+// pass.
+struct RouteProfile {
+  // State before task k of the route (k = route length: after the last task), and the
+  // cached times of task k (k < route length).
+  struct Node {
+    TimeMs depart = 0;      // when the robot is free before task k
+    Location here = 0;      // where it is then
+    std::int64_t load = 0;  // the load then (demands of tasks 0..k-1)
+    double delay = 0.0;     // the pass's delay and travel sums then
+    double travel = 0.0;
+    TimeMs arrival = 0;     // at task k's entry
+    TimeMs start = 0;
+    TimeMs slack = 0;       // how much later task k may start (its window)
+    TimeMs waited = 0;      // waiting before tasks 0..k-1 (start - arrival), summed
+    // min over j >= k of (slack_j + waited_{j+1}), and the end's slack + waited_L: an arrival
+    // at task k later by d is feasible iff d <= slack_min - waited (forward time slack).
+    TimeMs slack_min = 0;
+    std::int64_t load_min = 0;  // min / max of the load after each task j >= k
+    std::int64_t load_max = 0;
+    double priority_sum = 0.0;  // sum over j < k of priority_j
+    double priority_waited = 0.0;  // sum over j < k of priority_j * waited_{j+1}
+  };
+  std::size_t robot = 0;
+  bool feasible = false;
+  double cost = kInfeasibleCost;
+  double delay = 0.0;   // the route's delay and travel sums
+  double travel = 0.0;
+  std::vector<Node> nodes;  // route length + 1
+};
 
 class RouteEvaluator {
  public:
@@ -44,7 +79,8 @@ class RouteEvaluator {
   // Whether the route can begin that way: feasible but for pickups whose deliveries are
   // still to come. Appending tasks never repairs a prefix this rejects.
   bool feasiblePrefix(std::size_t robot, std::span<const std::size_t> route) const;
-  // The same with `task` inserted before position `pos` (pos == route.size(): appended).
+  // The same with `task` inserted before position `pos` (pos == route.size(): appended), by a
+  // full pass.
   double costWithInsert(std::size_t robot, std::span<const std::size_t> route, std::size_t pos,
                         std::size_t task) const;
   // The same with a pair inserted: `pickup` before position `pickup_pos`, `delivery` before
@@ -54,6 +90,20 @@ class RouteEvaluator {
   double costWithInsertPair(std::size_t robot, std::span<const std::size_t> route, std::size_t pickup_pos,
                             std::size_t pickup, std::size_t delivery_pos, std::size_t delivery,
                             std::size_t* failed_at = nullptr) const;
+
+  // The pass over the route, kept in `out` (its storage reused).
+  void profile(std::size_t robot, std::span<const std::size_t> route, RouteProfile& out) const;
+  // The two above from the route's profile: O(1) for a task when the delay weight is zero
+  // or the insertion delays what follows (O(log length) for the delay then), O(tasks moved
+  // earlier) otherwise; a pair adds the tasks between pickup and delivery. Same feasibility
+  // and cost as the full pass (the delay summed in another order: equal for whole-numbered
+  // priorities). `failed_at` as above where the pass fails at or before the delivery; past
+  // it, the new route's length.
+  double costWithInsert(const RouteProfile& profile, std::span<const std::size_t> route, std::size_t pos,
+                        std::size_t task) const;
+  double costWithInsertPair(const RouteProfile& profile, std::span<const std::size_t> route,
+                            std::size_t pickup_pos, std::size_t pickup, std::size_t delivery_pos,
+                            std::size_t delivery, std::size_t* failed_at = nullptr) const;
   // Planned times of a feasible route (empty optional if infeasible).
   std::optional<std::vector<PlannedTask>> times(std::size_t robot,
                                                 std::span<const std::size_t> route) const;
@@ -72,9 +122,16 @@ class RouteEvaluator {
     std::vector<PlannedTask>* out = nullptr;  // planned times, if wanted
     bool prefix = false;                      // pickups may stay open at the end
     std::size_t* failed_at = nullptr;         // where an infeasible pass failed
+    RouteProfile* profile = nullptr;          // the pass's states, if wanted
   };
   template <typename At>
   double walk(std::size_t robot, std::size_t n, At at, const WalkOptions& options) const;
+  double combine(double delay, double travel, bool used) const;
+  struct Pass;
+  // The rest of a profiled route from task `from` on, unchanged in order, after inserted
+  // tasks left the robot free at `t` at `here` with the load changed by `load_change`.
+  double finishFrom(const RouteProfile& profile, std::span<const std::size_t> route, std::size_t from, TimeMs t,
+                    Location here, std::int64_t load_change, double delay, double travel) const;
 
   const Problem& problem_;
   std::vector<std::optional<std::size_t>> pinned_;
