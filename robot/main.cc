@@ -1,8 +1,9 @@
 // cobot-robot: one robot (or several, `--id a,b,c`) of the fleet. Flags -> options -> map,
 // travel oracle, planner, knowledge base -> DDS node, fleet client, clock -> one RobotNode per
-// robot -> a control loop on the fleet clock and a dialog thread -> run until SIGINT/SIGTERM.
+// robot, fed by one reader per input topic (RobotInputs) -> a control loop on the fleet clock
+// and a dialog thread -> run until SIGINT/SIGTERM.
 // With --stats-every, each robot logs a self-measurement line (control ticks and how late they
-// ran, scans localized, their age and CPU time) for benchmarks/fleet.
+// ran, scans localized and dropped, their age and CPU time) for benchmarks/fleet.
 #include "common/dds/clock_follower.h"
 #include "common/dds/convert.h"
 #include "common/dds/fleet_client.h"
@@ -11,6 +12,7 @@
 #include "common/log.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
+#include "robot/dds/robot_inputs.h"
 #include "robot/dds/robot_node.h"
 
 #include <CLI/CLI.hpp>
@@ -170,6 +172,7 @@ int main(int argc, char** argv) {
     cobot::dds::FleetClient client(node, "cobot-robot-" + robot_ids.front());
 
     const auto& poses = std::get<std::vector<cobot::Pose2>>(starts);
+    cobot::robot::RobotInputs inputs(node);
     std::vector<std::unique_ptr<cobot::robot::RobotNode>> robots;
     for (std::size_t i = 0; i < robot_ids.size(); ++i) {
       cobot::robot::RobotConfig config;
@@ -179,8 +182,10 @@ int main(int argc, char** argv) {
       config.executive.ask_timeout = static_cast<cobot::TimeMs>(ask_timeout_s * cobot::kSecondMs);
       config.executive.on_ask_timeout =
           on_ask_timeout == "fail" ? cobot::exec::AskTimeout::Fail : cobot::exec::AskTimeout::Continue;
-      robots.push_back(std::make_unique<cobot::robot::RobotNode>(node, client, oracle, planner, *kb, config, clock->now()));
+      robots.push_back(
+          std::make_unique<cobot::robot::RobotNode>(node, inputs, client, oracle, planner, *kb, config, clock->now()));
     }
+    inputs.listen();
     cobot::log::info("cobot-robot {} ready on domain {} (profile {}), map '{}', pose from {}, {} clock", ids,
                      dds.domain, dds.profile, map.name(), pose_source, sim_clock ? "sim" : "wall");
 
@@ -211,9 +216,9 @@ int main(int argc, char** argv) {
         for (auto& r : robots) {
           const auto s = r->takeScanStats();
           cobot::log::info("self-measurement robot={} fleet_ms={} ticks={} late_ticks={} tick_late_max_ms={} scans={} "
-                           "late_scans={} scan_age_max_ms={} scan_cpu_ms={:.1f} scan_cpu_max_ms={:.2f}",
-                           r->id(), now, ticks, late_ticks, tick_late_max, s.scans, s.late, s.age_max, s.cpu_ms,
-                           s.cpu_max_ms);
+                           "late_scans={} dropped_scans={} scan_age_max_ms={} scan_cpu_ms={:.1f} scan_cpu_max_ms={:.2f}",
+                           r->id(), now, ticks, late_ticks, tick_late_max, s.scans, s.late, s.dropped, s.age_max,
+                           s.cpu_ms, s.cpu_max_ms);
         }
         tick_late_max = 0;
         next_stats = now + stats_every;

@@ -319,7 +319,7 @@ class Observer {
 
 struct SelfLine {
   TimeMs fleet_ms = 0;
-  long ticks = 0, late_ticks = 0, tick_late_max = 0, scans = 0, late_scans = 0, age_max = 0;
+  long ticks = 0, late_ticks = 0, tick_late_max = 0, scans = 0, late_scans = 0, dropped_scans = 0, age_max = 0;
   double cpu_ms = 0, cpu_max_ms = 0;
 };
 
@@ -342,6 +342,7 @@ std::map<std::string, std::vector<SelfLine>> readSelfMeasurement(const std::vect
         s.tick_late_max = std::stol(kv.at("tick_late_max_ms"));
         s.scans = std::stol(kv.at("scans"));
         s.late_scans = std::stol(kv.at("late_scans"));
+        s.dropped_scans = kv.count("dropped_scans") ? std::stol(kv.at("dropped_scans")) : 0;
         s.age_max = std::stol(kv.at("scan_age_max_ms"));
         s.cpu_ms = std::stod(kv.at("scan_cpu_ms"));
         s.cpu_max_ms = std::stod(kv.at("scan_cpu_max_ms"));
@@ -359,7 +360,7 @@ struct RobotSelf {
   bool measured = false;
   double span_s = 0;
   long ticks = 0, late_ticks = 0, tick_late_max = 0;
-  long scans = 0, on_time = 0, age_max = 0;
+  long scans = 0, on_time = 0, dropped = 0, age_max = 0;
   double expected_scans = 0, cpu_ms = 0, cpu_max_ms = 0;
 };
 
@@ -385,6 +386,7 @@ RobotSelf windowOf(const std::vector<SelfLine>& lines, TimeMs from, TimeMs to) {
   r.late_ticks = last->late_ticks - first->late_ticks;
   r.scans = last->scans - first->scans;
   r.on_time = r.scans - (last->late_scans - first->late_scans);
+  r.dropped = last->dropped_scans - first->dropped_scans;
   r.expected_scans = r.span_s * kScanHz;
   r.cpu_ms = last->cpu_ms - first->cpu_ms;
   return r;
@@ -416,6 +418,7 @@ struct RunResult {
   double scans_on_time_min = 0, ticks_on_time_min = 0;
   double scans_on_time_mean = 0, tick_hz_mean = 0;
   double scans_processed = 0;   // scans localized / scans the simulator sent, whole fleet
+  double scans_dropped = 0;     // scans a newer one replaced before the robot's step / sent, whole fleet
   long age_max = 0, tick_late_max = 0;
   double scan_cpu_mean_ms = 0, scan_cpu_max_ms = 0;
   int unmeasured = 0;
@@ -647,7 +650,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   const auto watched = observer.snapshot();
   std::vector<double> all_errors;
   double scans_on = 0, scans_expected = 0, tick_hz = 0, scan_cpu = 0;
-  long scans_done = 0;
+  long scans_done = 0, scans_dropped = 0;
   result.scans_on_time_min = result.ticks_on_time_min = 1.0;
   int measured = 0;
   long confident = 0, statuses = 0;
@@ -671,6 +674,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
       result.tick_late_max = std::max(result.tick_late_max, r.tick_late_max);
       scan_cpu += r.cpu_ms;
       scans_done += r.scans;
+      scans_dropped += r.dropped;
       result.scan_cpu_max_ms = std::max(result.scan_cpu_max_ms, r.cpu_max_ms);
       scans_expected += r.expected_scans;
     }
@@ -690,6 +694,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     moving += w.moving;
   }
   result.scans_processed = scans_expected > 0 ? static_cast<double>(scans_done) / scans_expected : 0;
+  result.scans_dropped = scans_expected > 0 ? static_cast<double>(scans_dropped) / scans_expected : 0;
   result.scans_on_time_mean = measured ? scans_on / measured : 0;
   result.tick_hz_mean = measured ? tick_hz / measured : 0;
   result.scan_cpu_mean_ms = scans_done ? scan_cpu / static_cast<double>(scans_done) : 0;
@@ -718,10 +723,10 @@ void printResult(const RunResult& r) {
               r.complete ? "" : " (INCOMPLETE)", r.cpu_sim, r.cpu_server, r.cpu_robots, r.cpu_robot_proc_max,
               r.cpu_self, r.machine_busy, std::thread::hardware_concurrency(), r.load_before.c_str(), r.load_after.c_str());
   std::printf("     scans on time: worst robot %.1f %%, mean %.1f %%, oldest %ld ms; ticks on time: worst robot %.1f %% "
-              "(%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans sent; localization CPU per scan mean "
-              "%.2f ms, max %.1f ms%s\n",
+              "(%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans sent, dropped %.1f %% "
+              "(a newer one had come); localization CPU per scan mean %.2f ms, max %.1f ms%s\n",
               100 * r.scans_on_time_min, 100 * r.scans_on_time_mean, r.age_max, 100 * r.ticks_on_time_min, r.tick_hz_mean,
-              r.tick_late_max, 100 * r.scans_processed, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
+              r.tick_late_max, 100 * r.scans_processed, 100 * r.scans_dropped, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
               r.unmeasured ? (" (" + std::to_string(r.unmeasured) + " robots without measurement)").c_str() : "");
   std::printf("     position error p50 %.3f m, p95 %.3f m (worst robot %s m), max %s m; heading max %.1f deg; "
               "confident %.1f %%; robots ever lost %d\n",
@@ -735,14 +740,14 @@ void printResult(const RunResult& r) {
 }
 
 void printTable(const std::vector<RunResult>& runs) {
-  std::printf("\n| robots | rate asked | achieved (worst 5 s) | CPU sim / server / robots / total | scans localized / on time (worst robot) | ticks on time (worst robot) | loc. CPU/scan mean | pos. error p95 / max | confident | tasks done / failed | m/robot/min | load avg | real time |\n");
+  std::printf("\n| robots | rate asked | achieved (worst 5 s) | CPU sim / server / robots / total | scans localized / dropped / on time (worst robot) | ticks on time (worst robot) | loc. CPU/scan mean | pos. error p95 / worst robot p95 / max | confident | tasks done / failed | m/robot/min | load avg | real time |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
   for (const auto& r : runs)
-    std::printf("| %d | %s | %.3f (%.3f) | %.2f / %.2f / %.2f / %.2f | %.0f %% / %.1f %% | %.1f %% | %.2f ms | %.3f / %s m | %.1f %% | %d / %d | %.1f | %s | %s |\n",
+    std::printf("| %d | %s | %.3f (%.3f) | %.2f / %.2f / %.2f / %.2f | %.0f %% / %.1f %% / %.1f %% | %.1f %% | %.2f ms | %.3f / %s / %s m | %.1f %% | %d / %d | %.1f | %s | %s |\n",
                 r.robots, rateText(r.requested).c_str(), r.achieved,
                 r.worst_5s, r.cpu_sim, r.cpu_server, r.cpu_robots, r.cpu_sim + r.cpu_server + r.cpu_robots + r.cpu_self,
-                100 * r.scans_processed, 100 * r.scans_on_time_min, 100 * r.ticks_on_time_min, r.scan_cpu_mean_ms,
-                r.err_p95, metres(r.err_max).c_str(),
+                100 * r.scans_processed, 100 * r.scans_dropped, 100 * r.scans_on_time_min, 100 * r.ticks_on_time_min,
+                r.scan_cpu_mean_ms, r.err_p95, metres(r.err_p95_worst_robot).c_str(), metres(r.err_max).c_str(),
                 100 * r.confident, r.completed, r.failed, r.driven_per_robot_min, r.load_after.c_str(),
                 r.realTime() ? "yes" : "no");
   std::fflush(stdout);

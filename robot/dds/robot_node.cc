@@ -17,6 +17,7 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <utility>
 
 namespace cobot::robot {
 
@@ -36,8 +37,8 @@ Heard heardFrom(const msg::DialogInput& in) {
   return h;
 }
 
-nav::LaserScan toScan(const msg::LaserScan& in) {
-  return {in.angle_min(), in.angle_increment(), in.range_min(), in.range_max(), in.ranges()};
+nav::LaserScan toScan(const localization::ScanData& in) {
+  return {in.angle_min, in.angle_increment, in.range_min, in.range_max, in.ranges};
 }
 
 localization::ScanData toScanData(const msg::LaserScan& in) {
@@ -64,10 +65,11 @@ std::string nearestPlace(const Map& map, const Vec2& p) {
 
 }  // namespace
 
-struct RobotNode::Impl final : dialog::SchedulingAgent {
-  Impl(dds::Node& node, dds::FleetClient& client, const TravelOracle& oracle, nav::GlobalPlanner& planner,
-       dialog::KnowledgeBase& kb, RobotConfig cfg, TimeMs now)
+struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
+  Impl(dds::Node& node, RobotInputs& inputs, dds::FleetClient& client, const TravelOracle& oracle,
+       nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig cfg, TimeMs now)
       : config(std::move(cfg)),
+        inputs(inputs),
         map(oracle.map()),
         client(client),
         planner(planner),
@@ -84,40 +86,38 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
     event_writer = node.writer<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest);
     command_writer = node.writer<msg::VelocityCommand>(topics::kVelocityCommand, qos::kStream);
     say_writer = node.writer<msg::DialogOutput>(topics::kDialogOutput, qos::kRequest);
-    // Each reader keeps this robot's samples only. Not with a content-filtered topic: Fast DDS
-    // 2.9's writer-side filter evaluation crashes the writer (the simulator, the server) while
-    // filtered readers come and go (eProsima/Fast-DDS#4878; seen here on a robot restart).
-    schedule_reader = node.reader<msg::RobotSchedule>(topics::kRobotSchedule, qos::kSchedule,
-        [this](const msg::RobotSchedule& w) {
-          if (w.robot_id().to_string() != config.id) return;
-          std::lock_guard lock(inbox_mutex);
-          schedules.push_back(dds::fromWire<RobotSchedule>(w));
-        });
-    odometry_reader = node.reader<msg::Odometry>(topics::kOdometry, qos::kStream,
-        [this](const msg::Odometry& w) {
-          if (w.robot_id().to_string() != config.id) return;
-          std::lock_guard lock(inbox_mutex);
-          odometry.push_back({dds::fromWire<Pose2>(w.pose()), w.stamp_ms()});
-        });
-    scan_reader = node.reader<msg::LaserScan>(topics::kLaserScan, qos::kStream,
-        [this](const msg::LaserScan& w) {
-          if (w.robot_id().to_string() != config.id) return;
-          std::lock_guard lock(inbox_mutex);
-          scans.push_back(w);
-        });
     set_pose_reply_writer = node.writer<msg::SetPoseReply>(topics::kSetPoseReply, qos::kRequest);
-    set_pose_reader = node.reader<msg::SetPoseRequest>(topics::kSetPoseRequest, qos::kRequest,
-        [this](const msg::SetPoseRequest& w) {
-          if (w.robot_id() != config.id) return;
-          std::lock_guard lock(inbox_mutex);
-          pose_requests.push_back(dds::fromWire<SetPoseRequest>(w));
-        });
-    dialog_reader = node.reader<msg::DialogInput>(topics::kDialogInput, qos::kRequest,
-        [this](const msg::DialogInput& w) {
-          if (w.robot_id().to_string() != config.id) return;
-          std::lock_guard lock(inbox_mutex);
-          heard.push_back(heardFrom(w));
-        });
+    inputs.add(config.id, *this);
+  }
+  ~Impl() { inputs.remove(config.id); }
+
+  // ---- middleware threads: this robot's samples into the inbox ----
+
+  void onSchedule(const msg::RobotSchedule& w) override {
+    auto schedule = dds::fromWire<RobotSchedule>(w);
+    std::lock_guard lock(inbox_mutex);
+    schedules.push_back(std::move(schedule));
+  }
+  void onOdometry(const msg::Odometry& w) override {
+    std::lock_guard lock(inbox_mutex);
+    odometry.push_back({dds::fromWire<Pose2>(w.pose()), w.stamp_ms()});
+  }
+  // Only the newest scan waits for the control thread; one it replaces is dropped.
+  void onScan(const msg::LaserScan& w) override {
+    auto data = toScanData(w);
+    std::lock_guard lock(inbox_mutex);
+    if (scan) ++scans_dropped;
+    scan = std::move(data);
+  }
+  void onSetPose(const msg::SetPoseRequest& w) override {
+    auto request = dds::fromWire<SetPoseRequest>(w);
+    std::lock_guard lock(inbox_mutex);
+    pose_requests.push_back(std::move(request));
+  }
+  void onDialogInput(const msg::DialogInput& w) override {
+    auto h = heardFrom(w);
+    std::lock_guard lock(inbox_mutex);
+    heard.push_back(std::move(h));
   }
 
   // ---- control thread ----
@@ -125,32 +125,35 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   void step(TimeMs now) {
     std::vector<RobotSchedule> new_schedules;
     std::vector<std::pair<Pose2, TimeMs>> odom;
-    std::vector<msg::LaserScan> new_scans;
+    std::optional<localization::ScanData> new_scan;
     std::vector<SetPoseRequest> new_pose_requests;
     {
       std::lock_guard lock(inbox_mutex);
       new_schedules.swap(schedules);
       odom.swap(odometry);
-      new_scans.swap(scans);
+      new_scan.swap(scan);
+      scan_stats.dropped += std::exchange(scans_dropped, 0);
       new_pose_requests.swap(pose_requests);
     }
     for (const auto& s : new_schedules) {
       log::info("{}: schedule revision {} ({} tasks)", config.id, s.revision, s.tasks.size());
       executive.setSchedule(s, now);
     }
+    // All the odometry first: the pose source keeps seconds of it and takes the scan's pose
+    // from the odometry around its stamp.
     for (const auto& [p, stamp] : odom) pose->addOdometry(p, stamp);
-    for (const auto& s : new_scans) {
+    if (new_scan) {
       const double cpu_before = threadCpuMs();
-      pose->addScan(toScanData(s), now);
+      pose->addScan(*new_scan, now);
       const double cpu = threadCpuMs() - cpu_before;
-      const TimeMs age = now - s.stamp_ms();
+      const TimeMs age = now - new_scan->stamp;
       ++scan_stats.scans;
       if (age > config.scan_late_after) ++scan_stats.late;
       scan_stats.age_max = std::max(scan_stats.age_max, age);
       scan_stats.cpu_ms += cpu;
       scan_stats.cpu_max_ms = std::max(scan_stats.cpu_max_ms, cpu);
-      last_scan = toScan(s);
-      last_scan_stamp = s.stamp_ms();
+      last_scan = toScan(*new_scan);
+      last_scan_stamp = new_scan->stamp;
       have_scan = true;
     }
     for (const auto& r : new_pose_requests) answerSetPose(r, now);
@@ -378,6 +381,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   }
 
   RobotConfig config;
+  RobotInputs& inputs;
   const Map& map;
   dds::FleetClient& client;
   nav::GlobalPlanner& planner;
@@ -391,18 +395,14 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   std::unique_ptr<dds::Writer<msg::TaskEvent>> event_writer;
   std::unique_ptr<dds::Writer<msg::VelocityCommand>> command_writer;
   std::unique_ptr<dds::Writer<msg::DialogOutput>> say_writer;
-  std::unique_ptr<dds::Reader<msg::RobotSchedule>> schedule_reader;
-  std::unique_ptr<dds::Reader<msg::Odometry>> odometry_reader;
-  std::unique_ptr<dds::Reader<msg::LaserScan>> scan_reader;
-  std::unique_ptr<dds::Reader<msg::DialogInput>> dialog_reader;
   std::unique_ptr<dds::Writer<msg::SetPoseReply>> set_pose_reply_writer;
-  std::unique_ptr<dds::Reader<msg::SetPoseRequest>> set_pose_reader;
 
   // Middleware threads -> control and dialog.
   std::mutex inbox_mutex;
   std::vector<RobotSchedule> schedules;
   std::vector<std::pair<Pose2, TimeMs>> odometry;
-  std::vector<msg::LaserScan> scans;
+  std::optional<localization::ScanData> scan;  // the newest, not localized yet
+  std::int64_t scans_dropped = 0;              // replaced by a newer one before a step took them
   std::deque<Heard> heard;
   std::vector<SetPoseRequest> pose_requests;
 
@@ -429,9 +429,9 @@ struct RobotNode::Impl final : dialog::SchedulingAgent {
   RobotStatus last_status{.stamp = std::numeric_limits<TimeMs>::min() / 2};
 };
 
-RobotNode::RobotNode(dds::Node& node, dds::FleetClient& client, const TravelOracle& oracle, nav::GlobalPlanner& planner,
-                     dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now)
-    : impl_(std::make_unique<Impl>(node, client, oracle, planner, kb, std::move(config), now)) {}
+RobotNode::RobotNode(dds::Node& node, RobotInputs& inputs, dds::FleetClient& client, const TravelOracle& oracle,
+                     nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now)
+    : impl_(std::make_unique<Impl>(node, inputs, client, oracle, planner, kb, std::move(config), now)) {}
 
 RobotNode::~RobotNode() = default;
 

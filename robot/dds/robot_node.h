@@ -1,5 +1,5 @@
 // One robot on DDS. In: its schedule, odometry, laser scans, dialog input and an operator's
-// set-pose requests (each reader keeps its own robot's samples). Out: status (5 Hz and on
+// set-pose requests (from the process's RobotInputs, which hands each robot its own). Out: status (5 Hz and on
 // every change), task events, velocity commands, the robot's words and set-pose replies. A
 // set-pose restarts the pose source at the given pose and replans a navigation in progress
 // from there. In between: the executive (tasks -> actions), the navigator (OMPL plan, path
@@ -15,12 +15,17 @@
 // dialogStep(), which may block on the server. The two meet only through a small locked
 // exchange: the dialog reads the robot's task status and tells it when it is in dialog, when a
 // person answered an ask, and when a carried delivery was handed over on the spot.
+//
+// A robot whose control loop falls behind does not localize stale scans one by one: of the
+// scans that arrived since its last step it localizes the newest (after all the odometry that
+// came with them) and counts the others as dropped.
 #pragma once
 
 #include "common/geometry.h"
 #include "common/time.h"
 #include "common/travel_oracle.h"
 #include "robot/dds/pose_source.h"
+#include "robot/dds/robot_inputs.h"
 #include "robot/dialog/dialog_manager.h"
 #include "robot/dialog/knowledge_base.h"
 #include "robot/dialog/request_handler.h"
@@ -57,6 +62,7 @@ struct RobotConfig {
 // --stats-every): counts and CPU totals since the start, maxima since the previous take.
 struct ScanStats {
   std::int64_t scans = 0;   // scans given to the pose source
+  std::int64_t dropped = 0; // scans not given to it: a newer one had arrived before the step
   std::int64_t late = 0;    // of them, older than RobotConfig::scan_late_after by then
   TimeMs age_max = 0;       // fleet ms from a scan's stamp to its processing, worst
   double cpu_ms = 0.0;      // thread CPU time spent in the pose source on scans
@@ -65,11 +71,12 @@ struct ScanStats {
 
 class RobotNode {
  public:
-  // Everything passed by reference must outlive the node; `planner` and `kb` may be shared by
-  // the robots of one process (the control loop and the dialog thread each call them from one
-  // thread only).
-  RobotNode(dds::Node& node, dds::FleetClient& client, const TravelOracle& oracle, nav::GlobalPlanner& planner,
-            dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now);
+  // Everything passed by reference must outlive the node; `inputs`, `planner` and `kb` may be
+  // shared by the robots of one process (the control loop and the dialog thread each call them
+  // from one thread only). The node adds itself to `inputs` (call inputs.listen() once every
+  // robot of the process is made) and removes itself when destroyed.
+  RobotNode(dds::Node& node, RobotInputs& inputs, dds::FleetClient& client, const TravelOracle& oracle,
+            nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now);
   ~RobotNode();
 
   const std::string& id() const;

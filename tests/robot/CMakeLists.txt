@@ -1,6 +1,8 @@
 # The robot: executive unit tests (pure), its navigation in closed loop with the simulated world
 # (pure, deterministic), and the DDS integration of a real cobot-robot with a
 # real cobot-server and a fake base in the test.
+# robot_inputs_test: a process's one reader per input topic hands each of its robots their own
+# samples, over real DDS.
 cobot_test(executive_test
   SRCS executive_test.cc navigator_test.cc
   DEPS cobot_executive
@@ -19,3 +21,9 @@ cobot_test(closed_loop_test
   SRCS closed_loop_test.cc
   DEPS cobot_executive cobot_localization cobot_sim_world
   TIMEOUT 300)
+
+cobot_test(robot_inputs_test
+  SRCS robot_inputs_test.cc
+  DEPS cobot_robot_dds
+  LABELS dds
+  TIMEOUT 60)
