@@ -1,6 +1,7 @@
 #include "server/scheduling/internal.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -9,6 +10,7 @@ namespace cobot::scheduling::detail {
 namespace {
 
 constexpr double kEpsilon = 1e-9;
+constexpr double kBlinkRate = 0.01;  // SISR's
 
 struct Insertion {
   std::size_t robot = 0;
@@ -26,42 +28,78 @@ void profileAll(const RouteEvaluator& ev, const Routes& routes, Profiles& profil
   for (std::size_t r = 0; r < routes.size(); ++r) ev.profile(r, routes[r], profiles[r]);
 }
 
+// Skips a position now and then (SISR's blinks, Christiaens & Vanden Berghe): each one with
+// probability `rate`, drawn as geometric gaps between skips.
+class Blinks {
+ public:
+  Blinks(std::mt19937_64& rng, double rate) : rng_(rng), gap_(rate) { until_ = gap_(rng_); }
+  bool skip() {
+    if (until_-- != 0) return false;
+    until_ = gap_(rng_);
+    return true;
+  }
+
+ private:
+  std::mt19937_64& rng_;
+  std::geometric_distribution<std::size_t> gap_;
+  std::size_t until_ = 0;
+};
+
+// A task, or a pickup-and-delivery pair, to be inserted as one.
+struct Unit {
+  std::size_t pickup = 0;  // the task, or the pair's pickup
+  std::optional<std::size_t> delivery;
+};
+
+Unit unitOf(const RouteEvaluator& ev, std::size_t task, bool with_partner) {
+  if (!with_partner) return {task, std::nullopt};
+  const std::size_t other = *ev.partner(task);
+  return ev.isPickup(task) ? Unit{task, other} : Unit{other, task};
+}
+
+// The cheapest place of `unit` on robot r (delta kInfeasibleCost if none), its positions
+// skipped now and then if `blinks` is given.
+Insertion bestOnRoute(const RouteEvaluator& ev, const Routes& routes, const Profiles& profiles,
+                      const std::vector<double>& costs, std::size_t r, const Unit& unit, Blinks* blinks = nullptr) {
+  Insertion best;
+  const auto [pickup, delivery] = unit;
+  if (!ev.allowed(pickup, r)) return best;
+  const Route& route = routes[r];
+  const std::size_t last = ev.problem().tasks[pickup].first ? 0 : route.size();
+  for (std::size_t pos = 0; pos <= last; ++pos) {
+    if (!delivery) {
+      if (blinks && blinks->skip()) continue;
+      const double c = ev.costWithInsert(profiles[r], route, pos, pickup);
+      if (c != kInfeasibleCost && c - costs[r] < best.delta) best = {r, pos, pickup, std::nullopt, 0, c - costs[r]};
+      continue;
+    }
+    for (std::size_t dpos = pos; dpos <= route.size(); ++dpos) {
+      if (blinks && blinks->skip()) continue;
+      std::size_t failed_at = 0;
+      const double c = ev.costWithInsertPair(profiles[r], route, pos, pickup, dpos, *delivery, &failed_at);
+      if (c != kInfeasibleCost) {
+        if (c - costs[r] < best.delta) best = {r, pos, pickup, delivery, dpos, c - costs[r]};
+        continue;
+      }
+      // Failed at or before the delivery: carrying the load further only delays it more
+      // (travel times obey the triangle inequality on real maps) and keeps the same prefix.
+      if (failed_at <= dpos + 1) break;
+    }
+  }
+  return best;
+}
+
 // The cheapest place of `task`, or with `with_partner` of its whole pickup-and-delivery pair,
 // on a robot not marked in `closed` (if given).
 Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const Profiles& profiles,
                         const std::vector<double>& costs, std::size_t task, bool with_partner = false,
-                        const std::vector<bool>* closed = nullptr) {
+                        const std::vector<bool>* closed = nullptr, Blinks* blinks = nullptr) {
   Insertion best;
-  std::size_t pickup = task;
-  std::optional<std::size_t> delivery;
-  if (with_partner) {
-    const std::size_t other = *ev.partner(task);
-    pickup = ev.isPickup(task) ? task : other;
-    delivery = ev.isPickup(task) ? other : task;
-  }
-  const bool first = ev.problem().tasks[pickup].first;
+  const Unit unit = unitOf(ev, task, with_partner);
   for (std::size_t r = 0; r < routes.size(); ++r) {
-    if (!ev.allowed(pickup, r) || (closed && (*closed)[r])) continue;
-    const Route& route = routes[r];
-    const std::size_t last = first ? 0 : route.size();
-    for (std::size_t pos = 0; pos <= last; ++pos) {
-      if (!delivery) {
-        const double c = ev.costWithInsert(profiles[r], route, pos, pickup);
-        if (c != kInfeasibleCost && c - costs[r] < best.delta) best = {r, pos, pickup, std::nullopt, 0, c - costs[r]};
-        continue;
-      }
-      for (std::size_t dpos = pos; dpos <= route.size(); ++dpos) {
-        std::size_t failed_at = 0;
-        const double c = ev.costWithInsertPair(profiles[r], route, pos, pickup, dpos, *delivery, &failed_at);
-        if (c != kInfeasibleCost) {
-          if (c - costs[r] < best.delta) best = {r, pos, pickup, delivery, dpos, c - costs[r]};
-          continue;
-        }
-        // Failed at or before the delivery: carrying the load further only delays it more
-        // (travel times obey the triangle inequality on real maps) and keeps the same prefix.
-        if (failed_at <= dpos + 1) break;
-      }
-    }
+    if (closed && (*closed)[r]) continue;
+    const Insertion here = bestOnRoute(ev, routes, profiles, costs, r, unit, blinks);
+    if (here.delta < best.delta) best = here;
   }
   return best;
 }
@@ -92,7 +130,7 @@ class Search {
  public:
   Search(const RouteEvaluator& ev, const SolveOptions& options, const Deadline& deadline)
       : ev_(ev), options_(options), deadline_(deadline), rng_(options.seed), began_(SteadyClock::now()),
-        pending_(ev.taskCount(), false), closed_(ev.robotCount(), false) {}
+        pending_(ev.taskCount(), false), closed_(ev.robotCount(), false), absences_(ev.taskCount(), 0) {}
 
   State construct(const Routes* start) {
     State s;
@@ -131,21 +169,15 @@ class Search {
     return s;
   }
 
-  // Inserts each task at its cheapest place; a task whose partner is among `tasks` too goes
-  // in together with it.
-  void insertAll(State& s, const std::vector<std::size_t>& tasks) {
-    for (std::size_t task : tasks) pending_[task] = true;
+  // Inserts each task in turn at its cheapest place (positions skipped now and then with
+  // `blinks`); a task whose partner is among `tasks` too goes in together with it.
+  void insertAll(State& s, const std::vector<std::size_t>& tasks, Blinks* blinks = nullptr) {
     profileAll(ev_, s.routes, profiles_);
-    for (std::size_t task : tasks) {
-      if (!pending_[task]) continue;
-      const auto partner = ev_.partner(task);
-      const bool with_partner = partner && pending_[*partner];
-      pending_[task] = false;
-      if (with_partner) pending_[*partner] = false;
-      const Insertion at = bestInsertion(ev_, s.routes, profiles_, s.costs, task, with_partner, &closed_);
+    for (const Unit& unit : unitsOf(tasks)) {
+      const Insertion at = bestInsertion(ev_, s.routes, profiles_, s.costs, unit.pickup, unit.delivery.has_value(),
+                                         &closed_, blinks);
       if (at.delta == kInfeasibleCost) {
-        s.unassigned.push_back(task);
-        if (with_partner) s.unassigned.push_back(*partner);
+        leaveOut(s, unit);
         continue;
       }
       apply(ev_, at, s.routes, profiles_, s.costs);
@@ -153,15 +185,76 @@ class Search {
     total(s);
   }
 
+  // Regret-k insertion: of the tasks left, the one that would lose most if it missed its
+  // best robot (the sum, over its 2nd..k-th best robots, of how much more each costs) goes in
+  // next, at its cheapest place; tasks with fewer than k robots left go first, fewest first.
+  void insertByRegret(State& s, const std::vector<std::size_t>& tasks, std::size_t k, Blinks* blinks) {
+    profileAll(ev_, s.routes, profiles_);
+    const std::vector<Unit> units = unitsOf(tasks);
+    const std::size_t robots = s.routes.size();
+    std::vector<Insertion> best(units.size() * robots);  // of unit u on robot r at u * robots + r
+    const auto place = [&](std::size_t u, std::size_t r) {
+      best[u * robots + r] = closed_[r] ? Insertion{} : bestOnRoute(ev_, s.routes, profiles_, s.costs, r, units[u], blinks);
+    };
+    for (std::size_t u = 0; u < units.size(); ++u) {
+      for (std::size_t r = 0; r < robots; ++r) place(u, r);
+    }
+    std::vector<bool> done(units.size(), false);
+    for (std::size_t step = 0; step < units.size(); ++step) {
+      std::optional<std::size_t> chosen;
+      std::size_t chosen_options = 0;
+      double chosen_regret = 0.0;
+      for (std::size_t u = 0; u < units.size(); ++u) {
+        if (done[u]) continue;
+        std::array<double, 3> cheapest;  // the k cheapest deltas over robots, ascending
+        cheapest.fill(kInfeasibleCost);
+        for (std::size_t r = 0; r < robots; ++r) {
+          double delta = best[u * robots + r].delta;
+          for (std::size_t i = 0; i < k && delta < kInfeasibleCost; ++i) {
+            if (delta < cheapest[i]) std::swap(delta, cheapest[i]);
+          }
+        }
+        if (cheapest[0] == kInfeasibleCost) continue;
+        std::size_t options = 1;
+        double regret = 0.0;
+        for (std::size_t i = 1; i < k && cheapest[i] < kInfeasibleCost; ++i, ++options) regret += cheapest[i] - cheapest[0];
+        if (!chosen || options < chosen_options || (options == chosen_options && regret > chosen_regret)) {
+          chosen = u;
+          chosen_options = options;
+          chosen_regret = regret;
+        }
+      }
+      if (!chosen) break;
+      done[*chosen] = true;
+      const Insertion* at = &best[*chosen * robots];
+      for (std::size_t r = 1; r < robots; ++r) {
+        if (best[*chosen * robots + r].delta < at->delta) at = &best[*chosen * robots + r];
+      }
+      const std::size_t robot = at->robot;
+      apply(ev_, *at, s.routes, profiles_, s.costs);
+      for (std::size_t u = 0; u < units.size(); ++u) {
+        if (!done[u]) place(u, robot);
+      }
+    }
+    for (std::size_t u = 0; u < units.size(); ++u) {
+      if (!done[u]) leaveOut(s, units[u]);
+    }
+    total(s);
+  }
+
   // When vehicles cost: empties one route at a time (the shorter of two), its robot and the
   // unused ones closed, and lets ruin-and-recreate spread its tasks over the others; keeps
-  // each success (polished by another search). Runs to the deadline; with an iteration cap
-  // it gives up after as many failures in a row as routes are in use (so runs repeat).
+  // each success (polished by another search). Starts attempts until two thirds of the budget
+  // have passed, then polishes the distance with ruin-and-recreate to the deadline; with an
+  // iteration cap it gives up after as many failures in a row as routes are in use (so runs
+  // repeat).
   State eliminateRoutes(State best) {
     if (ev_.problem().objective.vehicle <= 0.0 || !best.unassigned.empty()) return best;
     std::size_t failures = 0;
     const bool capped = options_.max_iterations.has_value();
-    while (!deadline_.expired() && (!capped || failures < usedRoutes(best)) && usedRoutes(best) > 1) {
+    const auto attempts_until = began_ + (deadline_.at - began_) * 2 / 3;
+    while (!deadline_.expired() && (capped ? failures < usedRoutes(best) : SteadyClock::now() < attempts_until) &&
+           usedRoutes(best) > 1) {
       State attempt = best;
       const Route* a = randomRoute(attempt);
       const Route* b = randomRoute(attempt);
@@ -180,6 +273,7 @@ class Search {
         ++failures;
       }
     }
+    while (!capped && ev_.taskCount() > 0 && !deadline_.expired()) best = lns(std::move(best));
     return best;
   }
 
@@ -206,16 +300,20 @@ class Search {
       std::vector<std::size_t> removed = ruin(candidate);
       removed.insert(removed.end(), candidate.unassigned.begin(), candidate.unassigned.end());
       candidate.unassigned.clear();
-      orderForRecreate(removed);
-      insertAll(candidate, removed);
+      recreate(candidate, removed);
       // Record-to-record acceptance: a slightly worse state may be taken to move on; the
       // threshold shrinks as the run proceeds.
       // The threshold follows the part of the cost the search trades off (not the vehicle
       // term, which dwarfs distances under vehicles-then-distance).
       const double threshold = 0.01 * (1.0 - progress(it, cap)) * std::abs(best.cost - vehicleCost(best));
+      // While tasks are left out (a route being eliminated), also a state that leaves out no
+      // more of them, and ones left out less often so far (SISR's absences).
+      for (std::size_t task : candidate.unassigned) ++absences_[task];
       const bool accept = candidate.betterThan(current) ||
                           (candidate.unassigned.size() == best.unassigned.size() &&
-                           candidate.cost < best.cost + threshold);
+                           candidate.cost < best.cost + threshold) ||
+                          (!candidate.unassigned.empty() && candidate.unassigned.size() <= current.unassigned.size() &&
+                           absences(candidate) < absences(current));
       if (candidate.betterThan(best)) {
         localSearch(candidate);
         best = candidate;
@@ -228,6 +326,12 @@ class Search {
 
  private:
   void total(State& s) const { s.cost = std::accumulate(s.costs.begin(), s.costs.end(), 0.0); }
+
+  std::uint64_t absences(const State& s) const {
+    std::uint64_t sum = 0;
+    for (std::size_t task : s.unassigned) sum += absences_[task];
+    return sum;
+  }
 
   static std::size_t usedRoutes(const State& s) {
     return static_cast<std::size_t>(std::count_if(s.routes.begin(), s.routes.end(), [](const Route& r) { return !r.empty(); }));
@@ -352,7 +456,7 @@ class Search {
     const std::size_t most = std::clamp<std::size_t>(n * 2 / 5, 1, 30);
     const std::size_t k = std::uniform_int_distribution<std::size_t>(1, most)(rng_);
     std::vector<std::size_t> chosen;
-    const int kinds = ev_.problem().objective.vehicle > 0.0 ? 4 : 3;
+    const int kinds = ev_.problem().objective.vehicle > 0.0 ? 5 : 4;
     switch (std::uniform_int_distribution<int>(0, kinds - 1)(rng_)) {
       case 0: {
         std::vector<std::size_t> all(n);
@@ -383,6 +487,7 @@ class Search {
         chosen.assign(route->begin() + static_cast<std::ptrdiff_t>(from), route->begin() + static_cast<std::ptrdiff_t>(from + len));
         break;
       }
+      case 3: stringsNear(s, k, chosen); break;
       default: {
         const Route* a = randomRoute(s);
         const Route* b = randomRoute(s);
@@ -417,6 +522,56 @@ class Search {
     return removed;
   }
 
+  // Strings of consecutive tasks on several routes, around a seed task and the tasks nearest
+  // it, about `k` tasks in all (SISR's adjacent string removal, Christiaens & Vanden Berghe).
+  void stringsNear(const State& s, std::size_t k, std::vector<std::size_t>& chosen) {
+    const std::size_t n = ev_.taskCount();
+    constexpr std::size_t kNowhere = std::numeric_limits<std::size_t>::max();
+    std::vector<std::size_t> route_of(n, kNowhere), pos_of(n, 0);
+    std::size_t used = 0, planned = 0;
+    for (std::size_t r = 0; r < s.routes.size(); ++r) {
+      for (std::size_t p = 0; p < s.routes[r].size(); ++p) {
+        route_of[s.routes[r][p]] = r;
+        pos_of[s.routes[r][p]] = p;
+      }
+      used += s.routes[r].empty() ? 0 : 1;
+      planned += s.routes[r].size();
+    }
+    if (used == 0) return;
+    const std::size_t max_length = std::clamp<std::size_t>(planned / used, 1, 10);
+    const double most_strings = std::max(1.0, 4.0 * static_cast<double>(k) / (1.0 + static_cast<double>(max_length)) - 1.0);
+    const auto strings = static_cast<std::size_t>(std::uniform_real_distribution<double>(1.0, most_strings + 1.0)(rng_));
+    std::vector<bool> ruined(s.routes.size(), false);
+    std::size_t done = 0;
+    for (std::size_t task : neighboursOf(std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_))) {
+      if (done >= strings) break;
+      const std::size_t r = route_of[task];
+      if (r == kNowhere || ruined[r]) continue;
+      const Route& route = s.routes[r];
+      const std::size_t length = std::uniform_int_distribution<std::size_t>(1, std::min(route.size(), max_length))(rng_);
+      const std::size_t p = pos_of[task];
+      const std::size_t from = std::uniform_int_distribution<std::size_t>(p + 1 >= length ? p + 1 - length : 0,
+                                                                          std::min(p, route.size() - length))(rng_);
+      chosen.insert(chosen.end(), route.begin() + static_cast<std::ptrdiff_t>(from),
+                    route.begin() + static_cast<std::ptrdiff_t>(from + length));
+      ruined[r] = true;
+      ++done;
+    }
+  }
+
+  // The tasks by travel from `seed`'s exit to their entry, `seed` first; computed when first asked.
+  const std::vector<std::size_t>& neighboursOf(std::size_t seed) {
+    if (neighbours_.empty()) neighbours_.resize(ev_.taskCount());
+    std::vector<std::size_t>& out = neighbours_[seed];
+    if (!out.empty()) return out;
+    const auto& tasks = ev_.problem().tasks;
+    out.resize(tasks.size());
+    std::iota(out.begin(), out.end(), 0);
+    const auto distance = [&](std::size_t i) { return i == seed ? TimeMs{-1} : ev_.travel(tasks[seed].exit, tasks[i].entry); };
+    std::stable_sort(out.begin(), out.end(), [&](std::size_t a, std::size_t b) { return distance(a) < distance(b); });
+    return out;
+  }
+
   const Route* randomRoute(const State& s) {
     std::vector<std::size_t> nonempty;
     for (std::size_t r = 0; r < s.routes.size(); ++r) {
@@ -424,6 +579,42 @@ class Search {
     }
     if (nonempty.empty()) return nullptr;
     return &s.routes[nonempty[std::uniform_int_distribution<std::size_t>(0, nonempty.size() - 1)(rng_)]];
+  }
+
+  // The tasks as units to insert, in their order: a task whose partner is among them too
+  // goes in with it, as one unit at the first of the two.
+  std::vector<Unit> unitsOf(const std::vector<std::size_t>& tasks) {
+    for (std::size_t task : tasks) pending_[task] = true;
+    std::vector<Unit> units;
+    for (std::size_t task : tasks) {
+      if (!pending_[task]) continue;
+      const auto partner = ev_.partner(task);
+      const bool with_partner = partner && pending_[*partner];
+      pending_[task] = false;
+      if (with_partner) pending_[*partner] = false;
+      units.push_back(unitOf(ev_, task, with_partner));
+    }
+    return units;
+  }
+
+  static void leaveOut(State& s, const Unit& unit) {
+    s.unassigned.push_back(unit.pickup);
+    if (unit.delivery) s.unassigned.push_back(*unit.delivery);
+  }
+
+  // Puts the removed tasks back: greedily in a random, deadline or window-start order, or by
+  // regret-2 or regret-3; with blinks.
+  void recreate(State& s, std::vector<std::size_t>& tasks) {
+    Blinks blinks(rng_, kBlinkRate);
+    const int how = std::uniform_int_distribution<int>(0, 3)(rng_);
+    if (how >= 2) {
+      std::shuffle(tasks.begin(), tasks.end(), rng_);
+      std::stable_partition(tasks.begin(), tasks.end(), [&](std::size_t t) { return ev_.problem().tasks[t].first; });
+      insertByRegret(s, tasks, how == 2 ? 2 : 3, &blinks);
+      return;
+    }
+    orderForRecreate(tasks);
+    insertAll(s, tasks, &blinks);
   }
 
   void orderForRecreate(std::vector<std::size_t>& tasks) {
@@ -448,6 +639,8 @@ class Search {
   std::vector<bool> pending_;  // insertAll's scratch: tasks still to insert
   std::vector<bool> closed_;   // robots no task may be inserted on (route elimination)
   Profiles profiles_;          // of the routes being inserted into
+  std::vector<std::vector<std::size_t>> neighbours_;  // neighboursOf's, per seed task
+  std::vector<std::uint64_t> absences_;  // per task: how many recreates left it out
   RouteProfile spare_profile_;  // relocate's: the route before the task left it
 };
 
