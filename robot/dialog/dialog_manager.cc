@@ -378,16 +378,22 @@ void DialogManager::resolve(PlaceSlot& slot, const std::string& id, DialogStep& 
   advance(step);
 }
 
-void DialogManager::answerConfirming(const Parse& p, DialogStep& step) {
+DialogManager::PlaceSlot* DialogManager::placeInQuestion(const Parse& p, DialogStep& step) {
   PlaceSlot* slot = pending_ ? unresolved() : nullptr;
   if (!slot) {
     answerListening(p, step);
-    return;
+    return nullptr;
   }
   if (isNewRequest(p)) {
     startRequest(p, step);
-    return;
+    return nullptr;
   }
+  return slot;
+}
+
+void DialogManager::answerConfirming(const Parse& p, DialogStep& step) {
+  PlaceSlot* slot = placeInQuestion(p, step);
+  if (!slot) return;
   const std::string proposed = question_.options.empty() ? std::string() : question_.options.front();
   if (p.intent == Intent::Yes) {
     resolve(*slot, proposed, step);
@@ -407,15 +413,8 @@ void DialogManager::answerConfirming(const Parse& p, DialogStep& step) {
 }
 
 void DialogManager::answerChoosing(const Parse& p, DialogStep& step) {
-  PlaceSlot* slot = pending_ ? unresolved() : nullptr;
-  if (!slot) {
-    answerListening(p, step);
-    return;
-  }
-  if (isNewRequest(p)) {
-    startRequest(p, step);
-    return;
-  }
+  PlaceSlot* slot = placeInQuestion(p, step);
+  if (!slot) return;
   const auto& ids = question_.options;
   if (auto k = parseChoice(p.text, ids.size())) {
     resolve(*slot, ids[*k], step);

@@ -127,6 +127,9 @@ class DialogManager {
   void end(std::string goodbye, DialogStep& step);
   void enter(DialogState state, DialogStep& step);
   PlaceSlot* unresolved();
+  // The place a confirmation or choice is about; nullptr when the answer was taken as
+  // something else (no request pending, or a new request), which it has then handled.
+  PlaceSlot* placeInQuestion(const Parse& p, DialogStep& step);
   static PlaceSlot placeSlot(Slot role, std::string phrase, std::optional<std::size_t> leg = std::nullopt);
   std::string confirmText(const PlaceSlot& slot, const std::string& id, const std::string& via_person) const;
   TimeMs timeoutOf(DialogState state) const;

@@ -124,7 +124,6 @@ int runBook(const Common& c, const BookArgs& a) {
   if (!type) return invalid("unknown task type '" + a.type + "' (GoToLocation, DeliverObject, DeliverMessage, Telepresence, MultiObjectDeliver)");
   if ((a.now || a.after_current) && a.robot.empty()) return invalid("--now and --after-current need --robot");
   if (a.now && a.after_current) return invalid("choose one of --now and --after-current");
-  if (!a.now && !a.after_current && a.start.empty() != a.end.empty()) return invalid("give both --start and --end, or neither");
 
   cobot::dds::Node node(c.dds, "cobotctl");
   cobot::dds::FleetClient client(node, "cobotctl");
@@ -151,9 +150,9 @@ int runBook(const Common& c, const BookArgs& a) {
   }
   // Window: given, or from now for an hour; `now` and `after-current` bookings get their start
   // from the server (the robot's state), the window end from --end or an hour.
-  auto start = a.start.empty() ? now : cobot::parseTime(a.start, *now);
-  auto end = a.end.empty() ? std::optional<cobot::TimeMs>(*start + cobot::kHourMs) : cobot::parseTime(a.end, *now);
+  const auto start = a.start.empty() ? now : cobot::parseTime(a.start, *now);
   if (!start) return invalid("--start: cannot read time '" + a.start + "' (ISO 8601 like 2026-12-12T14:30, or +10m)");
+  const auto end = a.end.empty() ? std::optional<cobot::TimeMs>(*start + cobot::kHourMs) : cobot::parseTime(a.end, *now);
   if (!end) return invalid("--end: cannot read time '" + a.end + "' (ISO 8601 like 2026-12-12T15:00, or +1h)");
   t.window_start = *start;
   t.window_end = *end;

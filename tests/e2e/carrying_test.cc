@@ -7,15 +7,9 @@ namespace cobot::e2e {
 namespace {
 
 Task task(TaskType type, std::string start, std::string destination, std::string object = {}) {
-  Task t;
-  t.type = type;
+  Task t = windowTask(type, std::move(destination), "Mehdi Samadi", "mehdi@example.org");
   t.start_location = std::move(start);
-  t.destination = std::move(destination);
   t.object = std::move(object);
-  t.owner_name = "Mehdi Samadi";
-  t.owner_email = "mehdi@example.org";
-  t.window_start = kEpoch;
-  t.window_end = kEpoch + 20 * kMinuteMs;
   return t;
 }
 

@@ -16,17 +16,6 @@ using Lines = std::vector<std::string>;
 const std::string kRobot = "cobot1";
 constexpr const char* kAnythingElse = "Anything else I can do for you?";
 
-Task booked(TaskType type, std::string destination, std::string owner, std::string email) {
-  Task t;
-  t.type = type;
-  t.destination = std::move(destination);
-  t.owner_name = std::move(owner);
-  t.owner_email = std::move(email);
-  t.window_start = kEpoch;
-  t.window_end = kEpoch + 20 * kMinuteMs;
-  return t;
-}
-
 // The robot is under way on `task`: it reports it and is driving.
 bool underWay(Fleet& fleet, TaskId task, TimeMs sim_deadline) {
   return fleet.until([&] {
@@ -114,7 +103,7 @@ TEST(Demonstration, Figure2OnlyTheOwnerCancelsByDialog) {
   ASSERT_TRUE(fleet.ready()) << fleet.logs();
 
   // Joydeep Biswas (a user, not an administrator in deploy/users.yaml) booked it on the web.
-  const auto trip = fleet.book(booked(TaskType::GoToLocation, "7431", "Joydeep Biswas", "joydeep@example.org"),
+  const auto trip = fleet.book(windowTask(TaskType::GoToLocation, "7431", "Joydeep Biswas", "joydeep@example.org"),
                                BookingMode::AfterCurrent, kRobot);
   ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << (trip ? trip->reason : "no reply");
   ASSERT_TRUE(underWay(fleet, trip->task_id, 2 * kMinuteMs)) << fleet.logs();
@@ -166,7 +155,7 @@ TEST(Demonstration, Figure3AdamBooksAGoToLocationNow) {
   Fleet fleet({.robots = {{kRobot, "lobby"}}, .rate = 10});
   ASSERT_TRUE(fleet.ready()) << fleet.logs();
 
-  const auto first = fleet.book(booked(TaskType::GoToLocation, "7415", "Manuela Veloso", "manuela@example.org"),
+  const auto first = fleet.book(windowTask(TaskType::GoToLocation, "7415", "Manuela Veloso", "manuela@example.org"),
                                 BookingMode::AfterCurrent, kRobot);
   ASSERT_TRUE(first && first->status == ReplyStatus::Success) << (first ? first->reason : "no reply");
   ASSERT_TRUE(underWay(fleet, first->task_id, 2 * kMinuteMs)) << fleet.logs();
@@ -208,7 +197,7 @@ TEST(Demonstration, Figure4InquiryThenNowRefusedThenAfterCurrentBooked) {
   Fleet fleet({.robots = {{kRobot, "lobby"}}, .rate = 10, .ask_timeout_s = 15});
   ASSERT_TRUE(fleet.ready()) << fleet.logs();
 
-  Task cups = booked(TaskType::DeliverObject, "7446", "Lena Fischer", "lena@example.org");
+  Task cups = windowTask(TaskType::DeliverObject, "7446", "Lena Fischer", "lena@example.org");
   cups.start_location = "7447";
   cups.object = "cups";
   const auto delivery = fleet.book(cups, BookingMode::AfterCurrent, kRobot);

@@ -16,6 +16,7 @@
 #include "server/store/task_store.h"
 #include "sim/dds/convert.h"
 #include "tests/simproc/process_guard.h"
+#include "tests/testing/shell.h"
 
 #include <gtest/gtest.h>
 
@@ -31,6 +32,23 @@ using namespace std::chrono_literals;
 
 constexpr TimeMs kEpoch = 1'767'603'600'000;  // 2026-01-05T09:00:00Z, a Monday morning
 inline const char* kEpochText = "2026-01-05T09:00:00Z";
+
+// `cobotctl ARGS` on the test's domain (COBOT_DOMAIN is in the environment): its exit code and output.
+inline testing::CommandResult cobotctl(const std::string& args) {
+  return testing::runCommand((testing::binDir() / "cobotctl").string() + " --timeout 20 " + args);
+}
+
+// A task of `type` to `destination` for `owner`, its window the first 20 minutes of the run.
+inline Task windowTask(TaskType type, std::string destination, std::string owner, std::string email) {
+  Task t;
+  t.type = type;
+  t.destination = std::move(destination);
+  t.owner_name = std::move(owner);
+  t.owner_email = std::move(email);
+  t.window_start = kEpoch;
+  t.window_end = kEpoch + 20 * kMinuteMs;
+  return t;
+}
 
 // What a robot answered to one utterance: the lines of the dialog step that heard it.
 struct DialogReply {

@@ -6,7 +6,6 @@
 // does), and a task it is given afterwards takes it to the right room.
 #include "common/map.h"
 #include "tests/e2e/fleet_harness.h"
-#include "tests/testing/shell.h"
 
 #include <numbers>
 
@@ -20,11 +19,6 @@ const Map& floorMap() {
 Pose2 placePose(const std::string& id) { return floorMap().findPlace(id)->pose; }
 double apart(const Pose2& a, const Pose2& b) { return (a.position() - b.position()).norm(); }
 double headingApart(const Pose2& a, const Pose2& b) { return std::abs(normalizeAngle(a.theta - b.theta)); }
-
-// cobotctl on the test's domain (COBOT_DOMAIN is in the environment).
-testing::CommandResult cobotctl(const std::string& args) {
-  return testing::runCommand((testing::binDir() / "cobotctl").string() + " --timeout 20 " + args);
-}
 
 TEST(Pose, AnOperatorsPoseFixesAWrongStartAndTheRobotNavigatesFromIt) {
   Fleet fleet({.robots = {{"cobot1", "7412"}}, .told_starts = {{"cobot1", "7414"}}});

@@ -7,14 +7,7 @@ namespace cobot::e2e {
 namespace {
 
 Task goTo(std::string destination) {
-  Task t;
-  t.type = TaskType::GoToLocation;
-  t.destination = std::move(destination);
-  t.owner_name = "Ana Lima";
-  t.owner_email = "ana@example.org";
-  t.window_start = kEpoch;
-  t.window_end = kEpoch + 20 * kMinuteMs;
-  return t;
+  return windowTask(TaskType::GoToLocation, std::move(destination), "Ana Lima", "ana@example.org");
 }
 
 TEST(EndToEnd, NowBookingPreemptsGoToWhichResumes) {
