@@ -418,7 +418,7 @@ struct RunResult {
   double scans_on_time_min = 0, ticks_on_time_min = 0;
   double scans_on_time_mean = 0, tick_hz_mean = 0;
   double scans_processed = 0;   // scans localized / scans the simulator sent, whole fleet
-  double scans_dropped = 0;     // scans a newer one replaced before the robot's step / sent, whole fleet
+  double scans_dropped = 0;     // scans stale by the robot's step with a newer one there / sent, whole fleet
   long age_max = 0, tick_late_max = 0;
   double scan_cpu_mean_ms = 0, scan_cpu_max_ms = 0;
   int unmeasured = 0;
@@ -724,7 +724,7 @@ void printResult(const RunResult& r) {
               r.cpu_self, r.machine_busy, std::thread::hardware_concurrency(), r.load_before.c_str(), r.load_after.c_str());
   std::printf("     scans on time: worst robot %.1f %%, mean %.1f %%, oldest %ld ms; ticks on time: worst robot %.1f %% "
               "(%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans sent, dropped %.1f %% "
-              "(a newer one had come); localization CPU per scan mean %.2f ms, max %.1f ms%s\n",
+              "(stale, a newer one had come); localization CPU per scan mean %.2f ms, max %.1f ms%s\n",
               100 * r.scans_on_time_min, 100 * r.scans_on_time_mean, r.age_max, 100 * r.ticks_on_time_min, r.tick_hz_mean,
               r.tick_late_max, 100 * r.scans_processed, 100 * r.scans_dropped, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
               r.unmeasured ? (" (" + std::to_string(r.unmeasured) + " robots without measurement)").c_str() : "");

@@ -17,7 +17,6 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
-#include <utility>
 
 namespace cobot::robot {
 
@@ -102,12 +101,10 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
     std::lock_guard lock(inbox_mutex);
     odometry.push_back({dds::fromWire<Pose2>(w.pose()), w.stamp_ms()});
   }
-  // Only the newest scan waits for the control thread; one it replaces is dropped.
   void onScan(const msg::LaserScan& w) override {
     auto data = toScanData(w);
     std::lock_guard lock(inbox_mutex);
-    if (scan) ++scans_dropped;
-    scan = std::move(data);
+    scans.push_back(std::move(data));
   }
   void onSetPose(const msg::SetPoseRequest& w) override {
     auto request = dds::fromWire<SetPoseRequest>(w);
@@ -125,35 +122,39 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
   void step(TimeMs now) {
     std::vector<RobotSchedule> new_schedules;
     std::vector<std::pair<Pose2, TimeMs>> odom;
-    std::optional<localization::ScanData> new_scan;
+    std::vector<localization::ScanData> new_scans;
     std::vector<SetPoseRequest> new_pose_requests;
     {
       std::lock_guard lock(inbox_mutex);
       new_schedules.swap(schedules);
       odom.swap(odometry);
-      new_scan.swap(scan);
-      scan_stats.dropped += std::exchange(scans_dropped, 0);
+      new_scans.swap(scans);
       new_pose_requests.swap(pose_requests);
     }
     for (const auto& s : new_schedules) {
       log::info("{}: schedule revision {} ({} tasks)", config.id, s.revision, s.tasks.size());
       executive.setSchedule(s, now);
     }
-    // All the odometry first: the pose source keeps seconds of it and takes the scan's pose
+    // All the odometry first: the pose source keeps seconds of it and takes each scan's pose
     // from the odometry around its stamp.
     for (const auto& [p, stamp] : odom) pose->addOdometry(p, stamp);
-    if (new_scan) {
+    for (std::size_t i = 0; i < new_scans.size(); ++i) {
+      const auto& scan = new_scans[i];
+      const TimeMs age = now - scan.stamp;
+      if (age > config.scan_late_after && i + 1 < new_scans.size()) {  // stale, and a newer one is here
+        ++scan_stats.dropped;
+        continue;
+      }
       const double cpu_before = threadCpuMs();
-      pose->addScan(*new_scan, now);
+      pose->addScan(scan, now);
       const double cpu = threadCpuMs() - cpu_before;
-      const TimeMs age = now - new_scan->stamp;
       ++scan_stats.scans;
       if (age > config.scan_late_after) ++scan_stats.late;
       scan_stats.age_max = std::max(scan_stats.age_max, age);
       scan_stats.cpu_ms += cpu;
       scan_stats.cpu_max_ms = std::max(scan_stats.cpu_max_ms, cpu);
-      last_scan = toScan(*new_scan);
-      last_scan_stamp = new_scan->stamp;
+      last_scan = toScan(scan);
+      last_scan_stamp = scan.stamp;
       have_scan = true;
     }
     for (const auto& r : new_pose_requests) answerSetPose(r, now);
@@ -401,8 +402,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
   std::mutex inbox_mutex;
   std::vector<RobotSchedule> schedules;
   std::vector<std::pair<Pose2, TimeMs>> odometry;
-  std::optional<localization::ScanData> scan;  // the newest, not localized yet
-  std::int64_t scans_dropped = 0;              // replaced by a newer one before a step took them
+  std::vector<localization::ScanData> scans;
   std::deque<Heard> heard;
   std::vector<SetPoseRequest> pose_requests;
 

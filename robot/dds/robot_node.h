@@ -17,8 +17,9 @@
 // person answered an ask, and when a carried delivery was handed over on the spot.
 //
 // A robot whose control loop falls behind does not localize stale scans one by one: of the
-// scans that arrived since its last step it localizes the newest (after all the odometry that
-// came with them) and counts the others as dropped.
+// scans that arrived since its last step, one older than RobotConfig::scan_late_after with a
+// newer one behind it is dropped (counted in ScanStats); the rest, at least the newest, are
+// localized in order after all the odometry that came with them.
 #pragma once
 
 #include "common/geometry.h"
@@ -62,7 +63,7 @@ struct RobotConfig {
 // --stats-every): counts and CPU totals since the start, maxima since the previous take.
 struct ScanStats {
   std::int64_t scans = 0;   // scans given to the pose source
-  std::int64_t dropped = 0; // scans not given to it: a newer one had arrived before the step
+  std::int64_t dropped = 0; // scans not given to it: stale by the step, and a newer one had come
   std::int64_t late = 0;    // of them, older than RobotConfig::scan_late_after by then
   TimeMs age_max = 0;       // fleet ms from a scan's stamp to its processing, worst
   double cpu_ms = 0.0;      // thread CPU time spent in the pose source on scans
