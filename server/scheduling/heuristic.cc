@@ -11,6 +11,11 @@ namespace {
 
 constexpr double kEpsilon = 1e-9;
 constexpr double kBlinkRate = 0.01;  // SISR's
+// Record-to-record acceptance: a state within this share of the best's non-vehicle cost,
+// shrinking to 0 as the run proceeds; wider when polishing after route elimination (chosen on
+// r201, rc201 and rc102 at 30 s: 0.01 stalls on r201, 0.06 wanders off on rc102).
+constexpr double kThreshold = 0.01;
+constexpr double kPolishThreshold = 0.03;
 
 struct Insertion {
   std::size_t robot = 0;
@@ -244,17 +249,19 @@ class Search {
 
   // When vehicles cost: empties one route at a time (the shorter of two), its robot and the
   // unused ones closed, and lets ruin-and-recreate spread its tasks over the others; keeps
-  // each success (polished by another search). Starts attempts until two thirds of the budget
-  // have passed, then polishes the distance with ruin-and-recreate to the deadline; with an
-  // iteration cap it gives up after as many failures in a row as routes are in use (so runs
-  // repeat).
+  // each success (polished by another search). Gives up after twice as many failures in a
+  // row as routes are in use or when half the budget has passed, then polishes the distance
+  // with ruin-and-recreate to the deadline, its threshold starting wider and shrinking over
+  // that time. With an iteration cap it gives up after as many failures in a row as routes
+  // are in use, without the polish (so runs repeat).
   State eliminateRoutes(State best) {
     if (ev_.problem().objective.vehicle <= 0.0 || !best.unassigned.empty()) return best;
     std::size_t failures = 0;
     const bool capped = options_.max_iterations.has_value();
-    const auto attempts_until = began_ + (deadline_.at - began_) * 2 / 3;
-    while (!deadline_.expired() && (capped ? failures < usedRoutes(best) : SteadyClock::now() < attempts_until) &&
-           usedRoutes(best) > 1) {
+    const auto attempts_until = began_ + (deadline_.at - began_) / 2;
+    const std::size_t patience = capped ? 1 : 2;  // failures in a row per route in use
+    while (!deadline_.expired() && failures < patience * usedRoutes(best) &&
+           (capped || SteadyClock::now() < attempts_until) && usedRoutes(best) > 1) {
       State attempt = best;
       const Route* a = randomRoute(attempt);
       const Route* b = randomRoute(attempt);
@@ -273,7 +280,7 @@ class Search {
         ++failures;
       }
     }
-    while (!capped && ev_.taskCount() > 0 && !deadline_.expired()) best = lns(std::move(best));
+    if (!capped) best = lns(std::move(best), SteadyClock::now(), false, kPolishThreshold);
     return best;
   }
 
@@ -287,11 +294,17 @@ class Search {
     total(s);
   }
 
-  State lns(State current) {
+  // Ruin-and-recreate from `current`; its acceptance threshold (`start_threshold` of the
+  // non-vehicle cost at first) shrinks with the time from `from` (default: the start of the
+  // search) to the deadline, or with the iteration cap.
+  // Stops at the deadline, the cap, or (if `converge`) after 1000 + 20·n idle iterations.
+  State lns(State current, std::optional<SteadyClock::time_point> from = std::nullopt, bool converge = true,
+            double start_threshold = kThreshold) {
     State best = current;
     const std::size_t n = ev_.taskCount();
     if (n == 0) return best;
-    const std::size_t idle_limit = 1000 + 20 * n;
+    const std::size_t idle_limit = converge ? 1000 + 20 * n : std::numeric_limits<std::size_t>::max();
+    const SteadyClock::time_point since = from.value_or(began_);
     const std::size_t cap = options_.max_iterations.value_or(std::numeric_limits<std::size_t>::max());
     std::size_t idle = 0;
     for (std::size_t it = 0; it < cap && idle < idle_limit; ++it, ++idle) {
@@ -305,7 +318,8 @@ class Search {
       // threshold shrinks as the run proceeds.
       // The threshold follows the part of the cost the search trades off (not the vehicle
       // term, which dwarfs distances under vehicles-then-distance).
-      const double threshold = 0.01 * (1.0 - progress(it, cap)) * std::abs(best.cost - vehicleCost(best));
+      const double threshold =
+          start_threshold * (1.0 - progress(since, it, cap)) * std::abs(best.cost - vehicleCost(best));
       // While tasks are left out (a route being eliminated), also a state that leaves out no
       // more of them, and ones left out less often so far (SISR's absences).
       for (std::size_t task : candidate.unassigned) ++absences_[task];
@@ -340,11 +354,11 @@ class Search {
   double vehicleCost(const State& s) const { return ev_.problem().objective.vehicle * static_cast<double>(usedRoutes(s)); }
 
   // How far the run is, in [0, 1]: by the iteration cap or by the time budget.
-  double progress(std::size_t it, std::size_t cap) const {
+  double progress(SteadyClock::time_point since, std::size_t it, std::size_t cap) const {
     double by_time = 0.0;
-    const double total_s = std::chrono::duration<double>(deadline_.at - began_).count();
+    const double total_s = std::chrono::duration<double>(deadline_.at - since).count();
     if (total_s > 0.0 && total_s < 1e6) {
-      by_time = std::chrono::duration<double>(SteadyClock::now() - began_).count() / total_s;
+      by_time = std::chrono::duration<double>(SteadyClock::now() - since).count() / total_s;
     }
     const double by_count = cap == std::numeric_limits<std::size_t>::max() ? 0.0 : static_cast<double>(it) / static_cast<double>(cap);
     return std::clamp(std::max(by_time, by_count), 0.0, 1.0);
