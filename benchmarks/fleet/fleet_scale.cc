@@ -70,6 +70,9 @@ constexpr double kScanHz = 10.0;        // the simulated laser's rate (sim/world
 constexpr TimeMs kScanOnTimeMs = 100;   // cobot-robot's RobotConfig::scan_late_after
 constexpr double kStatsEvery = 5.0;     // fleet seconds between the robots' self-measurement lines
 constexpr double kAskTimeout = 1.0;     // nobody answers "is this where you wanted me?": go on after 1 s
+constexpr double kErrorP95Limit = 0.15; // m: every robot's 95th-percentile position error at most this
+constexpr double kErrorMaxLimit = 0.5;  // m: and no status further off
+constexpr double kNearRobot = 1.5;      // m between robot centres: another robot in the laser's near view
 
 struct Setup {
   cobot::dds::DdsOptions dds;
@@ -174,6 +177,9 @@ struct RobotWatch {
   std::deque<cobot::RobotStatus> pending;      // statuses newer than the latest truth
   std::vector<double> errors;                  // position error of statuses in the window, m
   double heading_error_max = 0;                // rad
+  // Whether another robot was near (kNearRobot, by ground truth) when a status was judged: of
+  // all of them, and of those off by more than kErrorP95Limit.
+  int judged = 0, judged_near = 0, off = 0, off_near = 0;
   int statuses = 0, confident = 0, lost = 0;   // in the window
   double driven = 0;                           // m, in the window
   int truths = 0, moving = 0;                  // ground-truth samples in the window; of them moving
@@ -280,9 +286,26 @@ class Observer {
       const double f = b.stamp == a.stamp ? 1.0 : static_cast<double>(s.stamp - a.stamp) / static_cast<double>(b.stamp - a.stamp);
       const cobot::Vec2 truth = a.pose.position() + f * (b.pose.position() - a.pose.position());
       const double theta = a.pose.theta + f * angleDiff(b.pose.theta, a.pose.theta);
-      w.errors.push_back((s.pose.position() - truth).norm());
+      const double error = (s.pose.position() - truth).norm();
+      w.errors.push_back(error);
+      const bool near = nearestOtherRobot(w, truth) < kNearRobot;
+      ++w.judged;
+      w.judged_near += near;
+      if (error > kErrorP95Limit) {
+        ++w.off;
+        w.off_near += near;
+      }
       w.heading_error_max = std::max(w.heading_error_max, std::abs(angleDiff(s.pose.theta, theta)));
     }
+  }
+
+  // Metres from `p` to the nearest other robot's latest ground truth.
+  double nearestOtherRobot(const RobotWatch& self, const cobot::Vec2& p) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [id, other] : robots_)
+      if (&other != &self && !other.truth.empty())
+        best = std::min(best, (other.truth.back().pose.position() - p).norm());
+    return best;
   }
 
   void onEvent(const cobot::TaskEvent& e) {
@@ -424,13 +447,15 @@ struct RunResult {
   int unmeasured = 0;
   double err_p50 = 0, err_p95 = 0, err_max = 0, err_p95_worst_robot = 0, heading_max_deg = 0;
   double confident = 0;
+  double near_share = 0, off_near_share = 0;  // statuses with a robot near; of those off by > kErrorP95Limit
+  int off = 0;
   int lost_robots = 0;
   int completed = 0, failed = 0, refused = 0, idle_robots = 0;
   double driven_per_robot_min = 0, moving = 0;
 
   bool realTime() const {
     return complete && achieved >= 0.98 * requested && scans_on_time_min >= 0.95 && ticks_on_time_min >= 0.95 &&
-           unmeasured == 0 && err_p95_worst_robot <= 0.15 && err_max <= 0.5 && lost_robots == 0;
+           unmeasured == 0 && err_p95_worst_robot <= kErrorP95Limit && err_max <= kErrorMaxLimit && lost_robots == 0;
   }
 };
 
@@ -656,6 +681,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   long confident = 0, statuses = 0;
   double driven = 0;
   long truths = 0, moving = 0;
+  long judged = 0, judged_near = 0, off_near = 0;
   for (const auto& id : plan.ids) {
     const auto it = self.find(id);
     const RobotSelf r = it == self.end() ? RobotSelf{} : windowOf(it->second, sim0, sim1);
@@ -685,6 +711,10 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     confident += w.confident;
     statuses += w.statuses;
     result.lost_robots += w.lost > 0;
+    judged += w.judged;
+    judged_near += w.judged_near;
+    result.off += w.off;
+    off_near += w.off_near;
     result.completed += w.completed;
     result.failed += w.failed;
     result.refused += w.refused;
@@ -702,6 +732,8 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   result.err_p95 = quantile(all_errors, 0.95);
   result.err_max = all_errors.empty() ? 1e9 : *std::max_element(all_errors.begin(), all_errors.end());
   result.confident = statuses ? static_cast<double>(confident) / static_cast<double>(statuses) : 0;
+  result.near_share = judged ? static_cast<double>(judged_near) / static_cast<double>(judged) : 0;
+  result.off_near_share = result.off ? static_cast<double>(off_near) / result.off : 0;
   const double window_min = static_cast<double>(sim1 - sim0) / 60000.0;
   result.driven_per_robot_min = window_min > 0 ? driven / n / window_min : 0;
   result.moving = truths ? static_cast<double>(moving) / static_cast<double>(truths) : 0;
@@ -729,9 +761,11 @@ void printResult(const RunResult& r) {
               r.tick_late_max, 100 * r.scans_processed, 100 * r.scans_dropped, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
               r.unmeasured ? (" (" + std::to_string(r.unmeasured) + " robots without measurement)").c_str() : "");
   std::printf("     position error p50 %.3f m, p95 %.3f m (worst robot %s m), max %s m; heading max %.1f deg; "
-              "confident %.1f %%; robots ever lost %d\n",
+              "confident %.1f %%; robots ever lost %d; another robot within %.1f m at %.0f %% of the statuses and at "
+              "%.0f %% of the %d off by more than %.2f m\n",
               r.err_p50, r.err_p95, metres(r.err_p95_worst_robot).c_str(), metres(r.err_max).c_str(), r.heading_max_deg,
-              100 * r.confident, r.lost_robots);
+              100 * r.confident, r.lost_robots, kNearRobot, 100 * r.near_share, 100 * r.off_near_share, r.off,
+              kErrorP95Limit);
   std::printf("     tasks completed %d, failed %d, refused bookings %d, robots with no task completed %d; driven %.1f m per "
               "robot per sim minute, moving %.0f %% of the time -> %s\n",
               r.completed, r.failed, r.refused, r.idle_robots, r.driven_per_robot_min, 100 * r.moving,
