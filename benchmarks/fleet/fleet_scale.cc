@@ -180,6 +180,13 @@ struct RobotWatch {
   // Whether another robot was near (kNearRobot, by ground truth) when a status was judged: of
   // all of them, and of those off by more than kErrorP95Limit.
   int judged = 0, judged_near = 0, off = 0, off_near = 0;
+  struct Worst {  // the status furthest off
+    double error = 0;
+    TimeMs stamp = 0;
+    cobot::Pose2 estimate;
+    cobot::Vec2 truth = cobot::Vec2::Zero();
+    double confidence = 0;
+  } worst;
   int statuses = 0, confident = 0, lost = 0;   // in the window
   double driven = 0;                           // m, in the window
   int truths = 0, moving = 0;                  // ground-truth samples in the window; of them moving
@@ -288,6 +295,7 @@ class Observer {
       const double theta = a.pose.theta + f * angleDiff(b.pose.theta, a.pose.theta);
       const double error = (s.pose.position() - truth).norm();
       w.errors.push_back(error);
+      if (error > w.worst.error) w.worst = {error, s.stamp, s.pose, truth, s.pose_confidence};
       const bool near = nearestOtherRobot(w, truth) < kNearRobot;
       ++w.judged;
       w.judged_near += near;
@@ -435,6 +443,8 @@ struct RunResult {
   double cpu_sim = 0, cpu_server = 0, cpu_robots = 0, cpu_robot_proc_max = 0, cpu_self = 0;  // cores
   double machine_busy = 0;      // cores busy on the whole machine (other work included)
   std::string load_before, load_after;
+  std::string worst_robot;    // the robot of err_p95_worst_robot, and its status furthest off
+  RobotWatch::Worst worst;
   double load_peak = 0;
   int processes = 0;
   // Robots, worst over the fleet.
@@ -706,7 +716,12 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     }
     const RobotWatch& w = watched.at(id);
     all_errors.insert(all_errors.end(), w.errors.begin(), w.errors.end());
-    result.err_p95_worst_robot = std::max(result.err_p95_worst_robot, w.errors.empty() ? 1e9 : quantile(w.errors, 0.95));
+    const double p95 = w.errors.empty() ? 1e9 : quantile(w.errors, 0.95);
+    if (p95 >= result.err_p95_worst_robot) {
+      result.err_p95_worst_robot = p95;
+      result.worst_robot = id;
+      result.worst = w.worst;
+    }
     result.heading_max_deg = std::max(result.heading_max_deg, w.heading_error_max * 180.0 / std::numbers::pi);
     confident += w.confident;
     statuses += w.statuses;
@@ -766,6 +781,12 @@ void printResult(const RunResult& r) {
               r.err_p50, r.err_p95, metres(r.err_p95_worst_robot).c_str(), metres(r.err_max).c_str(), r.heading_max_deg,
               100 * r.confident, r.lost_robots, kNearRobot, 100 * r.near_share, 100 * r.off_near_share, r.off,
               kErrorP95Limit);
+  if (r.worst.error > kErrorP95Limit)
+    std::printf("     furthest off of the worst robot, %s: %.2f m at %.1f s of the run, estimate (%.2f, %.2f, %.0f deg) "
+                "confidence %.1f, truth (%.2f, %.2f)\n",
+                r.worst_robot.c_str(), r.worst.error, static_cast<double>(r.worst.stamp - kEpoch) / 1000.0,
+                r.worst.estimate.x, r.worst.estimate.y, r.worst.estimate.theta * 180.0 / std::numbers::pi,
+                r.worst.confidence, r.worst.truth.x(), r.worst.truth.y());
   std::printf("     tasks completed %d, failed %d, refused bookings %d, robots with no task completed %d; driven %.1f m per "
               "robot per sim minute, moving %.0f %% of the time -> %s\n",
               r.completed, r.failed, r.refused, r.idle_robots, r.driven_per_robot_min, 100 * r.moving,
