@@ -1,27 +1,12 @@
 #include "common/map_svg.h"
 
+#include "common/svg.h"
+
 #include <cmath>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
 
 namespace cobot {
 namespace {
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // Map metres to SVG user units (pixels), flipping y so that north is up.
 struct Frame {
@@ -51,7 +36,7 @@ std::string renderSvg(const Map& map, const SvgLayers& layers) {
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (!layers.title.empty())
     o << "<text x=\"" << 0.5 * s << "\" y=\"" << 1.1 * s << "\" font-size=\"" << 0.8 * s << "\">"
-      << escape(layers.title) << "</text>\n";
+      << svgEscape(layers.title) << "</text>\n";
 
   o << "<g stroke=\"#222\" stroke-width=\"" << 0.1 * s << "\" stroke-linecap=\"round\">\n";
   for (const auto& w : map.walls())
@@ -73,7 +58,7 @@ std::string renderSvg(const Map& map, const SvgLayers& layers) {
           << ',' << l.y() << ' ' << r.x() << ',' << r.y() << "\"/>\n";
       }
       if (layers.placeLabels)
-        o << "<text x=\"" << px + 0.3 * s << "\" y=\"" << py + 0.15 * s << "\">" << escape(p.id)
+        o << "<text x=\"" << px + 0.3 * s << "\" y=\"" << py + 0.15 * s << "\">" << svgEscape(p.id)
           << "</text>\n";
     }
     o << "</g>\n";
@@ -81,7 +66,7 @@ std::string renderSvg(const Map& map, const SvgLayers& layers) {
 
   for (const auto& line : layers.polylines) {
     if (line.points.empty()) continue;
-    o << "<polyline fill=\"none\" stroke=\"" << escape(line.colour) << "\" stroke-width=\""
+    o << "<polyline fill=\"none\" stroke=\"" << svgEscape(line.colour) << "\" stroke-width=\""
       << line.width * s << "\" stroke-linejoin=\"round\""
       << (line.dashed ? " stroke-dasharray=\"" + std::to_string(4 * line.width * s) + "\"" : "")
       << " points=\"";
@@ -90,36 +75,33 @@ std::string renderSvg(const Map& map, const SvgLayers& layers) {
     if (!line.label.empty())
       o << "<text x=\"" << f.x(line.points.back().x()) + 0.3 * s << "\" y=\""
         << f.y(line.points.back().y()) - 0.3 * s << "\" font-size=\"" << 0.45 * s << "\" fill=\""
-        << escape(line.colour) << "\">" << escape(line.label) << "</text>\n";
+        << svgEscape(line.colour) << "\">" << svgEscape(line.label) << "</text>\n";
   }
 
   for (const auto& c : layers.circles) {
     const double cx = f.x(c.centre.x()), cy = f.y(c.centre.y()), r = c.radius * s;
     o << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << r << "\" stroke=\""
-      << escape(c.colour) << "\" stroke-width=\"" << 0.05 * s << "\" fill=\""
-      << (c.filled ? escape(c.colour) : std::string("none")) << "\" fill-opacity=\"0.6\"/>\n";
+      << svgEscape(c.colour) << "\" stroke-width=\"" << 0.05 * s << "\" fill=\""
+      << (c.filled ? svgEscape(c.colour) : std::string("none")) << "\" fill-opacity=\"0.6\"/>\n";
     if (c.heading)
       o << "<line x1=\"" << cx << "\" y1=\"" << cy << "\" x2=\"" << cx + r * std::cos(*c.heading)
         << "\" y2=\"" << cy - r * std::sin(*c.heading) << "\" stroke=\"black\" stroke-width=\""
         << 0.05 * s << "\"/>\n";
     if (!c.label.empty())
       o << "<text x=\"" << cx + r + 0.1 * s << "\" y=\"" << cy - r << "\" font-size=\"" << 0.45 * s
-        << "\" fill=\"" << escape(c.colour) << "\">" << escape(c.label) << "</text>\n";
+        << "\" fill=\"" << svgEscape(c.colour) << "\">" << svgEscape(c.label) << "</text>\n";
   }
 
   for (const auto& t : layers.texts)
     o << "<text x=\"" << f.x(t.at.x()) << "\" y=\"" << f.y(t.at.y()) << "\" font-size=\""
-      << t.size * s << "\" fill=\"" << escape(t.colour) << "\">" << escape(t.text) << "</text>\n";
+      << t.size * s << "\" fill=\"" << svgEscape(t.colour) << "\">" << svgEscape(t.text) << "</text>\n";
 
   o << "</svg>\n";
   return o.str();
 }
 
 void writeSvg(const std::filesystem::path& path, const Map& map, const SvgLayers& layers) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write SVG to " + path.string());
-  out << renderSvg(map, layers);
-  if (!out.flush()) throw std::runtime_error("cannot write SVG to " + path.string());
+  writeSvgFile(path, renderSvg(map, layers));
 }
 
 }  // namespace cobot

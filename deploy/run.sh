@@ -2,8 +2,8 @@
 # The main job: installs what is missing, builds, and runs the fleet on this machine on a private
 # DDS domain (loopback only): cobot-server on the simulator's clock, cobot-sim with three
 # simulated robots (each a cobot-robot process it starts), the scripted scenario
-# deploy/demo.yaml (bookings of every kind, a passer-by who interrupts a robot), and a picture
-# of the run. Then cobotctl shows what the server recorded. Everything goes under build/run/.
+# deploy/demo.yaml (bookings of every kind, a passer-by who interrupts a robot), a picture
+# of the run and one of the robots' schedules. Then cobotctl shows what the server recorded. Everything goes under build/run/.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/deploy/setup.sh"
@@ -22,6 +22,16 @@ robots=(--robot cobot1@lobby --robot cobot2@elevator --robot cobot3@7441)
 server=$!
 trap 'kill $server 2>/dev/null; wait $server 2>/dev/null || true' EXIT
 
+# A picture of the schedules once the first four bookings are in, while the robots work on them.
+(
+  for _ in $(seq 900); do
+    [ "$(grep -c 'booked task' "$run/server.log" 2>/dev/null)" -ge 4 ] && break
+    sleep 0.1
+  done
+  "$bin/cobotctl" schedule --svg "$run/schedule.svg" >"$run/schedule.txt" 2>&1 || true
+) &
+snapshot=$!
+
 echo "== scenario deploy/demo.yaml: server + simulator + 3 robots at ${COBOT_SIM_RATE:-10}x real time"
 set +e
 "$bin/cobot-sim" "${robots[@]}" --scenario "$here/deploy/demo.yaml" --spawn-robots "$bin/cobot-robot" \
@@ -29,8 +39,14 @@ set +e
 status=${PIPESTATUS[0]}
 set -e
 
+wait "$snapshot" || true
+
 echo "== what the server recorded"
 "$bin/cobotctl" tasks || true
-if command -v rsvg-convert >/dev/null; then rsvg-convert "$run/demo.svg" -o "$run/demo.png"; fi
-echo "picture: $run/demo.svg; logs: $run/server.log, $run/sim.log; notices: $run/server/notices/"
+if command -v rsvg-convert >/dev/null; then
+  rsvg-convert "$run/demo.svg" -o "$run/demo.png"
+  if [ -f "$run/schedule.svg" ]; then rsvg-convert "$run/schedule.svg" -o "$run/schedule.png"; fi
+fi
+echo "pictures: $run/demo.svg (the run), $run/schedule.svg (the schedules early in the run)"
+echo "logs: $run/server.log, $run/sim.log; notices: $run/server/notices/"
 exit "$status"

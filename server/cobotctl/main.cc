@@ -11,12 +11,14 @@
 #include "common/dds/request_reply.h"
 #include "common/dds/topics.h"
 #include "common/map.h"
+#include "common/schedule_svg.h"
 #include "common/time.h"
 #include "server/cobotctl/output.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -209,7 +211,7 @@ std::map<std::string, Core> collect(const Common& c, const char* topic, const ch
   return latest;
 }
 
-int runSchedule(const Common& c, const std::string& robot) {
+int runSchedule(const Common& c, const std::string& robot, const std::string& svg) {
   auto schedules = collect<cobot::msg::RobotSchedule, cobot::RobotSchedule>(c, cobot::dds::topics::kRobotSchedule,
                                                                             cobot::dds::qos::kSchedule, 500ms);
   if (schedules.empty()) return noServer(c);
@@ -224,6 +226,14 @@ int runSchedule(const Common& c, const std::string& robot) {
   std::vector<cobot::RobotSchedule> list;
   for (auto& [id, s] : schedules) list.push_back(s);
   std::cout << cobot::ctl::formatSchedules(list, c.json);
+  if (!svg.empty()) {
+    // Drawn from the newest revision's planning time: where the fleet stood when it was planned.
+    cobot::TimeMs planned_at = 0;
+    for (const auto& s : list) planned_at = std::max(planned_at, s.computed_at);
+    cobot::writeScheduleSvg(svg, list, {.title = "schedules as planned at " + cobot::formatIso8601(planned_at),
+                                        .now = planned_at});
+    std::cerr << "picture: " << svg << "\n";
+  }
   return cobot::kExitSuccess;
 }
 
@@ -461,6 +471,8 @@ int main(int argc, char** argv) {
   std::string schedule_robot;
   auto* schedule = app.add_subcommand("schedule", "print the robots' schedules (or one robot's)");
   schedule->add_option("robot", schedule_robot, "robot id");
+  std::string schedule_svg;
+  schedule->add_option("--svg", schedule_svg, "also draw the schedules as a Gantt chart (SVG) to this file");
   auto* status = app.add_subcommand("status", "print every robot's live status");
   auto* users = app.add_subcommand("users", "list the users the server knows");
   std::string problem_file;
@@ -504,7 +516,7 @@ int main(int argc, char** argv) {
     if (*cancel) return runCancel(c, cancel_id, cancel_robot, cancel_as);
     if (*tasks) return runQuery(c, cobot::QueryKind::Tasks, filter_robot, filter_status);
     if (*users) return runQuery(c, cobot::QueryKind::Users, "", "");
-    if (*schedule) return runSchedule(c, schedule_robot);
+    if (*schedule) return runSchedule(c, schedule_robot, schedule_svg);
     if (*status) return runStatus(c);
     if (*solve) return runSolve(c, problem_file);
     if (*say) return runTalk(c, talk_robot, talk_as, talk_text, false);

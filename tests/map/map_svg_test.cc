@@ -1,5 +1,7 @@
 #include "common/map_svg.h"
 
+#include "tests/testing/text.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,12 +10,6 @@
 
 namespace cobot {
 namespace {
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
-  return n;
-}
 
 Map smallMap() {
   Place p;
@@ -35,9 +31,9 @@ TEST(MapSvg, DrawsWallsPlacesAndLayers) {
   EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
   // 3 walls and the robot's heading line.
-  EXPECT_EQ(count(svg, "<line "), 4u);
-  EXPECT_EQ(count(svg, "<polyline "), 1u);
-  EXPECT_EQ(count(svg, "<circle "), 1u);
+  EXPECT_EQ(testing::occurrences(svg, "<line "), 4u);
+  EXPECT_EQ(testing::occurrences(svg, "<polyline "), 1u);
+  EXPECT_EQ(testing::occurrences(svg, "<circle "), 1u);
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
   EXPECT_NE(svg.find(">cobot1<"), std::string::npos);
   EXPECT_NE(svg.find(">plan<"), std::string::npos);
@@ -59,7 +55,7 @@ TEST(MapSvg, LabelsCanBeTurnedOff) {
   layers.placeMarkers = false;
   const std::string svg = renderSvg(smallMap(), layers);
   EXPECT_EQ(svg.find("R&amp;D"), std::string::npos);
-  EXPECT_EQ(count(svg, "<polygon "), 0u);
+  EXPECT_EQ(testing::occurrences(svg, "<polygon "), 0u);
 }
 
 TEST(MapSvg, WriteSvgWritesTheFileAndThrowsWhenItCannot) {

@@ -1,0 +1,16 @@
+// What every SVG picture of the project shares: escaping text for XML, and writing a document
+// to a file with a clear error when it cannot be written.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace cobot {
+
+// `text` with &, <, >, " and ' replaced by their XML entities.
+std::string svgEscape(const std::string& text);
+
+// Writes `document` to `path`; throws std::runtime_error naming the path when it cannot.
+void writeSvgFile(const std::filesystem::path& path, const std::string& document);
+
+}  // namespace cobot
