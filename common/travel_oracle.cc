@@ -250,6 +250,14 @@ std::optional<TimeMs> TravelOracle::travelTime(const Vec2& a, const Vec2& b) con
   return timeFor(distance(a, b), impl_->options.speed);
 }
 
+std::optional<TimeMs> TravelOracle::travelTimeFromRobot(const Vec2& robot, const Vec2& to, double reach) const {
+  const auto start = impl_->grid.nearestInSight(robot, reach, [&](const Vec2& q) { return impl_->pointFree(q); });
+  if (!start) return std::nullopt;
+  const auto rest = distance(*start, to);
+  if (!rest) return std::nullopt;
+  return timeFor(*rest + (*start - robot).norm(), impl_->options.speed);
+}
+
 std::optional<TimeMs> TravelOracle::placeTravelTime(std::size_t from, std::size_t to) const {
   return timeFor(placeDistance(from, to), impl_->options.speed);
 }

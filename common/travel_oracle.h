@@ -47,6 +47,11 @@ class TravelOracle {
   // Travel time at the nominal speed, rounded up to whole ms.
   std::optional<TimeMs> travelTime(const Vec2& a, const Vec2& b) const;
   std::optional<TimeMs> placeTravelTime(std::size_t from, std::size_t to) const;
+  // Travel time from where a robot stands to `to`. A robot may stand a little closer to a wall
+  // than the clearance (turning through a door, a pose estimate a few centimetres off), where
+  // travelTime() finds no path: then the path starts at the nearest point within `reach` that
+  // keeps the clearance and is in sight, and the step to it is added.
+  std::optional<TimeMs> travelTimeFromRobot(const Vec2& robot, const Vec2& to, double reach = 0.6) const;
   // path() between two places' poses (not precomputed).
   std::optional<std::vector<Vec2>> placePath(std::size_t from, std::size_t to) const;
 

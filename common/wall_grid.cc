@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace cobot {
@@ -115,6 +116,21 @@ double WallGrid::clearance(const Vec2& p, double limit) const {
     return true;
   });
   return best;
+}
+
+std::optional<Vec2> WallGrid::nearestInSight(const Vec2& p, double reach,
+                                             const std::function<bool(const Vec2&)>& accept) const {
+  if (accept(p)) return p;
+  constexpr int kDirections = 16;
+  constexpr double kStep = 0.05;  // metres between rings
+  for (double r = kStep; r <= reach + 1e-9; r += kStep)
+    for (int k = 0; k < kDirections; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / kDirections;
+      const Vec2 dir(std::cos(a), std::sin(a));
+      const Vec2 q = p + r * dir;
+      if (!castRay(p, dir, r) && accept(q)) return q;
+    }
+  return std::nullopt;
 }
 
 bool WallGrid::isMotionFree(const Vec2& a, const Vec2& b, double clearance) const {

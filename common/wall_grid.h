@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -51,6 +52,10 @@ class WallGrid {
   double clearance(const Vec2& p, double limit) const;
   // True when every point of the straight motion a -> b is at least `clearance` from every wall.
   bool isMotionFree(const Vec2& a, const Vec2& b, double clearance) const;
+  // The nearest point to p, within `reach`, where `accept` holds and that p sees (no wall between
+  // them): p itself when accepted, else the first accepted point on rings 5 cm apart, 16
+  // directions each; nullopt when none is. For a body standing a little too close to a wall.
+  std::optional<Vec2> nearestInSight(const Vec2& p, double reach, const std::function<bool(const Vec2&)>& accept) const;
 
   const std::vector<Segment>& walls() const { return walls_; }
   double cellSize() const { return cell_; }

@@ -52,7 +52,7 @@ const Place* Executive::place(const std::string& id) const {
 std::optional<TimeMs> Executive::travel(const Vec2& from, const std::string& to) const {
   const Place* p = place(to);
   if (!p) return std::nullopt;
-  return oracle_.travelTime(from, p->pose.position());
+  return oracle_.travelTimeFromRobot(from, p->pose.position());
 }
 
 Directive Executive::tick(TimeMs now, const Pose2& pose, const NavFeedback& nav) {

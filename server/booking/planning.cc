@@ -139,7 +139,7 @@ const std::vector<TimeMs>& Planner::travelFrom(const RobotState& robot) const {
   row.from = from;
   row.ms.resize(places.size());
   for (std::size_t j = 0; j < places.size(); ++j)
-    row.ms[j] = oracle_.travelTime(from, places[j].pose.position()).value_or(kNoPath);
+    row.ms[j] = oracle_.travelTimeFromRobot(from, places[j].pose.position()).value_or(kNoPath);
   return row.ms;
 }
 

@@ -180,18 +180,8 @@ Outcome World::removePerson(std::string_view id) {
 }
 
 std::optional<Vec2> World::routableNear(const Vec2& p) const {
-  const auto taken = [&](const Vec2& q) { return router_(q, q).has_value(); };
-  if (taken(p)) return p;
-  constexpr int kDirections = 16;
-  constexpr double kStep = 0.05, kReach = 0.6;  // metres
-  for (double r = kStep; r <= kReach + 1e-9; r += kStep)
-    for (int k = 0; k < kDirections; ++k) {
-      const double a = 2.0 * std::numbers::pi * k / kDirections;
-      const Vec2 dir(std::cos(a), std::sin(a));
-      const Vec2 q = p + r * dir;
-      if (!grid_.castRay(p, dir, r) && taken(q)) return q;
-    }
-  return std::nullopt;
+  constexpr double kReach = 0.6;  // metres
+  return grid_.nearestInSight(p, kReach, [&](const Vec2& q) { return router_(q, q).has_value(); });
 }
 
 Outcome World::startRoute(Person& person, const Vec2& goal, Activity activity) {

@@ -785,6 +785,25 @@ TEST(Planner, BuildsBlocksPinsAndLeavesOutDeadRobotsAndUnknownPlaces) {
   EXPECT_TRUE(p.tasks[2].first);
 }
 
+TEST(Planner, ARobotPassingADoorJambCanStillBePlanned) {
+  // cobot1 turns through the door of the westmost south office, 0.2 m from its jamb: closer to
+  // the wall than the travel oracle's clearance. Its row of travel times must not be empty, or
+  // its active task would be infeasible and every booking that re-solves would be refused.
+  Planner planner(oracle(), {});
+  RobotState robot{.id = "cobot1", .pose = {0.65, 5.0, 1.57}};
+  ASSERT_FALSE(oracle().isFree(robot.pose.position()));
+  Task active = go("7405", kT0, kT0 + kHourMs);
+  active.id = 1;
+  active.status = TaskStatus::Active;
+  active.robot = "cobot1";
+  const auto built = planner.build(kT0, {robot}, {{active}});
+  const auto& p = built.problem;
+  ASSERT_EQ(p.robots.size(), 1u);
+  const auto& row = p.travel.ms[p.robots[0].location];
+  EXPECT_NE(row[*defaultMap().indexOf("7405")], scheduling::kNoPath);
+  EXPECT_TRUE(std::none_of(row.begin(), row.end(), [](TimeMs t) { return t == scheduling::kNoPath; }));
+}
+
 TEST(Planner, AppliesASolutionAndListsEachRobotsTasksInOrder) {
   Task a = go("7405", kT0, kT0 + kHourMs);
   a.id = 1;

@@ -113,6 +113,31 @@ TEST(TravelOracle, RefusesPointsInsideClearanceAndClosedRooms) {
   expectClear(map, *path, 0.25);
 }
 
+TEST(TravelOracle, ARobotTooCloseToAWallStartsFromTheNearestFreePointInSight) {
+  // A wall along y = 0, and one along y = 4 with a 1.1 m door at x 4.45..5.55.
+  const Map map("door", {{{0, 0}, {10, 0}}, {{0, 4}, {4.45, 4}}, {{5.55, 4}, {10, 4}}}, {placeAt("a", 5, 2)});
+  const TravelOracle oracle(map, {kClearance, 0.5});
+  const Vec2 goal(5, 2);
+  // 0.2 m from the wall: no path from there, but from the point 0.15 m farther out.
+  const Vec2 hugging(2, 0.2);
+  ASSERT_FALSE(oracle.travelTime(hugging, goal));
+  const auto from_hugging = oracle.travelTimeFromRobot(hugging, goal);
+  ASSERT_TRUE(from_hugging);
+  const double expected = 0.15 + (goal - Vec2(2, 0.35)).norm();
+  EXPECT_NEAR(static_cast<double>(*from_hugging), expected / 0.5 * 1000.0, 30.0);
+  // Turning through the door, 0.2 m from its jamb: the step is to the free lane of the door.
+  const Vec2 in_door(4.65, 4.0);
+  ASSERT_FALSE(oracle.travelTime(in_door, goal));
+  ASSERT_TRUE(oracle.travelTimeFromRobot(in_door, goal));
+  // A free pose is unchanged; a point with no free point in sight within reach has none.
+  EXPECT_EQ(oracle.travelTimeFromRobot({3, 2}, goal), oracle.travelTime({3, 2}, goal));
+  EXPECT_FALSE(oracle.travelTimeFromRobot(hugging, goal, 0.1));
+  // Just behind the wall the step is not through it: the way round its west end is longer.
+  const auto behind = oracle.travelTimeFromRobot({2, -0.2}, goal);
+  ASSERT_TRUE(behind);
+  EXPECT_GT(*behind, *from_hugging + 4000) << "2 m west, round the wall end and back";
+}
+
 TEST(TravelOracle, PlacesCloserToAWallThanTheClearanceAreUnreachable) {
   const Map map("near", {{{0, 0}, {10, 0}}}, {placeAt("a", 2, 0.3), placeAt("b", 5, 3)});
   const TravelOracle oracle(map, {0.5, 0.5});
