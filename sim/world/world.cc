@@ -180,7 +180,7 @@ Outcome World::removePerson(std::string_view id) {
 }
 
 std::optional<Vec2> World::routableNear(const Vec2& p) const {
-  constexpr double kReach = 0.6;  // metres
+  constexpr double kReach = 1.0;  // metres: a person pressed against a door jamb still finds the lane
   return grid_.nearestInSight(p, kReach, [&](const Vec2& q) { return router_(q, q).has_value(); });
 }
 
@@ -195,8 +195,8 @@ Outcome World::startRoute(Person& person, const Vec2& goal, Activity activity) {
     }
   }
   if (!route || route->empty())
-    return Refusal{"no route for '" + person.config.id + "' to (" + std::to_string(goal.x()) + ", " +
-                   std::to_string(goal.y()) + ")"};
+    return Refusal{"no route for '" + person.config.id + "' from (" + std::to_string(from.x()) + ", " +
+                   std::to_string(from.y()) + ") to (" + std::to_string(goal.x()) + ", " + std::to_string(goal.y()) + ")"};
   person.route = std::move(*route);
   person.route_next = 0;
   person.activity = activity;
@@ -259,9 +259,10 @@ Vec2 World::spotAhead(const Robot& robot, double person_radius) const {
   const double c = std::cos(robot.pose.theta), s = std::sin(robot.pose.theta);
   const Vec2 dir(c * local.x() - s * local.y(), s * local.x() + c * local.y());
   double d = options_.in_front_distance;
-  // Facing a wall: stand between the robot and the wall rather than inside it.
+  // Facing a wall: stand between the robot and the wall, never in or behind it (a robot turning
+  // in a doorway can face a jamb closer than the two bodies need; she then stands close).
   if (auto hit = grid_.castRay(robot.pose.position(), dir, d + person_radius))
-    d = std::max(robot.config.base.radius + person_radius, *hit - person_radius - 0.02);
+    d = std::min(std::max(robot.config.base.radius + person_radius, *hit - person_radius - 0.02), *hit - 0.05);
   return robot.pose.position() + d * dir;
 }
 
