@@ -179,6 +179,12 @@ int main(int argc, char** argv) {
   app.add_option("--maps", maps, "comma-separated: default (deploy/maps/office_floor.yaml), synthetic "
                                  "(the tests' office floor), ghc4");
   CLI11_PARSE(app, argc, argv);
+  std::error_code made;
+  std::filesystem::create_directories(out, made);
+  if (made) {
+    std::fprintf(stderr, "localization_sim_bench: cannot create --out folder '%s': %s\n", out.c_str(), made.message().c_str());
+    return 2;
+  }
   const auto duration = static_cast<TimeMs>(seconds * 1000.0);
   auto run = [&](const std::string& tag, const MapLoadResult& loaded) {
     if (maps.find(tag) == std::string::npos) return;

@@ -51,7 +51,7 @@ struct LocalizerOptions {
   // sigma_xy = odom_xy_min + odom_xy_per_m * d; sigma_theta = odom_theta_min +
   // odom_theta_per_rad * |a| + odom_theta_per_m * d.
   double odom_xy_min = 0.01;
-  double odom_xy_per_m = 0.1;
+  double odom_xy_per_m = 0.03;  // the window holds along a bare corridor only by odometry (see RESULTS)
   double odom_theta_min = 0.005;
   double odom_theta_per_rad = 0.1;
   double odom_theta_per_m = 0.05;

@@ -364,8 +364,18 @@ void World::movePerson(Person& p, double dt) {
         return;
       }
       if (!followRoute()) return;
-      // The route led to where the robot was heading; it has moved since, so close in on it.
-      if (walkToward(spotAhead(*r, p.config.radius))) {
+      // The route led to where the robot was heading; it has moved since, so close in on it,
+      // straight when nothing is between them, else by a new route (never through a wall).
+      const Vec2 spot = spotAhead(*r, p.config.radius);
+      const Vec2 gap = spot - p.pose.position();
+      if (gap.norm() > 1e-6 && grid_.castRay(p.pose.position(), gap.normalized(), gap.norm())) {
+        if (startRoute(p, spot, Activity::Approaching)) {
+          p.activity = Activity::Standing;  // no way to the robot: she waits where she is
+          p.idle_since = now_;
+        }
+        return;
+      }
+      if (walkToward(spot)) {
         const Vec2 to_robot = r->pose.position() - p.pose.position();
         p.pose.theta = std::atan2(to_robot.y(), to_robot.x());
         p.activity = Activity::InFront;
