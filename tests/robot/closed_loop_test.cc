@@ -130,11 +130,12 @@ TEST_F(ClosedLoop, FromEveryStartEveryPlaceIsReachedWithoutStoppingForWalls) {
 
 // With the localizer in the loop, as cobot-robot runs: the navigations out of the two rooms
 // where robots used to wait at the door for good, to both ends of the floor and the kitchen
-// (7447). The estimate stays within 0.3 m (along a featureless corridor it drifts with the
-// odometry; across it the walls hold it).
+// (7447), and through the east connector (7431 -> 7434: 10 m between two bare parallel walls,
+// where only odometry holds the estimate along the passage; with loose odometry factors it
+// jumped 0.4 m ahead there). The estimate stays within 0.3 m.
 TEST_F(ClosedLoop, WithTheLocalizerInTheLoopTheRobotGetsOutOfItsRoomAndArrives) {
   const std::vector<std::pair<std::string, std::string>> trips = {
-      {"7441", "7442"}, {"7441", "7461"}, {"7441", "7447"}, {"7443", "7405"}, {"7443", "lobby"}};
+      {"7441", "7442"}, {"7441", "7461"}, {"7441", "7447"}, {"7443", "7405"}, {"7443", "lobby"}, {"7431", "7434"}};
   for (std::uint64_t seed = 1; seed <= 2; ++seed)
     for (const auto& [a, b] : trips) {
       const Place& from = place(a);
