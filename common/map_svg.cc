@@ -31,9 +31,7 @@ std::string renderSvg(const Map& map, const SvgLayers& layers) {
   std::ostringstream o;
   o.precision(2);
   o << std::fixed;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" font-family=\"sans-serif\">\n";
-  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << svgStart(width, height);
   if (!layers.title.empty())
     o << "<text x=\"" << 0.5 * s << "\" y=\"" << 1.1 * s << "\" font-size=\"" << 0.8 * s << "\">"
       << svgEscape(layers.title) << "</text>\n";

@@ -72,9 +72,7 @@ std::string renderScheduleSvg(const std::vector<RobotSchedule>& schedules, const
   std::ostringstream o;
   o.precision(1);
   o << std::fixed;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << svgStart(width, height, "font-size=\"12\"");
   if (!chart.title.empty())
     o << "<text x=\"" << kMargin << "\" y=\"20\" font-size=\"15\">" << svgEscape(chart.title) << "</text>\n";
   double legend = kMargin;

@@ -1,9 +1,19 @@
 #include "common/svg.h"
 
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace cobot {
+
+std::string svgStart(double width, double height, const std::string& attributes) {
+  std::ostringstream o;
+  o.precision(2);
+  o << std::fixed << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" font-family=\"sans-serif\""
+    << (attributes.empty() ? "" : " " + attributes) << ">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  return o.str();
+}
 
 std::string svgEscape(const std::string& text) {
   std::string out;

@@ -7,6 +7,10 @@
 
 namespace cobot {
 
+// The opening of a document `width` x `height` pixels on a white background, sans-serif text;
+// `attributes` (e.g. `font-size="12"`) go on the <svg> element. Close it with "</svg>\n".
+std::string svgStart(double width, double height, const std::string& attributes = {});
+
 // `text` with &, <, >, " and ' replaced by their XML entities.
 std::string svgEscape(const std::string& text);
 
