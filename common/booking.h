@@ -104,6 +104,7 @@ struct QueryReply {
   TimeMs server_time = 0;
   std::vector<Task> tasks;
   std::vector<UserInfo> users;
+  std::vector<std::string> robots;  // every reply: the fleet's robot ids (each has its own topics)
   bool operator==(const QueryReply&) const = default;
 };
 

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, and runs the fleet on this machine on a private
-# DDS domain (loopback only): cobot-server on the simulator's clock, cobot-sim with three
-# simulated robots (each a cobot-robot process it starts), the scripted scenario
+# DDS domain (loopback only) with DDS Security on: a fleet CA and an identity per process made by
+# deploy/cobot-keys, so every participant is authenticated, every topic access-controlled and
+# every sample encrypted (COBOT_DDS_PROFILE=loopback runs it without). cobot-server on the
+# simulator's clock, cobot-sim with three simulated robots (each a cobot-robot process it
+# starts, as its own identity), the scripted scenario
 # deploy/demo.yaml (bookings of every kind, a passer-by who interrupts a robot), a picture
 # of the run and one of the robots' schedules. Then cobotctl shows what the server recorded. Everything goes under build/run/.
 set -euo pipefail
@@ -12,10 +15,16 @@ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/nu
 cmake --build "$build" --parallel "$(nproc)" --target cobot-server cobotctl cobot-sim cobot-robot
 
 export COBOT_DOMAIN=${COBOT_DOMAIN:-42}
+export COBOT_DDS_PROFILE=${COBOT_DDS_PROFILE:-secure}
 run="$build/run"
 rm -rf "$run" && mkdir -p "$run"
 bin="$build/bin"
 robots=(--robot cobot1@lobby --robot cobot2@elevator --robot cobot3@7441)
+# The fleet's keys: the server, the simulator, each robot, and an operator for cobotctl.
+export COBOT_KEYS="$run/keys"
+"$here/deploy/cobot-keys" "$COBOT_KEYS" --server server --sim sim --robot cobot1,cobot2,cobot3 --operator operator \
+  >"$run/keys.log"
+ctl=("$bin/cobotctl" --identity operator)
 
 "$bin/cobot-server" --data-dir "$run/server" --users "$here/deploy/users.yaml" --sim-clock "${robots[@]}" \
   >"$run/server.log" 2>&1 &
@@ -28,11 +37,11 @@ trap 'kill $server 2>/dev/null; wait $server 2>/dev/null || true' EXIT
     [ "$(grep -c 'booked task' "$run/server.log" 2>/dev/null)" -ge 4 ] && break
     sleep 0.1
   done
-  "$bin/cobotctl" schedule --svg "$run/schedule.svg" >"$run/schedule.txt" 2>&1 || true
+  "${ctl[@]}" schedule --svg "$run/schedule.svg" >"$run/schedule.txt" 2>&1 || true
 ) &
 snapshot=$!
 
-echo "== scenario deploy/demo.yaml: server + simulator + 3 robots at ${COBOT_SIM_RATE:-10}x real time"
+echo "== scenario deploy/demo.yaml: server + simulator + 3 robots at ${COBOT_SIM_RATE:-10}x real time, DDS profile $COBOT_DDS_PROFILE"
 set +e
 "$bin/cobot-sim" "${robots[@]}" --scenario "$here/deploy/demo.yaml" --spawn-robots "$bin/cobot-robot" \
   --rate "${COBOT_SIM_RATE:-10}" --picture "$run/demo.svg" 2>&1 | tee "$run/sim.log" | grep -vE '^\s*$' | grep -E "expect|PASS|FAIL|book|say|reply|robot says|scenario" || true
@@ -42,7 +51,7 @@ set -e
 wait "$snapshot" || true
 
 echo "== what the server recorded"
-"$bin/cobotctl" tasks || true
+"${ctl[@]}" tasks || true
 if command -v rsvg-convert >/dev/null; then
   rsvg-convert "$run/demo.svg" -o "$run/demo.png"
   if [ -f "$run/schedule.svg" ]; then rsvg-convert "$run/schedule.svg" -o "$run/schedule.png"; fi

@@ -9,7 +9,7 @@ PACKAGES=(
   libsuitesparse-dev libceres-dev coinor-libcbc-dev
   libsqlite3-dev sqlite3 libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libcurl4-openssl-dev
-  python3-aiosmtpd librsvg2-bin docker-compose
+  python3-aiosmtpd librsvg2-bin docker-compose openssl
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,14 +1,14 @@
 // cobot-robot: one robot (or several, `--id a,b,c`) of the fleet. Flags -> options -> map,
 // travel oracle, planner, knowledge base -> DDS node, fleet client, clock -> one RobotNode per
-// robot, fed by one reader per input topic (RobotInputs) -> a control loop on the fleet clock
+// robot, fed by its own readers (RobotInputs) -> a control loop on the fleet clock
 // and a dialog thread -> run until SIGINT/SIGTERM.
 // With --stats-every, each robot logs a self-measurement line (control ticks and how late they
 // ran, scans localized and dropped, their age and CPU time) for benchmarks/fleet.
 #include "common/dds/clock_follower.h"
 #include "common/dds/convert.h"
-#include "common/dds/fleet_client.h"
 #include "common/dds/node.h"
 #include "common/dds/options.h"
+#include "common/dds/topics.h"
 #include "common/log.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
@@ -113,9 +113,12 @@ int main(int argc, char** argv) {
     std::cerr << "cobot-robot: --id names no robot\n";
     return 2;
   }
+  // A robot runs as its own identity; a process of several robots needs one that covers them all
+  // (cobot-keys --process NAME:ID,ID).
+  if (dds.identity.empty() && robot_ids.size() == 1) dds.identity = robot_ids.front();
   for (const auto& id : robot_ids)
-    if (id.size() > cobot::dds::kMaxKeyLength) {
-      std::cerr << "cobot-robot: robot id '" << id << "' is longer than " << cobot::dds::kMaxKeyLength << " characters\n";
+    if (!cobot::dds::topics::validTopicPart(id)) {
+      std::cerr << "cobot-robot: robot id '" << id << "' must be 1-64 letters, digits, '_', '.' or '-', starting with a letter or digit\n";
       return 2;
     }
 
@@ -169,7 +172,6 @@ int main(int argc, char** argv) {
       }
       clock = &sim;
     }
-    cobot::dds::FleetClient client(node, "cobot-robot-" + robot_ids.front());
 
     const auto& poses = std::get<std::vector<cobot::Pose2>>(starts);
     cobot::robot::RobotInputs inputs(node);
@@ -183,7 +185,7 @@ int main(int argc, char** argv) {
       config.executive.on_ask_timeout =
           on_ask_timeout == "fail" ? cobot::exec::AskTimeout::Fail : cobot::exec::AskTimeout::Continue;
       robots.push_back(
-          std::make_unique<cobot::robot::RobotNode>(node, inputs, client, oracle, planner, *kb, config, clock->now()));
+          std::make_unique<cobot::robot::RobotNode>(node, inputs, oracle, planner, *kb, config, clock->now()));
     }
     inputs.listen();
     cobot::log::info("cobot-robot {} ready on domain {} (profile {}), map '{}', pose from {}, {} clock", ids,

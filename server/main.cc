@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   CLI::App app{"cobot-server: books and schedules the fleet's tasks, pushes each robot its schedule, "
                "authorizes cancels and sends notices."};
   cobot::dds::DdsOptions dds;
-  cobot::dds::addDdsOptions(app, dds);
+  cobot::dds::addDdsOptions(app, dds, "server");
   std::string config_file, data_dir, map_file, users_file, smtp_url, log_level = "info";
   std::vector<std::string> robots;
   bool sim_clock = false;

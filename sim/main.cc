@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   CLI::App app{"cobot-sim: the fleet simulator. Publishes the fleet clock and, per robot, odometry and laser "
                "scans; applies velocity commands; simulates passers-by; runs scenario files."};
   cobot::dds::DdsOptions dds;
-  cobot::dds::addDdsOptions(app, dds);
+  cobot::dds::addDdsOptions(app, dds, "sim");
   std::string map_file, scenario_file, picture, start_time = "now", spawn, log_level = "info";
   std::vector<std::string> robots, robot_args, told_starts;
   std::optional<std::uint64_t> seed;
@@ -150,13 +150,17 @@ int main(int argc, char** argv) {
       executor->populate(world);
     }
 
-    cobot::sim::SimNode node(dds);
+    std::vector<std::string> robot_ids;
+    for (const auto& [id, place] : fleet) robot_ids.push_back(id);
+    cobot::sim::SimNode node(dds, robot_ids);
     std::unique_ptr<cobot::sim::RobotProcesses> processes;
     if (!spawn.empty()) {
       processes = std::make_unique<cobot::sim::RobotProcesses>(spawn);
       for (const auto& [id, place] : fleet) {
         std::vector<std::string> args{"--id",      id,          "--sim-clock", "--domain", std::to_string(dds.domain),
                                       "--profile", dds.profile, "--profiles",  dds.profiles_file};
+        // On a secure profile each robot runs as its own identity from the same keys folder.
+        if (!dds.keys_dir.empty()) args.insert(args.end(), {"--keys", dds.keys_dir});
         if (!map_file.empty()) args.insert(args.end(), {"--map", map_file});
         args.insert(args.end(), robot_args.begin(), robot_args.end());
         processes->add(id, std::move(args));

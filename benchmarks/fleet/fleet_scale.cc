@@ -202,17 +202,17 @@ class Observer {
   Observer(const cobot::dds::DdsOptions& dds, const FleetPlan& plan)
       : node_(dds, "fleet-scale"), client_(node_, "fleet-scale"), follower_(node_, clock_) {
     for (const auto& id : plan.ids) robots_[id];
-    status_reader_ = node_.reader<cobot::msg::RobotStatus>(
-        cobot::dds::topics::kRobotStatus, cobot::dds::qos::kStatus, [this](const cobot::msg::RobotStatus& m) {
-          onStatus(cobot::dds::fromWire<cobot::RobotStatus>(m));
-        });
+    for (const auto& id : plan.ids) {
+      status_readers_.push_back(node_.reader<cobot::msg::RobotStatus>(
+          cobot::dds::topics::robot(id, cobot::dds::topics::kStatus), cobot::dds::qos::kStatus,
+          [this](const cobot::msg::RobotStatus& m) { onStatus(cobot::dds::fromWire<cobot::RobotStatus>(m)); }));
+      event_readers_.push_back(node_.reader<cobot::msg::TaskEvent>(
+          cobot::dds::topics::robot(id, cobot::dds::topics::kTaskEvent), cobot::dds::qos::kRequest,
+          [this](const cobot::msg::TaskEvent& m) { onEvent(cobot::dds::fromWire<cobot::TaskEvent>(m)); }));
+    }
     truth_reader_ = node_.reader<cobot::msg::GroundTruthPose>(
         cobot::dds::topics::kGroundTruth, cobot::dds::qos::kStream, [this](const cobot::msg::GroundTruthPose& m) {
           onTruth(cobot::dds::fromWire<cobot::sim::GroundTruth>(m));
-        });
-    event_reader_ = node_.reader<cobot::msg::TaskEvent>(
-        cobot::dds::topics::kTaskEvent, cobot::dds::qos::kRequest, [this](const cobot::msg::TaskEvent& m) {
-          onEvent(cobot::dds::fromWire<cobot::TaskEvent>(m));
         });
   }
 
@@ -341,9 +341,9 @@ class Observer {
   std::set<std::string> reporting_;
   std::vector<std::string> finished_;
   TimeMs from_ = std::numeric_limits<TimeMs>::max(), to_ = std::numeric_limits<TimeMs>::max();
-  std::unique_ptr<cobot::dds::Reader<cobot::msg::RobotStatus>> status_reader_;
+  std::vector<std::unique_ptr<cobot::dds::Reader<cobot::msg::RobotStatus>>> status_readers_;
   std::unique_ptr<cobot::dds::Reader<cobot::msg::GroundTruthPose>> truth_reader_;
-  std::unique_ptr<cobot::dds::Reader<cobot::msg::TaskEvent>> event_reader_;
+  std::vector<std::unique_ptr<cobot::dds::Reader<cobot::msg::TaskEvent>>> event_readers_;
 };
 
 // ---- the robots' self-measurement lines ----

@@ -194,6 +194,7 @@ void convert(const QueryReply& in, msg::QueryReply& out) {
     user.administrator(u.administrator);
     out.users().push_back(user);
   }
+  out.robots(in.robots);
 }
 
 void convert(const msg::QueryReply& in, QueryReply& out) {
@@ -207,6 +208,7 @@ void convert(const msg::QueryReply& in, QueryReply& out) {
   for (std::size_t i = 0; i < in.tasks().size(); ++i) convert(in.tasks()[i], out.tasks[i]);
   out.users.clear();
   for (const auto& u : in.users()) out.users.push_back({u.name(), u.email(), u.administrator()});
+  out.robots = in.robots();
 }
 
 void convert(const RobotSchedule& in, msg::RobotSchedule& out) {

@@ -3,36 +3,49 @@
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
 
+#include <map>
+
 namespace cobot::dds {
 
 struct DialogLink::Impl {
+  struct Robot {
+    std::unique_ptr<Writer<msg::DialogInput>> input;
+    std::unique_ptr<Reader<msg::DialogOutput>> output;
+  };
   std::string speaker;
   std::function<void(const RobotWords&)> on_words;
-  std::unique_ptr<Writer<msg::DialogInput>> input;
-  std::unique_ptr<Reader<msg::DialogOutput>> output;  // last: its callback uses the members above
+  std::map<std::string, Robot> robots;  // last: their readers' callbacks use the members above
 };
 
-DialogLink::DialogLink(Node& node, std::string speaker, std::function<void(const RobotWords&)> on_words)
+DialogLink::DialogLink(Node& node, std::string speaker, const std::vector<std::string>& robots,
+                       std::function<void(const RobotWords&)> on_words)
     : impl_(std::make_unique<Impl>()) {
   impl_->speaker = std::move(speaker);
   impl_->on_words = std::move(on_words);
-  impl_->input = node.writer<msg::DialogInput>(topics::kDialogInput, qos::kRequest);
-  impl_->output = node.reader<msg::DialogOutput>(topics::kDialogOutput, qos::kRequest,
-                                                 [impl = impl_.get()](const msg::DialogOutput& o) {
-                                                   if (!impl->on_words) return;
-                                                   impl->on_words({o.robot_id().to_string(), o.stamp_ms(), o.text(),
-                                                                   o.dialog_state(), o.end_of_dialog()});
-                                                 });
+  for (const auto& id : robots) {
+    auto& robot = impl_->robots[id];
+    robot.input = node.writer<msg::DialogInput>(topics::robot(id, topics::kDialogInput), qos::kRequest);
+    robot.output = node.reader<msg::DialogOutput>(topics::robot(id, topics::kDialogOutput), qos::kRequest,
+                                                  [impl = impl_.get(), id](const msg::DialogOutput& o) {
+                                                    // Its topic says whose words these are.
+                                                    if (!impl->on_words || o.robot_id().to_string() != id) return;
+                                                    impl->on_words({id, o.stamp_ms(), o.text(), o.dialog_state(), o.end_of_dialog()});
+                                                  });
+  }
 }
 
 DialogLink::~DialogLink() = default;
 
-bool DialogLink::waitForRobots(int robots, std::chrono::milliseconds timeout) const {
+bool DialogLink::waitForRobots(std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   auto left = [&] {
-    return std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    return std::max(std::chrono::milliseconds(0),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
   };
-  return impl_->input->waitForReaders(robots, timeout) && impl_->output->waitForWriters(robots, left());
+  for (const auto& [id, robot] : impl_->robots) {
+    if (!robot.input->waitForReaders(1, left()) || !robot.output->waitForWriters(1, left())) return false;
+  }
+  return true;
 }
 
 bool DialogLink::pressSpeak(const std::string& robot, TimeMs stamp) { return send(robot, "", true, stamp); }
@@ -42,13 +55,15 @@ bool DialogLink::say(const std::string& robot, const std::string& text, TimeMs s
 }
 
 bool DialogLink::send(const std::string& robot, const std::string& text, bool speak_button, TimeMs stamp) {
+  auto it = impl_->robots.find(robot);
+  if (it == impl_->robots.end()) return false;
   msg::DialogInput in;
   in.robot_id(robot);
   in.speaker_id(impl_->speaker);
   in.stamp_ms(stamp);
   in.speak_button(speak_button);
   in.text(text);
-  return impl_->input->write(in);
+  return it->second.input->write(in);
 }
 
 }  // namespace cobot::dds

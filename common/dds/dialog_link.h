@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace cobot::dds {
 
@@ -26,15 +27,18 @@ struct RobotWords {
 
 class DialogLink {
  public:
-  // `on_words` runs on the middleware's thread for every robot's line: keep it quick.
-  DialogLink(Node& node, std::string speaker, std::function<void(const RobotWords&)> on_words);
+  // Talks with `robots` (each on its own dialog topics). `on_words` runs on the middleware's
+  // thread for every line of theirs: keep it quick.
+  DialogLink(Node& node, std::string speaker, const std::vector<std::string>& robots,
+             std::function<void(const RobotWords&)> on_words);
   ~DialogLink();
 
-  // True once `robots` robots listen to the input and speak on the output: a word sent
-  // before a robot matched is lost.
-  bool waitForRobots(int robots, std::chrono::milliseconds timeout) const;
+  // True once every robot listens to its input and speaks on its output: a word sent before a
+  // robot matched is lost.
+  bool waitForRobots(std::chrono::milliseconds timeout) const;
 
   // The robot's "Speak" button: it stops and greets. `stamp`: the sender's clock (0: none).
+  // False for a robot not given to the constructor, or when the write failed.
   bool pressSpeak(const std::string& robot, TimeMs stamp = 0);
   // One utterance to the robot (in a dialog, or the answer to the ask it is making).
   bool say(const std::string& robot, const std::string& text, TimeMs stamp = 0);

@@ -6,18 +6,30 @@
 
 namespace cobot::dds {
 
+namespace {
+
+// Where a client's requests of one kind go and where its replies come from.
+RequestChannel channel(const Node& node, const char* kind, const std::string& client_id, const std::string& robot) {
+  if (!robot.empty()) return {topics::robotRequest(kind, robot), topics::reply(kind, robot), robot};
+  // Without an identity (an unsecured profile and no --identity) the process is its own.
+  const std::string& me = node.identity().empty() ? client_id : node.identity();
+  return {topics::request(kind), topics::reply(kind, me), me};
+}
+
+}  // namespace
+
 struct FleetClient::Impl {
-  Impl(Node& node, const std::string& id)
-      : booking(node, topics::kBookingRequest, topics::kBookingReply, id),
-        cancel(node, topics::kCancelRequest, topics::kCancelReply, id),
-        query(node, topics::kQueryRequest, topics::kQueryReply, id) {}
+  Impl(Node& node, const std::string& id, const std::string& robot)
+      : booking(node, channel(node, topics::kBooking, id, robot), id),
+        cancel(node, channel(node, topics::kCancel, id, robot), id),
+        query(node, channel(node, topics::kQuery, id, robot), id) {}
   RequestClient<msg::BookingRequest, msg::BookingReply> booking;
   RequestClient<msg::CancelRequest, msg::CancelReply> cancel;
   RequestClient<msg::QueryRequest, msg::QueryReply> query;
 };
 
-FleetClient::FleetClient(Node& node, const std::string& client_prefix)
-    : impl_(std::make_unique<Impl>(node, makeClientId(client_prefix))) {}
+FleetClient::FleetClient(Node& node, const std::string& client_prefix, const std::string& robot)
+    : impl_(std::make_unique<Impl>(node, makeClientId(client_prefix), robot)) {}
 
 FleetClient::~FleetClient() = default;
 

@@ -15,7 +15,10 @@ namespace cobot::dds {
 
 class FleetClient {
  public:
-  FleetClient(Node& node, const std::string& client_prefix);
+  // A person's or a process's client: requests on the shared request topics, replies on the
+  // node's identity's reply topics. With `robot`: robot `robot`'s own client (its dialog), on
+  // that robot's request and reply topics, which only it may use on a secure bus.
+  FleetClient(Node& node, const std::string& client_prefix, const std::string& robot = "");
   ~FleetClient();
 
   const std::string& clientId() const;

@@ -9,6 +9,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "common/dds/request_reply.h"
+#include "common/dds/topics.h"
 
 #include <unistd.h>
 
@@ -43,9 +44,42 @@ void loadOnce(const std::string& file) {
   loaded.insert(file);
 }
 
+bool hasProperty(const fdds::DomainParticipantQos& qos, const std::string& name) {
+  for (const auto& p : qos.properties().properties()) {
+    if (p.name() == name) return true;
+  }
+  return false;
+}
+
+// A secure profile names the DDS Security plugins; the files they need are the process's own
+// (its identity's certificate, key and permissions), so they come from the options.
+void addSecurityFiles(fdds::DomainParticipantQos& qos, const DdsOptions& options) {
+  if (options.keys_dir.empty())
+    throw DdsError("DDS profile '" + options.profile + "' is secure: give the fleet's keys folder (--keys DIR or $COBOT_KEYS; deploy/cobot-keys makes it)");
+  if (options.identity.empty())
+    throw DdsError("DDS profile '" + options.profile + "' is secure: give the identity to run as (--identity NAME or $COBOT_IDENTITY)");
+  namespace fs = std::filesystem;
+  const fs::path keys = fs::absolute(options.keys_dir);
+  const fs::path mine = keys / "identities" / options.identity;
+  const std::pair<const char*, fs::path> files[] = {
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", keys / "ca" / "identity_ca.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", mine / "cert.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", mine / "key.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", keys / "ca" / "permissions_ca.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.governance", keys / "governance.p7s"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", mine / "permissions.p7s"},
+  };
+  for (const auto& [property, file] : files) {
+    if (!fs::exists(file))
+      throw DdsError("identity '" + options.identity + "' in keys folder " + keys.string() + ": missing " + file.string() +
+                     " (make it with deploy/cobot-keys)");
+    qos.properties().properties().emplace_back(property, "file://" + file.string());
+  }
+}
+
 }  // namespace
 
-Node::Node(const DdsOptions& options, const std::string& name) : domain_(options.domain) {
+Node::Node(const DdsOptions& options, const std::string& name) : domain_(options.domain), identity_(options.identity) {
   if (options.domain < 0 || options.domain > 232)
     throw DdsError("DDS domain id must be 0..232, got " + std::to_string(options.domain));
   const std::string file = options.profiles_file.empty() ? defaultProfilesFile() : options.profiles_file;
@@ -54,14 +88,19 @@ Node::Node(const DdsOptions& options, const std::string& name) : domain_(options
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("no participant profile '" + options.profile + "' in " + file +
-                   " (known: loopback, udp, discovery_client)");
+                   " (known: loopback, udp, discovery_client, secure, secure_udp)");
+  if (!identity_.empty() && !topics::validTopicPart(identity_))
+    throw DdsError("identity '" + identity_ + "' is not a valid name (1-64 letters, digits, '_', '.', '-')");
+  if (hasProperty(qos, "dds.sec.auth.plugin")) addSecurityFiles(qos, options);
   qos.name(name);
   // Leave data_on_readers out of the mask: a participant listener on it swallows the readers'
   // on_data_available (FASTDDS.md). No participant listener at all here.
   participant_ = factory->create_participant(options.domain, qos);
   if (!participant_)
     throw DdsError("cannot create DDS participant '" + name + "' on domain " +
-                   std::to_string(options.domain) + " with profile '" + options.profile + "'");
+                   std::to_string(options.domain) + " with profile '" + options.profile + "'" +
+                   (options.keys_dir.empty() ? std::string()
+                                             : " (identity '" + options.identity + "': are its certificate, key and permissions valid and signed by this fleet's CAs?)"));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");

@@ -51,6 +51,10 @@ class Node {
   Node& operator=(const Node&) = delete;
 
   int domain() const { return domain_; }
+  // Who this participant is: its identity on a secure profile (the name its certificate and
+  // permissions carry), else the --identity it was given, else empty. Replies to its requests
+  // come on topics named after it (topics.h).
+  const std::string& identity() const { return identity_; }
   fdds::DomainParticipant& participant() { return *participant_; }
 
   template <typename T>
@@ -70,6 +74,7 @@ class Node {
 
  private:
   int domain_;
+  std::string identity_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -119,11 +124,17 @@ class Writer : private fdds::DataWriterListener {
   MatchWaiter matched_;
 };
 
+// What readers of any type have in common: a place in one list of a node's readers.
+class ReaderBase {
+ public:
+  virtual ~ReaderBase() = default;
+};
+
 // Delivers every valid sample to `on_sample` on the middleware's thread; the callback must be
 // quick (push into a queue). onWriterLost() reports the last sample of a writer whose liveliness
 // was lost or that went away (a killed robot), once.
 template <typename T>
-class Reader : private fdds::DataReaderListener {
+class Reader : public ReaderBase, private fdds::DataReaderListener {
  public:
   Reader(Node& node, const std::string& topic, const std::string& qos_profile,
          std::function<void(const T&)> on_sample)

@@ -1,5 +1,7 @@
 // How every executable chooses its DDS domain and participant profile: --domain N (default
-// $COBOT_DOMAIN, else 0), --profile NAME (loopback, udp, discovery_client) and --profiles FILE.
+// $COBOT_DOMAIN, else 0), --profile NAME (loopback, udp, discovery_client, secure, secure_udp),
+// --profiles FILE, and for the secure profiles the fleet's keys (--keys DIR, made by
+// deploy/cobot-keys) and the identity in them this process runs as (--identity NAME).
 #pragma once
 
 #include <string>
@@ -14,12 +16,17 @@ struct DdsOptions {
   int domain = 0;
   std::string profile = "loopback";
   std::string profiles_file;  // empty: the installed deploy/dds/profiles.xml
+  // Secure profiles only: the keys folder and the identity (DIR/identities/NAME) to run as.
+  std::string keys_dir;
+  std::string identity;
 };
 
-// Defaults from the environment: COBOT_DOMAIN, COBOT_DDS_PROFILE, COBOT_DDS_PROFILES.
-DdsOptions defaultDdsOptions();
-// Adds --domain, --profile and --profiles to a command line, with the defaults above.
-void addDdsOptions(CLI::App& app, DdsOptions& options);
+// Defaults from the environment: COBOT_DOMAIN, COBOT_DDS_PROFILE, COBOT_DDS_PROFILES,
+// COBOT_KEYS and COBOT_IDENTITY; the identity falls back to `default_identity`.
+DdsOptions defaultDdsOptions(const std::string& default_identity = "");
+// Adds --domain, --profile, --profiles, --keys and --identity to a command line, with the
+// defaults above.
+void addDdsOptions(CLI::App& app, DdsOptions& options, const std::string& default_identity = "");
 std::string defaultProfilesFile();
 
 }  // namespace cobot::dds

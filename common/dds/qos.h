@@ -3,7 +3,8 @@
 
 namespace cobot::dds::qos {
 
-inline constexpr const char* kRequest = "request";    // reliable keep-all: requests, replies, events, dialog
+inline constexpr const char* kRequest = "request";    // reliable keep-all: requests, events, dialog
+inline constexpr const char* kReply = "reply";        // reliable transient-local keep-last 64: one client's replies
 inline constexpr const char* kSchedule = "schedule";  // reliable transient-local keep-last 1 per robot
 inline constexpr const char* kStatus = "status";      // reliable keep-last 1 per robot, liveliness 1 s
 inline constexpr const char* kStream = "stream";      // sensor and command streams, newest wins

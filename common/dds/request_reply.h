@@ -1,9 +1,12 @@
-// Request/reply over a pair of topics, correlated by (client_id, request_id). Every client
-// hears every reply and keeps its own (see node.h on why no content filter does it).
+// Request/reply over a pair of topics, correlated by (client_id, request_id). The server
+// answers on the reply topic of the identity the request names in reply_to (topics.h): only
+// that identity may read it on a secure bus, and the processes that share an identity each
+// keep their own replies by client_id.
 #pragma once
 
 #include "common/dds/node.h"
 #include "common/dds/qos.h"
+#include "common/dds/topics.h"
 
 #include <atomic>
 #include <chrono>
@@ -19,24 +22,33 @@ namespace cobot::dds {
 // processes, or one client would take another's replies.
 std::string makeClientId(const std::string& prefix);
 
+// The topics of one client's requests of one kind and of their replies, and the identity whose
+// reply topic that is (sent with each request as reply_to).
+struct RequestChannel {
+  std::string request_topic;
+  std::string reply_topic;
+  std::string reply_to;
+};
+
+// An operator's set-pose requests to one robot and the robot's replies (read by every operator).
+inline RequestChannel setPoseChannel(const std::string& robot) {
+  return {topics::robot(robot, topics::kSetPoseRequest), topics::robot(robot, topics::kSetPoseReply), robot};
+}
+
 template <typename WireRequest, typename WireReply>
 class RequestClient {
  public:
-  RequestClient(Node& node, const std::string& request_topic, const std::string& reply_topic,
-                std::string client_id)
+  RequestClient(Node& node, const RequestChannel& channel, std::string client_id)
       : client_id_(std::move(client_id)),
-        writer_(node.writer<WireRequest>(request_topic, qos::kRequest)),
-        reader_(node.reader<WireReply>(reply_topic, qos::kRequest, [this](const WireReply& r) { onReply(r); })) {}
+        reply_to_(channel.reply_to),
+        writer_(node.writer<WireRequest>(channel.request_topic, qos::kRequest)),
+        reader_(node.reader<WireReply>(channel.reply_topic, qos::kReply, [this](const WireReply& r) { onReply(r); })) {}
 
   const std::string& clientId() const { return client_id_; }
 
-  // True once a server's request reader and reply writer both matched ours.
-  bool waitForServer(std::chrono::milliseconds timeout) const {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    if (!writer_->waitForReaders(1, timeout)) return false;
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    return reader_->waitForWriters(1, std::max(left, std::chrono::milliseconds(0)));
-  }
+  // True once a server's request reader matched ours. Its reply writer for our identity comes
+  // with our first request (and is transient-local, so that reply is not lost).
+  bool waitForServer(std::chrono::milliseconds timeout) const { return writer_->waitForReaders(1, timeout); }
 
   // Sends the request (client_id and, when empty, request_id filled in) and waits for its
   // reply. nullopt when no reply came within `timeout`.
@@ -47,6 +59,7 @@ class RequestClient {
   // gave, so a repeat never books twice.
   std::optional<WireReply> call(WireRequest request, std::chrono::milliseconds timeout) {
     request.client_id(client_id_);
+    if constexpr (requires { request.reply_to(reply_to_); }) request.reply_to(reply_to_);
     if (request.request_id().empty()) request.request_id(client_id_ + "-" + std::to_string(++counter_));
     const std::string id = request.request_id();
     {
@@ -84,6 +97,7 @@ class RequestClient {
   }
 
   std::string client_id_;
+  std::string reply_to_;
   std::mutex mutex_;
   std::condition_variable arrived_;
   std::map<std::string, std::optional<WireReply>> waiting_;

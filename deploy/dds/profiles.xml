@@ -9,12 +9,20 @@
                       discovery, no shared memory (containers with separate IPC namespaces).
     discovery_client  beyond a LAN: discovery through a Fast DDS discovery server (started by the
                       launcher) at 127.0.0.1:11811 by default; change the address for real hosts.
+    secure            loopback with DDS Security: every participant authenticated by a certificate of
+                      the fleet's CA, every topic access-controlled by its signed permissions,
+                      samples encrypted (keys from deploy/cobot-keys; --keys DIR --identity NAME)
+    secure_udp        udp with DDS Security, for several hosts
     discovery_server  that server (cobot-discovery, deploy/dds/discovery_server.cc): server id 0
                       (the prefix below) listening on 127.0.0.1:11811, where discovery_client looks.
   All of them announce every 500 ms with a 2 s lease, so a killed robot is noticed in seconds.
 
   Endpoint QoS profiles (one per kind of topic, used by common/dds/qos.h):
-    request           reliable, keep-all: requests, replies, task events, dialog (nothing dropped)
+    request           reliable, keep-all: requests, task events, dialog (nothing dropped)
+    reply             reliable, transient-local, the last 64 kept: the server's replies to one client
+                      identity, each on its own topic; the server makes that writer when the
+                      identity's first request comes, and the reply it writes at once still reaches
+                      the reader that matches a moment later
     schedule          reliable, transient-local, keep-last 1 per robot: a robot that (re)starts
                       gets its latest schedule at once
     status            reliable keep-last 1 per robot, writer liveliness 1 s
@@ -63,6 +71,55 @@
 
     <participant profile_name="udp">
       <rtps>
+        <userTransports>
+          <transport_id>cobot_udp_lan</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="secure">
+      <rtps>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
+        <userTransports>
+          <transport_id>cobot_shm</transport_id>
+          <transport_id>cobot_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="secure_udp">
+      <rtps>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
         <userTransports>
           <transport_id>cobot_udp_lan</transport_id>
         </userTransports>
@@ -143,6 +200,27 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+    </data_reader>
+
+    <data_writer profile_name="reply">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+    </data_writer>
+    <data_reader profile_name="reply">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>

@@ -40,10 +40,13 @@ FleetDds readDds(const ConfigNode& d, const fs::path& base, const FleetDefaults&
   if (dds.domain < 0 || dds.domain > 232) throw ConfigError(d.where("domain") + ": domain must be 0..232");
   dds.profiles_file = pathFrom(d, "profiles", base);
   dds.profile = d.get<std::string>("profile", dds.profile);
-  static const std::set<std::string> shipped{"loopback", "udp", "discovery_client"};
+  static const std::set<std::string> shipped{"loopback", "udp", "discovery_client", "secure", "secure_udp"};
   if (dds.profiles_file.empty() && !shipped.count(dds.profile))
     throw ConfigError(d.where("profile") + ": unknown profile '" + dds.profile +
-                      "' (loopback, udp, discovery_client; or give a `profiles` file)");
+                      "' (loopback, udp, discovery_client, secure, secure_udp; or give a `profiles` file)");
+  dds.keys = pathFrom(d, "keys", base);
+  if (dds.profile.starts_with("secure") && dds.keys.empty())
+    throw ConfigError(d.where("profile") + ": profile '" + dds.profile + "' needs `keys:` (a folder made by deploy/cobot-keys)");
   // The shipped client profile needs a server; it is started here unless the file says where.
   if (d.has("discovery_server") || dds.profile == "discovery_client") {
     const ConfigNode s = d.child("discovery_server");

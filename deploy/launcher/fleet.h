@@ -45,6 +45,9 @@ struct FleetDds {
   int domain = 0;
   std::string profile = "loopback";
   std::filesystem::path profiles_file;  // empty: the installed deploy/dds/profiles.xml
+  // The fleet's keys (deploy/cobot-keys) for the secure profiles; every process runs as its
+  // own identity in it (server, sim, each robot's id; the launcher's probes as "launcher").
+  std::filesystem::path keys;
   std::optional<DiscoveryServer> discovery_server;
 };
 

@@ -209,6 +209,10 @@ int runUp(const Args& args) {
   dds.domain = fleet.dds.domain;
   dds.profile = fleet.dds.profile;
   if (!fleet.dds.profiles_file.empty()) dds.profiles_file = fleet.dds.profiles_file.string();
+  if (!fleet.dds.keys.empty()) {
+    dds.keys_dir = fleet.dds.keys.string();
+    dds.identity = "launcher";
+  }
   // Made on first need: with a discovery server, after the server has been started.
   std::unique_ptr<ReadinessProbes> probes;
 
@@ -223,7 +227,12 @@ int runUp(const Args& args) {
     for (std::size_t i = 0; i < status.size(); ++i) {
       if (status[i].state != ProcessState::Starting) continue;
       const auto& spec = supervisor.specs()[i];
-      if (spec.readiness != Readiness::Started && !probes) probes = std::make_unique<ReadinessProbes>(dds, steadyMs);
+      if (spec.readiness != Readiness::Started && !probes) {
+        std::vector<std::string> robots;
+        for (const auto& s : supervisor.specs())
+          if (s.readiness == Readiness::RobotStatus) robots.push_back(s.robot_id);
+        probes = std::make_unique<ReadinessProbes>(dds, robots, steadyMs);
+      }
       if (spec.readiness == Readiness::Started || probes->ready(spec, status[i].started_at))
         supervisor.ready(spec.name, now);
     }

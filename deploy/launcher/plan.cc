@@ -9,6 +9,7 @@ namespace {
 void addDds(std::vector<std::string>& argv, const FleetDds& dds) {
   argv.insert(argv.end(), {"--domain", std::to_string(dds.domain), "--profile", dds.profile});
   if (!dds.profiles_file.empty()) argv.insert(argv.end(), {"--profiles", dds.profiles_file.string()});
+  if (!dds.keys.empty()) argv.insert(argv.end(), {"--keys", dds.keys.string()});
 }
 
 std::string formatRate(double rate) {

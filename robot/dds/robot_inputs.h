@@ -1,14 +1,12 @@
-// The inputs of the robots one cobot-robot process hosts, on one reader per topic: schedules,
-// odometry, laser scans, set-pose requests and dialog input each go to the robot they name
-// (robot_id); samples for robots not hosted here are dropped. One reader per topic and process,
-// not per robot: every reader hears every robot's samples, so readers per robot cost a process
-// of n robots n times the fleet's whole sensor traffic (benchmarks/RESULTS.md, "Fleet scale").
-// Not content-filtered topics either: Fast DDS 2.9's writer-side filter evaluation crashes the
-// writer (the simulator, the server) while filtered readers come and go (eProsima/Fast-DDS#4878).
+// The inputs of the robots one cobot-robot process hosts: each robot's schedule, odometry, laser
+// scans, set-pose requests and dialog input, on that robot's own topics (common/dds/topics.h),
+// so a reader hears only its robot's traffic, and on a secure bus only the server may write its
+// schedule. A sample that names another robot than its topic's is refused and counted.
 #pragma once
 
 #include "common/dds/node.h"
 
+#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
@@ -38,28 +36,36 @@ class RobotInputs {
   RobotInputs(const RobotInputs&) = delete;
   RobotInputs& operator=(const RobotInputs&) = delete;
 
-  // Robot `id`'s samples go to `handler` until remove(id). Add every robot before listen(): a
-  // schedule is transient-local, its last sample per robot arrives when the reader matches, and
-  // a robot not added by then misses it. Throws std::invalid_argument for an id added already.
+  // Robot `id`'s samples go to `handler` until remove(id); its readers are made by listen(), or
+  // at once after it. Throws std::invalid_argument for an id added already or one that cannot
+  // name a topic.
   void add(const std::string& id, RobotInputHandler& handler);
   // No more samples for `id` once this returns (a callback in progress has finished).
   void remove(const std::string& id);
-  // Creates the readers; again: nothing.
+  // Creates the readers of every robot added so far; again: nothing.
   void listen();
+  // Samples refused because they named another robot than their topic's.
+  long misaddressed() const { return misaddressed_; }
 
  private:
+  struct Readers {
+    std::unique_ptr<dds::Reader<msg::RobotSchedule>> schedule;
+    std::unique_ptr<dds::Reader<msg::Odometry>> odometry;
+    std::unique_ptr<dds::Reader<msg::LaserScan>> scans;
+    std::unique_ptr<dds::Reader<msg::SetPoseRequest>> set_pose;
+    std::unique_ptr<dds::Reader<msg::DialogInput>> dialog;
+  };
+  Readers readersOf(const std::string& id);
   template <typename T>
-  std::unique_ptr<dds::Reader<T>> reader(const char* topic, const char* qos,
+  std::unique_ptr<dds::Reader<T>> reader(const std::string& id, const char* leaf, const char* qos,
                                          void (RobotInputHandler::*deliver)(const T&));
 
   dds::Node& node_;
+  bool listening_ = false;
+  std::atomic<long> misaddressed_{0};
   std::shared_mutex mutex_;  // shared by the readers' callbacks, exclusive to add and remove
   std::map<std::string, RobotInputHandler*, std::less<>> robots_;
-  std::unique_ptr<dds::Reader<msg::RobotSchedule>> schedules_;
-  std::unique_ptr<dds::Reader<msg::Odometry>> odometry_;
-  std::unique_ptr<dds::Reader<msg::LaserScan>> scans_;
-  std::unique_ptr<dds::Reader<msg::SetPoseRequest>> set_pose_;
-  std::unique_ptr<dds::Reader<msg::DialogInput>> dialog_;
+  std::map<std::string, Readers> readers_;  // under mutex_ (exclusive)
 };
 
 }  // namespace cobot::robot

@@ -65,12 +65,12 @@ std::string nearestPlace(const Map& map, const Vec2& p) {
 }  // namespace
 
 struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
-  Impl(dds::Node& node, RobotInputs& inputs, dds::FleetClient& client, const TravelOracle& oracle,
+  Impl(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle,
        nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig cfg, TimeMs now)
       : config(std::move(cfg)),
         inputs(inputs),
         map(oracle.map()),
-        client(client),
+        client(node, "cobot-robot-" + config.id, config.id),
         planner(planner),
         executive(config.id, oracle, config.executive),
         navigator(std::in_place, planner, config.navigator),
@@ -81,11 +81,12 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
     using namespace dds;
     context.robot = config.id;
     context.here = nearestPlace(map, config.start.position());
-    status_writer = node.writer<msg::RobotStatus>(topics::kRobotStatus, qos::kStatus);
-    event_writer = node.writer<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest);
-    command_writer = node.writer<msg::VelocityCommand>(topics::kVelocityCommand, qos::kStream);
-    say_writer = node.writer<msg::DialogOutput>(topics::kDialogOutput, qos::kRequest);
-    set_pose_reply_writer = node.writer<msg::SetPoseReply>(topics::kSetPoseReply, qos::kRequest);
+    const std::string& id = config.id;
+    status_writer = node.writer<msg::RobotStatus>(topics::robot(id, topics::kStatus), qos::kStatus);
+    event_writer = node.writer<msg::TaskEvent>(topics::robot(id, topics::kTaskEvent), qos::kRequest);
+    command_writer = node.writer<msg::VelocityCommand>(topics::robot(id, topics::kVelocityCommand), qos::kStream);
+    say_writer = node.writer<msg::DialogOutput>(topics::robot(id, topics::kDialogOutput), qos::kRequest);
+    set_pose_reply_writer = node.writer<msg::SetPoseReply>(topics::robot(id, topics::kSetPoseReply), qos::kReply);
     inputs.add(config.id, *this);
   }
   ~Impl() { inputs.remove(config.id); }
@@ -384,7 +385,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
   RobotConfig config;
   RobotInputs& inputs;
   const Map& map;
-  dds::FleetClient& client;
+  dds::FleetClient client;
   nav::GlobalPlanner& planner;
   exec::Executive executive;
   std::optional<exec::Navigator> navigator;  // always set; a pose reset makes a fresh one
@@ -429,9 +430,9 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
   RobotStatus last_status{.stamp = std::numeric_limits<TimeMs>::min() / 2};
 };
 
-RobotNode::RobotNode(dds::Node& node, RobotInputs& inputs, dds::FleetClient& client, const TravelOracle& oracle,
+RobotNode::RobotNode(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle,
                      nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now)
-    : impl_(std::make_unique<Impl>(node, inputs, client, oracle, planner, kb, std::move(config), now)) {}
+    : impl_(std::make_unique<Impl>(node, inputs, oracle, planner, kb, std::move(config), now)) {}
 
 RobotNode::~RobotNode() = default;
 

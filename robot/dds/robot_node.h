@@ -76,7 +76,7 @@ class RobotNode {
   // shared by the robots of one process (the control loop and the dialog thread each call them
   // from one thread only). The node adds itself to `inputs` (call inputs.listen() once every
   // robot of the process is made) and removes itself when destroyed.
-  RobotNode(dds::Node& node, RobotInputs& inputs, dds::FleetClient& client, const TravelOracle& oracle,
+  RobotNode(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle,
             nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now);
   ~RobotNode();
 

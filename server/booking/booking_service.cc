@@ -528,6 +528,7 @@ QueryReply BookingService::query(const QueryRequest& request, TimeMs now) const 
   reply.server_name = options_.server_name;
   reply.server_time = now;
   reply.status = ReplyStatus::Success;
+  for (const auto& [id, robot] : robots_) reply.robots.push_back(id);
   if (request.kind == QueryKind::Tasks) {
     TaskFilter filter;
     if (!request.robot_filter.empty()) filter.robot = request.robot_filter;

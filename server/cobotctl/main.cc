@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -193,28 +194,49 @@ int runQuery(const Common& c, cobot::QueryKind kind, const std::string& robot, c
   return cobot::kExitSuccess;
 }
 
-// Listens on a keyed fleet topic for `listen` and prints the latest sample per robot.
+// The fleet's robots, as the server names them (each robot's samples are on its own topics).
+std::optional<std::vector<std::string>> fleetRobots(cobot::dds::Node& node, const Common& c) {
+  cobot::dds::FleetClient client(node, "cobotctl");
+  auto pong = connect(client, c);
+  if (!pong) return std::nullopt;
+  return pong->robots;
+}
+
+// Listens on each robot's `leaf` topic for `listen` and keeps the latest sample per robot.
 template <typename Wire, typename Core>
-std::map<std::string, Core> collect(const Common& c, const char* topic, const char* qos,
-                                    std::chrono::milliseconds listen) {
-  cobot::dds::Node node(c.dds, "cobotctl");
+std::map<std::string, Core> collect(cobot::dds::Node& node, const Common& c, const std::vector<std::string>& robots,
+                                    const char* leaf, const char* qos, std::chrono::milliseconds listen) {
   std::mutex mutex;
   std::map<std::string, Core> latest;
-  auto reader = node.reader<Wire>(topic, qos, [&](const Wire& w) {
-    auto core = cobot::dds::fromWire<Core>(w);
-    std::lock_guard lock(mutex);
-    latest[core.robot] = core;
-  });
-  reader->waitForWriters(1, c.timeout());
+  std::vector<std::unique_ptr<cobot::dds::Reader<Wire>>> readers;
+  for (const auto& id : robots) {
+    readers.push_back(node.reader<Wire>(cobot::dds::topics::robot(id, leaf), qos, [&, id](const Wire& w) {
+      auto core = cobot::dds::fromWire<Core>(w);
+      if (core.robot != id) return;  // not what its topic says
+      std::lock_guard lock(mutex);
+      latest[id] = core;
+    }));
+  }
+  for (const auto& reader : readers) reader->waitForWriters(1, std::min(c.timeout(), 1000ms));
   std::this_thread::sleep_for(listen);
   std::lock_guard lock(mutex);
   return latest;
 }
 
 int runSchedule(const Common& c, const std::string& robot, const std::string& svg) {
-  auto schedules = collect<cobot::msg::RobotSchedule, cobot::RobotSchedule>(c, cobot::dds::topics::kRobotSchedule,
-                                                                            cobot::dds::qos::kSchedule, 500ms);
-  if (schedules.empty()) return noServer(c);
+  cobot::dds::Node node(c.dds, "cobotctl");
+  auto robots = fleetRobots(node, c);
+  if (!robots) return noServer(c);
+  if (!robot.empty() && std::find(robots->begin(), robots->end(), robot) == robots->end()) {
+    std::cerr << "cobotctl: the server knows no robot '" << robot << "'\n";
+    return cobot::kExitNotFound;
+  }
+  auto schedules = collect<cobot::msg::RobotSchedule, cobot::RobotSchedule>(
+      node, c, robot.empty() ? *robots : std::vector{robot}, cobot::dds::topics::kSchedule, cobot::dds::qos::kSchedule, 500ms);
+  if (schedules.empty()) {
+    std::cerr << "cobotctl: no schedule came; on a secure bus only operators may read schedules\n";
+    return cobot::kExitNotFound;
+  }
   if (!robot.empty()) {
     auto it = schedules.find(robot);
     if (it == schedules.end()) {
@@ -238,7 +260,10 @@ int runSchedule(const Common& c, const std::string& robot, const std::string& sv
 }
 
 int runStatus(const Common& c) {
-  auto statuses = collect<cobot::msg::RobotStatus, cobot::RobotStatus>(c, cobot::dds::topics::kRobotStatus,
+  cobot::dds::Node node(c.dds, "cobotctl");
+  auto robots = fleetRobots(node, c);
+  if (!robots) return noServer(c);
+  auto statuses = collect<cobot::msg::RobotStatus, cobot::RobotStatus>(node, c, *robots, cobot::dds::topics::kStatus,
                                                                        cobot::dds::qos::kStatus, 700ms);
   if (statuses.empty()) {
     std::cerr << "cobotctl: no robot publishes status on DDS domain " << c.dds.domain << "\n";
@@ -257,13 +282,13 @@ class Conversation {
   Conversation(const Common& c, std::string robot, std::string speaker)
       : node_(c.dds, "cobotctl"),
         robot_(std::move(robot)),
-        link_(node_, std::move(speaker), [this](const cobot::dds::RobotWords& w) {
+        link_(node_, std::move(speaker), {robot_}, [this](const cobot::dds::RobotWords& w) {
           if (w.robot != robot_) return;
           std::lock_guard lock(mutex_);
           heard_.push_back(w.text);
           ended_ = ended_ || w.end_of_dialog;
         }) {}
-  bool connect(std::chrono::milliseconds timeout) { return link_.waitForRobots(1, timeout); }
+  bool connect(std::chrono::milliseconds timeout) { return link_.waitForRobots(timeout); }
   void send(const std::string& text, bool press_speak) {
     if (press_speak) link_.pressSpeak(robot_);
     else link_.say(robot_, text);
@@ -366,31 +391,25 @@ int runPose(const Common& c, const PoseArgs& a) {
   }
   if (a.sigma_xy < 0.0 || a.sigma_deg < 0.0) return invalid("--sigma-xy and --sigma-deg must not be negative");
 
+  if (!cobot::dds::topics::validTopicPart(a.robot)) return invalid("'" + a.robot + "' is not a robot id");
   cobot::dds::Node node(c.dds, "cobotctl");
-  std::mutex mutex;
-  std::set<std::string> seen;
-  auto status = node.reader<cobot::msg::RobotStatus>(cobot::dds::topics::kRobotStatus, cobot::dds::qos::kStatus,
-                                                     [&](const cobot::msg::RobotStatus& s) {
-                                                       std::lock_guard lock(mutex);
-                                                       seen.insert(s.robot_id().to_string());
-                                                     });
+  std::atomic<bool> seen{false};
+  auto status = node.reader<cobot::msg::RobotStatus>(cobot::dds::topics::robot(a.robot, cobot::dds::topics::kStatus),
+                                                     cobot::dds::qos::kStatus,
+                                                     [&](const cobot::msg::RobotStatus& s) { seen = s.robot_id().to_string() == a.robot; });
   cobot::dds::RequestClient<cobot::msg::SetPoseRequest, cobot::msg::SetPoseReply> client(
-      node, cobot::dds::topics::kSetPoseRequest, cobot::dds::topics::kSetPoseReply,
-      cobot::dds::makeClientId("cobotctl"));
+      node, cobot::dds::setPoseChannel(a.robot), cobot::dds::makeClientId("cobotctl"));
   const auto deadline = std::chrono::steady_clock::now() + c.timeout();
-  const auto isSeen = [&] {
-    std::lock_guard lock(mutex);
-    return seen.contains(a.robot);
-  };
-  while (!isSeen() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(20ms);
-  if (!isSeen()) {
-    std::string others;
-    {
-      std::lock_guard lock(mutex);
-      for (const auto& id : seen) others += (others.empty() ? "" : ", ") + id;
-    }
+  while (!seen && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(20ms);
+  if (!seen) {
+    // Name the robots there are, as the server knows them.
+    const auto robots = fleetRobots(node, c);
+    std::string known;
+    for (const auto& id : robots.value_or(std::vector<std::string>{})) known += (known.empty() ? "" : ", ") + id;
     std::cerr << "cobotctl: robot '" << a.robot << "' was not seen: no status from it on DDS domain " << c.dds.domain
-              << " within " << c.timeout_s << " s (" << (others.empty() ? "no robot seen" : "seen: " + others) << ")\n";
+              << " within " << c.timeout_s << " s ("
+              << (robots ? "the fleet's robots: " + (known.empty() ? std::string("none") : known) : std::string("no server answered either"))
+              << ")\n";
     return cobot::kExitNotFound;
   }
 
@@ -431,7 +450,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // global options may follow the verb: `cobotctl places --json`
   Common c;
-  cobot::dds::addDdsOptions(app, c.dds);
+  // A person's command line runs as that person's identity (cobot-keys --client NAME).
+  const char* user = std::getenv("USER");
+  cobot::dds::addDdsOptions(app, c.dds, user && cobot::dds::topics::validTopicPart(user) ? user : "");
   app.add_option("--timeout", c.timeout_s, "seconds to wait for the server")->capture_default_str();
   app.add_flag("--json", c.json, "print JSON instead of text");
   app.add_option("--map", c.map_file, "building map (YAML)")->capture_default_str();

@@ -10,6 +10,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <algorithm>
 #include <variant>
 
 namespace cobot::server {
@@ -19,33 +20,112 @@ namespace {
 // rather than all at the end of one.
 constexpr std::size_t kMaxBookingBatch = 64;
 
+// Replies go to the reply topic of the identity the request came from (topics.h). A writer per
+// identity and kind, made on its first request; this many identities are kept, the least
+// recently answered one is dropped beyond (a flood of made-up identities costs nothing lasting).
+constexpr std::size_t kMaxReplyIdentities = 256;
+
 struct RobotLost {
   std::string robot;
 };
-using Work = std::variant<BookingRequest, CancelRequest, QueryRequest, RobotStatus, TaskEvent, RobotLost>;
+// A request with the identity whose reply topic gets its reply.
+template <typename Request>
+struct Routed {
+  Request request;
+  std::string reply_to;
+};
+using Work = std::variant<Routed<BookingRequest>, Routed<CancelRequest>, Routed<QueryRequest>, RobotStatus, TaskEvent, RobotLost>;
+
+// The writers of one kind of reply, one per client identity.
+template <typename Wire>
+class ReplyWriters {
+ public:
+  ReplyWriters(dds::Node& node, const char* kind) : node_(node), kind_(kind) {}
+  void write(const std::string& identity, const Wire& reply) {
+    auto it = writers_.find(identity);
+    if (it == writers_.end()) {
+      if (writers_.size() >= kMaxReplyIdentities) evictOldest();
+      it = writers_.emplace(identity, Entry{node_.writer<Wire>(dds::topics::reply(kind_, identity), dds::qos::kReply), 0}).first;
+    }
+    it->second.used = ++uses_;
+    if (!it->second.writer->write(reply)) log::error("could not write a {} reply to '{}'", kind_, identity);
+  }
+
+ private:
+  struct Entry {
+    std::unique_ptr<dds::Writer<Wire>> writer;
+    std::uint64_t used;
+  };
+  void evictOldest() {
+    auto oldest = std::min_element(writers_.begin(), writers_.end(),
+                                   [](const auto& a, const auto& b) { return a.second.used < b.second.used; });
+    writers_.erase(oldest);
+  }
+  dds::Node& node_;
+  const char* kind_;
+  std::map<std::string, Entry> writers_;
+  std::uint64_t uses_ = 0;
+};
 }  // namespace
 
 struct ServerNode::Impl {
   Impl(const dds::DdsOptions& options, BookingService& service, const Clock& clock)
-      : service(service), clock(clock), node(options, "cobot-server") {
+      : service(service), clock(clock), node(options, "cobot-server"),
+        booking_replies(node, dds::topics::kBooking), cancel_replies(node, dds::topics::kCancel),
+        query_replies(node, dds::topics::kQuery) {
     using namespace dds;
-    booking_replies = node.writer<msg::BookingReply>(topics::kBookingReply, qos::kRequest);
-    cancel_replies = node.writer<msg::CancelReply>(topics::kCancelReply, qos::kRequest);
-    query_replies = node.writer<msg::QueryReply>(topics::kQueryReply, qos::kRequest);
-    schedules = node.writer<msg::RobotSchedule>(topics::kRobotSchedule, qos::kSchedule);
-    booking_requests = node.reader<msg::BookingRequest>(topics::kBookingRequest, qos::kRequest,
-        [this](const msg::BookingRequest& w) { push(fromWire<BookingRequest>(w)); });
-    cancel_requests = node.reader<msg::CancelRequest>(topics::kCancelRequest, qos::kRequest,
-        [this](const msg::CancelRequest& w) { push(fromWire<CancelRequest>(w)); });
-    query_requests = node.reader<msg::QueryRequest>(topics::kQueryRequest, qos::kRequest,
-        [this](const msg::QueryRequest& w) { push(fromWire<QueryRequest>(w)); });
-    statuses = node.reader<msg::RobotStatus>(topics::kRobotStatus, qos::kStatus,
-        [this](const msg::RobotStatus& w) { push(fromWire<RobotStatus>(w)); });
-    statuses->onWriterLost([this](const msg::RobotStatus& last) {
-      push(RobotLost{fromWire<RobotStatus>(last).robot});
+    for (const auto& [id, state] : service.robots()) {
+      if (!topics::validTopicPart(id))
+        throw DdsError("robot id '" + id + "' cannot name a topic: 1-64 letters, digits, '_', '.', '-', starting with a letter or digit");
+    }
+    for (const auto& [id, state] : service.robots()) schedules[id] = node.writer<msg::RobotSchedule>(topics::robot(id, topics::kSchedule), qos::kSchedule);
+    // People's requests name their reply identity; a robot's, on its own topics, are its own.
+    listen<msg::BookingRequest, BookingRequest>(topics::kBooking, "");
+    listen<msg::CancelRequest, CancelRequest>(topics::kCancel, "");
+    listen<msg::QueryRequest, QueryRequest>(topics::kQuery, "");
+    for (const auto& [id, state] : service.robots()) {
+      listen<msg::BookingRequest, BookingRequest>(topics::kBooking, id);
+      listen<msg::CancelRequest, CancelRequest>(topics::kCancel, id);
+      listen<msg::QueryRequest, QueryRequest>(topics::kQuery, id);
+      listenToRobot(id);
+    }
+  }
+
+  template <typename Wire, typename Core>
+  void listen(const char* kind, const std::string& robot) {
+    const std::string topic = robot.empty() ? dds::topics::request(kind) : dds::topics::robotRequest(kind, robot);
+    requests.push_back(node.reader<Wire>(topic, dds::qos::kRequest, [this, robot](const Wire& w) {
+      std::string reply_to = robot.empty() ? w.reply_to() : robot;
+      if (!dds::topics::validTopicPart(reply_to)) {
+        refuse("a request from client '{}' names no valid reply identity ('{}'): not answered", w.client_id(), w.reply_to());
+        return;
+      }
+      // TODO(accounts): mark the request as coming through `robot` (via_robot) for the core.
+      push(Routed<Core>{dds::fromWire<Core>(w), std::move(reply_to)});
+    }));
+  }
+
+  // A robot's status and events come on its own topics; on a secure bus only it may write them.
+  void listenToRobot(const std::string& id) {
+    using namespace dds;
+    auto status = node.reader<msg::RobotStatus>(topics::robot(id, topics::kStatus), qos::kStatus, [this, id](const msg::RobotStatus& w) {
+      if (w.robot_id().to_string() != id) return refuse("a status naming '{}' on robot '{}'s topic: ignored", w.robot_id().to_string(), id);
+      push(fromWire<RobotStatus>(w));
     });
-    events = node.reader<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest,
-        [this](const msg::TaskEvent& w) { push(fromWire<TaskEvent>(w)); });
+    status->onWriterLost([this, id](const msg::RobotStatus&) { push(RobotLost{id}); });
+    statuses.push_back(std::move(status));
+    events.push_back(node.reader<msg::TaskEvent>(topics::robot(id, topics::kTaskEvent), qos::kRequest, [this, id](const msg::TaskEvent& w) {
+      if (w.robot_id() != id) return refuse("a task event naming '{}' on robot '{}'s topic: ignored", w.robot_id(), id);
+      push(fromWire<TaskEvent>(w));
+    }));
+  }
+
+  // A sample that is not what its topic says, or cannot be answered: logged, never acted on.
+  template <typename... Args>
+  void refuse(fmt::format_string<Args...> what, Args&&... args) {
+    const long n = ++refused;
+    // The first ones, then every 1000th: a flood must not fill the log.
+    if (n <= 20 || n % 1000 == 0) log::warn("refused ({} so far): {}", n, fmt::format(what, std::forward<Args>(args)...));
   }
 
   void push(Work work) {
@@ -63,19 +143,19 @@ struct ServerNode::Impl {
         [&](const auto& item) {
           using T = std::decay_t<decltype(item)>;
           // Every request gets exactly one reply, also when the core fails (a broken database).
-          if constexpr (std::is_same_v<T, BookingRequest>) {
+          if constexpr (std::is_same_v<T, Routed<BookingRequest>>) {
             // Answered with the other bookings waiting with it, after their commit.
             bookings.push_back(item);
             if (bookings.size() >= kMaxBookingBatch) flushBookings();
-          } else if constexpr (std::is_same_v<T, CancelRequest>) {
-            CancelReply reply{.client_id = item.client_id, .request_id = item.request_id};
-            answer(reply, [&] { reply = service.cancel(item, now); });
-            cancel_replies->write(dds::toWire<msg::CancelReply>(reply));
-          } else if constexpr (std::is_same_v<T, QueryRequest>) {
-            QueryReply reply{.client_id = item.client_id, .request_id = item.request_id};
-            answer(reply, [&] { reply = service.query(item, now); });
+          } else if constexpr (std::is_same_v<T, Routed<CancelRequest>>) {
+            CancelReply reply{.client_id = item.request.client_id, .request_id = item.request.request_id};
+            answer(reply, [&] { reply = service.cancel(item.request, now); });
+            cancel_replies.write(item.reply_to, dds::toWire<msg::CancelReply>(reply));
+          } else if constexpr (std::is_same_v<T, Routed<QueryRequest>>) {
+            QueryReply reply{.client_id = item.request.client_id, .request_id = item.request.request_id};
+            answer(reply, [&] { reply = service.query(item.request, now); });
             dds::convert(reply, query_wire);
-            query_replies->write(query_wire);
+            query_replies.write(item.reply_to, query_wire);
           } else if constexpr (std::is_same_v<T, RobotStatus>) {
             service.onStatus(item, now);
           } else if constexpr (std::is_same_v<T, TaskEvent>) {
@@ -91,9 +171,12 @@ struct ServerNode::Impl {
   // hands out only after the batch's commit.
   void flushBookings() {
     if (bookings.empty()) return;
+    std::vector<BookingRequest> batch;
+    batch.reserve(bookings.size());
+    for (const auto& b : bookings) batch.push_back(b.request);
     std::vector<BookingReply> replies;
     try {
-      replies = service.bookBatch(bookings, clock.now());
+      replies = service.bookBatch(batch, clock.now());
     } catch (const std::exception& e) {
       log::error("a batch of {} bookings failed: {}", bookings.size(), e.what());
     }
@@ -102,12 +185,12 @@ struct ServerNode::Impl {
       if (i < replies.size()) {
         reply = std::move(replies[i]);
       } else {
-        reply = {.client_id = bookings[i].client_id, .request_id = bookings[i].request_id};
+        reply = {.client_id = batch[i].client_id, .request_id = batch[i].request_id};
         reply.status = ReplyStatus::Error;
         reply.reason = "server error: the booking could not be processed";
       }
       dds::convert(reply, booking_wire);
-      booking_replies->write(booking_wire);
+      booking_replies.write(bookings[i].reply_to, booking_wire);
     }
     bookings.clear();
   }
@@ -117,7 +200,7 @@ struct ServerNode::Impl {
   // the items before it left.
   void handleAll(const std::deque<Work>& batch) {
     for (const auto& work : batch) {
-      if (!std::holds_alternative<BookingRequest>(work)) flushBookings();
+      if (!std::holds_alternative<Routed<BookingRequest>>(work)) flushBookings();
       try {
         handle(work);
       } catch (const std::exception& e) {
@@ -141,9 +224,14 @@ struct ServerNode::Impl {
 
   void publishChanged() {
     for (const auto& schedule : service.takeChangedSchedules(clock.now())) {
+      auto writer = schedules.find(schedule.robot);
+      if (writer == schedules.end()) {
+        log::error("no schedule topic for robot '{}'", schedule.robot);
+        continue;
+      }
       auto& wire = schedule_wire[schedule.robot];
       dds::convert(schedule, wire);
-      if (!schedules->write(wire))
+      if (!writer->second->write(wire))
         log::error("could not publish the schedule of {}", schedule.robot);
       else
         log::info("schedule of {} -> revision {} ({} tasks)", schedule.robot, schedule.revision, schedule.tasks.size());
@@ -156,7 +244,7 @@ struct ServerNode::Impl {
   std::mutex mutex;
   std::condition_variable ready;
   std::deque<Work> queue;
-  std::vector<BookingRequest> bookings;  // taken from the queue, not yet booked (worker only)
+  std::vector<Routed<BookingRequest>> bookings;  // taken from the queue, not yet booked (worker only)
   // Wire samples refilled for every write (worker only): constructing a generated type
   // registers every TypeObject of its IDL files again (fastddsgen 2.3 with -typeobject), tens
   // of microseconds each -- per reply, and per task of every schedule published.
@@ -164,15 +252,15 @@ struct ServerNode::Impl {
   msg::QueryReply query_wire;
   std::map<std::string, msg::RobotSchedule> schedule_wire;
   std::atomic<bool> interrupt{false};
-  std::unique_ptr<dds::Writer<msg::BookingReply>> booking_replies;
-  std::unique_ptr<dds::Writer<msg::CancelReply>> cancel_replies;
-  std::unique_ptr<dds::Writer<msg::QueryReply>> query_replies;
-  std::unique_ptr<dds::Writer<msg::RobotSchedule>> schedules;
-  std::unique_ptr<dds::Reader<msg::BookingRequest>> booking_requests;
-  std::unique_ptr<dds::Reader<msg::CancelRequest>> cancel_requests;
-  std::unique_ptr<dds::Reader<msg::QueryRequest>> query_requests;
-  std::unique_ptr<dds::Reader<msg::RobotStatus>> statuses;
-  std::unique_ptr<dds::Reader<msg::TaskEvent>> events;
+  std::atomic<long> refused{0};
+  ReplyWriters<msg::BookingReply> booking_replies;  // worker only
+  ReplyWriters<msg::CancelReply> cancel_replies;
+  ReplyWriters<msg::QueryReply> query_replies;
+  std::map<std::string, std::unique_ptr<dds::Writer<msg::RobotSchedule>>> schedules;
+  // Readers last: their callbacks use the members above.
+  std::vector<std::unique_ptr<dds::ReaderBase>> requests;
+  std::vector<std::unique_ptr<dds::Reader<msg::RobotStatus>>> statuses;
+  std::vector<std::unique_ptr<dds::Reader<msg::TaskEvent>>> events;
 };
 
 ServerNode::ServerNode(const dds::DdsOptions& options, BookingService& service, const Clock& clock)

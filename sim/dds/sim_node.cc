@@ -12,45 +12,63 @@
 
 namespace cobot::sim {
 struct SimNode::Impl {
-  explicit Impl(const dds::DdsOptions& options)
+  // One simulated robot's topics: what its drivers write, and what the simulator hears of it.
+  struct Robot {
+    std::unique_ptr<dds::Writer<msg::Odometry>> odometry;
+    std::unique_ptr<dds::Writer<msg::LaserScan>> scans;
+    std::unique_ptr<dds::Writer<msg::DialogInput>> dialog;
+    std::unique_ptr<dds::Reader<msg::VelocityCommand>> commands;
+    std::unique_ptr<dds::Reader<msg::TaskEvent>> events;
+    std::unique_ptr<dds::Reader<msg::DialogOutput>> replies;
+    std::unique_ptr<dds::Reader<msg::RobotStatus>> status;
+  };
+
+  Impl(const dds::DdsOptions& options, const std::vector<std::string>& ids)
       : node(options, "cobot-sim"),
         clock(node.writer<msg::SimClock>(dds::topics::kSimClock, dds::qos::kClock)),
-        odometry(node.writer<msg::Odometry>(dds::topics::kOdometry, dds::qos::kStream)),
-        scans(node.writer<msg::LaserScan>(dds::topics::kLaserScan, dds::qos::kStream)),
         ground_truth(node.writer<msg::GroundTruthPose>(dds::topics::kGroundTruth, dds::qos::kStream)),
         people(node.writer<msg::PasserbyState>(dds::topics::kPasserby, dds::qos::kStream)),
-        dialog(node.writer<msg::DialogInput>(dds::topics::kDialogInput, dds::qos::kRequest)),
         fleet(node, "cobot-sim") {
-    commands_reader = node.reader<msg::VelocityCommand>(
-        dds::topics::kVelocityCommand, dds::qos::kStream, [this](const msg::VelocityCommand& m) {
-          std::lock_guard lock(mutex);
-          commands[m.robot_id().to_string()] = dds::fromWire<VelocityCommand>(m);
-        });
-    events_reader = node.reader<msg::TaskEvent>(dds::topics::kTaskEvent, dds::qos::kRequest,
-                                                [this](const msg::TaskEvent& m) {
-                                                  auto e = dds::fromWire<TaskEvent>(m);
-                                                  std::lock_guard lock(mutex);
-                                                  events.push_back(std::move(e));
-                                                });
-    replies_reader = node.reader<msg::DialogOutput>(dds::topics::kDialogOutput, dds::qos::kRequest,
-                                                    [this](const msg::DialogOutput& m) {
-                                                      std::lock_guard lock(mutex);
-                                                      replies.push_back({m.robot_id().to_string(), m.text(), m.stamp_ms()});
-                                                    });
-    status_reader = node.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
-                                                  [this](const msg::RobotStatus& m) {
-                                                    std::lock_guard lock(mutex);
-                                                    seen.insert(m.robot_id().to_string());
-                                                  });
+    for (const auto& id : ids) add(id);
+  }
+
+  void add(const std::string& id) {
+    using namespace dds;
+    if (!topics::validTopicPart(id))
+      throw DdsError("robot id '" + id + "' cannot name a topic: 1-64 letters, digits, '_', '.', '-', starting with a letter or digit");
+    auto topic = [&](const char* leaf) { return topics::robot(id, leaf); };
+    Robot& r = robots[id];
+    r.odometry = node.writer<msg::Odometry>(topic(topics::kOdometry), qos::kStream);
+    r.scans = node.writer<msg::LaserScan>(topic(topics::kLaserScan), qos::kStream);
+    r.dialog = node.writer<msg::DialogInput>(topic(topics::kDialogInput), qos::kRequest);
+    // What comes on a robot's topics is that robot's: a sample naming another is dropped.
+    r.commands = node.reader<msg::VelocityCommand>(topic(topics::kVelocityCommand), qos::kStream, [this, id](const msg::VelocityCommand& m) {
+      if (m.robot_id().to_string() != id) return;
+      std::lock_guard lock(mutex);
+      commands[id] = fromWire<VelocityCommand>(m);
+    });
+    r.events = node.reader<msg::TaskEvent>(topic(topics::kTaskEvent), qos::kRequest, [this, id](const msg::TaskEvent& m) {
+      if (m.robot_id() != id) return;
+      auto e = fromWire<TaskEvent>(m);
+      std::lock_guard lock(mutex);
+      events.push_back(std::move(e));
+    });
+    r.replies = node.reader<msg::DialogOutput>(topic(topics::kDialogOutput), qos::kRequest, [this, id](const msg::DialogOutput& m) {
+      if (m.robot_id().to_string() != id) return;
+      std::lock_guard lock(mutex);
+      replies.push_back({id, m.text(), m.stamp_ms()});
+    });
+    r.status = node.reader<msg::RobotStatus>(topic(topics::kStatus), qos::kStatus, [this, id](const msg::RobotStatus& m) {
+      if (m.robot_id().to_string() != id) return;
+      std::lock_guard lock(mutex);
+      seen.insert(id);
+    });
   }
 
   dds::Node node;
   std::unique_ptr<dds::Writer<msg::SimClock>> clock;
-  std::unique_ptr<dds::Writer<msg::Odometry>> odometry;
-  std::unique_ptr<dds::Writer<msg::LaserScan>> scans;
   std::unique_ptr<dds::Writer<msg::GroundTruthPose>> ground_truth;
   std::unique_ptr<dds::Writer<msg::PasserbyState>> people;
-  std::unique_ptr<dds::Writer<msg::DialogInput>> dialog;
   dds::FleetClient fleet;
 
   mutable std::mutex mutex;
@@ -59,14 +77,12 @@ struct SimNode::Impl {
   std::vector<RobotReply> replies;
   std::set<std::string> seen;
 
-  // Readers last: their callbacks use the members above, so they go first on destruction.
-  std::unique_ptr<dds::Reader<msg::VelocityCommand>> commands_reader;
-  std::unique_ptr<dds::Reader<msg::TaskEvent>> events_reader;
-  std::unique_ptr<dds::Reader<msg::DialogOutput>> replies_reader;
-  std::unique_ptr<dds::Reader<msg::RobotStatus>> status_reader;
+  // Last: the robots' readers' callbacks use the members above, so they go first on destruction.
+  std::map<std::string, Robot> robots;
 };
 
-SimNode::SimNode(const dds::DdsOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+SimNode::SimNode(const dds::DdsOptions& options, const std::vector<std::string>& robots)
+    : impl_(std::make_unique<Impl>(options, robots)) {}
 
 SimNode::~SimNode() = default;
 
@@ -94,11 +110,33 @@ void writeAll(dds::Writer<Wire>& writer, const std::vector<Core>& samples, TimeM
   }
 }
 
+// The same for samples that go on their robot's own topic: `writer_of(robot)` gives its writer
+// (null for a robot this node does not publish for).
+template <typename Wire, typename Core, typename WriterOf>
+void writeEach(const std::vector<Core>& samples, TimeMs epoch, WriterOf writer_of) {
+  if (samples.empty()) return;
+  Wire wire;
+  for (const auto& s : samples) {
+    convert(s, wire);
+    dds::Writer<Wire>* writer = writer_of(wire.robot_id().to_string());
+    if (!writer) continue;
+    wire.stamp_ms(wire.stamp_ms() + epoch);
+    writer->write(wire);
+  }
+}
+
 }  // namespace
 
 void SimNode::publish(const StepOutput& out, TimeMs epoch) {
-  writeAll(*impl_->odometry, out.odometry, epoch);
-  writeAll(*impl_->scans, out.scans, epoch);
+  auto& robots = impl_->robots;
+  writeEach<msg::Odometry>(out.odometry, epoch, [&](const std::string& id) {
+    auto it = robots.find(id);
+    return it == robots.end() ? nullptr : it->second.odometry.get();
+  });
+  writeEach<msg::LaserScan>(out.scans, epoch, [&](const std::string& id) {
+    auto it = robots.find(id);
+    return it == robots.end() ? nullptr : it->second.scans.get();
+  });
   writeAll(*impl_->ground_truth, out.ground_truth, epoch);
   writeAll(*impl_->people, out.people, epoch);
 }
@@ -126,7 +164,11 @@ std::set<std::string> SimNode::robotsSeen() const {
   return impl_->seen;
 }
 
-int SimNode::commandWriters() const { return impl_->commands_reader->matchedWriters(); }
+int SimNode::commandWriters() const {
+  int writers = 0;
+  for (const auto& [id, robot] : impl_->robots) writers += robot.commands->matchedWriters();
+  return writers;
+}
 
 bool SimNode::waitForServer(std::chrono::milliseconds timeout) const { return impl_->fleet.waitForServer(timeout); }
 
@@ -147,7 +189,12 @@ void SimNode::say(const Utterance& utterance, TimeMs fleet_time) {
     best.confidence(1.0);
     in.alternatives().push_back(best);
   }
-  impl_->dialog->write(in);
+  auto robot = impl_->robots.find(utterance.robot);
+  if (robot == impl_->robots.end()) {
+    log::warn("scenario: no robot '{}' to speak to", utterance.robot);
+    return;
+  }
+  robot->second.dialog->write(in);
 }
 
 }  // namespace cobot::sim

@@ -1,7 +1,7 @@
-// cobot-sim's DDS endpoints: it publishes the fleet clock and, per robot, what its drivers
-// would (odometry, laser scans), plus passers-by and ground truth for evaluation; it takes
-// velocity commands (keyed by robot id) and the fleet's task events, robot replies and robot
-// status; and it books tasks and speaks to robots for a scenario. Samples that arrive on the
+// cobot-sim's DDS endpoints: it publishes the fleet clock and, on each robot's own topics,
+// what its drivers would (odometry, laser scans), plus passers-by and ground truth for
+// evaluation; it takes each robot's velocity commands, task events, replies and status from
+// that robot's topics; and it books tasks and speaks to robots for a scenario. Samples that arrive on the
 // middleware's threads are queued and handed to the simulation thread by take*().
 #pragma once
 
@@ -30,7 +30,7 @@ struct RobotReply {
 class SimNode {
  public:
   // Throws dds::DdsError when the participant or an endpoint cannot be created.
-  explicit SimNode(const dds::DdsOptions& options);
+  SimNode(const dds::DdsOptions& options, const std::vector<std::string>& robots);
   ~SimNode();
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;

@@ -11,6 +11,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <deque>
+#include <map>
+#include <mutex>
 #include <csignal>
 #include <thread>
 
@@ -19,29 +22,44 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// The child: answers every booking request with SUCCESS, echoing the destination as the reason.
+// The child: answers every booking request with SUCCESS, echoing the destination as the reason,
+// on the reply topic of the identity the request names; like the server, it makes that writer
+// on its own thread when the identity's first request comes (not in the middleware's callback).
 [[noreturn]] void runResponder() {
   Node node(defaultDdsOptions(), "responder");
-  auto replies = node.writer<msg::BookingReply>(topics::kBookingReply, qos::kRequest);
-  std::atomic<int> answered{0};
-  auto requests = node.reader<msg::BookingRequest>(topics::kBookingRequest, qos::kRequest,
-      [&](const msg::BookingRequest& wire) {
-        const auto request = fromWire<BookingRequest>(wire);
-        BookingReply reply;
-        reply.client_id = request.client_id;
-        reply.request_id = request.request_id;
-        reply.status = ReplyStatus::Success;
-        reply.reason = request.task.destination;
-        reply.task_id = 1000 + answered++;
-        reply.robot = "cobot1";
-        replies->write(toWire<msg::BookingReply>(reply));
-      });
-  // The parent's other topics (cancel, query) need readers/writers too, for waitForServer.
-  auto cancel_reader = node.reader<msg::CancelRequest>(topics::kCancelRequest, qos::kRequest, [](const auto&) {});
-  auto cancel_writer = node.writer<msg::CancelReply>(topics::kCancelReply, qos::kRequest);
-  auto query_reader = node.reader<msg::QueryRequest>(topics::kQueryRequest, qos::kRequest, [](const auto&) {});
-  auto query_writer = node.writer<msg::QueryReply>(topics::kQueryReply, qos::kRequest);
-  for (int i = 0; i < 600; ++i) std::this_thread::sleep_for(50ms);  // killed by the parent
+  std::mutex mutex;
+  std::deque<msg::BookingRequest> waiting;
+  auto requests = node.reader<msg::BookingRequest>(topics::request(topics::kBooking), qos::kRequest,
+                                                   [&](const msg::BookingRequest& wire) {
+                                                     std::lock_guard lock(mutex);
+                                                     waiting.push_back(wire);
+                                                   });
+  // The parent's other request topics (cancel, query) need readers too, for waitForServer.
+  auto cancel_reader = node.reader<msg::CancelRequest>(topics::request(topics::kCancel), qos::kRequest, [](const auto&) {});
+  auto query_reader = node.reader<msg::QueryRequest>(topics::request(topics::kQuery), qos::kRequest, [](const auto&) {});
+  std::map<std::string, std::unique_ptr<Writer<msg::BookingReply>>> replies;
+  int answered = 0;
+  for (int i = 0; i < 6000; ++i) {  // killed by the parent
+    std::deque<msg::BookingRequest> batch;
+    {
+      std::lock_guard lock(mutex);
+      batch.swap(waiting);
+    }
+    for (const auto& wire : batch) {
+      auto& writer = replies[wire.reply_to()];
+      if (!writer) writer = node.writer<msg::BookingReply>(topics::reply(topics::kBooking, wire.reply_to()), qos::kReply);
+      const auto request = fromWire<BookingRequest>(wire);
+      BookingReply reply;
+      reply.client_id = request.client_id;
+      reply.request_id = request.request_id;
+      reply.status = ReplyStatus::Success;
+      reply.reason = request.task.destination;
+      reply.task_id = 1000 + answered++;
+      reply.robot = "cobot1";
+      writer->write(toWire<msg::BookingReply>(reply));
+    }
+    std::this_thread::sleep_for(5ms);
+  }
   _exit(0);
 }
 
@@ -51,7 +69,9 @@ TEST(RequestReply, BookingExchangedBetweenTwoProcesses) {
   if (child == 0) runResponder();
 
   {
-    Node node(defaultDdsOptions(), "requester");
+    DdsOptions options = defaultDdsOptions();
+    options.identity = "tester";  // replies come on cobot/booking/reply/tester
+    Node node(options, "requester");
     FleetClient client(node, "test");
     ASSERT_TRUE(client.waitForServer(20s)) << "responder not discovered on domain " << node.domain();
     for (int i = 0; i < 20; ++i) {

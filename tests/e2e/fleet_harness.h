@@ -68,6 +68,12 @@ struct FleetSetup {
   std::map<std::string, std::string> told_starts;
 };
 
+inline std::vector<std::string> robotIds(const FleetSetup& setup) {
+  std::vector<std::string> ids;
+  for (const auto& [id, place] : setup.robots) ids.push_back(id);
+  return ids;
+}
+
 class Fleet {
  public:
   explicit Fleet(FleetSetup setup)
@@ -76,22 +82,24 @@ class Fleet {
         node_(dds::defaultDdsOptions(), "e2e-test"),
         client_(node_, "e2e"),
         follower_(node_, clock_),
-        dialog_(node_, "e2e-passerby", [this](const dds::RobotWords& w) {
+        dialog_(node_, "e2e-passerby", robotIds(setup_), [this](const dds::RobotWords& w) {
           std::lock_guard lock(mutex_);
           words_.push_back(w);
         }) {
-    status_reader_ = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
-                                                    [this](const msg::RobotStatus& m) {
-                                                      auto s = dds::fromWire<RobotStatus>(m);
-                                                      std::lock_guard lock(mutex_);
-                                                      statuses_.push_back(s);
-                                                    });
-    event_reader_ = node_.reader<msg::TaskEvent>(dds::topics::kTaskEvent, dds::qos::kRequest,
-                                                 [this](const msg::TaskEvent& m) {
-                                                   auto e = dds::fromWire<TaskEvent>(m);
-                                                   std::lock_guard lock(mutex_);
-                                                   events_.push_back(e);
-                                                 });
+    for (const auto& [id, place] : setup_.robots) {
+      status_readers_.push_back(node_.reader<msg::RobotStatus>(dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus,
+                                                               [this](const msg::RobotStatus& m) {
+                                                                 auto s = dds::fromWire<RobotStatus>(m);
+                                                                 std::lock_guard lock(mutex_);
+                                                                 statuses_.push_back(s);
+                                                               }));
+      event_readers_.push_back(node_.reader<msg::TaskEvent>(dds::topics::robot(id, dds::topics::kTaskEvent), dds::qos::kRequest,
+                                                            [this](const msg::TaskEvent& m) {
+                                                              auto e = dds::fromWire<TaskEvent>(m);
+                                                              std::lock_guard lock(mutex_);
+                                                              events_.push_back(e);
+                                                            }));
+    }
     people_reader_ = node_.reader<msg::PasserbyState>(dds::topics::kPasserby, dds::qos::kStream,
                                                       [this](const msg::PasserbyState& m) {
                                                         auto p = dds::fromWire<sim::PersonState>(m);
@@ -161,7 +169,7 @@ class Fleet {
   // the dialog topic.
   bool ready() {
     if (!client_.waitForServer(60s) || !follower_.waitForClock(60s)) return false;
-    if (!dialog_.waitForRobots(static_cast<int>(setup_.robots.size()), 60s)) return false;
+    if (!dialog_.waitForRobots(60s)) return false;
     return until([&] {
       for (const auto& [id, place] : setup_.robots)
         if (!latestStatus(id)) return false;
@@ -322,8 +330,8 @@ class Fleet {
   std::map<std::string, sim::GroundTruth> truth_;
   std::vector<dds::RobotWords> words_;
   dds::DialogLink dialog_;  // after what its callback uses
-  std::unique_ptr<dds::Reader<msg::RobotStatus>> status_reader_;
-  std::unique_ptr<dds::Reader<msg::TaskEvent>> event_reader_;
+  std::vector<std::unique_ptr<dds::Reader<msg::RobotStatus>>> status_readers_;
+  std::vector<std::unique_ptr<dds::Reader<msg::TaskEvent>>> event_readers_;
   std::unique_ptr<dds::Reader<msg::PasserbyState>> people_reader_;
   std::unique_ptr<dds::Reader<msg::GroundTruthPose>> truth_reader_;
   std::unique_ptr<testing::ChildProcess> server_;

@@ -40,7 +40,7 @@ TEST(Pose, AnOperatorsPoseFixesAWrongStartAndTheRobotNavigatesFromIt) {
   const auto ghost = cobotctl("pose ghost 7412");
   EXPECT_EQ(ghost.code, 6) << ghost.out;
   EXPECT_NE(ghost.out.find("robot 'ghost' was not seen"), std::string::npos) << ghost.out;
-  EXPECT_NE(ghost.out.find("seen: cobot1"), std::string::npos) << ghost.out;
+  EXPECT_NE(ghost.out.find("the fleet's robots: cobot1"), std::string::npos) << ghost.out;
   const auto off = cobotctl("pose cobot1 80 3 0");
   EXPECT_EQ(off.code, 2) << off.out;
   EXPECT_NE(off.out.find("off map 'office_floor'"), std::string::npos) << off.out;

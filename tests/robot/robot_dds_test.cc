@@ -92,9 +92,9 @@ class FakeBase {
  public:
   FakeBase(dds::Node& node, std::string robot, Pose2 start) : robot_(std::move(robot)), pose_(start) {
     clock_ = node.writer<msg::SimClock>(dds::topics::kSimClock, dds::qos::kClock);
-    odometry_ = node.writer<msg::Odometry>(dds::topics::kOdometry, dds::qos::kStream);
-    scans_ = node.writer<msg::LaserScan>(dds::topics::kLaserScan, dds::qos::kStream);
-    commands_ = node.reader<msg::VelocityCommand>(dds::topics::kVelocityCommand, dds::qos::kStream,
+    odometry_ = node.writer<msg::Odometry>(dds::topics::robot(robot_, dds::topics::kOdometry), dds::qos::kStream);
+    scans_ = node.writer<msg::LaserScan>(dds::topics::robot(robot_, dds::topics::kLaserScan), dds::qos::kStream);
+    commands_ = node.reader<msg::VelocityCommand>(dds::topics::robot(robot_, dds::topics::kVelocityCommand), dds::qos::kStream,
         [this](const msg::VelocityCommand& c) {
           if (c.robot_id().to_string() != robot_) return;
           std::lock_guard lock(mutex_);
@@ -288,17 +288,17 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
   std::mutex mutex;
   std::vector<std::string> said;
   RobotStatus status;
-  auto words = node_.reader<msg::DialogOutput>(dds::topics::kDialogOutput, dds::qos::kStream,
+  auto words = node_.reader<msg::DialogOutput>(dds::topics::robot("cobot1", dds::topics::kDialogOutput), dds::qos::kStream,
                                                [&](const msg::DialogOutput& o) {
                                                  std::lock_guard lock(mutex);
                                                  said.push_back(o.text());
                                                });
-  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
+  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::robot("cobot1", dds::topics::kStatus), dds::qos::kStatus,
                                                  [&](const msg::RobotStatus& w) {
                                                    std::lock_guard lock(mutex);
                                                    status = dds::fromWire<RobotStatus>(w);
                                                  });
-  auto speak = node_.writer<msg::DialogInput>(dds::topics::kDialogInput, dds::qos::kStream);
+  auto speak = node_.writer<msg::DialogInput>(dds::topics::robot("cobot1", dds::topics::kDialogInput), dds::qos::kStream);
   auto current = [&] {
     std::lock_guard lock(mutex);
     return status;
@@ -354,7 +354,7 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
 TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
   std::mutex mutex;
   std::vector<TaskId> current_tasks;  // the robot's current task, each time it changes
-  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
+  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::robot("cobot1", dds::topics::kStatus), dds::qos::kStatus,
                                                  [&](const msg::RobotStatus& w) {
                                                    std::lock_guard lock(mutex);
                                                    if (current_tasks.empty() || current_tasks.back() != w.current_task_id())
@@ -406,7 +406,7 @@ TEST_F(RobotOverDds, ANavigationInProgressReplansFromAPoseAnOperatorSets) {
   const Pose2 there{52.0, 18.9, 0.0};  // in the north corridor
   base_.carry(there);
   dds::RequestClient<msg::SetPoseRequest, msg::SetPoseReply> operator_(
-      node_, dds::topics::kSetPoseRequest, dds::topics::kSetPoseReply, dds::makeClientId("robot-dds-test"));
+      node_, dds::setPoseChannel("cobot1"), dds::makeClientId("robot-dds-test"));
   SetPoseRequest request;
   request.robot = "cobot1";
   request.pose = there;

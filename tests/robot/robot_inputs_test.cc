@@ -1,6 +1,6 @@
-// RobotInputs over real DDS (loopback, this test's domain): the process's one reader per topic
-// hands each hosted robot its own schedules, odometry, scans, set-pose requests and dialog
-// input, drops the samples of robots not hosted here, and stops delivering to a robot removed.
+// RobotInputs over real DDS (loopback, this test's domain): each hosted robot gets the
+// schedules, odometry, scans, set-pose requests and dialog input of its own topics, a sample
+// that names another robot than its topic's is refused, and a robot removed gets nothing more.
 // The schedule is transient-local: one written before the readers exist still arrives.
 #include "common/dds/convert.h"
 #include "common/dds/node.h"
@@ -56,15 +56,19 @@ bool eventually(const std::function<bool()>& done) {
   return done();
 }
 
-// The samples of the simulator, the server, an operator and a microphone, for one robot each.
+// The samples of the simulator, the server, an operator and a microphone, on one robot's
+// topics (whatever robot the samples themselves name).
 class Fleet {
  public:
-  explicit Fleet(dds::Node& node)
-      : schedules(node.writer<msg::RobotSchedule>(dds::topics::kRobotSchedule, dds::qos::kSchedule)),
-        odometry(node.writer<msg::Odometry>(dds::topics::kOdometry, dds::qos::kStream)),
-        scans(node.writer<msg::LaserScan>(dds::topics::kLaserScan, dds::qos::kStream)),
-        set_pose(node.writer<msg::SetPoseRequest>(dds::topics::kSetPoseRequest, dds::qos::kRequest)),
-        dialog(node.writer<msg::DialogInput>(dds::topics::kDialogInput, dds::qos::kRequest)) {}
+  Fleet(dds::Node& node, const std::string& topic_robot) {
+    using namespace dds;
+    auto topic = [&](const char* leaf) { return topics::robot(topic_robot, leaf); };
+    schedules = node.writer<msg::RobotSchedule>(topic(topics::kSchedule), qos::kSchedule);
+    odometry = node.writer<msg::Odometry>(topic(topics::kOdometry), qos::kStream);
+    scans = node.writer<msg::LaserScan>(topic(topics::kLaserScan), qos::kStream);
+    set_pose = node.writer<msg::SetPoseRequest>(topic(topics::kSetPoseRequest), qos::kRequest);
+    dialog = node.writer<msg::DialogInput>(topic(topics::kDialogInput), qos::kRequest);
+  }
 
   void schedule(const std::string& robot) {
     RobotSchedule s;
@@ -76,7 +80,7 @@ class Fleet {
     return odometry->waitForReaders(1, 10s) && scans->waitForReaders(1, 10s) && set_pose->waitForReaders(1, 10s) &&
            dialog->waitForReaders(1, 10s);
   }
-  // One sample of every sensor and request topic for `robot`.
+  // One sample of every sensor and request topic, naming `robot`.
   void sendAll(const std::string& robot) {
     msg::Odometry o;
     o.robot_id() = robot;
@@ -103,31 +107,37 @@ class Fleet {
 
 using Ids = std::vector<std::string>;
 
-TEST(RobotInputs, EachRobotOfAProcessGetsItsOwnSamplesOnlyAndOthersAreDropped) {
+bool allIn(const Recorder& r) {
+  const auto s = r.seen();
+  return !s.schedules.empty() && !s.odometry.empty() && !s.scans.empty() && !s.set_pose.empty() && !s.dialog.empty();
+}
+
+TEST(RobotInputs, EachRobotOfAProcessGetsWhatComesOnItsOwnTopicsOnly) {
   dds::Node fleet_node(dds::defaultDdsOptions(), "robot-inputs-test-fleet");
   dds::Node robot_node(dds::defaultDdsOptions(), "robot-inputs-test-robots");
-  Fleet fleet(fleet_node);
-  for (const char* robot : {"cobot1", "cobot2", "elsewhere"}) fleet.schedule(robot);  // before the readers
+  Fleet to_one(fleet_node, "cobot1"), to_two(fleet_node, "cobot2"), elsewhere(fleet_node, "elsewhere");
+  to_one.schedule("cobot1");  // before the readers: transient-local, it still arrives
+  to_two.schedule("cobot2");
+  elsewhere.schedule("elsewhere");
 
   robot::RobotInputs inputs(robot_node);
   Recorder one, two;
   inputs.add("cobot1", one);
   inputs.add("cobot2", two);
   EXPECT_THROW(inputs.add("cobot2", one), std::invalid_argument);
+  EXPECT_THROW(inputs.add("no/slashes", one), std::invalid_argument);
   inputs.listen();
   inputs.listen();  // again: no second set of readers (each sample would arrive twice)
-  ASSERT_TRUE(fleet.waitForReaders());
+  ASSERT_TRUE(to_one.waitForReaders() && to_two.waitForReaders());
+  EXPECT_FALSE(elsewhere.odometry->waitForReaders(1, 200ms));  // nobody here reads a robot hosted elsewhere
 
-  // Per topic one writer, so samples arrive in the order written: once cobot2's sample is in,
-  // the ones before it (for a robot hosted elsewhere, then for cobot1) were handed on or dropped.
-  fleet.sendAll("elsewhere");
-  fleet.sendAll("cobot1");
-  fleet.sendAll("cobot2");
-  const auto all_in = [&](const Recorder& r) {
-    const auto s = r.seen();
-    return !s.schedules.empty() && !s.odometry.empty() && !s.scans.empty() && !s.set_pose.empty() && !s.dialog.empty();
-  };
-  ASSERT_TRUE(eventually([&] { return all_in(one) && all_in(two); }));
+  // On cobot1's topics, first a sample that claims to be cobot2's: refused, not handed to either.
+  to_one.sendAll("cobot2");
+  to_one.sendAll("cobot1");
+  to_two.sendAll("cobot2");
+  ASSERT_TRUE(eventually([&] { return allIn(one) && allIn(two); }));
+  // Per topic one writer, so samples arrive in the order written: the forged ones came first.
+  ASSERT_TRUE(eventually([&] { return inputs.misaddressed() == 4; })) << inputs.misaddressed();
 
   for (const auto& [recorder, id] : {std::pair{&one, "cobot1"}, std::pair{&two, "cobot2"}}) {
     const auto s = recorder->seen();
@@ -142,17 +152,17 @@ TEST(RobotInputs, EachRobotOfAProcessGetsItsOwnSamplesOnlyAndOthersAreDropped) {
 TEST(RobotInputs, ARemovedRobotGetsNothingMore) {
   dds::Node fleet_node(dds::defaultDdsOptions(), "robot-inputs-test-fleet");
   dds::Node robot_node(dds::defaultDdsOptions(), "robot-inputs-test-robots");
-  Fleet fleet(fleet_node);
+  Fleet to_one(fleet_node, "cobot1"), to_two(fleet_node, "cobot2");
   robot::RobotInputs inputs(robot_node);
   Recorder one, two;
   inputs.add("cobot1", one);
   inputs.add("cobot2", two);
   inputs.listen();
-  ASSERT_TRUE(fleet.waitForReaders());
+  ASSERT_TRUE(to_one.waitForReaders() && to_two.waitForReaders());
 
   inputs.remove("cobot2");
-  fleet.sendAll("cobot2");
-  fleet.sendAll("cobot1");
+  to_two.sendAll("cobot2");
+  to_one.sendAll("cobot1");
   ASSERT_TRUE(eventually([&] { return !one.seen().dialog.empty() && !one.seen().scans.empty(); }));
   ASSERT_TRUE(eventually([&] { return !one.seen().odometry.empty() && !one.seen().set_pose.empty(); }));
   const auto s = two.seen();

@@ -125,16 +125,20 @@ struct CtlRun {
   }
 };
 
-// The latest schedule of every robot, as a robot (or cobotctl schedule) receives them.
+// The latest schedule of every robot of the test's server, as the robots (or cobotctl
+// schedule) receive them, each on its robot's topic.
 class ScheduleWatch {
  public:
-  explicit ScheduleWatch(dds::Node& node)
-      : reader_(node.reader<msg::RobotSchedule>(dds::topics::kRobotSchedule, dds::qos::kSchedule,
-                                                [this](const msg::RobotSchedule& w) {
-                                                  auto s = dds::fromWire<RobotSchedule>(w);
-                                                  std::lock_guard lock(mutex_);
-                                                  latest_[s.robot] = s;
-                                                })) {}
+  explicit ScheduleWatch(dds::Node& node) {
+    for (const char* robot : {"cobot1", "cobot2"}) {
+      readers_.push_back(node.reader<msg::RobotSchedule>(dds::topics::robot(robot, dds::topics::kSchedule), dds::qos::kSchedule,
+                                                         [this](const msg::RobotSchedule& w) {
+                                                           auto s = dds::fromWire<RobotSchedule>(w);
+                                                           std::lock_guard lock(mutex_);
+                                                           latest_[s.robot] = s;
+                                                         }));
+    }
+  }
   std::map<std::string, RobotSchedule> latest() const {
     std::lock_guard lock(mutex_);
     return latest_;
@@ -152,7 +156,7 @@ class ScheduleWatch {
  private:
   mutable std::mutex mutex_;
   std::map<std::string, RobotSchedule> latest_;
-  std::unique_ptr<dds::Reader<msg::RobotSchedule>> reader_;
+  std::vector<std::unique_ptr<dds::Reader<msg::RobotSchedule>>> readers_;
 };
 
 class ServerTest : public ::testing::Test {

@@ -59,12 +59,12 @@ TEST(SimProcess, ClockOdometryScansAndVelocityCommands) {
     std::lock_guard lock(latest.mutex);
     latest.clock = c;
   });
-  auto odometry = node.reader<msg::Odometry>(dds::topics::kOdometry, dds::qos::kStream, [&](const msg::Odometry& m) {
+  auto odometry = node.reader<msg::Odometry>(dds::topics::robot("r1", dds::topics::kOdometry), dds::qos::kStream, [&](const msg::Odometry& m) {
     std::lock_guard lock(latest.mutex);
     latest.odometry = dds::fromWire<Odometry>(m);
     ++latest.odometry_count;
   });
-  auto scans = node.reader<msg::LaserScan>(dds::topics::kLaserScan, dds::qos::kStream, [&](const msg::LaserScan& m) {
+  auto scans = node.reader<msg::LaserScan>(dds::topics::robot("r1", dds::topics::kLaserScan), dds::qos::kStream, [&](const msg::LaserScan& m) {
     std::lock_guard lock(latest.mutex);
     latest.scan = dds::fromWire<LaserScan>(m);
   });
@@ -73,7 +73,7 @@ TEST(SimProcess, ClockOdometryScansAndVelocityCommands) {
                                                    std::lock_guard lock(latest.mutex);
                                                    latest.truth = dds::fromWire<GroundTruth>(m);
                                                  });
-  auto commands = node.writer<msg::VelocityCommand>(dds::topics::kVelocityCommand, dds::qos::kStream);
+  auto commands = node.writer<msg::VelocityCommand>(dds::topics::robot("r1", dds::topics::kVelocityCommand), dds::qos::kStream);
 
   const auto picture = dir.path() / "world.svg";
   ChildProcess sim(simBinary(),
@@ -184,7 +184,7 @@ TEST(SimProcess, ScenarioSpeaksToTheRobotAndHearsItsReply) {
   std::vector<msg::DialogInput> inputs;
   std::optional<msg::SimClock> clock;
   // The dialog's endpoints: "stream" matches cobot-sim's whichever profile it got (sim_node.cc).
-  auto input_reader = node.reader<msg::DialogInput>(dds::topics::kDialogInput, dds::qos::kStream,
+  auto input_reader = node.reader<msg::DialogInput>(dds::topics::robot("r1", dds::topics::kDialogInput), dds::qos::kStream,
                                                     [&](const msg::DialogInput& m) {
                                                       std::lock_guard lock(mutex);
                                                       inputs.push_back(m);
@@ -193,8 +193,8 @@ TEST(SimProcess, ScenarioSpeaksToTheRobotAndHearsItsReply) {
     std::lock_guard lock(mutex);
     clock = c;
   });
-  auto status = node.writer<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus);
-  auto replies = node.writer<msg::DialogOutput>(dds::topics::kDialogOutput, dds::qos::kStream);
+  auto status = node.writer<msg::RobotStatus>(dds::topics::robot("r1", dds::topics::kStatus), dds::qos::kStatus);
+  auto replies = node.writer<msg::DialogOutput>(dds::topics::robot("r1", dds::topics::kDialogOutput), dds::qos::kStream);
   writeFile(dir.path() / "talk.yaml", R"(
 duration: 60s
 actions:

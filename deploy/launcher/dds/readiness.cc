@@ -16,21 +16,25 @@ namespace cobot::deploy {
 using namespace std::chrono_literals;
 
 struct ReadinessProbes::Impl {
-  Impl(const dds::DdsOptions& options, TimeMs (*steady_now)())
+  Impl(const dds::DdsOptions& options, const std::vector<std::string>& robots, TimeMs (*steady_now)())
       : now(steady_now),
         node(options, "cobot-launch"),
         client(node, "cobot-launch"),
-        status(node.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
-                                             [this](const msg::RobotStatus& s) {
-                                               std::lock_guard lock(mutex);
-                                               robot_seen[s.robot_id().to_string()] = now();
-                                             })),
         clock(node.reader<msg::SimClock>(dds::topics::kSimClock, dds::qos::kClock,
                                          [this](const msg::SimClock&) {
                                            std::lock_guard lock(mutex);
                                            clock_seen = now();
                                          })),
-        pinger([this] { pingWhileAsked(); }) {}
+        pinger([this] { pingWhileAsked(); }) {
+    for (const auto& id : robots) {
+      statuses.push_back(node.reader<msg::RobotStatus>(dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus,
+                                                       [this, id](const msg::RobotStatus& s) {
+                                                         if (s.robot_id().to_string() != id) return;
+                                                         std::lock_guard lock(mutex);
+                                                         robot_seen[id] = now();
+                                                       }));
+    }
+  }
 
   ~Impl() {
     {
@@ -67,13 +71,14 @@ struct ReadinessProbes::Impl {
   TimeMs pong_seen = -1;
   TimeMs clock_seen = -1;
   std::map<std::string, TimeMs> robot_seen;
-  std::unique_ptr<dds::Reader<msg::RobotStatus>> status;
   std::unique_ptr<dds::Reader<msg::SimClock>> clock;
   std::thread pinger;
+  std::vector<std::unique_ptr<dds::Reader<msg::RobotStatus>>> statuses;
 };
 
-ReadinessProbes::ReadinessProbes(const dds::DdsOptions& options, TimeMs (*steady_now)())
-    : impl_(std::make_unique<Impl>(options, steady_now)) {}
+ReadinessProbes::ReadinessProbes(const dds::DdsOptions& options, const std::vector<std::string>& robots,
+                                 TimeMs (*steady_now)())
+    : impl_(std::make_unique<Impl>(options, robots, steady_now)) {}
 
 ReadinessProbes::~ReadinessProbes() = default;
 

@@ -7,13 +7,16 @@
 #include "deploy/launcher/plan.h"
 
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace cobot::deploy {
 
 class ReadinessProbes {
  public:
   // `steady_now` is the clock the caller's times are on (milliseconds).
-  ReadinessProbes(const dds::DdsOptions& options, TimeMs (*steady_now)());
+  // `robots`: the robots whose status may be waited for.
+  ReadinessProbes(const dds::DdsOptions& options, const std::vector<std::string>& robots, TimeMs (*steady_now)());
   ~ReadinessProbes();
   ReadinessProbes(const ReadinessProbes&) = delete;
   ReadinessProbes& operator=(const ReadinessProbes&) = delete;
