@@ -12,15 +12,25 @@ namespace {
 // quicker than the direct way back on a non-metric matrix).
 class Exhaustive {
  public:
-  explicit Exhaustive(const RouteEvaluator& ev) : ev_(ev), routes_(ev.robotCount()), used_(ev.taskCount(), false) {}
+  Exhaustive(const RouteEvaluator& ev, bool any, const Deadline* deadline)
+      : ev_(ev), any_(any), deadline_(deadline), routes_(ev.robotCount()), used_(ev.taskCount(), false) {}
 
-  std::optional<Routes> run() {
+  ExhaustiveOutcome run() {
     recurse(0, 0, 0.0);
-    return best_;
+    return {best_, !gave_up_};
   }
 
  private:
+  // Whether to stop: a schedule found that is enough, or the deadline passed (looked at every
+  // 1024 steps).
+  bool done() {
+    if (any_ && best_) return true;
+    if (!gave_up_ && deadline_ && (++steps_ & 1023u) == 0 && deadline_->expired()) gave_up_ = true;
+    return gave_up_;
+  }
+
   void recurse(std::size_t robot, std::size_t placed, double closed_cost) {
+    if (done()) return;
     const bool last_robot = robot + 1 == routes_.size();
     if (placed == ev_.taskCount() || last_robot) {
       // Remaining tasks must go to this robot (or none remain): only a complete route counts.
@@ -49,6 +59,10 @@ class Exhaustive {
   }
 
   const RouteEvaluator& ev_;
+  bool any_;
+  const Deadline* deadline_;
+  std::size_t steps_ = 0;
+  bool gave_up_ = false;
   Routes routes_;
   std::vector<bool> used_;
   std::optional<Routes> best_;
@@ -57,11 +71,13 @@ class Exhaustive {
 
 }  // namespace
 
-std::optional<Routes> bruteForce(const RouteEvaluator& evaluator) {
+ExhaustiveOutcome exhaustive(const RouteEvaluator& evaluator, bool any, const Deadline* deadline) {
   if (evaluator.taskCount() > kBruteForceMaxTasks) {
     throw std::invalid_argument("brute force is for at most " + std::to_string(kBruteForceMaxTasks) + " tasks");
   }
-  return Exhaustive(evaluator).run();
+  return Exhaustive(evaluator, any, deadline).run();
 }
+
+std::optional<Routes> bruteForce(const RouteEvaluator& evaluator) { return exhaustive(evaluator, false, nullptr).routes; }
 
 }  // namespace cobot::scheduling::detail

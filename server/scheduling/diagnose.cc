@@ -10,58 +10,6 @@ std::string windowText(const Task& task) {
   return std::string("[").append(formatIso8601(task.window_start)).append(", ").append(formatIso8601(task.window_end)).append("]");
 }
 
-std::string taskName(const Task& task) { return "task " + std::to_string(task.id); }
-
-// Earliest window start T >= the task's own at which `task`, with its window moved to
-// [T, T + its length], fits into one of the routes with their orders kept (the others may
-// move later within their windows).
-// Loads and pairs are not followed here, so no suggestion is made where they apply.
-std::optional<TimeMs> earliestFit(const RouteEvaluator& ev, const Routes& routes, std::size_t task) {
-  const Problem& problem = ev.problem();
-  const Task& o = problem.tasks[task];
-  if (o.duration > o.window_end - o.window_start) return std::nullopt;
-  if (ev.partner(task) || std::any_of(problem.robots.begin(), problem.robots.end(), [](const Robot& r) { return r.capacity.has_value(); })) {
-    return std::nullopt;
-  }
-  std::optional<TimeMs> best;
-  for (std::size_t r = 0; r < routes.size(); ++r) {
-    if (!ev.allowed(task, r)) continue;
-    const Route& route = routes[r];
-    const Robot& robot = problem.robots[r];
-    const auto planned = ev.times(r, route);
-    if (!planned) continue;
-    const std::size_t m = route.size();
-    // latest[k]: the latest start of route[k] that keeps the rest of the route feasible.
-    std::vector<TimeMs> latest(m + 1, std::numeric_limits<TimeMs>::max());
-    if (robot.end_location) latest[m] = robot.end_by;  // "start" of the return, at the depot
-    for (std::size_t k = m; k-- > 0;) {
-      const Task& t = problem.tasks[route[k]];
-      const Location next = k + 1 < m ? problem.tasks[route[k + 1]].entry : robot.end_location.value_or(t.exit);
-      const TimeMs leg = (k + 1 < m || robot.end_location) ? ev.travel(t.exit, next) : 0;
-      TimeMs by_next = latest[k + 1];
-      if (by_next != std::numeric_limits<TimeMs>::max()) by_next = leg == kNoPath ? -1 : by_next - leg - t.duration;
-      latest[k] = std::min(t.window_end - t.duration, by_next);
-    }
-    for (std::size_t p = 0; p <= m; ++p) {
-      if (o.first && p != 0) break;
-      if (p == 0 && m > 0 && problem.tasks[route[0]].first) continue;
-      const TimeMs free = p == 0 ? ev.freeAt(r) : (*planned)[p - 1].end;
-      const Location from = p == 0 ? robot.location : problem.tasks[route[p - 1]].exit;
-      const TimeMs in = ev.travel(from, o.entry);
-      if (in == kNoPath) continue;
-      const TimeMs start = std::max(free + in, o.window_start);
-      TimeMs out = 0;
-      if (p < m || robot.end_location) {
-        out = ev.travel(o.exit, p < m ? problem.tasks[route[p]].entry : *robot.end_location);
-        if (out == kNoPath) continue;
-      }
-      if (start + o.duration + out > latest[p]) continue;
-      if (!best || start < *best) best = start;
-    }
-  }
-  return best;
-}
-
 }  // namespace
 
 std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
@@ -99,11 +47,9 @@ std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
                    std::to_string(task.duration / kSecondMs) + " s";
       return out;
     }
-    out.earliest_start = earliestFit(ev, Routes(ev.robotCount()), i);
     out.reason = taskName(task) + " cannot be done in its window " + windowText(task) +
                  (partner ? " even with only its pair" : " even alone") + ": no robot" + (task.robot ? " ('" + *task.robot + "')" : std::string()) +
                  " can reach it in time";
-    if (out.earliest_start) out.reason += "; the earliest start that fits is " + formatIso8601(*out.earliest_start);
     return out;
   }
 
@@ -126,18 +72,12 @@ std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
         std::size_t offending = tasks[b];
         std::size_t other = tasks[a];
         if (problem.new_task && problem.tasks[other].id == *problem.new_task) std::swap(offending, other);
-        Routes routes(ev.robotCount());
-        routes[r] = {other};
         Infeasible out;
         out.tasks = {problem.tasks[offending].id, problem.tasks[other].id};
         out.proven = true;
-        out.earliest_start = earliestFit(ev, routes, offending);
         out.reason = taskName(problem.tasks[offending]) + " " + windowText(problem.tasks[offending]) + " and " +
                      taskName(problem.tasks[other]) + " " + windowText(problem.tasks[other]) +
                      " conflict on robot '" + problem.robots[r].id + "': neither order fits both windows";
-        if (out.earliest_start) {
-          out.reason += "; " + taskName(problem.tasks[offending]) + " would fit from " + formatIso8601(*out.earliest_start);
-        }
         return out;
       }
     }
@@ -172,8 +112,6 @@ Infeasible explain(const RouteEvaluator& ev, const Routes& routes, const std::ve
   }
   out.reason = taskName(o) + " does not fit in its window " + windowText(o);
   out.reason += in_the_way.empty() ? ": no robot can take it in time" : ": " + in_the_way;
-  out.earliest_start = earliestFit(ev, routes, offending);
-  if (out.earliest_start) out.reason += "; the earliest start that fits is " + formatIso8601(*out.earliest_start);
   if (unassigned.size() > 1) {
     out.reason += "; " + std::to_string(unassigned.size() - 1) + " more task(s) unplaced:";
     for (std::size_t i : unassigned) {

@@ -40,14 +40,26 @@ HeuristicResult runHeuristic(const RouteEvaluator& evaluator, const SolveOptions
 // Cheapest feasible insertion of `task` into `routes`; false if it fits nowhere.
 bool insertCheapest(const RouteEvaluator& evaluator, Routes& routes, std::size_t task);
 
+// Inserts each of `missing` at its cheapest feasible place, first tasks first (a pair's partner
+// goes in with it); false if `routes` is infeasible to begin with or one of them fits nowhere.
+bool insertMissing(const RouteEvaluator& evaluator, Routes& routes, std::vector<std::size_t> missing);
+
 // Proven infeasibility found without search: a task that cannot fit even alone, or (on a
 // robot all of them must use) two tasks neither order of which fits.
 std::optional<Infeasible> precheck(const RouteEvaluator& evaluator);
 
 // Why `unassigned` did not fit beside `routes`: the offending task (Problem::new_task if it
-// is among them), the tasks planned in its way, and the earliest window start that fits.
+// is among them) and the tasks planned in its way.
 Infeasible explain(const RouteEvaluator& evaluator, const Routes& routes,
                    const std::vector<std::size_t>& unassigned);
+
+inline std::string taskName(const Task& task) { return "task " + std::to_string(task.id); }
+
+// The offer of an infeasible answer (offer.cc): searches a later start for its offending task
+// (Problem::new_task if set, else out.tasks' first) from `plan` (the schedule the solve started
+// from, if any) within options.offer_budget, and fills out.earliest_start and earliest_proven,
+// or no_offer, saying so at the end of out.reason; its time counts into out.elapsed_ms.
+void offerStart(const Problem& problem, const Schedule* plan, const SolveOptions& options, Infeasible& out);
 
 struct MipOutcome {
   std::optional<Routes> routes;  // best found
@@ -71,5 +83,24 @@ std::optional<std::optional<Route>> solveSingleRobot(const RouteEvaluator& evalu
 // Exhaustive search over every assignment and order; nullopt: infeasible. Tiny sizes only.
 inline constexpr std::size_t kBruteForceMaxTasks = 8;
 std::optional<Routes> bruteForce(const RouteEvaluator& evaluator);
+// The same, stopping at the first feasible schedule if `any`, and at the deadline if given
+// (then `complete` is false and an empty `routes` proves nothing).
+struct ExhaustiveOutcome {
+  std::optional<Routes> routes;
+  bool complete = true;
+};
+ExhaustiveOutcome exhaustive(const RouteEvaluator& evaluator, bool any, const Deadline* deadline);
+
+// The exact searches where they are quick: the dynamic program for one robot, the exhaustive
+// search for several robots up to kExactCheckTasks tasks (the first schedule found if `any`,
+// else the optimum). nullopt: too large, or given up at the deadline before anything was found;
+// no routes: proven infeasible.
+inline constexpr std::size_t kExactCheckTasks = kBruteForceMaxTasks;
+struct ExactOutcome {
+  std::optional<Routes> routes;
+  std::string solver;    // "dp", "brute-force"
+  bool optimal = false;  // routes are an optimum
+};
+std::optional<ExactOutcome> solveExactly(const RouteEvaluator& evaluator, bool any, const Deadline& deadline);
 
 }  // namespace cobot::scheduling::detail

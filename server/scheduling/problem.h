@@ -2,7 +2,7 @@
 // (entry place, exit place, service duration, time window), a travel-time matrix between
 // location indices, optional loads (per-task demand, per-robot capacity) and pickup-and-delivery
 // pairs, a pluggable objective, and what a solve returns (a schedule, "infeasible"
-// with the conflict and the earliest time that would fit, or "invalid" naming the field).
+// with the conflict and a later start that would fit, or "invalid" naming the field).
 // No middleware, no clock: the caller passes `now`.
 #pragma once
 
@@ -134,9 +134,18 @@ struct Solution {
 struct Infeasible {
   std::string reason;  // names the window or the tasks that conflict
   std::vector<TaskId> tasks;  // the ids involved, the offending task first
-  // Earliest window start (same window length) at which the offending task would fit
-  // beside the others as planned, where one exists.
+  // A later window start (same window length) at which the offending task (Problem::new_task
+  // if set) fits beside the others: the first start on the candidate grid (offerCandidates())
+  // at which a feasibility check of the problem, with that window moved there, found a
+  // schedule. Feasibility need not be monotone in the start: a start between two candidates,
+  // or past a candidate that fits, may not fit.
   std::optional<TimeMs> earliest_start;
+  // earliest_start is the earliest candidate that fits: the refusal itself and every earlier
+  // candidate were proven infeasible (exact checks). False: the earliest found.
+  bool earliest_proven = false;
+  // Why no earliest_start is offered, when a search ran ("no start on the candidate grid up to
+  // ... fits", its budget ran out, the other tasks do not fit together either).
+  std::string no_offer;
   bool proven = false;  // false: no schedule found within the budget
   std::string solver;
   double elapsed_ms = 0.0;

@@ -255,7 +255,7 @@ class Parser {
   }
 
   SolveOptions options(const json& o) {
-    onlyKeys(o, "options", {"solver", "budget_ms", "seed", "max_iterations"});
+    onlyKeys(o, "options", {"solver", "budget_ms", "seed", "max_iterations", "offer_budget_ms", "offer_candidates"});
     SolveOptions out;
     if (o.contains("solver")) {
       const auto kind = parseSolverKind(stringAt(o["solver"], "options.solver"));
@@ -274,6 +274,15 @@ class Parser {
     if (o.contains("max_iterations")) {
       if (!o["max_iterations"].is_number_unsigned()) fail("options.max_iterations", "expected a non-negative integer");
       out.max_iterations = o["max_iterations"].get<std::size_t>();
+    }
+    if (o.contains("offer_budget_ms")) {
+      const TimeMs budget = timeAt(o["offer_budget_ms"], "options.offer_budget_ms");
+      if (budget < 0) fail("options.offer_budget_ms", "must not be negative");
+      out.offer_budget = std::chrono::milliseconds(budget);
+    }
+    if (o.contains("offer_candidates")) {
+      if (!o["offer_candidates"].is_number_unsigned()) fail("options.offer_candidates", "expected a non-negative integer");
+      out.offer_candidates = o["offer_candidates"].get<std::size_t>();
     }
     return out;
   }
@@ -361,6 +370,9 @@ json resultToJson(const SolveResult& result) {
     out["reason"] = i->reason;
     out["tasks"] = i->tasks;
     out["earliest_start"] = i->earliest_start ? json(*i->earliest_start) : json();
+    if (i->earliest_start) out["earliest_start_iso"] = formatIso8601(*i->earliest_start);
+    out["earliest_proven"] = i->earliest_proven;
+    out["no_offer"] = i->no_offer.empty() ? json() : json(i->no_offer);
     out["proven"] = i->proven;
     out["solver"] = i->solver;
     out["elapsed_ms"] = i->elapsed_ms;

@@ -111,8 +111,12 @@ class BruteForceSolver final : public Solver {
     if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
     const auto best = detail::bruteForce(ev);
     if (!best) {
-      Infeasible out{"no assignment and order of the tasks fits every window", {}, std::nullopt, true, {}, 0.0};
-      for (const Task& task : problem.tasks) out.tasks.push_back(task.id);
+      Infeasible out;
+      out.reason = "no assignment and order of the tasks fits every window";
+      out.proven = true;
+      if (problem.new_task) out.tasks.push_back(*problem.new_task);  // the offending task first
+      for (const Task& task : problem.tasks)
+        if (task.id != problem.new_task) out.tasks.push_back(task.id);
       return finish(std::move(out), name(), start);
     }
     Solution out = solution(ev, *best, std::string(name()), start);
@@ -217,35 +221,53 @@ std::unique_ptr<Solver> makeSolver(SolverKind kind) {
 
 SolveResult solve(const Problem& problem, const SolveOptions& options) {
   if (auto invalid = validateProblem(problem)) return *invalid;
-  return makeSolver(options.solver)->solve(problem, options);
+  SolveResult result = makeSolver(options.solver)->solve(problem, options);
+  if (auto* infeasible = std::get_if<Infeasible>(&result))
+    detail::offerStart(problem, options.previous ? &*options.previous : nullptr, options, *infeasible);
+  return result;
 }
 
-SolveResult insertTask(const Problem& problem, const Schedule& current, TaskId new_task, const SolveOptions& options) {
-  if (auto invalid = validateProblem(problem)) return *invalid;
-  if (!findTask(problem, new_task)) return Invalid{"new_task", "no task with id " + std::to_string(new_task)};
-  const auto start = SteadyClock::now();
-  Problem focused = problem;
-  focused.new_task = new_task;
-  const RouteEvaluator ev(focused);
+namespace {
+
+// insertTask() without the offer.
+SolveResult insertOrSolve(const Problem& problem, const Schedule& current, const SolveOptions& options,
+                          SteadyClock::time_point start) {
+  const RouteEvaluator ev(problem);
   std::vector<std::size_t> missing;
   Routes routes = ev.routesOf(current, missing);
-  // First tasks claim the front of their robots before the others are placed.
-  std::stable_partition(missing.begin(), missing.end(), [&](std::size_t i) { return focused.tasks[i].first; });
-  bool placed = ev.totalCost(routes) != detail::kInfeasibleCost;
-  std::vector<bool> done(focused.tasks.size(), false);  // a pair's partner goes in with it
-  for (std::size_t i = 0; placed && i < missing.size(); ++i) {
-    if (done[missing[i]]) continue;
-    placed = detail::insertCheapest(ev, routes, missing[i]);
-    if (const auto partner = ev.partner(missing[i])) done[*partner] = true;
-  }
-  if (placed) return solution(ev, routes, "insertion", start);
+  if (detail::insertMissing(ev, routes, missing)) return solution(ev, routes, "insertion", start);
 
   if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), "insertion", start);
   std::vector<std::size_t> dropped;
   const Routes kept = ev.routesOf(current, dropped);
   const auto found = detail::runHeuristic(ev, options, deadlineOf(options, start), &kept);
-  if (!found.unassigned.empty()) return finish(detail::explain(ev, found.routes, found.unassigned), "heuristic", start);
-  return solution(ev, found.routes, "heuristic", start);
+  if (found.unassigned.empty()) return solution(ev, found.routes, "heuristic", start);
+  // Small enough: the exact search decides, so that a refusal is proven and a start offered
+  // after an exact check is booked when asked for (a budget of its own).
+  Infeasible out = detail::explain(ev, found.routes, found.unassigned);
+  if (const auto exact = detail::solveExactly(ev, false, deadlineOf(options, SteadyClock::now()))) {
+    if (exact->routes) {
+      Solution s = solution(ev, *exact->routes, exact->solver, start);
+      s.proven_optimal = exact->optimal;
+      if (exact->optimal) s.gap = 0.0;
+      return s;
+    }
+    out.proven = true;
+    return finish(std::move(out), exact->solver, start);
+  }
+  return finish(std::move(out), "heuristic", start);
+}
+
+}  // namespace
+
+SolveResult insertTask(const Problem& problem, const Schedule& current, TaskId new_task, const SolveOptions& options) {
+  if (auto invalid = validateProblem(problem)) return *invalid;
+  if (!findTask(problem, new_task)) return Invalid{"new_task", "no task with id " + std::to_string(new_task)};
+  Problem focused = problem;
+  focused.new_task = new_task;
+  SolveResult result = insertOrSolve(focused, current, options, SteadyClock::now());
+  if (auto* infeasible = std::get_if<Infeasible>(&result)) detail::offerStart(focused, &current, options, *infeasible);
+  return result;
 }
 
 }  // namespace cobot::scheduling

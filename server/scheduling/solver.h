@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace cobot::scheduling {
 
@@ -35,6 +36,11 @@ struct SolveOptions {
   const std::atomic<bool>* stop = nullptr;
   // The current plan: the heuristic starts from it, so a re-solve keeps what need not change.
   std::optional<Schedule> previous;
+  // When the answer is infeasible, the search for a later start that fits (Infeasible::
+  // earliest_start) tries at most this many candidate starts within this much time (on top of
+  // `budget`); a zero budget makes no offer.
+  std::chrono::milliseconds offer_budget{250};
+  std::size_t offer_candidates = 64;
 };
 
 class Solver {
@@ -46,14 +52,26 @@ class Solver {
 
 std::unique_ptr<Solver> makeSolver(SolverKind kind);
 
-// Validates, then solves with options.solver.
+// Validates, then solves with options.solver. An infeasible answer comes with an offer (see
+// offerCandidates()), searched from options.previous.
 SolveResult solve(const Problem& problem, const SolveOptions& options = {});
 
 // The booking fast path: `current` plans every task of `problem` but the new one(s) (unknown
 // ids in it are dropped). Tries the cheapest feasible insertion with the current orders kept;
-// if none fits, re-solves with the heuristic under options.budget; if that fails too, returns
-// Infeasible naming the task, the tasks in its way and the earliest window start that fits.
+// if none fits, re-solves with the heuristic under options.budget, and where that fails on a
+// small problem (one robot, or up to 8 tasks) decides by the exact search; if no schedule is
+// found, returns Infeasible naming the task, the tasks in its way and an offer searched from
+// `current`.
 SolveResult insertTask(const Problem& problem, const Schedule& current, TaskId new_task,
                        const SolveOptions& options = {});
+
+// The window starts an infeasible answer's offer for `task` is searched on, earliest first,
+// all later than the task's own window start: the times a robot could begin it, as its free
+// time plus the travel to the task, and, for every other task, its earliest possible end, its
+// window's end and its end in `plan` (if it is planned there), each plus the travel from it.
+// A window moved to such a time begins when the robot can, so it keeps its slack. The search
+// checks them in this order (with the planned ends of the plan of the others it starts from
+// added) and offers the first that fits.
+std::vector<TimeMs> offerCandidates(const Problem& problem, TaskId task, const Schedule* plan = nullptr);
 
 }  // namespace cobot::scheduling
