@@ -54,7 +54,12 @@ struct BookingReply {
   std::string robot;
   TimeMs planned_start = 0;
   TimeMs planned_end = 0;
-  TimeMs earliest_fit = 0;  // Infeasible: earliest start that would fit, 0 if none known
+  // Infeasible: a later window start (same length) at which the booking fits, checked by the
+  // scheduler, 0 if none is offered; for a NEW_TASK_NOW booking, when the robot could start it
+  // after its current task.
+  TimeMs earliest_fit = 0;
+  bool earliest_fit_proven = false;  // earliest_fit is the earliest the scheduler's candidates hold
+  std::string no_fit_reason;         // Infeasible without an offer: why none is made
   bool operator==(const BookingReply&) const = default;
 };
 

@@ -112,6 +112,8 @@ void convert(const BookingReply& in, msg::BookingReply& out) {
   out.planned_start_ms(in.planned_start);
   out.planned_end_ms(in.planned_end);
   out.earliest_fit_ms(in.earliest_fit);
+  out.earliest_fit_proven(in.earliest_fit_proven);
+  out.no_fit_reason(in.no_fit_reason);
 }
 
 void convert(const msg::BookingReply& in, BookingReply& out) {
@@ -125,6 +127,8 @@ void convert(const msg::BookingReply& in, BookingReply& out) {
   out.planned_start = in.planned_start_ms();
   out.planned_end = in.planned_end_ms();
   out.earliest_fit = in.earliest_fit_ms();
+  out.earliest_fit_proven = in.earliest_fit_proven();
+  out.no_fit_reason = in.no_fit_reason();
 }
 
 void convert(const CancelRequest& in, msg::CancelRequest& out) {

@@ -29,7 +29,8 @@ std::string replyKey(std::string_view kind, std::string_view request_id) {
 json toJson(const BookingReply& r) {
   return {{"status", static_cast<int>(r.status)}, {"reason", r.reason}, {"field", r.field},
           {"task_id", r.task_id}, {"robot", r.robot}, {"planned_start", r.planned_start},
-          {"planned_end", r.planned_end}, {"earliest_fit", r.earliest_fit}};
+          {"planned_end", r.planned_end}, {"earliest_fit", r.earliest_fit}, {"earliest_fit_proven", r.earliest_fit_proven},
+          {"no_fit_reason", r.no_fit_reason}};
 }
 
 BookingReply bookingFromJson(const json& j, const BookingRequest& request) {
@@ -44,6 +45,8 @@ BookingReply bookingFromJson(const json& j, const BookingRequest& request) {
   r.planned_start = j.at("planned_start");
   r.planned_end = j.at("planned_end");
   r.earliest_fit = j.at("earliest_fit");
+  r.earliest_fit_proven = j.value("earliest_fit_proven", false);  // replies remembered before these existed
+  r.no_fit_reason = j.value("no_fit_reason", "");
   return r;
 }
 
@@ -72,6 +75,12 @@ BookingReply makeReply(const BookingRequest& request, ReplyStatus status, std::s
   r.reason = std::move(reason);
   r.field = std::move(field);
   return r;
+}
+
+// The scheduler knows the trial task by its trial id; the client hears "this task".
+std::string forClient(std::string text) {
+  for (std::string::size_type at; (at = text.find("task -1")) != std::string::npos;) text.replace(at, 7, "this task");
+  return text;
 }
 
 std::string pinDetail(Pin pin, const std::string& robot) {
@@ -280,11 +289,13 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
       if (!robot.carrying.empty()) {
         std::string objects;
         for (const auto& o : robot.carrying) objects += (objects.empty() ? "'" : ", '") + o + "'";
-        return finish(request, makeReply(request, ReplyStatus::Infeasible,
-                                         "robot '" + request.robot + "' is carrying " + objects + " for task " +
-                                             std::to_string(*current) +
-                                             " and cannot be interrupted before that delivery is done; "
-                                             "book it after the current task instead"), now);
+        BookingReply reply = makeReply(request, ReplyStatus::Infeasible,
+                                       "robot '" + request.robot + "' is carrying " + objects + " for task " +
+                                           std::to_string(*current) +
+                                           " and cannot be interrupted before that delivery is done; "
+                                           "book it after the current task instead");
+        offerAfterCurrent(request, task, now, reply);
+        return finish(request, std::move(reply), now);
       }
       preempted = *current;
     }
@@ -309,6 +320,7 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
   const auto refuse = [&](BookingReply reply) {
     open_.erase(kTrialId);
     if (preempted_before) open_.at(*preempted) = *preempted_before;
+    if (request.mode == BookingMode::Now && reply.status == ReplyStatus::Infeasible) offerAfterCurrent(request, task, now, reply);
     return finish(request, std::move(reply), now);
   };
 
@@ -318,11 +330,13 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
   if (built.problem.robots.empty()) return refuse(makeReply(request, ReplyStatus::Infeasible, "no robot is available"));
   built.problem.new_task = kTrialId;
 
-  scheduling::SolveOptions solve_options;
-  solve_options.budget = options_.booking_budget;
+  scheduling::SolveOptions solve_options = bookingSolveOptions();
   // A preemption changes the robot's first task, so the current orders cannot simply be kept:
   // a re-solve that starts from them. Otherwise the new task is inserted into them.
   if (preempted) solve_options.previous = schedule_;
+  // A refused now booking is offered when its robot could start it without an interruption
+  // (refuse() does that), not a later "now".
+  if (request.mode == BookingMode::Now) solve_options.offer_budget = std::chrono::milliseconds::zero();
   auto result = preempted ? scheduling::solve(built.problem, solve_options)
                           : scheduling::insertTask(built.problem, schedule_, kTrialId, solve_options);
 
@@ -331,11 +345,10 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     return refuse(makeReply(request, ReplyStatus::Error, "internal scheduling error: " + invalid->message()));
   }
   if (auto* infeasible = std::get_if<scheduling::Infeasible>(&result)) {
-    std::string reason = infeasible->reason;
-    // The scheduler knows the trial task by its trial id; say "this task".
-    for (std::string::size_type at; (at = reason.find("task -1")) != std::string::npos;) reason.replace(at, 7, "this task");
-    BookingReply reply = makeReply(request, ReplyStatus::Infeasible, reason);
+    BookingReply reply = makeReply(request, ReplyStatus::Infeasible, forClient(infeasible->reason));
     reply.earliest_fit = infeasible->earliest_start.value_or(0);
+    reply.earliest_fit_proven = infeasible->earliest_proven;
+    reply.no_fit_reason = forClient(infeasible->no_offer);
     return refuse(std::move(reply));
   }
 
@@ -366,6 +379,41 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
   reply.planned_start = planned.planned_start;
   reply.planned_end = planned.planned_end;
   return finish(request, reply, now);
+}
+
+scheduling::SolveOptions BookingService::bookingSolveOptions() const {
+  scheduling::SolveOptions o;
+  o.budget = options_.booking_budget;
+  o.offer_budget = options_.booking_budget;
+  return o;
+}
+
+void BookingService::offerAfterCurrent(const BookingRequest& request, const Task& task, TimeMs now, BookingReply& reply) {
+  // As decide() books an after-current booking: pinned to the robot, from the end of its
+  // current task, with the window's length.
+  OpenTask trial{task, Pin::Robot, request.robot};
+  trial.task.id = kTrialId;
+  const auto current = currentTaskOf(request.robot);
+  const TimeMs from = std::max({task.window_start, now, current ? open_.at(*current).task.planned_end : now});
+  trial.task.window_end = from + (task.window_end - task.window_start);
+  trial.task.window_start = from;
+  open_[kTrialId] = trial;
+  PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
+  open_.erase(kTrialId);
+  if (built.unplannable.count(kTrialId) || built.problem.robots.empty()) return;
+  const auto result = scheduling::insertTask(built.problem, schedule_, kTrialId, bookingSolveOptions());
+  if (std::holds_alternative<scheduling::Solution>(result)) {
+    reply.earliest_fit = from;  // it fits right after the current task: nothing earlier without an interruption
+    reply.earliest_fit_proven = true;
+  } else if (const auto* infeasible = std::get_if<scheduling::Infeasible>(&result)) {
+    reply.earliest_fit = infeasible->earliest_start.value_or(0);
+    reply.earliest_fit_proven = infeasible->earliest_proven;
+    reply.no_fit_reason = forClient(infeasible->no_offer);
+  }
+  if (reply.earliest_fit) {
+    reply.reason += "; " + request.robot + " could start it " + (reply.earliest_fit_proven ? "" : "(the earliest found) ") +
+                    "from " + formatIso8601(reply.earliest_fit) + " without interrupting anything: book it after its current task";
+  }
 }
 
 void BookingService::adopt(const scheduling::Solution& solution, const std::string& why) {
@@ -415,6 +463,7 @@ void BookingService::replan(TimeMs now, const std::string& why, bool exact) {
     scheduling::SolveOptions solve_options;
     solve_options.solver = exact ? scheduling::SolverKind::Auto : scheduling::SolverKind::Heuristic;
     solve_options.budget = exact ? options_.replan_budget : options_.booking_budget;
+    solve_options.offer_budget = std::chrono::milliseconds::zero();  // a failed task is not re-booked here
     solve_options.previous = schedule_;
     auto result = scheduling::solve(built.problem, solve_options);
     if (auto* solution = std::get_if<scheduling::Solution>(&result)) {
@@ -687,6 +736,7 @@ bool BookingService::improve(TimeMs now, const std::atomic<bool>* stop) {
   if (built.problem.tasks.empty() || built.problem.robots.empty() || !built.unplannable.empty()) return false;
   scheduling::SolveOptions solve_options;
   solve_options.budget = options_.replan_budget;
+  solve_options.offer_budget = std::chrono::milliseconds::zero();  // only a solution is of use
   solve_options.previous = schedule_;
   solve_options.stop = stop;
   auto result = scheduling::solve(built.problem, solve_options);

@@ -121,6 +121,11 @@ class BookingService {
   BookingReply decide(const BookingRequest& request, TimeMs now);
   BookingReply finish(const BookingRequest& request, BookingReply reply, TimeMs now);
   BookingReply bookValidated(const BookingRequest& request, Task task, TimeMs now);
+  // The solve options of a booking: booking_budget for the solve, and as much for an offer.
+  scheduling::SolveOptions bookingSolveOptions() const;
+  // A refused NEW_TASK_NOW booking's offer: when its robot could start the task without an
+  // interruption, as an after-current booking on it (checked the same way), into the reply.
+  void offerAfterCurrent(const BookingRequest& request, const Task& task, TimeMs now, BookingReply& reply);
   std::optional<TaskId> currentTaskOf(const std::string& robot) const;
   std::vector<PlannedTaskInput> inputs(const std::map<TaskId, OpenTask>& open) const;
   // Re-solves all open tasks; tasks that no longer fit are failed with a notice.

@@ -416,7 +416,7 @@ int runSolve(const Common& c, const std::string& file) {
   if (!in) return invalid("cannot open problem file '" + file + "'");
   std::stringstream text;
   text << in.rdbuf();
-  return cobot::ctl::solveProblemText(text.str(), std::cout, std::cerr);
+  return cobot::ctl::solveProblemText(text.str(), std::cout, std::cerr, c.json);
 }
 
 }  // namespace
@@ -476,7 +476,7 @@ int main(int argc, char** argv) {
   auto* status = app.add_subcommand("status", "print every robot's live status");
   auto* users = app.add_subcommand("users", "list the users the server knows");
   std::string problem_file;
-  auto* solve = app.add_subcommand("solve", "solve a scheduling problem file offline and print the schedule as JSON");
+  auto* solve = app.add_subcommand("solve", "solve a scheduling problem file offline and print the schedule (or why none fits and the offer; --json: as JSON)");
   solve->add_option("file", problem_file, "problem JSON (see server/scheduling/README.md)")->required();
 
   std::string talk_robot, talk_text, talk_as = "cobotctl";

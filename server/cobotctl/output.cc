@@ -4,6 +4,7 @@
 
 #include <iomanip>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace cobot::ctl {
@@ -46,6 +47,41 @@ std::string taskLine(const Task& t) {
   return out.str();
 }
 
+// The offer of an infeasible answer, for people (booking replies and `cobotctl solve` alike).
+std::string offerLine(std::optional<TimeMs> earliest, bool proven, const std::string& none) {
+  if (earliest)
+    return "earliest time it would fit: " + formatIso8601(*earliest) +
+           (proven ? " (same window length; no earlier candidate start fits)\n"
+                   : " (same window length; the earliest found, an earlier start may fit)\n");
+  return none.empty() ? std::string() : "no time offered: " + none + "\n";
+}
+
+// `cobotctl solve` without --json.
+std::string solveText(const nlohmann::json& result) {
+  std::ostringstream out;
+  const std::string status = result.value("status", "invalid");
+  if (status == "solved") {
+    out << "solved by " << result.value("solver", "") << ", objective " << result.value("objective", 0.0)
+        << (result.value("proven_optimal", false) ? " (proven optimal)" : "") << "\n";
+    for (const auto& robot : result["robots"]) {
+      out << robot.value("id", "") << ":";
+      if (robot["tasks"].empty()) out << " no tasks";
+      out << "\n";
+      for (const auto& t : robot["tasks"])
+        out << "  task " << t["id"].get<TaskId>() << "  " << formatIso8601(t["start"].get<TimeMs>()) << " .. "
+            << formatIso8601(t["end"].get<TimeMs>()) << "\n";
+    }
+    return out.str();
+  }
+  out << "infeasible" << (result.value("proven", false) ? " (proven)" : " (no schedule found within the budget)") << ": "
+      << result.value("reason", "") << "\n";
+  const auto& earliest = result["earliest_start"];
+  out << offerLine(earliest.is_null() ? std::nullopt : std::optional<TimeMs>(earliest.get<TimeMs>()),
+                   result.value("earliest_proven", false),
+                   result["no_offer"].is_null() ? std::string() : result["no_offer"].get<std::string>());
+  return out.str();
+}
+
 }  // namespace
 
 std::string formatPlaces(const Map& map, bool as_json) {
@@ -81,7 +117,11 @@ std::string formatBookingReply(const BookingReply& r, bool as_json) {
     } else {
       j["reason"] = r.reason;
       if (!r.field.empty()) j["field"] = r.field;
-      if (r.earliest_fit) j["earliest_fit"] = formatIso8601(r.earliest_fit);
+      if (r.earliest_fit) {
+        j["earliest_fit"] = formatIso8601(r.earliest_fit);
+        j["earliest_fit_proven"] = r.earliest_fit_proven;
+      }
+      if (!r.no_fit_reason.empty()) j["no_fit_reason"] = r.no_fit_reason;
     }
     return j.dump(2) + "\n";
   }
@@ -89,7 +129,8 @@ std::string formatBookingReply(const BookingReply& r, bool as_json) {
     return "booked task " + std::to_string(r.task_id) + " on " + r.robot + ", planned " + time(r.planned_start) +
            " .. " + time(r.planned_end) + "\n";
   std::string out = std::string(toString(r.status)) + ": " + (r.field.empty() ? "" : r.field + ": ") + r.reason + "\n";
-  if (r.earliest_fit) out += "earliest time it would fit: " + formatIso8601(r.earliest_fit) + "\n";
+  out += offerLine(r.earliest_fit ? std::optional<TimeMs>(r.earliest_fit) : std::nullopt, r.earliest_fit_proven,
+                   r.no_fit_reason);
   return out;
 }
 
@@ -197,10 +238,14 @@ std::string formatStatuses(const std::vector<RobotStatus>& statuses, bool as_jso
 
 namespace cobot::ctl {
 
-int solveProblemText(const std::string& text, std::ostream& out, std::ostream& err) {
+int solveProblemText(const std::string& text, std::ostream& out, std::ostream& err, bool as_json) {
   const nlohmann::json result = scheduling::solveProblemFile(text);
   const std::string status = result.value("status", "invalid");
-  out << result.dump(2) << "\n";
+  if (as_json || status == "invalid") {
+    out << result.dump(2) << "\n";
+  } else {
+    out << solveText(result);
+  }
   if (status == "solved") return kExitSuccess;
   if (status == "infeasible") return kExitInfeasible;
   err << "cobotctl: invalid problem file: " << result.value("field", std::string()) << ": "

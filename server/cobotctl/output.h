@@ -22,8 +22,10 @@ std::string formatStatuses(const std::vector<RobotStatus>& statuses, bool json);
 // `cobotctl pose`: the robot's answer, with the pose it was told.
 std::string formatSetPoseReply(const SetPoseReply& reply, const Pose2& told, bool json);
 
-// `cobotctl solve`: solves a problem file's text and prints the result as JSON on `out`;
-// returns the exit code (0 solved, 3 infeasible, 2 invalid file, naming the problem on `err`).
-int solveProblemText(const std::string& text, std::ostream& out, std::ostream& err);
+// `cobotctl solve`: solves a problem file's text and prints the result on `out`, as JSON (the
+// format of server/scheduling/README.md) or as text: each robot's tasks, or why it is infeasible
+// and the offer; returns the exit code (0 solved, 3 infeasible, 2 invalid file, naming the
+// problem on `err`).
+int solveProblemText(const std::string& text, std::ostream& out, std::ostream& err, bool json);
 
 }  // namespace cobot::ctl

@@ -269,9 +269,14 @@ TEST_F(BookingTest, ARobotCarryingAnObjectRefusesNowAndAcceptsAfterCurrent) {
   EXPECT_NE(refused.reason.find("carrying 'coffee'"), std::string::npos) << refused.reason;
   EXPECT_EQ(stored(booked.task_id).status, TaskStatus::Active);
   EXPECT_EQ(store_->listTasks().size(), 1u);
-
+  // The offer: when the robot is done with the delivery, as an after-current booking.
   const TimeMs current_end = stored(booked.task_id).planned_end;
-  const auto later = s.book(onRobot(BookingMode::AfterCurrent, robot, go("7402", now, now + kHourMs)), now);
+  EXPECT_EQ(refused.earliest_fit, std::max(now, current_end));
+  EXPECT_TRUE(refused.earliest_fit_proven);
+  EXPECT_NE(refused.reason.find("book it after its current task"), std::string::npos) << refused.reason;
+
+  const auto later = s.book(
+      onRobot(BookingMode::AfterCurrent, robot, go("7402", refused.earliest_fit, refused.earliest_fit + kHourMs)), now);
   ASSERT_EQ(later.status, ReplyStatus::Success) << later.reason;
   EXPECT_EQ(later.robot, robot);
   EXPECT_GE(later.planned_start, current_end);
@@ -500,6 +505,60 @@ TEST_F(BookingTest, AWindowTooShortToReachIsInfeasibleWithTheEarliestFit) {
   // The earliest fit it names does fit (same window length).
   const auto retry = s.book(window(go("7430", reply.earliest_fit, reply.earliest_fit + length)), kT0);
   EXPECT_EQ(retry.status, ReplyStatus::Success) << retry.reason;
+}
+
+// Both robots hold 7405 for [T, T+20 s] (windows of 30 s) and exactly [T+30 s, T+50 s]: a 20 s
+// booking there in [T, T+30 s] fits neither before nor right after the first (it would run into
+// the second); the first start that fits is T+50 s, on either robot.
+TEST_F(BookingTest, AnOfferDoesNotRunIntoTheNextTaskAndBooksWhenTaken) {
+  auto& s = start();
+  const TimeMs t = kT0 + 10 * kMinuteMs;
+  for (const std::string robot : {"cobot1", "cobot2"}) {
+    for (const TimeMs from : {t, t + 30 * kSecondMs}) {
+      const TimeMs length = from == t ? 30 * kSecondMs : 20 * kSecondMs;
+      const auto held = s.book(onRobot(BookingMode::AfterCurrent, robot, go("7405", from, from + length)), kT0);
+      ASSERT_EQ(held.status, ReplyStatus::Success) << held.reason;
+      ASSERT_EQ(held.planned_start, from);
+    }
+  }
+  const TimeMs length = 30 * kSecondMs;
+  const auto refused = s.book(window(go("7405", t, t + length)), kT0);
+  ASSERT_EQ(refused.status, ReplyStatus::Infeasible);
+  EXPECT_EQ(refused.earliest_fit, t + 50 * kSecondMs) << refused.reason;
+  EXPECT_TRUE(refused.earliest_fit_proven);
+  EXPECT_TRUE(refused.no_fit_reason.empty());
+  EXPECT_NE(refused.reason.find("the earliest start that fits is " + formatIso8601(t + 50 * kSecondMs)), std::string::npos)
+      << refused.reason;
+  const auto taken = s.book(window(go("7405", refused.earliest_fit, refused.earliest_fit + length)), kT0);
+  ASSERT_EQ(taken.status, ReplyStatus::Success) << taken.reason;
+  EXPECT_EQ(taken.planned_start, refused.earliest_fit);
+
+  // On a chosen robot (after its current task): the offer is on that robot, T+50 s too (the
+  // booking just taken moves to the other robot if it was on this one).
+  const auto on_robot = s.book(onRobot(BookingMode::AfterCurrent, "cobot1", go("7405", t, t + length)), kT0);
+  ASSERT_EQ(on_robot.status, ReplyStatus::Infeasible);
+  EXPECT_EQ(on_robot.earliest_fit, t + 50 * kSecondMs) << on_robot.reason;
+  EXPECT_TRUE(on_robot.earliest_fit_proven);
+  const auto taken_on_robot = s.book(
+      onRobot(BookingMode::AfterCurrent, "cobot1", go("7405", on_robot.earliest_fit, on_robot.earliest_fit + length)), kT0);
+  ASSERT_EQ(taken_on_robot.status, ReplyStatus::Success) << taken_on_robot.reason;
+  EXPECT_EQ(taken_on_robot.robot, "cobot1");
+  EXPECT_EQ(taken_on_robot.planned_start, on_robot.earliest_fit);
+}
+
+TEST_F(BookingTest, ARefusedNowBookingOffersWhenItsRobotCouldStartIt) {
+  auto& s = start();
+  // 7430 cannot be reached from the elevator in 30 s: not now, but once cobot1 gets there.
+  const auto refused = s.book(onRobot(BookingMode::Now, "cobot1", go("7430", 0, kT0 + 30 * kSecondMs)), kT0);
+  ASSERT_EQ(refused.status, ReplyStatus::Infeasible);
+  ASSERT_GT(refused.earliest_fit, kT0) << refused.reason;
+  EXPECT_TRUE(refused.earliest_fit_proven);
+  EXPECT_NE(refused.reason.find("cobot1 could start it from " + formatIso8601(refused.earliest_fit)), std::string::npos)
+      << refused.reason;
+  const auto taken = s.book(onRobot(BookingMode::AfterCurrent, "cobot1",
+                                    go("7430", refused.earliest_fit, refused.earliest_fit + 30 * kSecondMs)), kT0);
+  ASSERT_EQ(taken.status, ReplyStatus::Success) << taken.reason;
+  EXPECT_EQ(taken.robot, "cobot1");
 }
 
 TEST_F(BookingTest, ConflictingWindowsNameTheTasksInTheWay) {

@@ -39,7 +39,9 @@ TEST(Convert, TaskRoundTrip) { expectRoundTrip<msg::TaskDescriptor>(fullTask());
 TEST(Convert, BookingRoundTrips) {
   expectRoundTrip<msg::BookingRequest>(BookingRequest{"cli", "r1", BookingMode::AfterCurrent, "cobot1", fullTask()});
   expectRoundTrip<msg::BookingReply>(BookingReply{"cli", "r1", ReplyStatus::Infeasible, "conflicts with 3", "end_time", 9,
-                                                  "cobot1", 100, 200, 300});
+                                                  "cobot1", 100, 200, 300, true, ""});
+  expectRoundTrip<msg::BookingReply>(BookingReply{"cli", "r1", ReplyStatus::Infeasible, "conflicts with 3", "", 0,
+                                                  "", 0, 0, 0, false, "no start on the candidate grid up to ... fits"});
   expectRoundTrip<msg::CancelRequest>(CancelRequest{"cli", "r2", 0, "cobot1", "Adam"});
   expectRoundTrip<msg::CancelReply>(CancelReply{"cli", "r2", ReplyStatus::Unauthorized, "not the owner", 5, "Eve"});
   expectRoundTrip<msg::QueryRequest>(QueryRequest{"cli", "r3", QueryKind::Tasks, "cobot1", "pending"});

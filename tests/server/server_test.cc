@@ -299,6 +299,85 @@ TEST_F(ServerTest, InfeasibleAndInvalidBookingsSayWhy) {
   EXPECT_TRUE(tasks().empty());
 }
 
+// Both robots hold 7405 for [T, T+20 s] (windows of 30 s) and exactly [T+30 s, T+50 s], ten
+// minutes ahead (so every time here is set by the bookings, not by the clock): a 20 s booking
+// there in [T, T+30 s] fits neither before nor right after the first task (it would run into the
+// second). The server offers T+50 s, the earliest of its candidates, and booked then, it is.
+TEST_F(ServerTest, ARefusedBookingsOfferIsBookedWhenTaken) {
+  startServer();
+  TimeMs t = 0;
+  {
+    dds::Node node(dds::defaultDdsOptions(), "server-test");
+    dds::FleetClient client(node, "offer");
+    const auto pong = connect(client);
+    ASSERT_TRUE(pong);
+    t = (pong->server_time / kSecondMs + 600) * kSecondMs;
+  }
+  const TimeMs length = 30 * kSecondMs;
+  const auto go = [](TimeMs from, TimeMs to, std::vector<std::string> more = {}) {
+    std::vector<std::string> args = {"GoToLocation", "--to", "7405", "--start", formatIso8601(from), "--end",
+                                     formatIso8601(to), "--owner", "Brian Coltin"};
+    args.insert(args.end(), more.begin(), more.end());
+    return args;
+  };
+  for (const std::string robot : {"cobot1", "cobot2"}) {
+    for (const TimeMs from : {t, t + 30 * kSecondMs}) {
+      const json held = book(go(from, from + (from == t ? length : 20 * kSecondMs), {"--after-current", "--robot", robot}));
+      ASSERT_EQ(held.value("status", ""), "success") << held.dump();
+      ASSERT_EQ(held.value("planned_start", ""), formatIso8601(from)) << held.dump();
+    }
+  }
+  const std::string offer = formatIso8601(t + 50 * kSecondMs);
+
+  // Any robot: refused with the offer, in text and JSON.
+  std::vector<std::string> text = go(t, t + length);
+  text.insert(text.begin(), "book");
+  const CtlRun refused_text = cobotctl(text);
+  EXPECT_EQ(refused_text.rc, 3) << refused_text.out << refused_text.err;
+  EXPECT_NE(refused_text.out.find("earliest time it would fit: " + offer + " (same window length; no earlier candidate start fits)"),
+            std::string::npos)
+      << refused_text.out;
+  const json refused = book(go(t, t + length), 3);
+  EXPECT_EQ(refused.value("earliest_fit", ""), offer) << refused.dump();
+  EXPECT_EQ(refused.value("earliest_fit_proven", false), true) << refused.dump();
+  const json taken = book(go(t + 50 * kSecondMs, t + 50 * kSecondMs + length));
+  EXPECT_EQ(taken.value("status", ""), "success") << taken.dump();
+  EXPECT_EQ(taken.value("planned_start", ""), offer) << taken.dump();
+
+  // After cobot1's current task: refused with an offer on cobot1, which books on cobot1.
+  const json on_robot = book(go(t, t + length, {"--after-current", "--robot", "cobot1"}), 3);
+  ASSERT_EQ(on_robot.value("status", ""), "infeasible") << on_robot.dump();
+  const auto start = parseTime(on_robot.value("earliest_fit", ""), 0);
+  ASSERT_TRUE(start) << on_robot.dump();
+  EXPECT_GE(*start, t + 50 * kSecondMs) << on_robot.dump();
+  const json taken_on_robot = book(go(*start, *start + length, {"--after-current", "--robot", "cobot1"}));
+  EXPECT_EQ(taken_on_robot.value("status", ""), "success") << taken_on_robot.dump();
+  EXPECT_EQ(taken_on_robot.value("robot", ""), "cobot1") << taken_on_robot.dump();
+  EXPECT_EQ(tasks().size(), 6u);
+}
+
+// `cobotctl solve` (no server): an infeasible problem file's offer, in text and JSON.
+TEST_F(ServerTest, CobotctlSolveShowsTheOffer) {
+  const fs::path file = dir_ / "offer.json";
+  std::ofstream(file) << R"({"travel": [[0, 60000], [60000, 0]], "robots": [{"id": "r1", "location": 0}],
+    "tasks": [{"id": 1, "entry": 1, "exit": 1, "duration": 20000, "window": [600000, 630000]},
+              {"id": 2, "entry": 1, "exit": 1, "duration": 20000, "window": [630000, 650000]},
+              {"id": 3, "entry": 1, "exit": 1, "duration": 20000, "window": [600000, 630000]}],
+    "new_task": 3})";
+  const CtlRun text = cobotctl({"solve", file.string()});
+  EXPECT_EQ(text.rc, 3) << text.out << text.err;
+  EXPECT_NE(text.out.find("infeasible (proven): "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("earliest time it would fit: 1970-01-01T00:10:50Z (same window length; no earlier candidate start fits)"),
+            std::string::npos)
+      << text.out;
+  const CtlRun as_json = cobotctl({"--json", "solve", file.string()});
+  EXPECT_EQ(as_json.rc, 3) << as_json.err;
+  const json result = as_json.parsed();
+  EXPECT_EQ(result.value("earliest_start", 0), 650000) << result.dump();
+  EXPECT_EQ(result.value("earliest_proven", false), true) << result.dump();
+  EXPECT_TRUE(result["no_offer"].is_null()) << result.dump();
+}
+
 TEST_F(ServerTest, ADuplicateRequestGetsTheSameReplyAndOneTask) {
   startServer();
   dds::Node node(dds::defaultDdsOptions(), "server-test");
