@@ -3,7 +3,7 @@
 // only problems that are feasible without it and infeasible with it), every offer, taken, is
 // feasible (brute force) and solved again by the scheduler itself, and where the offer is said
 // to be the earliest on the candidate grid, no earlier candidate is feasible (brute force). Both
-// entries: solve() (cobotctl solve, the server's re-plans) and insertTask() (a booking, from
+// entries: solve() (cobotctl solve) and insertTask() (a booking, from
 // the plan of the others). Plus the offer's cases one by one: a second conflict behind the
 // first, the budget, and no offer when the others do not fit either.
 #include "tests/scheduling/solution_checks.h"
@@ -132,7 +132,7 @@ TEST(OfferPropertyTest, EveryOfferFitsAndNoEarlierCandidateDoes) {
     if (!std::holds_alternative<Solution>(others_solved) || bruteFeasible(p)) continue;
     const std::string what = "seed " + std::to_string(seed);
 
-    // solve(): as `cobotctl solve` and a re-plan get it.
+    // solve(): as `cobotctl solve` gets it.
     const SolveOptions options = exactOptions();
     const auto result = solve(p, options);
     ASSERT_TRUE(std::holds_alternative<Infeasible>(result)) << what;
