@@ -9,9 +9,12 @@
 // DIR/booking_throughput.svg (bookings/s against clients, per schedule size) and
 // DIR/booking_latency.svg (reply p50 and p99 against open tasks, per client count, for the
 // largest schedule). Loopback only, bounded in count (--tasks per run) and time (--time-limit
-// per run).
+// per run). --security both runs every configuration without and with DDS Security (the
+// `secure` profile, keys made by deploy/cobot-keys for the server and one client identity per
+// client), one after the other in the same run, so the table shows what security costs.
 //
 //   COBOT_DOMAIN=91 build/benchmarks/booking_load --clients 1,4,16 --tasks 200,1000 --robots 10 --runs 3 --svg DIR
+//   COBOT_DOMAIN=91 build/benchmarks/booking_load --clients 1,16 --tasks 1000 --security both
 #include "benchmarks/scheduling/svg_chart.h"
 #include "common/dds/fleet_client.h"
 #include "common/dds/options.h"
@@ -72,8 +75,11 @@ Stats stats(std::vector<double> ms) {
 // cobot-server in a child process, stopped with SIGTERM when this goes away.
 class Server {
  public:
-  Server(const fs::path& binary, const fs::path& data_dir, const std::vector<std::string>& robots) {
-    std::vector<std::string> argv = {binary.string(), "--data-dir", data_dir.string(), "--log-level", "warn"};
+  Server(const fs::path& binary, const fs::path& data_dir, const std::vector<std::string>& robots,
+         const cobot::dds::DdsOptions& dds) {
+    std::vector<std::string> argv = {binary.string(), "--data-dir", data_dir.string(), "--log-level", "warn",
+                                     "--domain", std::to_string(dds.domain), "--profile", dds.profile};
+    if (!dds.keys_dir.empty()) argv.insert(argv.end(), {"--keys", dds.keys_dir, "--identity", "server"});
     for (const auto& r : robots) argv.insert(argv.end(), {"--robot", r});
     fs::create_directories(data_dir);
     const fs::path log = data_dir / "server.out";
@@ -114,6 +120,7 @@ double loadAverage() {
 }
 
 struct RunResult {
+  bool secure = false;
   int clients = 0;
   int tasks = 0;
   double load_before = 0, load_after = 0;
@@ -129,14 +136,18 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
   RunResult result;
   result.clients = clients;
   result.tasks = tasks;
+  result.secure = !dds.keys_dir.empty();
   result.load_before = loadAverage();
-  Server server(server_bin, data_dir, robots);
+  Server server(server_bin, data_dir, robots, dds);
 
-  // Every client has its own participant, as separate processes would.
+  // Every client has its own participant (and, secure, its own identity), as separate
+  // processes would.
   std::vector<std::unique_ptr<cobot::dds::Node>> nodes;
   std::vector<std::unique_ptr<cobot::dds::FleetClient>> fleet;
   for (int c = 0; c < clients; ++c) {
-    nodes.push_back(std::make_unique<cobot::dds::Node>(dds, "booking-load-" + std::to_string(c)));
+    cobot::dds::DdsOptions mine = dds;
+    mine.identity = "load" + std::to_string(c);
+    nodes.push_back(std::make_unique<cobot::dds::Node>(mine, "booking-load-" + std::to_string(c)));
     fleet.push_back(std::make_unique<cobot::dds::FleetClient>(*nodes.back(), "load" + std::to_string(c)));
   }
   // Every client pings until answered before the clock starts: a fresh participant's first
@@ -239,10 +250,10 @@ Stats latency(const RunResult& r, int from = 0, int to = std::numeric_limits<int
 
 void print(const RunResult& r, int band) {
   const Stats total = latency(r);
-  std::printf("tasks %4d, clients %2d: %4zu accepted, %zu refused, %zu unanswered in %.2f s = %7.1f bookings/s; "
+  std::printf("%s tasks %4d, clients %2d: %4zu accepted, %zu refused, %zu unanswered in %.2f s = %7.1f bookings/s; "
               "latency p50 %6.2f ms  p99 %6.2f ms  max %6.2f ms; stored %zu, lost %zu, extra %zu -> %s; "
               "load average %.2f -> %.2f\n",
-              r.tasks, r.clients, r.accepted, r.refused, r.unanswered, r.seconds, throughput(r), total.p50, total.p99,
+              r.secure ? "secure  " : "loopback", r.tasks, r.clients, r.accepted, r.refused, r.unanswered, r.seconds, throughput(r), total.p50, total.p99,
               total.max, r.stored, r.lost, r.extra, good(r) ? "nothing lost or duplicated" : "MISMATCH", r.load_before,
               r.load_after);
   for (int from = 0; from < r.tasks; from += band) {
@@ -326,7 +337,34 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", limit_s, "seconds per run at most")->capture_default_str();
   app.add_option("--server", server_bin, "cobot-server binary")->capture_default_str();
   app.add_option("--work", work, "folder for the runs' databases (removed afterwards)");
+  std::string security = "off";
+  app.add_option("--security", security, "off (the loopback profile), on (secure), or both, side by side")
+      ->check(CLI::IsMember({"off", "on", "both"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+
+  std::vector<cobot::dds::DdsOptions> buses;
+  if (security != "on") {
+    buses.push_back(dds);
+    buses.back().profile = "loopback";
+    buses.back().keys_dir.clear();
+  }
+  if (security != "off") {
+    // The fleet's keys for this run: the server and a client identity per client.
+    const fs::path keys = work / "keys";
+    std::string identities = "--server server --client load0";
+    for (int c = 1; c < 64; ++c) identities += ",load" + std::to_string(c);
+    fs::create_directories(work);
+    const std::string command = std::string(COBOT_SOURCE_DIR) + "/deploy/cobot-keys " + keys.string() + " " + identities +
+                                " >" + (work / "keys.log").string() + " 2>&1";
+    if (std::system(command.c_str()) != 0) {
+      std::cerr << "booking_load: deploy/cobot-keys failed; see " << (work / "keys.log") << "\n";
+      return 1;
+    }
+    buses.push_back(dds);
+    buses.back().profile = "secure";
+    buses.back().keys_dir = keys.string();
+  }
 
   const char* starts[] = {"elevator", "lobby", "7401", "7402", "7410", "7420", "7430", "7403", "7404", "7405",
                           "7406", "7407", "7408", "7409", "7411", "7412", "7413", "7414", "7415", "7416"};
@@ -341,11 +379,15 @@ int main(int argc, char** argv) {
   try {
     for (int tasks : parseList(tasks_text)) {
       for (int clients : parseList(clients_text)) {
-        for (int run = 1; run <= runs; ++run) {
-          const std::string name = "t" + std::to_string(tasks) + "_c" + std::to_string(clients) + "_r" + std::to_string(run);
-          results.push_back(runOnce(dds, server_bin, work / name, fleet, clients, tasks, std::chrono::seconds(limit_s)));
-          print(results.back(), band);
-          ok = ok && good(results.back());
+        if (clients > 64) throw std::runtime_error("at most 64 clients");
+        for (const auto& bus : buses) {
+          for (int run = 1; run <= runs; ++run) {
+            const std::string name = bus.profile + "_t" + std::to_string(tasks) + "_c" + std::to_string(clients) + "_r" +
+                                     std::to_string(run);
+            results.push_back(runOnce(bus, server_bin, work / name, fleet, clients, tasks, std::chrono::seconds(limit_s)));
+            print(results.back(), band);
+            ok = ok && good(results.back());
+          }
         }
       }
     }
@@ -360,16 +402,22 @@ int main(int argc, char** argv) {
     medians.push_back(&median(repeats));
   }
   std::printf("\nmedian of %d run(s) by bookings/s:\n"
-              "| bookings | clients | bookings/s | p50 ms | p99 ms | max ms | p50 first / last %d open | lost / duplicated | load avg |\n"
-              "|---------:|--------:|-----------:|-------:|-------:|-------:|--------------------:|------------------:|---------:|\n",
+              "| bus | bookings | clients | bookings/s | p50 ms | p99 ms | max ms | p50 first / last %d open | lost / duplicated | load avg |\n"
+              "|-----|---------:|--------:|-----------:|-------:|-------:|-------:|--------------------:|------------------:|---------:|\n",
               runs, band);
   for (const auto* r : medians) {
     const Stats all = latency(*r), first = latency(*r, 0, band), last = latency(*r, r->tasks - band, r->tasks);
-    std::printf("| %8d | %7d | %10.0f | %6.1f | %6.1f | %6.1f | %8.1f / %-8.1f | %8zu / %-6zu | %4.1f-%-4.1f |\n", r->tasks,
+    std::printf("| %s | %8d | %7d | %10.0f | %6.1f | %6.1f | %6.1f | %8.1f / %-8.1f | %8zu / %-6zu | %4.1f-%-4.1f |\n", r->secure ? "secure" : "loopback", r->tasks,
                 r->clients, throughput(*r), all.p50, all.p99, all.max, first.p50, last.p50, r->lost,
                 r->extra + (r->accepted - r->distinct), r->load_before, r->load_after);
   }
-  if (!svg_dir.empty()) writeFigures(svg_dir, medians, band);
+  if (!svg_dir.empty()) {
+    // The figures are of one bus: the unsecured one when it ran (the table compares them).
+    std::vector<const RunResult*> drawn;
+    for (const auto* r : medians)
+      if (r->secure == (security == "on")) drawn.push_back(r);
+    writeFigures(svg_dir, drawn, band);
+  }
   fs::remove_all(work);
   return ok ? 0 : 1;
 }

@@ -133,8 +133,10 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
       new_pose_requests.swap(pose_requests);
     }
     for (const auto& s : new_schedules) {
-      log::info("{}: schedule revision {} ({} tasks)", config.id, s.revision, s.tasks.size());
-      executive.setSchedule(s, now);
+      if (executive.setSchedule(s, now))
+        log::info("{}: schedule revision {} ({} tasks)", config.id, s.revision, s.tasks.size());
+      else if (s.revision > now + exec::Executive::kMaxRevisionLead)
+        log::warn("{}: refused schedule revision {}: far ahead of the fleet clock (a forgery or a broken server)", config.id, s.revision);
     }
     // All the odometry first: the pose source keeps seconds of it and takes each scan's pose
     // from the odometry around its stamp.

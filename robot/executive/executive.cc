@@ -16,25 +16,26 @@ Executive::Executive(std::string robot, const TravelOracle& oracle, ExecutiveOpt
   options_.validate();
 }
 
-void Executive::setSchedule(const RobotSchedule& schedule, TimeMs now) {
-  if (schedule.robot != robot_) return;
-  if (schedule_ && schedule.revision <= schedule_->revision) return;
+bool Executive::setSchedule(const RobotSchedule& schedule, TimeMs now) {
+  if (schedule.robot != robot_ || schedule.revision > now + kMaxRevisionLead) return false;
+  if (schedule_ && schedule.revision <= schedule_->revision) return false;
   schedule_ = schedule;
   next_start_check_ = 0;
   std::set<TaskId> listed;
   for (const auto& t : schedule.tasks) listed.insert(t.id);
   std::erase_if(resume_at_, [&](const auto& entry) { return !listed.count(entry.first); });
   std::erase_if(finished_, [&](TaskId id) { return !listed.count(id); });
-  if (!current_) return;
+  if (!current_) return true;
   auto it = std::find_if(schedule.tasks.begin(), schedule.tasks.end(),
                          [&](const Task& t) { return t.id == current_->task.id; });
   if (it == schedule.tasks.end()) {
     current_.reset();
     carried_.clear();
     display_.clear();
-    return;
+    return true;
   }
   current_->task = *it;  // planned times may have moved; the actions stay
+  return true;
 }
 
 const Task* Executive::head() const {

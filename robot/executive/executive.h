@@ -80,8 +80,12 @@ class Executive {
   // `oracle` (and its map) must outlive the executive.
   Executive(std::string robot, const TravelOracle& oracle, ExecutiveOptions options = {});
 
-  // A schedule revision; an older or repeated revision is ignored.
-  void setSchedule(const RobotSchedule& schedule, TimeMs now);
+  // A schedule revision; an older or repeated revision is ignored. The server's revisions start
+  // at the fleet time it (re)started and rise by one per change, so a revision more than
+  // kMaxRevisionLead ahead of `now` is refused: taken, it would lock the robot to that schedule
+  // (every honest revision after it is "older"). True when the schedule was taken.
+  static constexpr TimeMs kMaxRevisionLead = 24 * kHourMs;
+  bool setSchedule(const RobotSchedule& schedule, TimeMs now);
   // One step at `now` with the robot at `pose`; `nav` reports on the last Navigate directive.
   Directive tick(TimeMs now, const Pose2& pose, const NavFeedback& nav = {});
 

@@ -1,5 +1,6 @@
 // deploy/compose.yaml: Debian's `docker-compose config` accepts it (skipped when docker-compose
-// is not installed), and it runs the same processes as the launcher, all on the udp profile.
+// is not installed), and it runs the same processes as the launcher, all on the udp profile
+// (secure_udp when COBOT_DDS_PROFILE says so, with the keys mounted at /keys).
 #include "tests/testing/shell.h"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -37,14 +38,16 @@ std::string flag(const std::vector<std::string>& argv, const std::string& name) 
   return it == argv.end() || it + 1 == argv.end() ? "" : *(it + 1);
 }
 
-void expectFleetServices(const YAML::Node& services) {
+// `profile`: what --profile reads in the file as written, or resolved by docker-compose.
+void expectFleetServices(const YAML::Node& services, const std::string& profile) {
   ASSERT_TRUE(services.IsMap());
   for (const char* name : {"server", "sim", "cobot1", "cobot2", "cobot3"}) {
     SCOPED_TRACE(name);
     ASSERT_TRUE(services[name].IsDefined());
     const auto argv = command(services[name]);
     ASSERT_FALSE(argv.empty());
-    EXPECT_EQ(flag(argv, "--profile"), "udp");  // separate IPC namespaces: no shared memory
+    // udp unless COBOT_DDS_PROFILE says (secure_udp): separate IPC namespaces, no shared memory.
+    EXPECT_EQ(flag(argv, "--profile"), profile);
   }
   EXPECT_EQ(command(services["server"])[0], "cobot-server");
   EXPECT_THAT(command(services["server"]), Contains("--sim-clock"));
@@ -54,14 +57,19 @@ void expectFleetServices(const YAML::Node& services) {
   EXPECT_TRUE(services["server"]["healthcheck"].IsDefined());
 }
 
-TEST(Compose, RunsTheFleetOnTheUdpProfile) { expectFleetServices(YAML::LoadFile(kCompose)["services"]); }
+TEST(Compose, RunsTheFleetOnTheUdpProfile) {
+  expectFleetServices(YAML::LoadFile(kCompose)["services"], "${COBOT_DDS_PROFILE:-udp}");
+}
 
 TEST(Compose, DockerComposeConfigAcceptsIt) {
   if (!haveDockerCompose()) GTEST_SKIP() << "docker-compose is not installed (apt-get install docker-compose)";
   // `config` validates against the compose schema and prints the file resolved.
-  const auto r = run("docker-compose -f " + kCompose + " config");
+  const auto r = run("env -u COBOT_DDS_PROFILE docker-compose -f " + kCompose + " config");
   ASSERT_EQ(r.code, 0) << r.out;
-  expectFleetServices(YAML::Load(r.out)["services"]);
+  expectFleetServices(YAML::Load(r.out)["services"], "udp");
+  const auto secure = run("COBOT_DDS_PROFILE=secure_udp docker-compose -f " + kCompose + " config");
+  ASSERT_EQ(secure.code, 0) << secure.out;
+  expectFleetServices(YAML::Load(secure.out)["services"], "secure_udp");
   const auto services = run("docker-compose -f " + kCompose + " config --services");
   EXPECT_EQ(services.code, 0) << services.out;
 }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <functional>
 
@@ -344,6 +346,19 @@ TEST_F(ExecutiveTest, OlderRevisionsAreIgnored) {
   step();
   EXPECT_EQ(exec_.status().task->id, 1);
   EXPECT_EQ(exec_.status().schedule_revision, 5);
+}
+
+// A forged schedule with a revision far ahead (INT64_MAX) would make every honest revision
+// "older" and lock the robot to it: refused, and the server's next revision is still taken.
+TEST_F(ExecutiveTest, ARevisionFarAheadOfTheFleetClockIsRefused) {
+  EXPECT_TRUE(exec_.setSchedule({"r1", now_, 0, {goTo(1, "B")}}, now_));
+  EXPECT_FALSE(exec_.setSchedule({"r1", std::numeric_limits<std::int64_t>::max(), 0, {goTo(2, "D")}}, now_));
+  EXPECT_FALSE(exec_.setSchedule({"r1", now_ + Executive::kMaxRevisionLead + 1, 0, {goTo(2, "D")}}, now_));
+  const std::int64_t honest = now_ + 1;
+  EXPECT_TRUE(exec_.setSchedule({"r1", honest, 0, {goTo(3, "C")}}, now_));
+  step();
+  EXPECT_EQ(exec_.status().task->id, 3);
+  EXPECT_EQ(exec_.status().schedule_revision, honest);
 }
 
 TEST_F(ExecutiveTest, AnUnreachableGoalFailsTheTaskWithTheReason) {
