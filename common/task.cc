@@ -1,5 +1,7 @@
 #include "common/task.h"
 
+#include "common/utf8.h"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -17,18 +19,6 @@ std::string normalized(std::string_view text) {
   return out;
 }
 
-bool validUtf8(std::string_view s) {
-  for (std::size_t i = 0; i < s.size();) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    const std::size_t extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : 4;
-    if (extra == 4 || i + extra >= s.size()) return false;
-    for (std::size_t k = 1; k <= extra; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
-    i += extra + 1;
-  }
-  return true;
-}
-
 bool hasControlChars(std::string_view s, bool allow_newlines) {
   return std::any_of(s.begin(), s.end(), [&](char ch) {
     const auto c = static_cast<unsigned char>(ch);
@@ -42,7 +32,7 @@ std::optional<FieldError> checkText(std::string_view field, std::string_view val
   if (value.size() > max)
     return FieldError{std::string(field), "too long: " + std::to_string(value.size()) +
                                               " bytes, at most " + std::to_string(max)};
-  if (!validUtf8(value)) return FieldError{std::string(field), "not valid UTF-8"};
+  if (auto bad = firstInvalidUtf8(value)) return FieldError{std::string(field), describeInvalidUtf8(value, *bad)};
   if (hasControlChars(value, allow_newlines))
     return FieldError{std::string(field), "contains control characters"};
   return std::nullopt;
@@ -125,6 +115,16 @@ bool isTerminal(TaskStatus status) {
          status == TaskStatus::Failed;
 }
 
+std::optional<FieldError> checkWindowTimes(const Task& task, bool allow_unset) {
+  for (auto [field, t] : {std::pair{"start_time", task.window_start}, {"end_time", task.window_end}}) {
+    if (allow_unset && t == 0) continue;
+    if (!isSaneTime(t))
+      return FieldError{field, "out of range: " + formatIso8601(t) + " is not between " + formatIso8601(kEarliestTime) +
+                                   " and " + formatIso8601(kLatestTime)};
+  }
+  return std::nullopt;
+}
+
 std::vector<std::string> placesOf(const Task& task) {
   std::vector<std::string> out;
   if (task.type == TaskType::MultiObjectDeliver) {
@@ -150,7 +150,13 @@ std::optional<FieldError> validateTask(const Task& task, const Map& map, TimeMs 
     return FieldError{"owner_email", "not an email address: '" + task.owner_email + "'"};
   if (auto e = checkText("object_name", task.object, limits.max_name)) return e;
   if (auto e = checkText("message", task.message, limits.max_message, true)) return e;
+  // Places a type does not need are still stored and shown: the same checks.
+  if (auto e = checkText("start_location", task.start_location, limits.max_name)) return e;
+  if (auto e = checkText("destination", task.destination, limits.max_name)) return e;
+  if (task.type != TaskType::MultiObjectDeliver && !task.stops.empty())
+    return FieldError{"stops", "only a MultiObjectDeliver has stops"};
 
+  if (auto e = checkWindowTimes(task)) return e;
   if (task.window_end <= task.window_start)
     return FieldError{"end_time", "window ends (" + formatIso8601(task.window_end) +
                                       ") before it starts (" + formatIso8601(task.window_start) + ")"};

@@ -83,10 +83,15 @@ struct TaskLimits {
   TimeMs max_window = 7 * 24 * kHourMs;
 };
 
+// Whether the window's start and end are times the fleet takes (common/time.h: years 2000 to
+// 2200), so that arithmetic on them cannot overflow; with `allow_unset`, 0 ("not given") passes.
+std::optional<FieldError> checkWindowTimes(const Task& task, bool allow_unset = false);
+
 // Checks a booked task against the map at time `now`: a known type's required fields
 // (destination, start place and object for DeliverObject, message for DeliverMessage,
-// stops for MultiObjectDeliver), every place known to the map, a window that ends after it
-// starts and after `now`, sizes within limits. Returns the first problem found.
+// stops for MultiObjectDeliver), every place known to the map, a window within the sane time
+// range that ends after it starts and after `now`, sizes within limits, every text strict UTF-8
+// (common/utf8.h) without control characters. Returns the first problem found.
 std::optional<FieldError> validateTask(const Task& task, const Map& map, TimeMs now,
                                        const TaskLimits& limits = {});
 

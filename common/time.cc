@@ -7,6 +7,12 @@
 
 namespace cobot {
 
+std::optional<TimeMs> addTimes(TimeMs a, TimeMs b) {
+  TimeMs sum = 0;
+  if (__builtin_add_overflow(a, b, &sum)) return std::nullopt;
+  return sum;
+}
+
 TimeMs SystemClock::now() const {
   using namespace std::chrono;
   return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
@@ -145,7 +151,7 @@ std::optional<TimeMs> parseRelative(std::string_view text) {
     if (ec != std::errc() || ptr == text.data() + text.size()) return std::nullopt;
     i = static_cast<std::size_t>(ptr - text.data());
     const char unit = text[i++];
-    if (v > 1'000'000) return std::nullopt;
+    if (v < 0 || v > 1'000'000) return std::nullopt;
     switch (unit) {
       case 's': total += v * kSecondMs; break;
       case 'm': total += v * kMinuteMs; break;
@@ -153,6 +159,8 @@ std::optional<TimeMs> parseRelative(std::string_view text) {
       case 'd': total += v * 24 * kHourMs; break;
       default: return std::nullopt;
     }
+    // A century at most: however many terms, the sum stays far from overflowing.
+    if (total > 36'525 * 24 * kHourMs) return std::nullopt;
     any = true;
   }
   return any ? std::optional<TimeMs>(total) : std::nullopt;
@@ -161,6 +169,9 @@ std::optional<TimeMs> parseRelative(std::string_view text) {
 }  // namespace
 
 std::string formatIso8601(TimeMs t) {
+  // Years 1..9999 only: beyond them gmtime has no answer (and t - 999 could overflow).
+  constexpr TimeMs kYear1 = -62'135'596'800'000, kYear10000 = 253'402'300'800'000;
+  if (t < kYear1 || t >= kYear10000) return std::to_string(t) + " ms since 1970";
   const std::time_t secs = static_cast<std::time_t>(t >= 0 ? t / 1000 : (t - 999) / 1000);
   const int millis = static_cast<int>(t - static_cast<TimeMs>(secs) * 1000);
   std::tm tm{};
@@ -183,7 +194,7 @@ std::optional<TimeMs> parseTime(std::string_view text, TimeMs now) {
   if (text == "now") return now;
   if (text.front() == '+') {
     auto rel = parseRelative(text);
-    return rel ? std::optional<TimeMs>(now + *rel) : std::nullopt;
+    return rel ? addTimes(now, *rel) : std::nullopt;
   }
   if (text.size() >= 10 && text[4] == '-') return parseIso(text);
   TimeMs v = 0;

@@ -19,6 +19,15 @@ constexpr TimeMs kSecondMs = 1000;
 constexpr TimeMs kMinuteMs = 60 * kSecondMs;
 constexpr TimeMs kHourMs = 60 * kMinuteMs;
 
+// The times the fleet takes from outside (bookings, samples on the wire, files): from
+// 2000-01-01 to 2200-01-01 UTC. Within this range sums of a few times and durations stay far
+// from int64's limits, so the arithmetic on them cannot overflow.
+constexpr TimeMs kEarliestTime = 946'684'800'000;
+constexpr TimeMs kLatestTime = 7'258'118'400'000;
+constexpr bool isSaneTime(TimeMs t) { return t >= kEarliestTime && t < kLatestTime; }
+// a + b, or nothing where int64 would overflow.
+std::optional<TimeMs> addTimes(TimeMs a, TimeMs b);
+
 class Clock {
  public:
   virtual ~Clock() = default;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <tuple>
+
 namespace cobot {
 namespace {
 
@@ -117,6 +120,33 @@ TEST(TaskValidation, NamesTheOffendingField) {
   t.type = TaskType::MultiObjectDeliver;
   t.stops = {{"kitchen", StopAction::Pickup, "coffee"}, {"nowhere", StopAction::Dropoff, "coffee"}};
   EXPECT_EQ(fieldOf(t), "stops[1].place");
+
+  // Texts a type does not need are stored and shown all the same: checked all the same.
+  t = goTo();
+  t.start_location = "\xED\xA0\x80";  // a surrogate
+  EXPECT_EQ(fieldOf(t), "start_location");
+  t = goTo();
+  t.stops = {{"kitchen", StopAction::Pickup, "coffee"}};
+  EXPECT_EQ(fieldOf(t), "stops");
+}
+
+TEST(TaskValidation, WindowsOutsideTheSaneRangeAreRefused) {
+  for (auto [start, end, field] : {std::tuple{std::numeric_limits<TimeMs>::min(), kNow + kHourMs, "start_time"},
+                                   {kNow, std::numeric_limits<TimeMs>::max(), "end_time"},
+                                   {TimeMs{0}, kNow + kHourMs, "start_time"},
+                                   {kNow, kLatestTime, "end_time"}}) {
+    Task t = goTo();
+    t.window_start = start;
+    t.window_end = end;
+    const auto e = validateTask(t, smallMap(), kNow);
+    ASSERT_TRUE(e) << field;
+    EXPECT_EQ(e->field, field);
+    EXPECT_NE(e->reason.find("out of range"), std::string::npos) << e->reason;
+  }
+  Task unset = goTo();
+  unset.window_start = unset.window_end = 0;
+  EXPECT_EQ(checkWindowTimes(unset, true), std::nullopt);
+  EXPECT_EQ(checkWindowTimes(unset)->field, "start_time");
 }
 
 TEST(TaskValidation, CanonicalizesPlaceNames) {

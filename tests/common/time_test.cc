@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <thread>
 
 namespace cobot {
@@ -31,6 +32,27 @@ TEST(Time, RejectsGarbage) {
   for (const char* bad : {"", "+", "+10", "+10x", "tomorrow", "2026-13-01T00:00", "2026-12-12T25:00",
                           "2026-12-12T14:30:00Zjunk", "+99999999h"})
     EXPECT_FALSE(parseTime(bad, 0).has_value()) << bad;
+}
+
+TEST(Time, RelativeTimesAndExtremesNeverOverflow) {
+  constexpr TimeMs kMax = std::numeric_limits<TimeMs>::max();
+  EXPECT_EQ(parseTime("+1m", kMax - 10), std::nullopt);  // now + 1m would overflow
+  EXPECT_EQ(parseTime("+1m", 0), std::optional<TimeMs>(kMinuteMs));
+  std::string many = "+";
+  for (int i = 0; i < 200'000; ++i) many += "999999d";  // each term allowed, their sum not
+  EXPECT_EQ(parseTime(many, 0), std::nullopt);
+  EXPECT_EQ(parseTime("+-5m", 0), std::nullopt);
+  EXPECT_EQ(addTimes(kMax, 1), std::nullopt);
+  EXPECT_EQ(addTimes(std::numeric_limits<TimeMs>::min(), -1), std::nullopt);
+  EXPECT_EQ(addTimes(kEarliestTime, kHourMs), std::optional<TimeMs>(kEarliestTime + kHourMs));
+  // Far outside gmtime's years the number is written as it is.
+  EXPECT_EQ(formatIso8601(kMax), std::to_string(kMax) + " ms since 1970");
+  EXPECT_EQ(formatIso8601(std::numeric_limits<TimeMs>::min()), std::to_string(std::numeric_limits<TimeMs>::min()) + " ms since 1970");
+  EXPECT_EQ(formatIso8601(kEarliestTime), "2000-01-01T00:00:00Z");
+  EXPECT_EQ(formatIso8601(kLatestTime), "2200-01-01T00:00:00Z");
+  EXPECT_TRUE(isSaneTime(kEarliestTime));
+  EXPECT_FALSE(isSaneTime(kLatestTime));
+  EXPECT_FALSE(isSaneTime(0));
 }
 
 TEST(SimClock, OnlyMovesForwardAndWakesWaiters) {
