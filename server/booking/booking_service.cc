@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 
 namespace cobot::server {
 namespace {
@@ -25,6 +26,49 @@ std::string lower(std::string_view s) {
 std::string replyKey(std::string_view kind, std::string_view request_id) {
   return std::string(kind) + ":" + std::string(request_id);
 }
+
+// What identifies a request's content, so that a request id used again for other content is
+// told apart from a client's resend: FNV-1a over every field, each with its length.
+class Fingerprint {
+ public:
+  Fingerprint& add(std::string_view text) {
+    add(static_cast<std::int64_t>(text.size()));
+    for (unsigned char c : text) mix(c);
+    return *this;
+  }
+  Fingerprint& add(std::int64_t value) {
+    for (int i = 0; i < 8; ++i) mix(static_cast<unsigned char>(static_cast<std::uint64_t>(value) >> (8 * i)));
+    return *this;
+  }
+  std::string hex() const {
+    char out[17];
+    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(hash_));
+    return out;
+  }
+
+ private:
+  void mix(unsigned char c) { hash_ = (hash_ ^ c) * 0x100000001b3ULL; }
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+std::string fingerprintOf(const BookingRequest& r) {
+  const Task& t = r.task;
+  Fingerprint f;
+  f.add(static_cast<std::int64_t>(r.mode)).add(r.robot).add(static_cast<std::int64_t>(t.type)).add(t.start_location);
+  f.add(t.destination).add(t.window_start).add(t.window_end).add(t.object).add(t.owner_name).add(t.owner_email);
+  f.add(t.message).add(static_cast<std::int64_t>(t.priority)).add(static_cast<std::int64_t>(t.stops.size()));
+  for (const auto& stop : t.stops) f.add(stop.place).add(static_cast<std::int64_t>(stop.action)).add(stop.object);
+  return f.hex();
+}
+
+std::string fingerprintOf(const CancelRequest& r) {
+  return Fingerprint().add(r.task_id).add(r.robot).add(r.requester).hex();
+}
+
+// Remembered replies are written whatever bytes a reason echoes.
+std::string dumped(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+constexpr const char* kReusedRequestId = "request id reused with different content";
 
 json toJson(const BookingReply& r) {
   return {{"status", static_cast<int>(r.status)}, {"reason", r.reason}, {"field", r.field},
@@ -151,6 +195,7 @@ void BookingService::restore(TimeMs now) {
   // A new server lifetime starts its revisions above anything the previous one could have sent.
   // Nothing counts as published yet: every robot gets its schedule, even an empty one.
   revision_base_ = now;
+  started_at_ = now;
   published_.clear();
   log::info("restored {} open tasks for {} robots", open_.size(), robots_.size());
   replan(now, "restart", true);
@@ -160,12 +205,21 @@ std::optional<BookingReply> BookingService::rememberedBooking(const BookingReque
   if (request.client_id.empty() || request.request_id.empty()) return std::nullopt;
   auto text = store_.findReply(request.client_id, replyKey("book", request.request_id));
   if (!text) return std::nullopt;
-  return bookingFromJson(json::parse(*text), request);
+  const json j = json::parse(*text);
+  // Replies remembered before fingerprints were kept have none: those are answered as before.
+  if (j.contains("request") && j["request"] != fingerprintOf(request)) {
+    log::warn("booking {} of {}: {}", request.request_id, request.client_id, kReusedRequestId);
+    return makeReply(request, ReplyStatus::Invalid, kReusedRequestId, "request_id");
+  }
+  return bookingFromJson(j, request);
 }
 
 BookingReply BookingService::finish(const BookingRequest& request, BookingReply reply, TimeMs now) {
-  if (!request.client_id.empty() && !request.request_id.empty())
-    store_.rememberReply(request.client_id, replyKey("book", request.request_id), toJson(reply).dump(), now);
+  if (!request.client_id.empty() && !request.request_id.empty()) {
+    json j = toJson(reply);
+    j["request"] = fingerprintOf(request);
+    store_.rememberReply(request.client_id, replyKey("book", request.request_id), dumped(j), now);
+  }
   return reply;
 }
 
@@ -242,6 +296,9 @@ BookingReply BookingService::decide(const BookingRequest& request, TimeMs now) {
   task.robot.clear();
   task.planned_start = task.planned_end = 0;
   if (task.priority == 0) task.priority = 1;
+  // Before any arithmetic on the window: times outside the sane range could overflow it.
+  if (auto error = checkWindowTimes(task, request.mode != BookingMode::Window))
+    return finish(request, makeReply(request, ReplyStatus::Invalid, error->reason, error->field), now);
 
   if (request.mode != BookingMode::Window) {
     auto it = robots_.find(request.robot);
@@ -468,16 +525,28 @@ void BookingService::removeOpen(TaskId id) {
 
 CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now) {
   const bool remember = !request.client_id.empty() && !request.request_id.empty();
-  if (remember)
-    if (auto text = store_.findReply(request.client_id, replyKey("cancel", request.request_id)))
-      return cancelFromJson(json::parse(*text), request);
   CancelReply reply;
   reply.client_id = request.client_id;
   reply.request_id = request.request_id;
+  const auto remembered = [&] {
+    json j = toJson(reply);
+    j["request"] = fingerprintOf(request);
+    return dumped(j);
+  };
+  if (remember) {
+    if (auto text = store_.findReply(request.client_id, replyKey("cancel", request.request_id))) {
+      const json j = json::parse(*text);
+      if (!j.contains("request") || j["request"] == fingerprintOf(request)) return cancelFromJson(j, request);
+      log::warn("cancel {} of {}: {}", request.request_id, request.client_id, kReusedRequestId);
+      reply.status = ReplyStatus::Invalid;
+      reply.reason = kReusedRequestId;
+      return reply;
+    }
+  }
   auto done = [&](ReplyStatus status, std::string reason) {
     reply.status = status;
     reply.reason = std::move(reason);
-    if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), toJson(reply).dump(), now);
+    if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), remembered(), now);
     return reply;
   };
 
@@ -513,7 +582,7 @@ CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now) {
                        "by " + request.requester + (admin && !owner ? " (administrator)" : ""));
     if (auto notice = cancelNotice(stored->task, request.requester, now)) store_.enqueueNotice(*notice, now);
     reply.status = ReplyStatus::Success;
-    if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), toJson(reply).dump(), now);
+    if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), remembered(), now);
   });
   log::info("task {} cancelled by {}", id, request.requester);
   removeOpen(id);
@@ -540,7 +609,11 @@ QueryReply BookingService::query(const QueryRequest& request, TimeMs now) const 
       }
       filter.statuses = {*status};
     }
-    for (const auto& s : store_.listTasks(filter)) reply.tasks.push_back(s.task);
+    const auto tasks = store_.listTasks(filter);
+    const std::size_t first = tasks.size() > options_.max_query_tasks ? tasks.size() - options_.max_query_tasks : 0;
+    for (std::size_t i = first; i < tasks.size(); ++i) reply.tasks.push_back(tasks[i].task);
+    if (first > 0)
+      reply.reason = "the newest " + std::to_string(reply.tasks.size()) + " of " + std::to_string(tasks.size()) + " tasks";
   } else if (request.kind == QueryKind::Users) {
     for (const auto& u : store_.listUsers())
       reply.users.push_back({u.name, u.email, u.role == UserRole::Administrator});
@@ -571,7 +644,8 @@ void BookingService::onStatus(const RobotStatus& status, TimeMs now) {
   // acts on its latest schedule: before that it may still report a task the schedule preempted.
   const bool up_to_date = status.schedule_revision >= revisions_[status.robot];
   if (up_to_date && status.current_task && open_.count(status.current_task) &&
-      open_.at(status.current_task).task.status != TaskStatus::Active) {
+      open_.at(status.current_task).task.status != TaskStatus::Active &&
+      open_.at(status.current_task).task.robot == status.robot) {
     onEvent({status.robot, status.current_task, TaskEventKind::Started, 0, status.current_action, "from status", now}, now);
   }
   // Running late against the plan: re-plan (at most every late_threshold).
@@ -586,27 +660,55 @@ void BookingService::onStatus(const RobotStatus& status, TimeMs now) {
   }
 }
 
+bool BookingService::alreadyLogged(TaskId id, std::string_view kind, const std::string& robot, TimeMs at,
+                                   const std::string& detail) const {
+  for (const auto& e : store_.events(id))
+    if (e.kind == kind && e.robot == robot && e.time == at && e.detail == detail) return true;
+  return false;
+}
+
 void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
+  std::uint64_t held = 0;
   auto stored = store_.getTask(event.task_id);
   if (!stored) {
-    log::warn("event '{}' from {} for unknown task {}", toString(event.kind), event.robot, event.task_id);
+    if (refusals_.admit("event-unknown-task", held))
+      log::warn("event '{}' from {} for unknown task {} ignored{}", toString(event.kind), event.robot, event.task_id,
+                log::heldBack(held));
     return;
   }
-  if (isTerminal(stored->task.status)) return;  // a late or repeated event changes nothing
+  // A late or repeated event changes a finished task no more (a restarted server hears the
+  // robots' recent events again: their writers keep them, deploy/dds/profiles.xml "events").
+  if (isTerminal(stored->task.status)) return;
   Task& t = stored->task;
+  // Only the robot a task is planned on (or runs on) reports on it.
+  const auto open = open_.find(t.id);
+  const std::string& assigned = open != open_.end() ? open->second.task.robot : t.robot;
+  if (event.robot.empty() || event.robot != assigned) {
+    ++refused_events_;
+    if (refusals_.admit("event-not-assigned", held))
+      log::warn("refused event '{}' from '{}' for task {}, which is assigned to '{}'{}", toString(event.kind), event.robot,
+                t.id, assigned, log::heldBack(held));
+    return;
+  }
   const std::string detail = event.action.empty() ? event.detail : event.action + (event.detail.empty() ? "" : ": " + event.detail);
+  // A robot's event is logged at the robot's time: the same event heard again is found by it.
+  const TimeMs at = isSaneTime(event.stamp) ? event.stamp : now;
+  const auto repeated = [&](std::string_view kind, const std::string& logged_detail) {
+    return at == event.stamp && alreadyLogged(t.id, kind, event.robot, at, logged_detail);
+  };
   switch (event.kind) {
     case TaskEventKind::ActionProgress:
-      store_.appendEvent(t.id, now, "progress", event.robot, detail);
+      if (repeated("progress", detail)) return;
+      store_.appendEvent(t.id, at, "progress", event.robot, detail);
       return;
     case TaskEventKind::Started:
-      if (t.status == TaskStatus::Active) return;
+      if (t.status == TaskStatus::Active || repeated("started", detail)) return;
       store_.transaction([&] {
         t.status = TaskStatus::Active;
         t.robot = event.robot;
-        if (!stored->actual_start) stored->actual_start = event.stamp ? event.stamp : now;
+        if (!stored->actual_start) stored->actual_start = at;
         store_.updateTask(*stored, now);
-        store_.appendEvent(t.id, now, "started", event.robot, detail);
+        store_.appendEvent(t.id, at, "started", event.robot, detail);
       });
       if (open_.count(t.id)) {
         open_[t.id].task = t;
@@ -616,10 +718,12 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
       }
       return;
     case TaskEventKind::Preempted:
+      // Only a running task is preempted; a repeat (or a replay) of an old preemption is not.
+      if (t.status != TaskStatus::Active || repeated("preempted", pinDetail(Pin::Robot, event.robot))) return;
       store_.transaction([&] {
         t.status = TaskStatus::Scheduled;
         store_.updateTask(*stored, now);
-        store_.appendEvent(t.id, now, "preempted", event.robot, pinDetail(Pin::Robot, event.robot));
+        store_.appendEvent(t.id, at, "preempted", event.robot, pinDetail(Pin::Robot, event.robot));
       });
       if (open_.count(t.id)) {
         open_[t.id].task.status = TaskStatus::Scheduled;
@@ -632,10 +736,10 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
     case TaskEventKind::Cancelled:
       store_.transaction([&] {
         t.status = event.kind == TaskEventKind::Completed ? TaskStatus::Completed : TaskStatus::Cancelled;
-        if (!stored->actual_start) stored->actual_start = now;
-        stored->actual_end = event.stamp ? event.stamp : now;
+        if (!stored->actual_start) stored->actual_start = at;
+        stored->actual_end = at;
         store_.updateTask(*stored, now);
-        store_.appendEvent(t.id, now, std::string(toString(event.kind)), event.robot, detail);
+        store_.appendEvent(t.id, at, std::string(toString(event.kind)), event.robot, detail);
       });
       log::info("task {} {} by {}", t.id, toString(event.kind), event.robot);
       removeOpen(t.id);
@@ -657,8 +761,16 @@ void BookingService::onRobotLost(const std::string& robot, TimeMs now) {
 }
 
 void BookingService::tick(TimeMs now) {
-  for (auto& [id, r] : robots_)
-    if (r.silent_since && now - *r.silent_since >= options_.robot_lost_grace) giveUpRobot(r, now);
+  if (!started_at_) started_at_ = now;
+  for (auto& [id, r] : robots_) {
+    if (r.silent_since && now - *r.silent_since >= options_.robot_lost_grace) {
+      giveUpRobot(r, now);
+    } else if (!r.seen && r.alive && now - *started_at_ >= options_.robot_lost_grace) {
+      // Configured but never heard from: not a robot to plan on until its first status.
+      log::warn("robot {} has not reported in the {} s since the start", id, options_.robot_lost_grace / kSecondMs);
+      giveUpRobot(r, now);
+    }
+  }
 }
 
 void BookingService::giveUpRobot(RobotState& r, TimeMs now) {

@@ -12,6 +12,7 @@
 
 #include "common/booking.h"
 #include "common/fleet.h"
+#include "common/throttle.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
 #include "server/booking/fleet_state.h"
@@ -51,6 +52,9 @@ struct ServiceOptions {
   // busy or idle robot a little; rewriting all open tasks and schedules for that made each
   // booking cost a write per open task. Robots time their departure to the second anyway.
   TimeMs plan_tolerance = kSecondMs;
+  // A task query answers with the newest this many tasks at most (the wire's limit,
+  // common/dds/limits.h kMaxTasksPerReply) and says so in its reason.
+  std::size_t max_query_tasks = 10'000;
 };
 
 class BookingService {
@@ -78,10 +82,18 @@ class BookingService {
   QueryReply query(const QueryRequest& request, TimeMs now) const;
 
   void onStatus(const RobotStatus& status, TimeMs now);
+  // Applies a robot's task event idempotently: an event for a finished task, one heard before
+  // (the same kind, robot, stamp and detail are in the task's log) or a preemption of a task
+  // that is not running changes nothing; an event from a robot the task is not assigned to is
+  // refused (counted, and logged at a limited rate). Events are logged at the robot's stamp.
   void onEvent(const TaskEvent& event, TimeMs now);
+  // Events refused since the start because their robot does not have the task.
+  std::uint64_t refusedEvents() const { return refused_events_; }
   // Starts the grace period of a robot that went silent; tick() ends it.
   void onRobotLost(const std::string& robot, TimeMs now);
-  // Periodic work: robots silent for longer than the grace period are given up.
+  // Periodic work: robots silent for longer than the grace period are given up, and so are
+  // configured robots never heard from within the grace period after the start (restore(), or
+  // the first tick()).
   void tick(TimeMs now);
 
   // Runs the exact/automatic solver on the whole open set; keeps the result if it is better.
@@ -122,6 +134,8 @@ class BookingService {
   BookingReply finish(const BookingRequest& request, BookingReply reply, TimeMs now);
   BookingReply bookValidated(const BookingRequest& request, Task task, TimeMs now);
   std::optional<TaskId> currentTaskOf(const std::string& robot) const;
+  bool alreadyLogged(TaskId id, std::string_view kind, const std::string& robot, TimeMs at,
+                     const std::string& detail) const;
   std::vector<PlannedTaskInput> inputs(const std::map<TaskId, OpenTask>& open) const;
   // Re-solves all open tasks; tasks that no longer fit are failed with a notice.
   void replan(TimeMs now, const std::string& why, bool exact);
@@ -150,6 +164,9 @@ class BookingService {
   std::int64_t revision_base_ = 0;
   bool dirty_since_improve_ = false;
   TimeMs last_late_replan_ = 0;
+  std::optional<TimeMs> started_at_;  // restore() or the first tick(): never-seen robots count from it
+  std::uint64_t refused_events_ = 0;
+  log::Throttle refusals_;
 };
 
 }  // namespace cobot::server

@@ -626,6 +626,9 @@ TEST_F(BookingTest, AStatusNamingATaskMarksItActive) {
 
 TEST_F(BookingTest, ALostRobotsPendingTasksMoveToTheOther) {
   auto& s = start();
+  // Both report (a configured robot never heard from is given up after the grace period too).
+  s.onStatus(RobotStatus{.robot = "cobot1", .stamp = kT0, .pose = robotAt("cobot1", "elevator").pose}, kT0);
+  s.onStatus(RobotStatus{.robot = "cobot2", .stamp = kT0, .pose = robotAt("cobot2", "lobby").pose}, kT0);
   std::vector<TaskId> on_cobot1;
   for (const auto& place : {"7402", "7404", "7406", "7430", "7401", "7403"}) {
     const auto r = s.book(window(go(place, kT0, kT0 + 2 * kHourMs)), kT0);
@@ -751,6 +754,169 @@ TEST_F(BookingTest, ImprovementKeepsEverySchedulePlausible) {
 }
 
 // --- Planner -----------------------------------------------------------------------------------
+
+// --- what the server is told: checked, not trusted ------------------------------------------
+
+TEST_F(BookingTest, ARequestIdReusedWithDifferentContentIsRefusedAndBooksNothing) {
+  auto& s = start();
+  const auto first = s.book(window(go("7405", kT0, kT0 + kHourMs), "req-1"), kT0);
+  ASSERT_EQ(first.status, ReplyStatus::Success) << first.reason;
+  // The client's resend: the same reply.
+  EXPECT_EQ(s.book(window(go("7405", kT0, kT0 + kHourMs), "req-1"), kT0 + 1000), first);
+  // Other content under the same id: refused, naming why, and nothing booked or changed.
+  for (const Task& other : {go("7430", kT0, kT0 + kHourMs), go("7405", kT0, kT0 + 2 * kHourMs),
+                            go("7405", kT0, kT0 + kHourMs, "Mallory")}) {
+    const auto again = s.book(window(other, "req-1"), kT0 + 2000);
+    EXPECT_EQ(again.status, ReplyStatus::Invalid);
+    EXPECT_EQ(again.reason, "request id reused with different content");
+    EXPECT_EQ(again.field, "request_id");
+    EXPECT_EQ(again.task_id, 0);
+  }
+  EXPECT_EQ(store_->listTasks().size(), 1u);
+  // The first reply is still what a resend gets, also after a restart.
+  EXPECT_EQ(restart(kT0 + 3000).book(window(go("7405", kT0, kT0 + kHourMs), "req-1"), kT0 + 3000), first);
+
+  // Cancels too.
+  CancelRequest cancel{.client_id = "test-client", .request_id = "c-1", .task_id = first.task_id, .requester = "Mallory"};
+  const auto refused = service_->cancel(cancel, kT0 + 4000);
+  EXPECT_EQ(refused.status, ReplyStatus::Unauthorized);
+  EXPECT_EQ(service_->cancel(cancel, kT0 + 5000), refused);
+  cancel.requester = "Alice";
+  const auto reused = service_->cancel(cancel, kT0 + 6000);
+  EXPECT_EQ(reused.status, ReplyStatus::Invalid);
+  EXPECT_EQ(reused.reason, "request id reused with different content");
+  EXPECT_EQ(stored(first.task_id).status, TaskStatus::Scheduled);
+}
+
+TEST_F(BookingTest, WindowTimesOutOfTheSaneRangeAreRefusedBeforeAnyArithmetic) {
+  auto& s = start();
+  constexpr TimeMs kMax = std::numeric_limits<TimeMs>::max(), kMin = std::numeric_limits<TimeMs>::min();
+  const std::vector<std::pair<Task, std::string>> cases{
+      {go("7405", kT0, kMax), "end_time"},             // far in the future: end - start overflowed
+      {go("7405", kMin, kT0 + kHourMs), "start_time"},  // far in the past
+      {go("7405", -kHourMs, kT0 + kHourMs), "start_time"},
+      {go("7405", kT0, kLatestTime), "end_time"},       // 2200 is out
+      {go("7405", kEarliestTime - 1, kT0 + kHourMs), "start_time"},
+  };
+  for (const auto& [task, field] : cases) {
+    const auto r = s.book(window(task), kT0);
+    EXPECT_EQ(r.status, ReplyStatus::Invalid) << field;
+    EXPECT_EQ(r.field, field);
+    EXPECT_NE(r.reason.find("out of range"), std::string::npos) << r.reason;
+  }
+  // NEW_TASK_NOW and NEW_TASK_LATER compute their windows: 0 is "not given", extremes are refused.
+  EXPECT_EQ(s.book(onRobot(BookingMode::Now, "cobot1", go("7405", 0, kMax)), kT0).field, "end_time");
+  EXPECT_EQ(s.book(onRobot(BookingMode::AfterCurrent, "cobot1", go("7405", kMax, 0)), kT0).field, "start_time");
+  EXPECT_EQ(s.book(onRobot(BookingMode::Now, "cobot1", go("7405", 0, 0)), kT0).status, ReplyStatus::Success);
+  EXPECT_EQ(store_->listTasks().size(), 1u);
+}
+
+TEST_F(BookingTest, AnOwnerNameTheJsonWriterWouldRejectIsRefusedAtBooking) {
+  auto& s = start();
+  for (const std::string bad : {"Ann \xC0\xAF", "Ann \xE0\x80\xAF", "Ann \xF0\x80\x80\xAF",  // overlong
+                                "Ann \xED\xA0\x80", "Ann \xED\xBF\xBF",                      // surrogates
+                                "Ann \xF4\x90\x80\x80", "Ann \xF5\x80\x80\x80",              // above U+10FFFF
+                                "Ann \xE2\x82", "Ann \x80"}) {                               // truncated, stray
+    const auto r = s.book(window(go("7405", kT0, kT0 + kHourMs, bad)), kT0);
+    EXPECT_EQ(r.status, ReplyStatus::Invalid) << ::testing::PrintToString(bad);
+    EXPECT_EQ(r.field, "owner_name");
+    EXPECT_EQ(r.reason.rfind("not valid UTF-8 at byte 4", 0), 0u) << r.reason;
+  }
+  const auto good = s.book(window(go("7405", kT0, kT0 + kHourMs, "Zo\xC3\xAB \xE5\xB1\xB1\xE7\x94\xB0 \xF0\x9F\xA4\x96")), kT0);
+  EXPECT_EQ(good.status, ReplyStatus::Success) << good.reason;
+  EXPECT_EQ(store_->listTasks().size(), 1u);
+}
+
+TEST_F(BookingTest, AConfiguredRobotNeverHeardFromIsGivenUpAfterTheGracePeriod) {
+  auto& s = start();  // restored at kT0
+  s.onStatus(RobotStatus{.robot = "cobot1", .stamp = kT0, .pose = robotAt("cobot1", "elevator").pose}, kT0);
+  const TimeMs grace = options_.robot_lost_grace;
+  s.tick(kT0 + grace - 1);
+  EXPECT_TRUE(s.robots().at("cobot2").alive);
+  s.tick(kT0 + grace);
+  EXPECT_FALSE(s.robots().at("cobot2").alive) << "cobot2 never reported and is still planned on";
+  EXPECT_TRUE(s.robots().at("cobot1").alive);
+  for (const auto& place : {"7402", "7404", "7430"}) {
+    const auto r = s.book(window(go(place, kT0 + grace, kT0 + 2 * kHourMs)), kT0 + grace);
+    ASSERT_EQ(r.status, ReplyStatus::Success) << r.reason;
+    EXPECT_EQ(r.robot, "cobot1");
+  }
+  // Its first status brings it in.
+  s.onStatus(RobotStatus{.robot = "cobot2", .stamp = kT0 + grace + 1, .pose = robotAt("cobot2", "lobby").pose},
+             kT0 + grace + 1);
+  EXPECT_TRUE(s.robots().at("cobot2").alive);
+}
+
+TEST_F(BookingTest, AnEventFromARobotTheTaskIsNotAssignedToIsRefused) {
+  auto& s = start({robotAt("cobot1", "elevator")});
+  const auto a = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
+  ASSERT_EQ(a.robot, "cobot1");
+  const TimeMs now = kT0 + kSecondMs;
+  for (const std::string forger : {"mallory", "cobot2", ""})
+    for (auto kind : {TaskEventKind::Completed, TaskEventKind::Cancelled, TaskEventKind::Started, TaskEventKind::Failed})
+      s.onEvent(event(forger, a.task_id, kind, now), now);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Scheduled);
+  EXPECT_EQ(s.refusedEvents(), 12u);
+  EXPECT_TRUE(notices().empty());
+  // A status naming another robot's task does not start it either.
+  s.onStatus(RobotStatus{.robot = "mallory", .stamp = now, .mode = RobotMode::Executing, .current_task = a.task_id}, now);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Scheduled);
+  // Its own robot's events count.
+  s.onEvent(event("cobot1", a.task_id, TaskEventKind::Started, now), now);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Active);
+}
+
+TEST_F(BookingTest, EventsHeardAgainAfterARestartChangeNothing) {
+  auto& s = start({robotAt("cobot1", "elevator")});
+  const auto a = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
+  const auto b = s.book(window(go("7430", kT0, kT0 + 2 * kHourMs)), kT0);
+  ASSERT_EQ(a.robot, "cobot1");
+  ASSERT_EQ(b.robot, "cobot1");
+  // What cobot1's event writer keeps: a was started, preempted, started again and completed;
+  // b started last.
+  auto progress = event("cobot1", a.task_id, TaskEventKind::ActionProgress, kT0 + 3000);
+  progress.action = "navigate";
+  progress.detail = "arrived";
+  const std::vector<TaskEvent> history{
+      event("cobot1", a.task_id, TaskEventKind::Started, kT0 + 1000),
+      event("cobot1", a.task_id, TaskEventKind::Preempted, kT0 + 2000),
+      event("cobot1", a.task_id, TaskEventKind::Started, kT0 + 2500),
+      progress,
+      event("cobot1", a.task_id, TaskEventKind::Completed, kT0 + 4000),
+      event("cobot1", b.task_id, TaskEventKind::Started, kT0 + 5000),
+  };
+  for (const auto& e : history) s.onEvent(e, e.stamp);
+  ASSERT_EQ(stored(a.task_id).status, TaskStatus::Completed);
+  ASSERT_EQ(stored(b.task_id).status, TaskStatus::Active);
+  const auto log_a = store_->events(a.task_id), log_b = store_->events(b.task_id);
+
+  // A (re)started server hears all of it again, and twice more for good measure.
+  auto& again = restart(kT0 + 10'000);
+  for (int round = 0; round < 3; ++round)
+    for (const auto& e : history) again.onEvent(e, kT0 + 10'000);
+  EXPECT_EQ(stored(a.task_id).status, TaskStatus::Completed);
+  EXPECT_EQ(stored(b.task_id).status, TaskStatus::Active);
+  EXPECT_EQ(store_->events(a.task_id), log_a);
+  EXPECT_EQ(store_->events(b.task_id), log_b);
+  // A preemption of a task that is not running is no news either.
+  auto& s2 = *service_;
+  const auto c = s2.book(window(go("7402", kT0 + 10'000, kT0 + 3 * kHourMs)), kT0 + 10'000);
+  ASSERT_EQ(c.status, ReplyStatus::Success) << c.reason;
+  s2.onEvent(event("cobot1", c.task_id, TaskEventKind::Preempted, kT0 + 11'000), kT0 + 11'000);
+  EXPECT_FALSE(hasEvent(c.task_id, "preempted"));
+}
+
+TEST_F(BookingTest, ATaskQueryAnswersWithTheNewestTasksUpToItsLimit) {
+  options_.max_query_tasks = 2;
+  auto& s = start();
+  std::vector<TaskId> ids;
+  for (const auto& place : {"7402", "7404", "7430"}) ids.push_back(s.book(window(go(place, kT0, kT0 + 2 * kHourMs)), kT0).task_id);
+  const auto reply = s.query({.kind = QueryKind::Tasks}, kT0);
+  ASSERT_EQ(reply.tasks.size(), 2u);
+  EXPECT_EQ(reply.tasks[0].id, ids[1]);
+  EXPECT_EQ(reply.tasks[1].id, ids[2]);
+  EXPECT_EQ(reply.reason, "the newest 2 of 3 tasks");
+}
 
 TEST(Planner, BuildsBlocksPinsAndLeavesOutDeadRobotsAndUnknownPlaces) {
   Planner planner(oracle(), {});
