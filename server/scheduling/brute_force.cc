@@ -1,5 +1,6 @@
 #include "server/scheduling/internal.h"
 
+#include <cstdint>
 #include <stdexcept>
 
 namespace cobot::scheduling::detail {
@@ -10,17 +11,24 @@ namespace {
 // appending never moves earlier tasks nor repairs a load or a delivery before its pickup (a
 // robot with an end location is only checked when its route is closed: a detour can be
 // quicker than the direct way back on a non-metric matrix).
+// The deadline is looked at every few thousand steps: when it has passed, the search unwinds
+// and reports the best found so far as incomplete.
 class Exhaustive {
  public:
-  explicit Exhaustive(const RouteEvaluator& ev) : ev_(ev), routes_(ev.robotCount()), used_(ev.taskCount(), false) {}
+  Exhaustive(const RouteEvaluator& ev, const Deadline& deadline)
+      : ev_(ev), deadline_(deadline), routes_(ev.robotCount()), used_(ev.taskCount(), false) {}
 
-  std::optional<Routes> run() {
+  BruteForceResult run() {
     recurse(0, 0, 0.0);
-    return best_;
+    return {best_, !stopped_};
   }
 
  private:
   void recurse(std::size_t robot, std::size_t placed, double closed_cost) {
+    if (stopped_ || (++steps_ % 4096 == 0 && deadline_.expired())) {
+      stopped_ = true;
+      return;
+    }
     const bool last_robot = robot + 1 == routes_.size();
     if (placed == ev_.taskCount() || last_robot) {
       // Remaining tasks must go to this robot (or none remain): only a complete route counts.
@@ -49,6 +57,9 @@ class Exhaustive {
   }
 
   const RouteEvaluator& ev_;
+  const Deadline& deadline_;
+  std::uint64_t steps_ = 0;
+  bool stopped_ = false;
   Routes routes_;
   std::vector<bool> used_;
   std::optional<Routes> best_;
@@ -57,11 +68,15 @@ class Exhaustive {
 
 }  // namespace
 
-std::optional<Routes> bruteForce(const RouteEvaluator& evaluator) {
+BruteForceResult bruteForce(const RouteEvaluator& evaluator, const Deadline& deadline) {
   if (evaluator.taskCount() > kBruteForceMaxTasks) {
     throw std::invalid_argument("brute force is for at most " + std::to_string(kBruteForceMaxTasks) + " tasks");
   }
-  return Exhaustive(evaluator).run();
+  if (evaluator.robotCount() > kBruteForceMaxRobots) {
+    throw std::invalid_argument("brute force is for at most " + std::to_string(kBruteForceMaxRobots) + " robots");
+  }
+  if (deadline.expired()) return {std::nullopt, false};
+  return Exhaustive(evaluator, deadline).run();
 }
 
 }  // namespace cobot::scheduling::detail

@@ -68,8 +68,17 @@ inline constexpr std::size_t kSingleRobotMaxTasks = 26;
 std::optional<std::optional<Route>> solveSingleRobot(const RouteEvaluator& evaluator, double incumbent,
                                                      const Deadline& deadline, std::size_t max_labels = 4'000'000);
 
-// Exhaustive search over every assignment and order; nullopt: infeasible. Tiny sizes only.
+// Exhaustive search over every assignment and order, for tiny sizes only (at most
+// kBruteForceMaxTasks tasks and kBruteForceMaxRobots robots; more throws invalid_argument: 8
+// tasks on 4 robots are already millions of orders). It stops at the deadline (or the stop
+// flag): `complete` says whether it saw everything, so whether `best` is optimal, or the lack
+// of one proves the problem infeasible.
 inline constexpr std::size_t kBruteForceMaxTasks = 8;
-std::optional<Routes> bruteForce(const RouteEvaluator& evaluator);
+inline constexpr std::size_t kBruteForceMaxRobots = 4;
+struct BruteForceResult {
+  std::optional<Routes> best;
+  bool complete = false;
+};
+BruteForceResult bruteForce(const RouteEvaluator& evaluator, const Deadline& deadline);
 
 }  // namespace cobot::scheduling::detail

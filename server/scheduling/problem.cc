@@ -13,23 +13,33 @@ std::string at(std::string_view list, std::size_t i, std::string_view field = {}
   return out;
 }
 
+// Times and durations of a problem are bounded so that the solvers' sums of them (a start plus
+// travel plus a duration, a route's total) cannot overflow: 0 up to kLatestTime (year 2200).
+bool inRange(TimeMs t) { return t >= 0 && t <= kLatestTime; }
+std::string outOfRange(TimeMs t) {
+  return "out of range: " + std::to_string(t) + " ms is not between 0 and " + std::to_string(kLatestTime) + " (year 2200)";
+}
+
 }  // namespace
 
 std::optional<Invalid> validateProblem(const Problem& problem) {
   const std::size_t n = problem.travel.size();
   if (n == 0) return Invalid{"travel", "the travel matrix is empty"};
+  if (!inRange(problem.now)) return Invalid{"now", outOfRange(problem.now)};
   for (std::size_t i = 0; i < n; ++i) {
     if (problem.travel.ms[i].size() != n) {
       return Invalid{at("travel", i), "row has " + std::to_string(problem.travel.ms[i].size()) +
                                           " entries, expected " + std::to_string(n)};
     }
     for (std::size_t j = 0; j < n; ++j) {
-      if (problem.travel.ms[i][j] < 0) return Invalid{at("travel", i) + "[" + std::to_string(j) + "]", "negative travel time"};
+      const TimeMs t = problem.travel.ms[i][j];
+      if (t < 0) return Invalid{at("travel", i) + "[" + std::to_string(j) + "]", "negative travel time"};
+      if (t != kNoPath && !inRange(t)) return Invalid{at("travel", i) + "[" + std::to_string(j) + "]", outOfRange(t)};
     }
   }
   const Objective& o = problem.objective;
   for (double w : {o.delay, o.travel, o.vehicle}) {
-    if (!(w >= 0.0) || !std::isfinite(w)) return Invalid{"objective", "weights must be finite and non-negative"};
+    if (!(w >= 0.0) || !std::isfinite(w) || w > 1e15) return Invalid{"objective", "weights must be between 0 and 1e15"};
   }
   if (problem.robots.empty()) return Invalid{"robots", "no robots"};
   std::unordered_map<std::string, std::size_t> robots;
@@ -42,6 +52,9 @@ std::optional<Invalid> validateProblem(const Problem& problem) {
       return Invalid{at("robots", r, "end_location"), "no such location " + std::to_string(*robot.end_location)};
     }
     if (robot.capacity && *robot.capacity < 0) return Invalid{at("robots", r, "capacity"), "negative"};
+    if (!inRange(robot.available_at)) return Invalid{at("robots", r, "available_at"), outOfRange(robot.available_at)};
+    if (robot.end_by != std::numeric_limits<TimeMs>::max() && !inRange(robot.end_by))
+      return Invalid{at("robots", r, "end_by"), outOfRange(robot.end_by)};
   }
   std::unordered_map<TaskId, std::size_t> ids;
   std::unordered_set<std::string> robots_with_first;
@@ -51,8 +64,14 @@ std::optional<Invalid> validateProblem(const Problem& problem) {
     if (task.entry >= n) return Invalid{at("tasks", i, "entry"), "no such location " + std::to_string(task.entry)};
     if (task.exit >= n) return Invalid{at("tasks", i, "exit"), "no such location " + std::to_string(task.exit)};
     if (task.duration < 0) return Invalid{at("tasks", i, "duration"), "negative"};
+    if (!inRange(task.duration)) return Invalid{at("tasks", i, "duration"), outOfRange(task.duration)};
+    if (!inRange(task.window_start)) return Invalid{at("tasks", i, "window"), "start " + outOfRange(task.window_start)};
+    if (!inRange(task.window_end)) return Invalid{at("tasks", i, "window"), "end " + outOfRange(task.window_end)};
     if (task.window_end < task.window_start) return Invalid{at("tasks", i, "window"), "ends before it starts"};
     if (!(task.priority >= 0.0) || !std::isfinite(task.priority)) return Invalid{at("tasks", i, "priority"), "must be finite and non-negative"};
+    if (task.priority > 1e6) return Invalid{at("tasks", i, "priority"), "must be at most 1e6"};
+    if (task.demand < -1'000'000'000 || task.demand > 1'000'000'000)
+      return Invalid{at("tasks", i, "demand"), "must be between -1e9 and 1e9"};
     if (task.robot && !robots.contains(*task.robot)) return Invalid{at("tasks", i, "robot"), "unknown robot '" + *task.robot + "'"};
     if (task.first) {
       if (!task.robot) return Invalid{at("tasks", i, "first"), "a first task must be pinned to a robot"};

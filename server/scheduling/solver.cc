@@ -102,22 +102,27 @@ class MipSolver final : public Solver {
 class BruteForceSolver final : public Solver {
  public:
   std::string_view name() const override { return "brute-force"; }
-  SolveResult solve(const Problem& problem, const SolveOptions&) const override {
+  SolveResult solve(const Problem& problem, const SolveOptions& options) const override {
     const auto start = SteadyClock::now();
     if (problem.tasks.size() > detail::kBruteForceMaxTasks) {
       return Invalid{"tasks", "brute force handles at most " + std::to_string(detail::kBruteForceMaxTasks) + " tasks"};
     }
+    if (problem.robots.size() > detail::kBruteForceMaxRobots) {
+      return Invalid{"robots", "brute force handles at most " + std::to_string(detail::kBruteForceMaxRobots) + " robots"};
+    }
     const RouteEvaluator ev(problem);
     if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
-    const auto best = detail::bruteForce(ev);
-    if (!best) {
-      Infeasible out{"no assignment and order of the tasks fits every window", {}, std::nullopt, true, {}, 0.0};
+    const auto found = detail::bruteForce(ev, deadlineOf(options, start));
+    if (!found.best) {
+      Infeasible out{found.complete ? "no assignment and order of the tasks fits every window"
+                                    : "no schedule found within the budget",
+                     {}, std::nullopt, found.complete, {}, 0.0};
       for (const Task& task : problem.tasks) out.tasks.push_back(task.id);
       return finish(std::move(out), name(), start);
     }
-    Solution out = solution(ev, *best, std::string(name()), start);
-    out.proven_optimal = true;
-    out.gap = 0.0;
+    Solution out = solution(ev, *found.best, std::string(name()), start);
+    out.proven_optimal = found.complete;
+    if (found.complete) out.gap = 0.0;
     return out;
   }
 };

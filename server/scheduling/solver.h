@@ -1,7 +1,8 @@
 // The scheduler's solvers behind one interface: a heuristic (cheapest insertion, local
 // search, ruin-and-recreate under a time budget with a fixed seed), an exact MIP (CBC,
 // warm-started from the heuristic, bounded by a deadline of its own), an exact dynamic
-// program for one robot, a brute force for tiny instances (tests), and an automatic choice by
+// program for one robot, a brute force for tiny instances (tests: at most 8 tasks on 4 robots,
+// within its budget like every solver), and an automatic choice by
 // size and budget. Also the booking fast path:
 // insert one new task into the current schedule.
 #pragma once

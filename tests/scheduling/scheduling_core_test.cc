@@ -410,3 +410,76 @@ TEST(ProblemJsonTest, ErrorsNameTheField) {
 
 }  // namespace
 }  // namespace cobot::scheduling
+
+namespace cobot::scheduling {
+namespace {
+
+// The brute force honours its budget and its size: an expired budget or the stop flag ends the
+// search at once with an unproven answer, and more robots than it can enumerate are refused.
+TEST(BruteForce, StopsAtItsBudgetAndRefusesTooManyRobots) {
+  const Problem p = randomProblem({.robots = 3, .tasks = 8, .locations = 12, .seed = 7});
+  SolveOptions o;
+  o.solver = SolverKind::BruteForce;
+  o.budget = std::chrono::milliseconds(0);  // expired before it starts
+  const auto none = solve(p, o);
+  ASSERT_TRUE(std::holds_alternative<Infeasible>(none));
+  EXPECT_FALSE(std::get<Infeasible>(none).proven);
+  EXPECT_EQ(std::get<Infeasible>(none).reason, "no schedule found within the budget");
+
+  const std::atomic<bool> stop{true};
+  o.budget = std::chrono::hours(1);
+  o.stop = &stop;
+  const auto stopped = solve(p, o);
+  if (const auto* s = std::get_if<Solution>(&stopped)) EXPECT_FALSE(s->proven_optimal);
+  if (const auto* i = std::get_if<Infeasible>(&stopped)) EXPECT_FALSE(i->proven);
+
+  o.stop = nullptr;
+  const Problem wide = randomProblem({.robots = 5, .tasks = 3, .locations = 12, .seed = 7});
+  const auto refused = solve(wide, o);
+  ASSERT_TRUE(std::holds_alternative<Invalid>(refused));
+  EXPECT_EQ(std::get<Invalid>(refused).field, "robots");
+  EXPECT_THAT(std::get<Invalid>(refused).reason, HasSubstr("at most 4 robots"));
+
+  // Within its size and budget it still proves its answer.
+  const Problem small = randomProblem({.robots = 2, .tasks = 4, .locations = 8, .seed = 3});
+  const auto proven = solve(small, o);
+  if (const auto* s = std::get_if<Solution>(&proven)) EXPECT_TRUE(s->proven_optimal);
+  if (const auto* i = std::get_if<Infeasible>(&proven)) EXPECT_TRUE(i->proven);
+}
+
+// Times and durations are bounded so that the solvers' sums cannot overflow.
+TEST(ProblemValidation, TimesOutOfRangeAreInvalidAndNamed) {
+  const Problem base = randomProblem({.robots = 1, .tasks = 2, .locations = 4, .seed = 1});
+  ASSERT_EQ(validateProblem(base), std::nullopt);
+  constexpr TimeMs kMax = std::numeric_limits<TimeMs>::max();
+  auto expectInvalid = [](const Problem& p, const std::string& field) {
+    const auto invalid = validateProblem(p);
+    ASSERT_TRUE(invalid) << field;
+    EXPECT_EQ(invalid->field, field);
+    EXPECT_THAT(invalid->reason, HasSubstr("out of range"));
+  };
+  Problem p = base;
+  p.now = -1;
+  expectInvalid(p, "now");
+  p = base;
+  p.tasks[0].window_end = kMax;
+  expectInvalid(p, "tasks[0].window");
+  p = base;
+  p.tasks[1].duration = kMax / 2;
+  expectInvalid(p, "tasks[1].duration");
+  p = base;
+  p.robots[0].available_at = kMax - 1;
+  expectInvalid(p, "robots[0].available_at");
+  p = base;
+  p.travel.ms[0][1] = kMax - 1;  // kMax itself is "no path"
+  expectInvalid(p, "travel[0][1]");
+  p = base;
+  p.tasks[0].demand = std::numeric_limits<std::int64_t>::min();
+  EXPECT_EQ(validateProblem(p)->field, "tasks[0].demand");
+  p = base;
+  p.tasks[0].priority = 1e300;
+  EXPECT_EQ(validateProblem(p)->field, "tasks[0].priority");
+}
+
+}  // namespace
+}  // namespace cobot::scheduling
