@@ -73,6 +73,8 @@ void DialogOptions::validate() const {
   require(ask_timeout > 0, "ask_timeout", "must be positive");
   require(anything_else_timeout > 0, "anything_else_timeout", "must be positive");
   require(max_dialog > 0, "max_dialog", "must be positive");
+  require(session_gap >= 0, "session_gap", "must not be negative");
+  require(rest_after_cap >= 0, "rest_after_cap", "must not be negative");
   require(reprompts >= 0 && reprompts <= 5, "reprompts", "must be in [0, 5]");
   require(max_misunderstood >= 0 && max_misunderstood <= 10, "max_misunderstood", "must be in [0, 10]");
 }
@@ -103,8 +105,9 @@ void DialogManager::enter(DialogState state, DialogStep& step) {
 
 DialogStep DialogManager::begin(TimeMs now) {
   DialogStep step;
-  now_ = now;
-  started_ = now;
+  const bool same_session = active() || (ended_at_ && now - *ended_at_ < options_.session_gap);
+  now_ = std::max(now_, now);
+  if (!same_session) started_ = now_;
   pending_.reset();
   last_request_.reset();
   user_.clear();
@@ -112,8 +115,26 @@ DialogStep DialogManager::begin(TimeMs now) {
   return step;
 }
 
+DialogStep DialogManager::declineWhileResting() const {
+  DialogStep step;
+  step.say.push_back("Sorry, I have to finish my task first. Please ask me again in a few minutes.");
+  step.state = state_;
+  step.ended = true;
+  return step;
+}
+
+void DialogManager::endAtCap(DialogStep& step) {
+  end("I have to get back to my task now. Goodbye.", step);
+  rest_until_ = now_ + options_.rest_after_cap;
+}
+
 DialogStep DialogManager::start(TimeMs now) {
+  if (resting(now)) return declineWhileResting();
   DialogStep step = begin(now);
+  if (now_ - started_ >= options_.max_dialog) {
+    endAtCap(step);
+    return step;
+  }
   ask(DialogState::Listening, {}, "Hello, what can I do for you?", step);
   return step;
 }
@@ -124,6 +145,7 @@ DialogStep DialogManager::hear(std::string_view text, TimeMs now) {
 
 DialogStep DialogManager::hear(const std::vector<Hypothesis>& nbest, TimeMs now) {
   DialogStep step;
+  if (resting(now)) return declineWhileResting();
   if (!active()) {
     step = begin(now);
     enter(DialogState::Listening, step);
@@ -132,7 +154,7 @@ DialogStep DialogManager::hear(const std::vector<Hypothesis>& nbest, TimeMs now)
   }
   now_ = std::max(now_, now);
   if (now_ - started_ >= options_.max_dialog) {
-    end("I have to get back to my task now. Goodbye.", step);
+    endAtCap(step);
     return step;
   }
   const Parse p = parseBest(nbest, lexicon_);
@@ -155,7 +177,7 @@ DialogStep DialogManager::tick(TimeMs now) {
   if (!active()) return step;
   now_ = std::max(now_, now);
   if (now_ - started_ >= options_.max_dialog) {
-    end("I have to get back to my task now. Goodbye.", step);
+    endAtCap(step);
     return step;
   }
   if (now_ < deadline_) return step;
@@ -192,6 +214,7 @@ void DialogManager::end(std::string goodbye, DialogStep& step) {
   question_ = {};
   enter(DialogState::Ended, step);
   step.ended = true;
+  ended_at_ = now_;
 }
 
 void DialogManager::anythingElse(DialogStep& step, bool already_asked) {

@@ -12,6 +12,13 @@
 // says goodbye and ends. Unusable answers in a row (`max_misunderstood`) and the whole dialog's
 // length (`max_dialog`) are capped too, and a new request (an inquiry, a task, a cancel) is
 // always heard, whatever question is pending: no input can leave the dialog stuck.
+//
+// Nor can dialogs keep the robot from its task: the length cap counts from the start of a
+// session, and a press of "Speak" during a dialog (which starts it over) or a dialog begun less
+// than `session_gap` after the last one ended belongs to the same session. A session that
+// reaches the cap ends ("I have to get back to my task now."), and for `rest_after_cap` after it
+// the robot starts no dialog (it says once per press that it must finish its task first). How
+// often a press is taken at all is the robot's SpeakGate (speak_gate.h).
 // Time is passed in; nothing here reads a clock. Each step returns the robot's utterances.
 #pragma once
 
@@ -51,7 +58,9 @@ struct DialogOptions {
   TimeMs choose_timeout = 15 * kSecondMs;         // Choosing: no choice
   TimeMs ask_timeout = 15 * kSecondMs;            // AskingSlot: no answer
   TimeMs anything_else_timeout = 10 * kSecondMs;  // AnythingElse: no answer
-  TimeMs max_dialog = 5 * kMinuteMs;              // the whole dialog
+  TimeMs max_dialog = 5 * kMinuteMs;              // the whole dialog session
+  TimeMs session_gap = 30 * kSecondMs;            // a dialog begun sooner after one ends continues its session
+  TimeMs rest_after_cap = 5 * kMinuteMs;          // no dialog for this long after a session reached the cap
   int reprompts = 1;          // times a silent user is asked again before the dialog ends
   int max_misunderstood = 2;  // unusable answers in a row that are tolerated
   // Throws std::invalid_argument naming the bad field.
@@ -78,7 +87,8 @@ class DialogManager {
   // All references must outlive the manager.
   DialogManager(KnowledgeBase& kb, RequestHandler& handler, StatusSource status, DialogOptions options = {});
 
-  // The "Speak" button: greet and listen (starts over if a dialog is going on).
+  // The "Speak" button: greet and listen (starts over if a dialog is going on, in the same
+  // session). While the robot rests after a capped session, it only says it must go on.
   DialogStep start(TimeMs now);
   // One utterance; outside a dialog it starts one. The n-best form picks the hypothesis that
   // parses best (recognizer confidence x parse completeness).
@@ -109,6 +119,9 @@ class DialogManager {
   };
 
   DialogStep begin(TimeMs now);
+  bool resting(TimeMs now) const { return !active() && now < rest_until_; }
+  DialogStep declineWhileResting() const;
+  void endAtCap(DialogStep& step);
   bool isNewRequest(const Parse& p) const;
   void startRequest(const Parse& p, DialogStep& step);
   void advance(DialogStep& step);
@@ -148,7 +161,9 @@ class DialogManager {
   std::optional<Pending> last_request_;  // for "do it after your current task"
   RobotContext context_;
   TimeMs now_ = 0;
-  TimeMs started_ = 0;
+  TimeMs started_ = 0;  // the session's start
+  std::optional<TimeMs> ended_at_;
+  TimeMs rest_until_ = 0;
   TimeMs deadline_ = 0;
   int reprompts_left_ = 0;
   int misunderstood_ = 0;

@@ -1,4 +1,5 @@
 cobot_test(dialog_test
   SRCS parser_test.cc knowledge_base_test.cc request_handler_test.cc dialog_manager_test.cc demonstrations_test.cc
+       speak_gate_test.cc
   DEPS cobot_dialog
   TIMEOUT 60)

@@ -66,6 +66,58 @@ TEST(DialogManager, TheWholeDialogIsCapped) {
   EXPECT_LE(t - kT0, DialogOptions{}.max_dialog + 5 * kSecondMs);
 }
 
+// Pressing Speak again and again (each press starts the dialog over), or letting each dialog
+// end and starting the next at once, does not keep the robot in dialog past the cap: a session
+// counts from its first press; once capped, the robot starts no dialog for rest_after_cap.
+TEST(DialogManager, RestartingTheDialogCannotHoldTheRobotPastTheCap) {
+  const DialogOptions o;
+  for (const bool let_it_end : {false, true}) {
+    World w;
+    TimeMs t = kT0;
+    TimeMs in_dialog = 0;
+    DialogStep capped_step;
+    const auto note = [&](const DialogStep& step) {
+      if (says(step, "I have to get back to my task now")) capped_step = step;
+    };
+    for (int press = 0; press < 200; ++press) {
+      note(w.dialog.start(t));
+      if (!w.dialog.active()) break;
+      if (let_it_end) {
+        while (w.dialog.active()) note(w.dialog.tick(t += kSecondMs)), in_dialog += kSecondMs;  // silent: it times out
+        t += 5 * kSecondMs;  // and the next press comes soon after
+      } else {
+        t += 10 * kSecondMs;  // a press every 10 s, the dialog never allowed to end
+        in_dialog += 10 * kSecondMs;
+      }
+    }
+    EXPECT_FALSE(w.dialog.active()) << (let_it_end ? "ending" : "restarting");
+    EXPECT_LE(in_dialog, o.max_dialog + 10 * kSecondMs) << (let_it_end ? "ending" : "restarting");
+    EXPECT_TRUE(capped_step.ended) << "the cap was never reached";
+    const TimeMs capped = t;
+    // Resting: a press or words start nothing, and the robot says so.
+    const DialogStep refused = w.dialog.start(capped + kSecondMs);
+    EXPECT_FALSE(w.dialog.active());
+    EXPECT_TRUE(refused.ended);
+    EXPECT_TRUE(says(refused, "I have to finish my task first"));
+    w.dialog.hear("what are you doing", capped + 2 * kSecondMs);
+    EXPECT_FALSE(w.dialog.active());
+    // After the rest a new session starts as always.
+    EXPECT_TRUE(says(w.dialog.start(capped + o.rest_after_cap), "Hello, what can I do for you?"));
+    EXPECT_TRUE(w.dialog.active());
+  }
+}
+
+TEST(DialogManager, DialogsFarApartAreSessionsOfTheirOwn) {
+  World w;
+  TimeMs t = kT0;
+  for (int i = 0; i < 20; ++i) {  // 20 dialogs of ~40 s each, a minute apart: 13 min in all
+    w.dialog.start(t);
+    ASSERT_TRUE(w.dialog.active()) << i;
+    while (w.dialog.active()) w.dialog.tick(t += kSecondMs);
+    t += kMinuteMs;
+  }
+}
+
 TEST(DialogManager, GarbageEndsAfterTooManyMisunderstandings) {
   World w;
   w.dialog.start(kT0);
