@@ -10,6 +10,7 @@
 #include "server/config.h"
 #include "server/dds/server_node.h"
 #include "server/notify/dispatcher.h"
+#include "server/notify/mailer.h"
 #include "server/store/task_store.h"
 #include "server/store/users_file.h"
 
@@ -106,16 +107,10 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
 
-    // Notices leave on their own thread: a slow or dead mail server never delays a booking.
-    // The same thread forgets remembered replies a day old: a client repeats a request within
-    // seconds, never a day later.
-    std::thread mailer([&] {
-      for (int round = 0; !g_stop; ++round) {
-        dispatcher.dispatchDue(clock->now());
-        if (round % 600 == 0) store.forgetRepliesBefore(clock->now() - 24 * cobot::kHourMs);
-        for (int i = 0; i < 10 && !g_stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      }
-    });
+    // Notices leave on their own thread: a slow or dead mail server never delays a booking, and
+    // a fault there (a store error) is caught and retried later (server/notify/mailer.h).
+    cobot::Mailer mail_loop(dispatcher, store);
+    std::thread mailer([&] { mail_loop.run(*clock, g_stop); });
     cobot::log::info("cobot-server '{}' ready on domain {} (profile {}), map '{}' with {} places, {} robots, data in {}",
                      config.service.server_name, dds.domain, dds.profile, map.name(), map.places().size(),
                      config.robots.size(), config.data_dir.string());

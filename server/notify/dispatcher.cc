@@ -26,7 +26,12 @@ DispatchSummary NoticeDispatcher::dispatchDue(TimeMs now) {
     } else {
       const OutgoingMail mail{"notice-" + std::to_string(notice.id) + "-" + std::to_string(notice.created),
                               from_.address, notice.to_address, composeMessage(notice, from_)};
-      result = transport_.deliver(mail);
+      try {
+        result = transport_.deliver(mail);
+      } catch (const std::exception& e) {
+        // A transport that throws fails this notice only; it backs off like any failure.
+        result = {DeliveryStatus::Rejected, std::string("transport error: ") + e.what()};
+      }
     }
     if (result.status == DeliveryStatus::Delivered) {
       store_.markDelivered(notice.id, now);

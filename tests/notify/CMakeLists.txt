@@ -1,2 +1,2 @@
 cobot_test(notify_test SRCS notify_test.cc
-  DEPS cobot_notify cobot_store cobot_common nlohmann_json::nlohmann_json TIMEOUT 60)
+  DEPS cobot_notify cobot_store cobot_common nlohmann_json::nlohmann_json SQLite::SQLite3 TIMEOUT 60)

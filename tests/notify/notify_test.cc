@@ -1,11 +1,13 @@
 #include "tests/testing/shell.h"
 #include "tests/testing/ports.h"
 #include "server/notify/dispatcher.h"
+#include "server/notify/mailer.h"
 #include "server/notify/message.h"
 #include "server/notify/notices.h"
 #include "server/notify/transport.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <nlohmann/json.hpp>
 
 #include <arpa/inet.h>
@@ -329,6 +331,59 @@ TEST_F(DispatchTest, BackoffGrowsWithEachFailure) {
   EXPECT_EQ(waits, (std::vector<TimeMs>{10'000, 20'000, 40'000, 60'000}));
   EXPECT_EQ(dispatcher.dispatchDue(now).delivered, 1u);
   EXPECT_EQ(store_.getNotice(id)->attempts, 4);
+}
+
+// A transport that throws (not one that reports a failure) fails that notice only.
+TEST_F(DispatchTest, ATransportThatThrowsFailsItsNoticeOnly) {
+  class Throwing final : public MailTransport {
+   public:
+    DeliveryResult deliver(const OutgoingMail& mail) override {
+      if (mail.to_address == "a@example.org") throw std::runtime_error("the library blew up");
+      return {DeliveryStatus::Delivered, ""};
+    }
+  } transport;
+  const auto a = enqueue("a@example.org");
+  const auto b = enqueue("b@example.org");
+  NoticeDispatcher dispatcher(store_, transport, {}, backoff_);
+  const auto summary = dispatcher.dispatchDue(kT0);
+  EXPECT_EQ(summary.failed, 1u);
+  EXPECT_EQ(summary.delivered, 1u);
+  EXPECT_EQ(store_.getNotice(a)->last_error, "transport error: the library blew up");
+  EXPECT_EQ(store_.getNotice(a)->next_attempt, kT0 + backoff_.initial);
+  EXPECT_TRUE(store_.getNotice(b)->delivered);
+}
+
+// The mailer thread's round: a store error is caught (the server lives on), the next round backs
+// off, and once the store works again the notices go out and the pace is back to normal.
+TEST_F(DispatchTest, TheMailerSurvivesAStoreErrorAndRetriesWithBackoff) {
+  const auto id = enqueue("a@example.org");
+  ScriptedTransport transport({});
+  NoticeDispatcher dispatcher(store_, transport, {}, backoff_);
+  const MailerOptions options{.period = std::chrono::milliseconds(1000), .backoff = {1000, 2.0, 8000}};
+  Mailer mailer(dispatcher, store_, options);
+  // Another program takes the outbox away: every query of it fails with a StoreError.
+  const auto sql = [&](const std::string& statement) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir_.path() / "tasks.db").c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, statement.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  };
+  sql("ALTER TABLE outbox RENAME TO outbox_away");
+  std::vector<long> delays;
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NO_THROW(EXPECT_FALSE(mailer.round(kT0 + i * kSecondMs)));
+    delays.push_back(static_cast<long>(mailer.nextDelay().count()));
+  }
+  EXPECT_EQ(mailer.failuresInARow(), 5);
+  EXPECT_EQ(delays, (std::vector<long>{1000, 2000, 4000, 8000, 8000}));
+  EXPECT_TRUE(transport.handed.empty());
+
+  sql("ALTER TABLE outbox_away RENAME TO outbox");
+  EXPECT_TRUE(mailer.round(kT0 + 10 * kSecondMs));
+  EXPECT_EQ(mailer.failuresInARow(), 0);
+  EXPECT_EQ(mailer.nextDelay(), options.period);
+  EXPECT_TRUE(store_.getNotice(id)->delivered);
+  EXPECT_EQ(transport.handed.size(), 1u);
 }
 
 TEST_F(DispatchTest, AnUndeliverableAddressIsNeverHandedOn) {
