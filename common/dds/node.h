@@ -5,6 +5,7 @@
 
 #include "common/dds/options.h"
 #include "common/dds/types.h"
+#include "common/dds/validate.h"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -17,8 +18,10 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -120,14 +123,17 @@ class Writer : private fdds::DataWriterListener {
 };
 
 // Delivers every valid sample to `on_sample` on the middleware's thread; the callback must be
-// quick (push into a queue). onWriterLost() reports the last sample of a writer whose liveliness
-// was lost or that went away (a killed robot), once.
+// quick (push into a queue). A sample that fails the boundary check (validate.h) is not
+// delivered: it is counted (refused()), logged at a limited rate, and handed to onRefused()'s
+// callback if one is set (to answer a request that cannot be taken). onWriterLost() reports the
+// last delivered sample of a writer whose liveliness was lost or that went away (a killed
+// robot), once.
 template <typename T>
 class Reader : private fdds::DataReaderListener {
  public:
   Reader(Node& node, const std::string& topic, const std::string& qos_profile,
          std::function<void(const T&)> on_sample)
-      : node_(node), on_sample_(std::move(on_sample)) {
+      : node_(node), topic_(topic), on_sample_(std::move(on_sample)) {
     auto* t = node.topic(topic, fdds::TypeSupport(new typename PubSubTypeOf<T>::type()));
     reader_ = node.subscriber().create_datareader_with_profile(t, qos_profile, this);
     if (!reader_) throw DdsError("cannot create reader on '" + topic + "' with QoS profile '" + qos_profile + "'");
@@ -140,6 +146,12 @@ class Reader : private fdds::DataReaderListener {
     std::lock_guard lock(mutex_);
     on_lost_ = std::move(callback);
   }
+  // Set before samples may arrive (right after construction).
+  void onRefused(std::function<void(const T& sample, const WireError& why)> callback) {
+    std::lock_guard lock(take_mutex_);
+    on_refused_ = std::move(callback);
+  }
+  std::uint64_t refused() const { return refused_.load(std::memory_order_relaxed); }
   bool waitForWriters(int at_least, std::chrono::milliseconds timeout) const {
     return matched_.waitFor(at_least, timeout);
   }
@@ -155,6 +167,10 @@ class Reader : private fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) {
+        if (auto why = admit(sample, topic_, refused_)) {
+          if (on_refused_) on_refused_(sample, *why);
+          continue;
+        }
         {
           std::lock_guard lock(mutex_);
           last_by_writer_[info.publication_handle] = sample;
@@ -187,10 +203,13 @@ class Reader : private fdds::DataReaderListener {
   }
 
   Node& node_;
+  std::string topic_;
   fdds::DataReader* reader_ = nullptr;
   std::function<void(const T&)> on_sample_;
   std::mutex take_mutex_;
   T sample_;  // under take_mutex_
+  std::function<void(const T&, const WireError&)> on_refused_;  // under take_mutex_
+  std::atomic<std::uint64_t> refused_{0};
   std::mutex mutex_;
   std::function<void(const T&)> on_lost_;
   std::map<fdds::InstanceHandle_t, T> last_by_writer_;

@@ -3,7 +3,10 @@
 
 namespace cobot::dds::qos {
 
-inline constexpr const char* kRequest = "request";    // reliable keep-all: requests, replies, events, dialog
+inline constexpr const char* kRequest = "request";    // reliable keep-all: requests, replies, dialog
+// Task events: reliable, transient-local, keep-last 64 per writer: each robot's writer keeps its
+// recent events, so a server that (re)starts hears what happened while it was away.
+inline constexpr const char* kEvents = "events";
 inline constexpr const char* kSchedule = "schedule";  // reliable transient-local keep-last 1 per robot
 inline constexpr const char* kStatus = "status";      // reliable keep-last 1 per robot, liveliness 1 s
 inline constexpr const char* kStream = "stream";      // sensor and command streams, newest wins

@@ -14,7 +14,10 @@
   All of them announce every 500 ms with a 2 s lease, so a killed robot is noticed in seconds.
 
   Endpoint QoS profiles (one per kind of topic, used by common/dds/qos.h):
-    request           reliable, keep-all: requests, replies, task events, dialog (nothing dropped)
+    request           reliable, keep-all: requests, replies, dialog (nothing dropped)
+    events            reliable, transient-local, keep-last 64 per writer: task events; each robot's
+                      writer keeps its recent ones, so a server that (re)starts hears them (and
+                      applies each once)
     schedule          reliable, transient-local, keep-last 1 per robot: a robot that (re)starts
                       gets its latest schedule at once
     status            reliable keep-last 1 per robot, writer liveliness 1 s
@@ -143,6 +146,27 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+    </data_reader>
+
+    <data_writer profile_name="events">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>64</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+    </data_writer>
+    <data_reader profile_name="events">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>

@@ -20,9 +20,12 @@ std::optional<std::string> checkGivenPose(const Map& map, const Pose2& pose, dou
   if (pose.x < b.min.x() || pose.x > b.max.x() || pose.y < b.min.y() || pose.y > b.max.y())
     return fmt::format("({:.2f}, {:.2f}) is off map '{}', which spans x {:.2f}..{:.2f} and y {:.2f}..{:.2f} m",
                        pose.x, pose.y, map.name(), b.min.x(), b.max.x(), b.min.y(), b.max.y());
-  if (!(sigma_xy >= 0.0 && std::isfinite(sigma_xy))) return fmt::format("sigma_xy must be >= 0 m, got {}", sigma_xy);
-  if (!(sigma_theta >= 0.0 && std::isfinite(sigma_theta)))
-    return fmt::format("sigma_theta must be >= 0 rad, got {}", sigma_theta);
+  // A sigma wider than the building (or than a turn) says nothing; it would only widen the
+  // localizer's search past any use.
+  if (!(sigma_xy >= 0.0 && sigma_xy <= kMaxGivenSigmaXy))
+    return fmt::format("sigma_xy must be between 0 and {} m, got {}", kMaxGivenSigmaXy, sigma_xy);
+  if (!(sigma_theta >= 0.0 && sigma_theta <= kMaxGivenSigmaTheta))
+    return fmt::format("sigma_theta must be between 0 and {:.4f} rad, got {}", kMaxGivenSigmaTheta, sigma_theta);
   return std::nullopt;
 }
 

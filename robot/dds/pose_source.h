@@ -32,7 +32,9 @@ class PoseSource {
 };
 
 // Why a pose an operator gives for a robot on `map` cannot be taken (not a number, off the
-// map, a negative sigma), or nothing.
+// map, a sigma that is negative, not a number or wider than the limits below), or nothing.
+inline constexpr double kMaxGivenSigmaXy = 50.0;                  // metres
+inline constexpr double kMaxGivenSigmaTheta = 2 * 3.14159265358979323846;  // radians
 std::optional<std::string> checkGivenPose(const Map& map, const Pose2& pose, double sigma_xy, double sigma_theta);
 
 enum class PoseSourceKind { Odometry, Localization };

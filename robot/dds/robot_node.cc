@@ -6,6 +6,7 @@
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
 #include "common/log.h"
+#include "common/throttle.h"
 #include "robot/dialog/parser.h"
 
 #include <algorithm>
@@ -82,7 +83,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
     context.robot = config.id;
     context.here = nearestPlace(map, config.start.position());
     status_writer = node.writer<msg::RobotStatus>(topics::kRobotStatus, qos::kStatus);
-    event_writer = node.writer<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest);
+    event_writer = node.writer<msg::TaskEvent>(topics::kTaskEvent, qos::kEvents);
     command_writer = node.writer<msg::VelocityCommand>(topics::kVelocityCommand, qos::kStream);
     say_writer = node.writer<msg::DialogOutput>(topics::kDialogOutput, qos::kRequest);
     set_pose_reply_writer = node.writer<msg::SetPoseReply>(topics::kSetPoseReply, qos::kRequest);
@@ -114,6 +115,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
   void onDialogInput(const msg::DialogInput& w) override {
     auto h = heardFrom(w);
     std::lock_guard lock(inbox_mutex);
+    if (heard.size() >= kMaxHeard) heard.pop_front();  // a flood keeps only its newest
     heard.push_back(std::move(h));
   }
 
@@ -210,12 +212,18 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
   // was). The reply carries the estimate right after; a repeated request (the client resends
   // until it hears a reply) gets the same reply and is not applied again.
   void answerSetPose(const SetPoseRequest& r, TimeMs now) {
-    const auto same = [&](const SetPoseReply& a) { return a.client_id == r.client_id && a.request_id == r.request_id; };
+    const auto same = [&](const auto& a) { return a.first.client_id == r.client_id && a.first.request_id == r.request_id; };
+    SetPoseReply reply{r.client_id, r.request_id, config.id};
     if (auto it = std::find_if(pose_replies.begin(), pose_replies.end(), same); it != pose_replies.end()) {
-      set_pose_reply_writer->write(dds::toWire<msg::SetPoseReply>(*it));
+      if (it->first == r) {
+        set_pose_reply_writer->write(dds::toWire<msg::SetPoseReply>(it->second));
+        return;
+      }
+      reply.status = ReplyStatus::Invalid;
+      reply.reason = "request id reused with different content";
+      set_pose_reply_writer->write(dds::toWire<msg::SetPoseReply>(reply));
       return;
     }
-    SetPoseReply reply{r.client_id, r.request_id, config.id};
     if (auto why = checkGivenPose(map, r.pose, r.sigma_xy, r.sigma_theta)) {
       reply.status = ReplyStatus::Invalid;
       reply.reason = *why;
@@ -229,7 +237,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
                 r.pose.x, r.pose.y, r.pose.theta * 180.0 / std::numbers::pi, r.client_id, before.x, before.y,
                 before.theta * 180.0 / std::numbers::pi);
     }
-    pose_replies.push_back(reply);
+    pose_replies.emplace_back(r, reply);
     if (pose_replies.size() > 32) pose_replies.pop_front();
     set_pose_reply_writer->write(dds::toWire<msg::SetPoseReply>(reply));
   }
@@ -304,6 +312,12 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
           ++respond_requests;
         }
         say("Thank you.", "executing", false, now);
+        continue;
+      }
+      // A press, or words that would start a dialog, only as often as the speak policy allows.
+      if ((h.speak_button || (!manager.active() && !h.nbest.empty())) && !speak_gate.admit(h.speaker, now)) {
+        if (std::uint64_t held = 0; ignored_presses.admit("speak", held))
+          log::info("{}: Speak from '{}' ignored: too soon after the last one{}", config.id, h.speaker, log::heldBack(held));
         continue;
       }
       if (h.speak_button) publish(manager.start(now), now);
@@ -391,6 +405,9 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
   std::unique_ptr<PoseSource> pose;
   dialog::RequestHandler handler;
   dialog::DialogManager manager;
+  dialog::SpeakGate speak_gate{config.speak};  // dialog thread
+  log::Throttle ignored_presses;
+  static constexpr std::size_t kMaxHeard = 64;
 
   std::unique_ptr<dds::Writer<msg::RobotStatus>> status_writer;
   std::unique_ptr<dds::Writer<msg::TaskEvent>> event_writer;
@@ -423,7 +440,7 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
   bool have_scan = false;
   exec::NavFeedback feedback;
   bool blocked = false;
-  std::deque<SetPoseReply> pose_replies;  // the latest answered, for repeated requests
+  std::deque<std::pair<SetPoseRequest, SetPoseReply>> pose_replies;  // the latest answered, for repeated requests
   nav::Twist last_command;
   TimeMs last_command_sent = std::numeric_limits<TimeMs>::min() / 2;
   RobotStatus last_status{.stamp = std::numeric_limits<TimeMs>::min() / 2};

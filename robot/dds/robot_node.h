@@ -7,7 +7,9 @@
 // the fleet server (the paper's TrySchedule / AbortTask over FleetClient).
 //
 // Dialog input with the "Speak" button, or any words while no ask is pending, goes to the dialog
-// manager (the robot stops and is InDialog until the manager ends the dialog or times out);
+// manager (the robot stops and is InDialog until the manager ends the dialog or times out); a
+// press, or words that would start a dialog, only as often as RobotConfig::speak allows
+// (SpeakGate), and dialogs are capped per session (DialogOptions::max_dialog, rest_after_cap);
 // outside a dialog, "yes", "thanks" or "I got it" while the robot asks answers that ask (or
 // ends a telepresence session).
 //
@@ -30,6 +32,7 @@
 #include "robot/dialog/dialog_manager.h"
 #include "robot/dialog/knowledge_base.h"
 #include "robot/dialog/request_handler.h"
+#include "robot/dialog/speak_gate.h"
 #include "robot/executive/executive.h"
 #include "robot/executive/navigator.h"
 
@@ -52,6 +55,7 @@ struct RobotConfig {
   exec::ExecutiveOptions executive;
   exec::NavigatorOptions navigator;
   dialog::DialogOptions dialog;
+  dialog::SpeakPolicy speak;
   dialog::HandlerOptions handler;
   TimeMs status_period = 200;   // ms of fleet time between status samples (and on every change)
   TimeMs command_period = 200;  // an unchanged velocity command is repeated this often

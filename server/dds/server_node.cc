@@ -22,7 +22,20 @@ constexpr std::size_t kMaxBookingBatch = 64;
 struct RobotLost {
   std::string robot;
 };
-using Work = std::variant<BookingRequest, CancelRequest, QueryRequest, RobotStatus, TaskEvent, RobotLost>;
+// The Invalid reply to a request the boundary refused (common/dds/validate.h).
+using Refusal = std::variant<BookingReply, CancelReply, QueryReply>;
+using Work = std::variant<BookingRequest, CancelRequest, QueryRequest, RobotStatus, TaskEvent, RobotLost, Refusal>;
+
+// A refused request is answered when it names whom to answer: Invalid, with the field and why.
+template <typename Reply, typename Wire>
+std::optional<Refusal> refusalOf(const Wire& w, const dds::WireError& e) {
+  if (e.field == "client_id" || e.field == "request_id" || w.client_id().empty()) return std::nullopt;
+  Reply reply{.client_id = w.client_id(), .request_id = w.request_id()};
+  reply.status = ReplyStatus::Invalid;
+  reply.reason = e.message();
+  if constexpr (std::is_same_v<Reply, BookingReply>) reply.field = e.field;
+  return reply;
+}
 }  // namespace
 
 struct ServerNode::Impl {
@@ -44,8 +57,15 @@ struct ServerNode::Impl {
     statuses->onWriterLost([this](const msg::RobotStatus& last) {
       push(RobotLost{fromWire<RobotStatus>(last).robot});
     });
-    events = node.reader<msg::TaskEvent>(topics::kTaskEvent, qos::kRequest,
+    events = node.reader<msg::TaskEvent>(topics::kTaskEvent, qos::kEvents,
         [this](const msg::TaskEvent& w) { push(fromWire<TaskEvent>(w)); });
+    booking_requests->onRefused([this](const auto& w, const auto& e) { pushRefusal(refusalOf<BookingReply>(w, e)); });
+    cancel_requests->onRefused([this](const auto& w, const auto& e) { pushRefusal(refusalOf<CancelReply>(w, e)); });
+    query_requests->onRefused([this](const auto& w, const auto& e) { pushRefusal(refusalOf<QueryReply>(w, e)); });
+  }
+
+  void pushRefusal(std::optional<Refusal> refusal) {
+    if (refusal) push(std::move(*refusal));
   }
 
   void push(Work work) {
@@ -80,11 +100,24 @@ struct ServerNode::Impl {
             service.onStatus(item, now);
           } else if constexpr (std::is_same_v<T, TaskEvent>) {
             service.onEvent(item, now);
+          } else if constexpr (std::is_same_v<T, Refusal>) {
+            writeRefusal(item);
           } else {
             service.onRobotLost(item.robot, now);
           }
         },
         work);
+  }
+
+  void writeRefusal(const Refusal& refusal) {
+    if (const auto* b = std::get_if<BookingReply>(&refusal)) {
+      booking_replies->write(dds::toWire<msg::BookingReply>(*b));
+    } else if (const auto* c = std::get_if<CancelReply>(&refusal)) {
+      cancel_replies->write(dds::toWire<msg::CancelReply>(*c));
+    } else {
+      dds::convert(std::get<QueryReply>(refusal), query_wire);
+      query_replies->write(query_wire);
+    }
   }
 
   // Books the waiting booking requests as one batch and writes their replies, which the core

@@ -81,8 +81,11 @@ class Fleet {
     msg::Odometry o;
     o.robot_id() = robot;
     ASSERT_TRUE(odometry->write(o));
-    msg::LaserScan s;
+    msg::LaserScan s;  // a well-formed one: readers refuse others (common/dds/validate.h)
     s.robot_id() = robot;
+    s.angle_increment(0.0175f);
+    s.range_min(0.05f);
+    s.range_max(10.0f);
     s.ranges(std::vector<float>(181, 5.0f));
     ASSERT_TRUE(scans->write(s));
     msg::SetPoseRequest p;

@@ -10,6 +10,7 @@
 #include "common/dds/topics.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <nlohmann/json.hpp>
 
 #include <arpa/inet.h>
@@ -456,6 +457,60 @@ TEST_F(ServerTest, WithoutSmtpACancelNoticeIsSpooledWithTheExampleConfig) {
   EXPECT_NE(mail.find("Subject: CoBot task #" + id + " was cancelled"), std::string::npos) << mail;
   EXPECT_NE(mail.find("joydeep@example.org"), std::string::npos) << mail;
   EXPECT_NE(mail.find("From: CoBot Fleet <cobot@example.org>"), std::string::npos) << mail;
+}
+
+// What the boundary refuses is answered, naming the field, and nothing of it is stored: an
+// owner name the JSON writer rejects (an overlong '/') once made `cobotctl tasks --json` fail for
+// everybody; stops on a GoToLocation were stored unchecked.
+TEST_F(ServerTest, ABookingTheBoundaryRefusesIsAnsweredAndStoresNothing) {
+  startServer();
+  dds::Node node(dds::defaultDdsOptions(), "server-test");
+  dds::FleetClient client(node, "boundary");
+  const auto now = connect(client);
+  ASSERT_TRUE(now);
+  BookingRequest request;
+  request.task.type = TaskType::GoToLocation;
+  request.task.destination = "7405";
+  request.task.owner_name = "Brian \xC0\xAF";
+  request.task.window_start = now->server_time;
+  request.task.window_end = now->server_time + kHourMs;
+  auto reply = client.book(request, 10s);
+  ASSERT_TRUE(reply) << serverLog();
+  EXPECT_EQ(reply->status, ReplyStatus::Invalid);
+  EXPECT_EQ(reply->field, "task.owner_name");
+  EXPECT_EQ(reply->reason, "task.owner_name: not valid UTF-8 at byte 6 (0xC0)");
+
+  request.task.owner_name = "Brian Coltin";
+  request.task.stops.assign(100, TaskStop{"7405", StopAction::Dropoff, std::string(5000, 'x')});
+  reply = client.book(request, 10s);
+  ASSERT_TRUE(reply) << serverLog();
+  EXPECT_EQ(reply->status, ReplyStatus::Invalid);
+  EXPECT_EQ(reply->reason, "task.stops: too many: 100, at most 12");
+
+  EXPECT_TRUE(tasks().empty());  // and `cobotctl --json tasks` works
+  EXPECT_NE(serverLog().find("refused a sample on " + std::string(dds::topics::kBookingRequest)), std::string::npos);
+}
+
+// A store error in the mailer thread (another program took the outbox away) does not end the
+// server: it logs, backs off and delivers once the store works again.
+TEST_F(ServerTest, TheServerOutlivesAStoreErrorInItsMailer) {
+  startServer({"--config", (fs::path(COBOT_SOURCE_DIR) / "deploy/server.yaml").string()});
+  const auto sql = [&](const std::string& statement) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dataDir() / "tasks.sqlite").c_str(), &db), SQLITE_OK);
+    sqlite3_busy_timeout(db, 5000);
+    ASSERT_EQ(sqlite3_exec(db, statement.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  };
+  sql("ALTER TABLE outbox RENAME TO outbox_away");
+  ASSERT_TRUE(waitFor([&] { return serverLog().find("mailer: round failed") != std::string::npos; }, 20s)) << serverLog();
+  EXPECT_TRUE(server_->running()) << serverLog();
+  EXPECT_EQ(cobotctl({"ping"}).rc, 0) << serverLog();
+  sql("ALTER TABLE outbox_away RENAME TO outbox");
+  const std::string id = bookAndCancel();
+  const fs::path spool = dataDir() / "notices";
+  ASSERT_TRUE(waitFor([&] { return !filesIn(spool, ".eml").empty(); }, 60s)) << "nothing spooled; server log:\n" << serverLog();
+  EXPECT_NE(serverLog().find("mailer: working again"), std::string::npos) << serverLog();
 }
 
 }  // namespace
