@@ -130,11 +130,19 @@ class FakeBase {
     std::lock_guard lock(mutex_);
     held_ = false;
   }
+  // Stops the clock (and so the robot) until resume(): a step of the test happens between two
+  // instants of fleet time, however slow the machine.
+  void pause() { paused_ = true; }
+  void resume() { paused_ = false; }
 
  private:
   void run() {
     constexpr TimeMs kStep = 50;
     while (!stop_) {
+      if (paused_) {
+        std::this_thread::sleep_for(2500us);
+        continue;
+      }
       const TimeMs now = now_ += kStep;
       msg::SimClock c;
       c.sim_time_ms(now);
@@ -181,6 +189,7 @@ class FakeBase {
   int commands_seen_ = 0;
   std::atomic<TimeMs> now_{kEpoch};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> paused_{false};
   std::unique_ptr<dds::Writer<msg::SimClock>> clock_;
   std::unique_ptr<dds::Writer<msg::Odometry>> odometry_;
   std::unique_ptr<dds::Writer<msg::LaserScan>> scans_;
@@ -199,10 +208,7 @@ class RobotOverDds : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     const std::string d = std::to_string(domain());
-    server_.emplace(binDir() + "/cobot-server",
-                    std::vector<std::string>{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator",
-                                             "--sim-clock", "--domain", d},
-                    dir_ / "server.log");
+    startServer();
     robot_.emplace(binDir() + "/cobot-robot",
                    std::vector<std::string>{"--id", "cobot1", "--start", "elevator", "--pose-source", "odometry",
                                             "--sim-clock", "--data-dir", (dir_ / "robot").string(), "--domain", d},
@@ -210,7 +216,7 @@ class RobotOverDds : public ::testing::Test {
     client_.emplace(node_, "robot-dds-test");
   }
   ~RobotOverDds() override {
-    if (std::getenv("COBOT_TEST_VERBOSE")) std::cout << robot_->output() << server_->output();
+    if (std::getenv("COBOT_TEST_VERBOSE")) std::cout << logs();
     robot_.reset();
     server_.reset();
     fs::remove_all(dir_);
@@ -222,7 +228,14 @@ class RobotOverDds : public ::testing::Test {
     options.domain = domain();
     return options;
   }
-  std::string logs() const { return "robot:\n" + robot_->output() + "\nserver:\n" + server_->output(); }
+  std::string logs() const {
+    std::string out = "robot:\n" + robot_->output();
+    for (int i = 1; i <= server_starts_; ++i) {
+      std::ifstream in(dir_ / ("server" + std::to_string(i) + ".log"));
+      out += "\nserver (start " + std::to_string(i) + "):\n" + std::string(std::istreambuf_iterator<char>(in), {});
+    }
+    return out;
+  }
 
   std::optional<BookingReply> bookGoTo(const std::string& destination, const std::string& owner) {
     BookingRequest request;
@@ -262,6 +275,14 @@ class RobotOverDds : public ::testing::Test {
   Map map_;
   dds::Node node_;
   FakeBase base_;
+  void startServer() {
+    server_.emplace(binDir() + "/cobot-server",
+                    std::vector<std::string>{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator",
+                                             "--sim-clock", "--domain", std::to_string(domain())},
+                    dir_ / ("server" + std::to_string(++server_starts_) + ".log"));
+  }
+
+  int server_starts_ = 0;
   std::optional<Process> server_;
   std::optional<Process> robot_;
   std::optional<dds::FleetClient> client_;
@@ -434,6 +455,42 @@ TEST_F(RobotOverDds, ANavigationInProgressReplansFromAPoseAnOperatorSets) {
   ASSERT_TRUE(refused);
   EXPECT_EQ(dds::fromWire<SetPoseReply>(*refused).status, ReplyStatus::Invalid);
   EXPECT_NE(refused->reason().find("off map"), std::string::npos) << refused->reason();
+}
+
+// Task events reach a server that was down when they happened: the robot's event writer keeps
+// its recent events (the "events" QoS profile) and the restarted server applies them once. Before,
+// a task finished while the server was away stayed active in its database for good.
+TEST_F(RobotOverDds, ATaskCompletedWhileTheServerIsDownIsCompletedWhenItIsBack) {
+  std::mutex mutex;
+  RobotStatus status;
+  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
+                                                 [&](const msg::RobotStatus& w) {
+                                                   std::lock_guard lock(mutex);
+                                                   status = dds::fromWire<RobotStatus>(w);
+                                                 });
+  auto current = [&] {
+    std::lock_guard lock(mutex);
+    return status;
+  };
+  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  const auto trip = bookGoTo("7431", "Ann");
+  ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << logs();
+  ASSERT_TRUE(waitFor([&] { return current().current_task == trip->task_id && current().mode == RobotMode::Executing; }))
+      << logs();
+
+  // The clock stands while the server goes down: the robot is still on its way then.
+  base_.pause();
+  server_.reset();
+  ASSERT_EQ(current().current_task, trip->task_id);
+  base_.resume();
+  ASSERT_TRUE(waitFor([&] { return current().current_task == 0 && current().mode == RobotMode::Idle; })) << logs();
+  EXPECT_LT((base_.pose().position() - map_.findPlace("7431")->pose.position()).norm(), 0.2) << logs();
+
+  startServer();
+  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(waitFor([&] { return ended(trip->task_id); }, kMinuteMs)) << logs();
+  EXPECT_EQ(serverTask(trip->task_id)->status, TaskStatus::Completed) << logs();
+  EXPECT_TRUE(robot_->running());
 }
 
 }  // namespace
