@@ -326,7 +326,7 @@ BookingReply BookingService::decide(const BookingRequest& request, TimeMs now) {
   return bookValidated(request, std::move(task), now);
 }
 
-BookingReply BookingService::bookValidated(const BookingRequest& request, Task task, TimeMs now) {
+BookingReply BookingService::bookValidated(const BookingRequest& request, Task task, TimeMs now, bool after_replan) {
   OpenTask fresh{task, Pin::None, ""};
   fresh.task.id = kTrialId;
   std::optional<TaskId> preempted;
@@ -363,9 +363,12 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     old.pin_robot = request.robot;
   }
   open_[kTrialId] = fresh;
-  const auto refuse = [&](BookingReply reply) {
+  const auto rollback = [&] {
     open_.erase(kTrialId);
     if (preempted_before) open_.at(*preempted) = *preempted_before;
+  };
+  const auto refuse = [&](BookingReply reply) {
+    rollback();
     return finish(request, std::move(reply), now);
   };
 
@@ -388,6 +391,15 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     return refuse(makeReply(request, ReplyStatus::Error, "internal scheduling error: " + invalid->message()));
   }
   if (auto* infeasible = std::get_if<scheduling::Infeasible>(&result)) {
+    if (!after_replan && !infeasible->tasks.empty() && infeasible->tasks.front() != kTrialId) {
+      // Another task no longer fits (its window passed, its robot moved away): the plan is
+      // stale, not this booking. Re-plan (which fails what no longer fits, as every re-plan
+      // does) and try the booking once more.
+      log::info("booking: the plan no longer fits ({}); re-planning first", infeasible->reason);
+      rollback();
+      replan(now, "a booking found the plan no longer fits", false);
+      return bookValidated(request, std::move(task), now, true);
+    }
     std::string reason = infeasible->reason;
     // The scheduler knows the trial task by its trial id; say "this task".
     for (std::string::size_type at; (at = reason.find("task -1")) != std::string::npos;) reason.replace(at, 7, "this task");

@@ -132,7 +132,7 @@ class BookingService {
   // One booking's decision and its writes, inside the batch's transaction.
   BookingReply decide(const BookingRequest& request, TimeMs now);
   BookingReply finish(const BookingRequest& request, BookingReply reply, TimeMs now);
-  BookingReply bookValidated(const BookingRequest& request, Task task, TimeMs now);
+  BookingReply bookValidated(const BookingRequest& request, Task task, TimeMs now, bool after_replan = false);
   std::optional<TaskId> currentTaskOf(const std::string& robot) const;
   bool alreadyLogged(TaskId id, std::string_view kind, const std::string& robot, TimeMs at,
                      const std::string& detail) const;

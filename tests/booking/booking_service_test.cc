@@ -906,6 +906,39 @@ TEST_F(BookingTest, EventsHeardAgainAfterARestartChangeNothing) {
   EXPECT_FALSE(hasEvent(c.task_id, "preempted"));
 }
 
+// Found by the fuzzer: a second NEW_TASK_NOW booking on a robot before it started the first gave
+// the solver two first tasks for it, and the booking an internal error.
+TEST_F(BookingTest, TwoNowBookingsInARowBothGoFirstInTurn) {
+  auto& s = start();
+  const auto first = s.book(onRobot(BookingMode::Now, "cobot1", go("7405", 0, 0)), kT0);
+  ASSERT_EQ(first.status, ReplyStatus::Success) << first.reason;
+  const auto second = s.book(onRobot(BookingMode::Now, "cobot1", go("7430", 0, 0)), kT0 + 100);
+  ASSERT_EQ(second.status, ReplyStatus::Success) << second.reason;
+  EXPECT_EQ(second.robot, "cobot1");
+  EXPECT_EQ(orderOn("cobot1", kT0 + 100), (std::vector<TaskId>{second.task_id, first.task_id}));
+  // And a robot that reports starting another task while a NOW booking waits.
+  const auto later = s.book(window(go("7402", kT0, kT0 + 2 * kHourMs)), kT0 + 200);
+  ASSERT_EQ(later.status, ReplyStatus::Success);
+  if (later.robot == "cobot1") {
+    s.onEvent(event("cobot1", later.task_id, TaskEventKind::Started, kT0 + 300), kT0 + 300);
+    const auto third = s.book(window(go("7404", kT0, kT0 + 2 * kHourMs)), kT0 + 400);
+    EXPECT_NE(third.status, ReplyStatus::Error) << third.reason;
+  }
+}
+
+// Found by the fuzzer: a task whose window had passed (nothing re-planned since) made every new
+// booking infeasible, with that task's reason.
+TEST_F(BookingTest, AStaleTaskInThePlanDoesNotRefuseANewBooking) {
+  auto& s = start();
+  const auto old = s.book(window(go("7405", kT0, kT0 + 10 * kMinuteMs)), kT0);
+  ASSERT_EQ(old.status, ReplyStatus::Success);
+  const TimeMs later = kT0 + kHourMs;  // its window is long gone
+  const auto fresh = s.book(window(go("7430", later, later + kHourMs)), later);
+  EXPECT_EQ(fresh.status, ReplyStatus::Success) << fresh.reason;
+  EXPECT_EQ(stored(old.task_id).status, TaskStatus::Failed);  // the re-plan failed it, with a notice
+  EXPECT_EQ(notices().size(), 1u);
+}
+
 TEST_F(BookingTest, ATaskQueryAnswersWithTheNewestTasksUpToItsLimit) {
   options_.max_query_tasks = 2;
   auto& s = start();
