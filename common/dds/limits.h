@@ -40,5 +40,7 @@ inline constexpr double kMaxLaserRange = 1000.0;  // metres; a range beyond rang
 inline constexpr double kMaxPersonRadius = 10.0;  // metres
 inline constexpr double kMaxSimRate = 10'000.0;   // sim seconds per wall second
 inline constexpr int kMaxActionIndex = 10'000;
+// Schedule revisions: the server's start at its start time in ms and rise by one per change.
+inline constexpr long long kMaxRevision = 1'000'000'000'000'000;
 
 }  // namespace cobot::dds::limits

@@ -200,7 +200,7 @@ std::optional<WireError> validate(const msg::QueryReply& s) {
 std::optional<WireError> validate(const msg::RobotSchedule& s) {
   Check c;
   c.required("robot_id", keyOf(s.robot_id()), kMaxRobotId)
-      .integer("revision", s.revision(), 0, INT64_MAX)
+      .integer("revision", s.revision(), 0, kMaxRevision)
       .time("computed_at_ms", s.computed_at_ms())
       .count("tasks", s.tasks().size(), kMaxTasksPerSchedule);
   for (std::size_t i = 0; i < s.tasks().size() && !c.failed(); ++i) {
@@ -227,7 +227,7 @@ std::optional<WireError> validate(const msg::RobotStatus& s) {
       .text("destination", s.destination(), kMaxName)
       .time("eta_ms", s.eta_ms())
       .count("objects_carried", s.objects_carried().size(), kMaxObjectsCarried)
-      .integer("schedule_revision", s.schedule_revision(), 0, INT64_MAX);
+      .integer("schedule_revision", s.schedule_revision(), 0, kMaxRevision);
   for (std::size_t i = 0; i < s.objects_carried().size() && !c.failed(); ++i)
     c.text(item("objects_carried", i), s.objects_carried()[i], kMaxName);
   return c.result();

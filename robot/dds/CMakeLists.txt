@@ -3,5 +3,5 @@
 # cores, the process's one reader per input topic that hands each robot its samples
 # (RobotInputs), and the pose source that picks odometry or the localizer.
 cobot_library(cobot_robot_dds
-  SRCS pose_source.cc robot_inputs.cc robot_node.cc
+  SRCS pose_source.cc robot_convert.cc robot_inputs.cc robot_node.cc
   DEPS cobot_executive cobot_dialog cobot_localization cobot_dds)

@@ -7,6 +7,7 @@
 #include "common/dds/topics.h"
 #include "common/log.h"
 #include "common/throttle.h"
+#include "robot/dds/robot_convert.h"
 #include "robot/dialog/parser.h"
 
 #include <algorithm>
@@ -29,20 +30,10 @@ struct Heard {
   std::vector<dialog::Hypothesis> nbest;  // best first; empty when nothing was said
 };
 
-// The n-best list when the recognizer gave one, else the text alone.
-Heard heardFrom(const msg::DialogInput& in) {
-  Heard h{in.speak_button(), in.speaker_id(), {}};
-  for (const auto& alt : in.alternatives()) h.nbest.push_back({alt.text(), alt.confidence()});
-  if (h.nbest.empty() && !in.text().empty()) h.nbest.push_back({in.text(), 1.0});
-  return h;
-}
+Heard heardFrom(const msg::DialogInput& in) { return {in.speak_button(), in.speaker_id(), nbestOf(in)}; }
 
 nav::LaserScan toScan(const localization::ScanData& in) {
   return {in.angle_min, in.angle_increment, in.range_min, in.range_max, in.ranges};
-}
-
-localization::ScanData toScanData(const msg::LaserScan& in) {
-  return {in.stamp_ms(), in.angle_min(), in.angle_increment(), in.ranges(), in.range_min(), in.range_max()};
 }
 
 double threadCpuMs() {

@@ -1,0 +1,11 @@
+# Fuzz tests: seeded random and mutated samples of every wire type the server and the robots
+# read, in-process through their boundary and cores (wire_fuzz_test) and over DDS against real
+# processes (cobot-dds-fuzz); random and mutated configuration, fleet, scenario, map and
+# scheduling-problem files through their loaders (loader_fuzz_test).
+cobot_library(cobot_fuzz_samples SRCS wire_samples.cc DEPS cobot_dds)
+
+cobot_test(wire_fuzz_test
+  SRCS wire_fuzz_test.cc
+  DEPS cobot_fuzz_samples cobot_booking cobot_store cobot_robot_dds
+  LABELS fuzz
+  TIMEOUT 300)
