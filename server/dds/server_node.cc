@@ -34,7 +34,21 @@ struct Routed {
   Request request;
   std::string reply_to;
 };
-using Work = std::variant<Routed<BookingRequest>, Routed<CancelRequest>, Routed<QueryRequest>, RobotStatus, TaskEvent, RobotLost>;
+// The Invalid reply to a request the boundary refused (common/dds/validate.h).
+using Refusal = std::variant<BookingReply, CancelReply, QueryReply>;
+using Work = std::variant<Routed<BookingRequest>, Routed<CancelRequest>, Routed<QueryRequest>, RobotStatus, TaskEvent,
+                          RobotLost, Routed<Refusal>>;
+
+// A refused request is answered when it names whom to answer: Invalid, with the field and why.
+template <typename Reply, typename Wire>
+std::optional<Refusal> refusalOf(const Wire& w, const dds::WireError& e) {
+  if (e.field == "client_id" || e.field == "request_id" || w.client_id().empty()) return std::nullopt;
+  Reply reply{.client_id = w.client_id(), .request_id = w.request_id()};
+  reply.status = ReplyStatus::Invalid;
+  reply.reason = e.message();
+  if constexpr (std::is_same_v<Reply, BookingReply>) reply.field = e.field;
+  return reply;
+}
 
 // The writers of one kind of reply, one per client identity.
 template <typename Wire>
@@ -80,29 +94,37 @@ struct ServerNode::Impl {
     }
     for (const auto& [id, state] : service.robots()) schedules[id] = node.writer<msg::RobotSchedule>(topics::robot(id, topics::kSchedule), qos::kSchedule);
     // People's requests name their reply identity; a robot's, on its own topics, are its own.
-    listen<msg::BookingRequest, BookingRequest>(topics::kBooking, "");
-    listen<msg::CancelRequest, CancelRequest>(topics::kCancel, "");
-    listen<msg::QueryRequest, QueryRequest>(topics::kQuery, "");
+    listen<msg::BookingRequest, BookingRequest, BookingReply>(topics::kBooking, "");
+    listen<msg::CancelRequest, CancelRequest, CancelReply>(topics::kCancel, "");
+    listen<msg::QueryRequest, QueryRequest, QueryReply>(topics::kQuery, "");
     for (const auto& [id, state] : service.robots()) {
-      listen<msg::BookingRequest, BookingRequest>(topics::kBooking, id);
-      listen<msg::CancelRequest, CancelRequest>(topics::kCancel, id);
-      listen<msg::QueryRequest, QueryRequest>(topics::kQuery, id);
+      listen<msg::BookingRequest, BookingRequest, BookingReply>(topics::kBooking, id);
+      listen<msg::CancelRequest, CancelRequest, CancelReply>(topics::kCancel, id);
+      listen<msg::QueryRequest, QueryRequest, QueryReply>(topics::kQuery, id);
       listenToRobot(id);
     }
   }
 
-  template <typename Wire, typename Core>
+  template <typename Wire, typename Core, typename Reply>
   void listen(const char* kind, const std::string& robot) {
     const std::string topic = robot.empty() ? dds::topics::request(kind) : dds::topics::robotRequest(kind, robot);
-    requests.push_back(node.reader<Wire>(topic, dds::qos::kRequest, [this, robot](const Wire& w) {
+    // Where the reply goes: a robot's requests to the robot, people's to the identity they name.
+    auto route = [this, robot](const Wire& w) -> std::optional<std::string> {
       std::string reply_to = robot.empty() ? w.reply_to() : robot;
-      if (!dds::topics::validTopicPart(reply_to)) {
-        refuse("a request from client '{}' names no valid reply identity ('{}'): not answered", w.client_id(), w.reply_to());
-        return;
-      }
+      if (dds::topics::validTopicPart(reply_to)) return reply_to;
+      refuse("a request from client '{}' names no valid reply identity ('{}'): not answered", w.client_id(), w.reply_to());
+      return std::nullopt;
+    };
+    auto reader = node.reader<Wire>(topic, dds::qos::kRequest, [this, route](const Wire& w) {
       // TODO(accounts): mark the request as coming through `robot` (via_robot) for the core.
-      push(Routed<Core>{dds::fromWire<Core>(w), std::move(reply_to)});
-    }));
+      if (auto reply_to = route(w)) push(Routed<Core>{dds::fromWire<Core>(w), std::move(*reply_to)});
+    });
+    reader->onRefused([this, route](const Wire& w, const dds::WireError& e) {
+      auto refusal = refusalOf<Reply>(w, e);
+      auto reply_to = refusal ? route(w) : std::nullopt;
+      if (reply_to) push(Routed<Refusal>{std::move(*refusal), std::move(*reply_to)});
+    });
+    requests.push_back(std::move(reader));
   }
 
   // A robot's status and events come on its own topics; on a secure bus only it may write them.
@@ -114,7 +136,7 @@ struct ServerNode::Impl {
     });
     status->onWriterLost([this, id](const msg::RobotStatus&) { push(RobotLost{id}); });
     statuses.push_back(std::move(status));
-    events.push_back(node.reader<msg::TaskEvent>(topics::robot(id, topics::kTaskEvent), qos::kRequest, [this, id](const msg::TaskEvent& w) {
+    events.push_back(node.reader<msg::TaskEvent>(topics::robot(id, topics::kTaskEvent), qos::kEvents, [this, id](const msg::TaskEvent& w) {
       if (w.robot_id() != id) return refuse("a task event naming '{}' on robot '{}'s topic: ignored", w.robot_id(), id);
       push(fromWire<TaskEvent>(w));
     }));
@@ -160,11 +182,24 @@ struct ServerNode::Impl {
             service.onStatus(item, now);
           } else if constexpr (std::is_same_v<T, TaskEvent>) {
             service.onEvent(item, now);
+          } else if constexpr (std::is_same_v<T, Routed<Refusal>>) {
+            writeRefusal(item.request, item.reply_to);
           } else {
             service.onRobotLost(item.robot, now);
           }
         },
         work);
+  }
+
+  void writeRefusal(const Refusal& refusal, const std::string& reply_to) {
+    if (const auto* b = std::get_if<BookingReply>(&refusal)) {
+      booking_replies.write(reply_to, dds::toWire<msg::BookingReply>(*b));
+    } else if (const auto* c = std::get_if<CancelReply>(&refusal)) {
+      cancel_replies.write(reply_to, dds::toWire<msg::CancelReply>(*c));
+    } else {
+      dds::convert(std::get<QueryReply>(refusal), query_wire);
+      query_replies.write(reply_to, query_wire);
+    }
   }
 
   // Books the waiting booking requests as one batch and writes their replies, which the core
