@@ -463,7 +463,7 @@ TEST_F(RobotOverDds, ANavigationInProgressReplansFromAPoseAnOperatorSets) {
 TEST_F(RobotOverDds, ATaskCompletedWhileTheServerIsDownIsCompletedWhenItIsBack) {
   std::mutex mutex;
   RobotStatus status;
-  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus,
+  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::robot("cobot1", dds::topics::kStatus), dds::qos::kStatus,
                                                  [&](const msg::RobotStatus& w) {
                                                    std::lock_guard lock(mutex);
                                                    status = dds::fromWire<RobotStatus>(w);

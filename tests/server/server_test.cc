@@ -571,7 +571,7 @@ TEST_F(ServerTest, ABookingTheBoundaryRefusesIsAnsweredAndStoresNothing) {
   EXPECT_EQ(reply->reason, "task.stops: too many: 100, at most 12");
 
   EXPECT_TRUE(tasks().empty());  // and `cobotctl --json tasks` works
-  EXPECT_NE(serverLog().find("refused a sample on " + std::string(dds::topics::kBookingRequest)), std::string::npos);
+  EXPECT_NE(serverLog().find("refused a sample on " + dds::topics::request(dds::topics::kBooking)), std::string::npos);
 }
 
 // A store error in the mailer thread (another program took the outbox away) does not end the
