@@ -16,6 +16,7 @@ find_package(ompl REQUIRED)
 find_package(Boost REQUIRED COMPONENTS filesystem system)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # argon2id, random tokens (server/accounts)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # OMPL 1.5 ships no imported target: wrap its variables in one.

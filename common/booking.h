@@ -1,6 +1,12 @@
 // Booking, cancel and query exchanges between clients and the scheduling server, as core types:
 // the request modes of the paper's Algorithms 1 and 2, the reply statuses, and the one mapping
 // of statuses to command-line exit codes.
+//
+// Every request carries the token of a signed-in user (common/accounts.h), except those that a
+// robot's dialog makes for a passer-by: those come through the robot. Two fields say where a
+// request came from; the DDS adapter sets them from the channel it arrived on and they are
+// never read from the wire (convert() leaves them empty): `identity`, who sent it on the bus,
+// and `via_robot`, the robot whose dialog made it (empty for everyone else).
 #pragma once
 
 #include "common/task.h"
@@ -38,9 +44,12 @@ int exitCodeFor(ReplyStatus status);
 struct BookingRequest {
   std::string client_id;
   std::string request_id;
+  std::string token;
   BookingMode mode = BookingMode::Window;
   std::string robot;  // Now / AfterCurrent: the robot that was interrupted
-  Task task;
+  Task task;  // owner: the signed-in user's name, or another's (administrators only)
+  std::string identity;   // adapter only
+  std::string via_robot;  // adapter only
   bool operator==(const BookingRequest&) const = default;
 };
 
@@ -61,9 +70,15 @@ struct BookingReply {
 struct CancelRequest {
   std::string client_id;
   std::string request_id;
+  std::string token;
   TaskId task_id = 0;  // 0: the current task of `robot`
   std::string robot;
+  // Via a robot only (a signed-in user's cancel is decided on the account): the name the
+  // passer-by gave, and the PIN they said (the server's dialog policy decides what counts).
   std::string requester;
+  std::string pin;
+  std::string identity;   // adapter only
+  std::string via_robot;  // adapter only
   bool operator==(const CancelRequest&) const = default;
 };
 
@@ -72,6 +87,7 @@ struct CancelReply {
   std::string request_id;
   ReplyStatus status = ReplyStatus::Error;
   std::string reason;
+  std::string field;  // Unauthorized: "pin" when the dialog must ask the passer-by for a PIN
   TaskId task_id = 0;
   std::string owner_name;
   bool operator==(const CancelReply&) const = default;
@@ -82,9 +98,12 @@ enum class QueryKind { Ping, Tasks, Users };
 struct QueryRequest {
   std::string client_id;
   std::string request_id;
+  std::string token;  // Tasks and Users; a Ping needs none
   QueryKind kind = QueryKind::Ping;
   std::string robot_filter;
   std::string status_filter;
+  std::string identity;   // adapter only
+  std::string via_robot;  // adapter only
   bool operator==(const QueryRequest&) const = default;
 };
 

@@ -37,17 +37,6 @@ bool hasControlChars(std::string_view s, bool allow_newlines) {
   });
 }
 
-std::optional<FieldError> checkText(std::string_view field, std::string_view value,
-                                    std::size_t max, bool allow_newlines = false) {
-  if (value.size() > max)
-    return FieldError{std::string(field), "too long: " + std::to_string(value.size()) +
-                                              " bytes, at most " + std::to_string(max)};
-  if (!validUtf8(value)) return FieldError{std::string(field), "not valid UTF-8"};
-  if (hasControlChars(value, allow_newlines))
-    return FieldError{std::string(field), "contains control characters"};
-  return std::nullopt;
-}
-
 std::optional<FieldError> checkPlace(std::string_view field, const std::string& place,
                                      const Map& map, const TaskLimits& limits) {
   if (place.empty()) return FieldError{std::string(field), "missing: this task type needs a place"};
@@ -66,6 +55,17 @@ bool plausibleEmail(std::string_view email) {
 }
 
 }  // namespace
+
+std::optional<FieldError> checkText(std::string_view field, std::string_view value,
+                                    std::size_t max, bool allow_newlines) {
+  if (value.size() > max)
+    return FieldError{std::string(field), "too long: " + std::to_string(value.size()) +
+                                              " bytes, at most " + std::to_string(max)};
+  if (!validUtf8(value)) return FieldError{std::string(field), "not valid UTF-8"};
+  if (hasControlChars(value, allow_newlines))
+    return FieldError{std::string(field), "contains control characters"};
+  return std::nullopt;
+}
 
 std::string_view toString(TaskType type) {
   switch (type) {

@@ -83,6 +83,11 @@ struct TaskLimits {
   TimeMs max_window = 7 * 24 * kHourMs;
 };
 
+// A text field from outside: at most `max` bytes, valid UTF-8, no control characters (but
+// newlines and tabs where `allow_newlines`). The error names `field`.
+std::optional<FieldError> checkText(std::string_view field, std::string_view value, std::size_t max,
+                                    bool allow_newlines = false);
+
 // Checks a booked task against the map at time `now`: a known type's required fields
 // (destination, start place and object for DeliverObject, message for DeliverMessage,
 // stops for MultiObjectDeliver), every place known to the map, a window that ends after it

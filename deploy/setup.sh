@@ -7,7 +7,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   libsuitesparse-dev libceres-dev coinor-libcbc-dev
-  libsqlite3-dev sqlite3 libgtest-dev libgmock-dev libbenchmark-dev
+  libsqlite3-dev sqlite3 libsodium-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libcurl4-openssl-dev
   python3-aiosmtpd librsvg2-bin docker-compose
 )

@@ -1,5 +1,5 @@
 # Wire types: fastddsgen runs at build time, output stays in the build tree (never committed).
-set(COBOT_IDL_FILES Common Booking Fleet Dialog Sim)
+set(COBOT_IDL_FILES Common Booking Accounts Fleet Dialog Sim)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(idl_sources)
 set(gen_sources)

@@ -50,6 +50,26 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
     throw ConfigError(service.where() + ": " + e.what());
   }
 
+  const ConfigNode accounts = s.child("accounts");
+  auto& a = config.accounts;
+  a.token_lifetime = static_cast<TimeMs>(accounts.get<double>("token_lifetime_h", static_cast<double>(a.token_lifetime) / kHourMs) * kHourMs);
+  if (accounts.has("dialog_cancel")) {
+    const auto text = accounts.get<std::string>("dialog_cancel", "");
+    const auto policy = parseDialogCancelPolicy(text);
+    if (!policy) throw ConfigError(accounts.where("dialog_cancel") + ": 'name', 'pin' or 'off', not '" + text + "'");
+    a.dialog_cancel = *policy;
+  }
+  a.free_failures = accounts.get("login_free_failures", a.free_failures);
+  a.backoff_initial = accounts.get<TimeMs>("login_backoff_ms", a.backoff_initial);
+  a.backoff_max = accounts.get<TimeMs>("login_backoff_max_ms", a.backoff_max);
+  a.global_failures = accounts.get("login_failures_per_window", a.global_failures);
+  a.global_window = accounts.get<TimeMs>("login_window_ms", a.global_window);
+  try {
+    a.validate();
+  } catch (const std::exception& e) {
+    throw ConfigError(accounts.where() + ": " + e.what());
+  }
+
   for (const auto& r : s.children("robots")) {
     RobotConfig robot;
     robot.id = r.require<std::string>("id");

@@ -1,11 +1,13 @@
 // cobot-server's configuration: where its data lives, the map and users it starts from, the
-// robots of the fleet and where they start, travel and service times, the solver budgets and
-// the email settings. Read from a YAML file whose unknown keys are errors; command-line flags
+// robots of the fleet and where they start, travel and service times, the solver budgets, the
+// accounts' settings (token lifetime, sign-in throttling, the dialog's cancel policy) and the
+// email settings. Read from a YAML file whose unknown keys are errors; command-line flags
 // override it.
 #pragma once
 
 #include "common/geometry.h"
 #include "common/travel_oracle.h"
+#include "server/accounts/account_service.h"
 #include "server/booking/booking_service.h"
 #include "server/notify/transport.h"
 
@@ -29,6 +31,7 @@ struct ServerConfig {
   TravelOptions travel;
   std::vector<RobotConfig> robots;
   ServiceOptions service;
+  AccountOptions accounts;
   NotifyOptions notify;
   bool sim_clock = false;           // follow the simulator's clock topic
 };

@@ -1,11 +1,15 @@
 // cobot-server: the fleet's scheduling agent. Flags -> options -> map, oracle, task database
-// -> BookingService core -> DDS node -> run until SIGINT/SIGTERM.
+// (users seeded from the users file) -> BookingService and AccountService cores behind the
+// RequestGate -> DDS node -> run until SIGINT/SIGTERM.
 #include "common/dds/clock_follower.h"
 #include "common/dds/node.h"
 #include "common/dds/options.h"
 #include "common/log.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
+#include "server/accounts/account_service.h"
+#include "server/accounts/request_gate.h"
+#include "server/accounts/secrets.h"
 #include "server/booking/booking_service.h"
 #include "server/config.h"
 #include "server/dds/server_node.h"
@@ -48,6 +52,14 @@ int main(int argc, char** argv) {
   app.add_option("--robot-lost-grace", lost_grace_s,
                  "seconds (fleet time) a silent robot keeps its tasks before they are re-planned (default 15)")
       ->check(CLI::NonNegativeNumber);
+  std::string dialog_cancel;
+  app.add_option("--dialog-cancel", dialog_cancel,
+                 "what a passer-by gives a robot's dialog to cancel its task: name (the owner's or an "
+                 "administrator's), pin (the PIN they set with `cobotctl users pin`) or off (default: name)")
+      ->check(CLI::IsMember({"name", "pin", "off"}));
+  double token_hours = -1;
+  app.add_option("--token-hours", token_hours, "how long a sign-in token lasts, hours of fleet time (default 12)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -59,6 +71,8 @@ int main(int argc, char** argv) {
     if (!users_file.empty()) config.users_file = users_file;
     if (!smtp_url.empty()) config.notify.smtp.url = smtp_url;
     if (sim_clock) config.sim_clock = true;
+    if (!dialog_cancel.empty()) config.accounts.dialog_cancel = *cobot::server::parseDialogCancelPolicy(dialog_cancel);
+    if (token_hours > 0) config.accounts.token_lifetime = static_cast<cobot::TimeMs>(token_hours * cobot::kHourMs);
     if (lost_grace_s >= 0) config.service.robot_lost_grace = static_cast<cobot::TimeMs>(lost_grace_s * 1000);
     if (config.notify.spool_dir.is_relative()) config.notify.spool_dir = config.data_dir / config.notify.spool_dir;
     for (const auto& r : robots) {
@@ -80,9 +94,13 @@ int main(int argc, char** argv) {
     const auto& map = std::get<cobot::Map>(loaded);
     cobot::TravelOracle oracle(map, config.travel);
     auto store = cobot::TaskStore::open(config.data_dir / "tasks.sqlite");
-    if (!config.users_file.empty()) cobot::seedUsers(store, config.users_file);
+    if (!config.users_file.empty())
+      cobot::seedUsers(store, config.users_file, [](std::string_view p) { return cobot::accounts::hashSecret(p); });
 
     cobot::server::BookingService service(oracle, store, cobot::server::initialRobots(config, map), config.service);
+    cobot::AccountStore account_store(store);
+    cobot::server::AccountService accounts(account_store, config.accounts);
+    cobot::server::RequestGate gate(service, accounts);
     auto transport = cobot::makeTransport(config.notify);
     cobot::NoticeDispatcher dispatcher(store, *transport, config.notify.from, config.notify.retry,
                                        config.notify.max_per_round);
@@ -102,7 +120,7 @@ int main(int argc, char** argv) {
     }
 
     service.restore(clock->now());
-    cobot::server::ServerNode node(dds, service, *clock);
+    cobot::server::ServerNode node(dds, gate, *clock);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
 
@@ -116,9 +134,10 @@ int main(int argc, char** argv) {
         for (int i = 0; i < 10 && !g_stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
       }
     });
-    cobot::log::info("cobot-server '{}' ready on domain {} (profile {}), map '{}' with {} places, {} robots, data in {}",
+    cobot::log::info("cobot-server '{}' ready on domain {} (profile {}), map '{}' with {} places, {} robots, data in {}, "
+                     "cancel by dialog: {}",
                      config.service.server_name, dds.domain, dds.profile, map.name(), map.places().size(),
-                     config.robots.size(), config.data_dir.string());
+                     config.robots.size(), config.data_dir.string(), toString(config.accounts.dialog_cancel));
     node.run(g_stop);
     mailer.join();
     cobot::log::info("cobot-server stopped");

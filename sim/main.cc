@@ -19,6 +19,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <thread>
@@ -70,6 +71,12 @@ int main(int argc, char** argv) {
                                    "the robots before the clock starts")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  std::string user, password_file;
+  app.add_option("--user", user, "the account the scenario books as (an administrator books for its owners)")
+      ->envname("COBOT_USER");
+  app.add_option("--password-file", password_file, "that account's password: this file's first line")
+      ->envname("COBOT_PASSWORD_FILE")
+      ->check(CLI::ExistingFile);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -151,6 +158,15 @@ int main(int argc, char** argv) {
     }
 
     cobot::sim::SimNode node(dds);
+    if (!user.empty()) {
+      std::ifstream in(password_file);
+      std::string password;
+      if (!std::getline(in, password) || password.empty()) {
+        std::cerr << "cobot-sim: --user " << user << " needs --password-file with the password on its first line\n";
+        return 2;
+      }
+      node.signInAs(user, password);
+    }
     std::unique_ptr<cobot::sim::RobotProcesses> processes;
     if (!spawn.empty()) {
       processes = std::make_unique<cobot::sim::RobotProcesses>(spawn);

@@ -1,6 +1,7 @@
 #include "common/dds/convert.h"
 
 #include "common/dds/node.h"
+#include "common/dds/wire_enum.h"
 
 namespace cobot::dds {
 namespace {
@@ -16,14 +17,6 @@ void setKey(eprosima::fastrtps::fixed_string<N>& out, const std::string& key) {
 template <std::size_t N>
 std::string getKey(const eprosima::fastrtps::fixed_string<N>& in) {
   return in.to_string();
-}
-
-// Enums arriving from the wire may hold any value: clamp unknown ones to a safe default so
-// that validation, not undefined behaviour, reports them.
-template <typename Core, typename Wire>
-Core enumFromWire(Wire w, Core max, Core fallback) {
-  const auto v = static_cast<int>(w);
-  return (v >= 0 && v <= static_cast<int>(max)) ? static_cast<Core>(v) : fallback;
 }
 
 }  // namespace
@@ -88,14 +81,17 @@ void convert(const msg::TaskDescriptor& in, Task& out) {
 void convert(const BookingRequest& in, msg::BookingRequest& out) {
   out.client_id(in.client_id);
   out.request_id(in.request_id);
+  out.token(in.token);
   out.mode(static_cast<msg::BookingMode>(in.mode));
   out.robot_id(in.robot);
   convert(in.task, out.task());
 }
 
 void convert(const msg::BookingRequest& in, BookingRequest& out) {
+  out = {};  // identity and via_robot are the adapter's, never the wire's
   out.client_id = in.client_id();
   out.request_id = in.request_id();
+  out.token = in.token();
   out.mode = enumFromWire(in.mode(), BookingMode::AfterCurrent, BookingMode::Window);
   out.robot = in.robot_id();
   convert(in.task(), out.task);
@@ -130,17 +126,22 @@ void convert(const msg::BookingReply& in, BookingReply& out) {
 void convert(const CancelRequest& in, msg::CancelRequest& out) {
   out.client_id(in.client_id);
   out.request_id(in.request_id);
+  out.token(in.token);
   out.task_id(in.task_id);
   out.robot_id(in.robot);
   out.requester(in.requester);
+  out.pin(in.pin);
 }
 
 void convert(const msg::CancelRequest& in, CancelRequest& out) {
+  out = {};  // identity and via_robot are the adapter's, never the wire's
   out.client_id = in.client_id();
   out.request_id = in.request_id();
+  out.token = in.token();
   out.task_id = in.task_id();
   out.robot = in.robot_id();
   out.requester = in.requester();
+  out.pin = in.pin();
 }
 
 void convert(const CancelReply& in, msg::CancelReply& out) {
@@ -148,6 +149,7 @@ void convert(const CancelReply& in, msg::CancelReply& out) {
   out.request_id(in.request_id);
   out.status(static_cast<msg::ReplyStatus>(in.status));
   out.reason(in.reason);
+  out.field(in.field);
   out.task_id(in.task_id);
   out.owner_name(in.owner_name);
 }
@@ -157,6 +159,7 @@ void convert(const msg::CancelReply& in, CancelReply& out) {
   out.request_id = in.request_id();
   out.status = enumFromWire(in.status(), ReplyStatus::Error, ReplyStatus::Error);
   out.reason = in.reason();
+  out.field = in.field();
   out.task_id = in.task_id();
   out.owner_name = in.owner_name();
 }
@@ -164,14 +167,17 @@ void convert(const msg::CancelReply& in, CancelReply& out) {
 void convert(const QueryRequest& in, msg::QueryRequest& out) {
   out.client_id(in.client_id);
   out.request_id(in.request_id);
+  out.token(in.token);
   out.kind(static_cast<msg::QueryKind>(in.kind));
   out.robot_filter(in.robot_filter);
   out.status_filter(in.status_filter);
 }
 
 void convert(const msg::QueryRequest& in, QueryRequest& out) {
+  out = {};  // identity and via_robot are the adapter's, never the wire's
   out.client_id = in.client_id();
   out.request_id = in.request_id();
+  out.token = in.token();
   out.kind = enumFromWire(in.kind(), QueryKind::Users, QueryKind::Ping);
   out.robot_filter = in.robot_filter();
   out.status_filter = in.status_filter();

@@ -3,6 +3,7 @@
 // checked here: an over-long key throws DdsError instead of being silently truncated.
 #pragma once
 
+#include "common/accounts.h"
 #include "common/booking.h"
 #include "common/fleet.h"
 #include "common/dds/types.h"
@@ -30,6 +31,20 @@ void convert(const QueryRequest& in, msg::QueryRequest& out);
 void convert(const msg::QueryRequest& in, QueryRequest& out);
 void convert(const QueryReply& in, msg::QueryReply& out);
 void convert(const msg::QueryReply& in, QueryReply& out);
+
+// Accounts (convert_accounts.cc).
+void convert(const SessionRequest& in, msg::SessionRequest& out);
+void convert(const msg::SessionRequest& in, SessionRequest& out);
+void convert(const SessionReply& in, msg::SessionReply& out);
+void convert(const msg::SessionReply& in, SessionReply& out);
+void convert(const UserRequest& in, msg::UserRequest& out);
+void convert(const msg::UserRequest& in, UserRequest& out);
+void convert(const UserReply& in, msg::UserReply& out);
+void convert(const msg::UserReply& in, UserReply& out);
+void convert(const AuditRequest& in, msg::AuditRequest& out);
+void convert(const msg::AuditRequest& in, AuditRequest& out);
+void convert(const AuditReply& in, msg::AuditReply& out);
+void convert(const msg::AuditReply& in, AuditReply& out);
 
 void convert(const RobotSchedule& in, msg::RobotSchedule& out);
 void convert(const msg::RobotSchedule& in, RobotSchedule& out);

@@ -10,10 +10,27 @@ struct FleetClient::Impl {
   Impl(Node& node, const std::string& id)
       : booking(node, topics::kBookingRequest, topics::kBookingReply, id),
         cancel(node, topics::kCancelRequest, topics::kCancelReply, id),
-        query(node, topics::kQueryRequest, topics::kQueryReply, id) {}
+        query(node, topics::kQueryRequest, topics::kQueryReply, id),
+        session(node, topics::kSessionRequest, topics::kSessionReply, id),
+        users(node, topics::kUsersRequest, topics::kUsersReply, id),
+        audit(node, topics::kAuditRequest, topics::kAuditReply, id) {}
   RequestClient<msg::BookingRequest, msg::BookingReply> booking;
   RequestClient<msg::CancelRequest, msg::CancelReply> cancel;
   RequestClient<msg::QueryRequest, msg::QueryReply> query;
+  RequestClient<msg::SessionRequest, msg::SessionReply> session;
+  RequestClient<msg::UserRequest, msg::UserReply> users;
+  RequestClient<msg::AuditRequest, msg::AuditReply> audit;
+  std::string token;
+
+  // The core request with the client's token when it has none, sent; the reply in core types.
+  template <typename CoreReply, typename WireRequest, typename WireReply, typename CoreRequest>
+  std::optional<CoreReply> call(RequestClient<WireRequest, WireReply>& client, CoreRequest request,
+                                std::chrono::milliseconds timeout) {
+    if (request.token.empty()) request.token = token;
+    auto reply = client.call(toWire<WireRequest>(request), timeout);
+    if (!reply) return std::nullopt;
+    return fromWire<CoreReply>(*reply);
+  }
 };
 
 FleetClient::FleetClient(Node& node, const std::string& client_prefix)
@@ -30,25 +47,49 @@ bool FleetClient::waitForServer(std::chrono::milliseconds timeout) const {
                                                       deadline - std::chrono::steady_clock::now()));
   };
   return impl_->query.waitForServer(left()) && impl_->booking.waitForServer(left()) &&
-         impl_->cancel.waitForServer(left());
+         impl_->cancel.waitForServer(left()) && impl_->session.waitForServer(left());
 }
 
 std::optional<BookingReply> FleetClient::book(BookingRequest request, std::chrono::milliseconds timeout) {
-  auto reply = impl_->booking.call(toWire<msg::BookingRequest>(request), timeout);
-  if (!reply) return std::nullopt;
-  return fromWire<BookingReply>(*reply);
+  return impl_->call<BookingReply>(impl_->booking, std::move(request), timeout);
 }
 
 std::optional<CancelReply> FleetClient::cancel(CancelRequest request, std::chrono::milliseconds timeout) {
-  auto reply = impl_->cancel.call(toWire<msg::CancelRequest>(request), timeout);
-  if (!reply) return std::nullopt;
-  return fromWire<CancelReply>(*reply);
+  return impl_->call<CancelReply>(impl_->cancel, std::move(request), timeout);
 }
 
 std::optional<QueryReply> FleetClient::query(QueryRequest request, std::chrono::milliseconds timeout) {
-  auto reply = impl_->query.call(toWire<msg::QueryRequest>(request), timeout);
-  if (!reply) return std::nullopt;
-  return fromWire<QueryReply>(*reply);
+  return impl_->call<QueryReply>(impl_->query, std::move(request), timeout);
 }
+
+std::optional<SessionReply> FleetClient::login(const std::string& user, const std::string& password,
+                                               std::chrono::milliseconds timeout) {
+  SessionRequest request{.op = SessionOp::Login, .user = user, .password = password};
+  auto reply = impl_->session.call(toWire<msg::SessionRequest>(request), timeout);
+  if (!reply) return std::nullopt;
+  auto core = fromWire<SessionReply>(*reply);
+  if (core.status == ReplyStatus::Success) impl_->token = core.token;
+  return core;
+}
+
+std::optional<SessionReply> FleetClient::logout(std::chrono::milliseconds timeout, const std::string& token) {
+  SessionRequest request{.op = SessionOp::Logout, .token = token.empty() ? impl_->token : token};
+  auto reply = impl_->session.call(toWire<msg::SessionRequest>(request), timeout);
+  if (!reply) return std::nullopt;
+  if (request.token == impl_->token) impl_->token.clear();
+  return fromWire<SessionReply>(*reply);
+}
+
+std::optional<UserReply> FleetClient::manageUser(UserRequest request, std::chrono::milliseconds timeout) {
+  return impl_->call<UserReply>(impl_->users, std::move(request), timeout);
+}
+
+std::optional<AuditReply> FleetClient::audit(AuditRequest request, std::chrono::milliseconds timeout) {
+  return impl_->call<AuditReply>(impl_->audit, std::move(request), timeout);
+}
+
+void FleetClient::useToken(std::string token) { impl_->token = std::move(token); }
+
+const std::string& FleetClient::token() const { return impl_->token; }
 
 }  // namespace cobot::dds

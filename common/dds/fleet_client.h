@@ -1,8 +1,11 @@
-// A client of cobot-server over DDS, in core types: book, cancel and query, each a
-// request/reply with a timeout. Used by cobotctl, by the robots' dialog (the paper's
-// TrySchedule and AbortTask) and by tests.
+// A client of cobot-server over DDS, in core types: book, cancel and query, sign in and out,
+// manage users and read the audit log, each a request/reply with a timeout. Used by cobotctl,
+// by the robots' dialog (the paper's TrySchedule and AbortTask), the simulator's scenario and
+// by tests. After useToken() (or a successful login()) every request that carries a token and
+// has none gets the client's.
 #pragma once
 
+#include "common/accounts.h"
 #include "common/booking.h"
 #include "common/dds/node.h"
 
@@ -19,13 +22,24 @@ class FleetClient {
   ~FleetClient();
 
   const std::string& clientId() const;
-  // True once the server's request readers and reply writers all matched.
+  // True once the server's booking, cancel, query and session endpoints all matched.
   bool waitForServer(std::chrono::milliseconds timeout) const;
 
   // nullopt: no reply within the timeout (no server, or it is down).
   std::optional<BookingReply> book(BookingRequest request, std::chrono::milliseconds timeout);
   std::optional<CancelReply> cancel(CancelRequest request, std::chrono::milliseconds timeout);
   std::optional<QueryReply> query(QueryRequest request, std::chrono::milliseconds timeout);
+
+  // Signs in; on success the client uses the new token from then on.
+  std::optional<SessionReply> login(const std::string& user, const std::string& password,
+                                    std::chrono::milliseconds timeout);
+  // Revokes the client's token (or `token`, when given).
+  std::optional<SessionReply> logout(std::chrono::milliseconds timeout, const std::string& token = {});
+  std::optional<UserReply> manageUser(UserRequest request, std::chrono::milliseconds timeout);
+  std::optional<AuditReply> audit(AuditRequest request, std::chrono::milliseconds timeout);
+
+  void useToken(std::string token);
+  const std::string& token() const;
 
  private:
   struct Impl;

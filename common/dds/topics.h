@@ -9,6 +9,12 @@ inline constexpr const char* kCancelRequest = "cobot/cancel/request";
 inline constexpr const char* kCancelReply = "cobot/cancel/reply";
 inline constexpr const char* kQueryRequest = "cobot/query/request";
 inline constexpr const char* kQueryReply = "cobot/query/reply";
+inline constexpr const char* kSessionRequest = "cobot/session/request";  // login, logout
+inline constexpr const char* kSessionReply = "cobot/session/reply";
+inline constexpr const char* kUsersRequest = "cobot/users/request";
+inline constexpr const char* kUsersReply = "cobot/users/reply";
+inline constexpr const char* kAuditRequest = "cobot/audit/request";
+inline constexpr const char* kAuditReply = "cobot/audit/reply";
 
 inline constexpr const char* kRobotSchedule = "cobot/fleet/schedule";
 inline constexpr const char* kRobotStatus = "cobot/fleet/status";

@@ -1,6 +1,7 @@
 // The generated wire types and the PubSubType that carries each one.
 #pragma once
 
+#include "AccountsPubSubTypes.h"
 #include "BookingPubSubTypes.h"
 #include "CommonPubSubTypes.h"
 #include "DialogPubSubTypes.h"
@@ -24,6 +25,12 @@ COBOT_DDS_TYPE(CancelRequest);
 COBOT_DDS_TYPE(CancelReply);
 COBOT_DDS_TYPE(QueryRequest);
 COBOT_DDS_TYPE(QueryReply);
+COBOT_DDS_TYPE(SessionRequest);
+COBOT_DDS_TYPE(SessionReply);
+COBOT_DDS_TYPE(UserRequest);
+COBOT_DDS_TYPE(UserReply);
+COBOT_DDS_TYPE(AuditRequest);
+COBOT_DDS_TYPE(AuditReply);
 COBOT_DDS_TYPE(RobotSchedule);
 COBOT_DDS_TYPE(RobotStatus);
 COBOT_DDS_TYPE(TaskEvent);

@@ -352,15 +352,18 @@ struct RobotNode::Impl final : dialog::SchedulingAgent, RobotInputHandler {
     return {true, "", reply->task_id};
   }
 
-  dialog::CancelResult cancelCurrent(const std::string& robot, const std::string& requester) override {
+  dialog::CancelResult cancelCurrent(const std::string& robot, const std::string& requester,
+                                     const std::string& pin) override {
     CancelRequest request;
     request.robot = robot;
     request.requester = requester;
+    request.pin = pin;
     const auto reply = client.cancel(request, config.server_timeout);
     if (!reply) return {dialog::CancelStatus::Failed, "no reply from the server"};
     switch (reply->status) {
       case ReplyStatus::Success: return {dialog::CancelStatus::Cancelled, ""};
-      case ReplyStatus::Unauthorized: return {dialog::CancelStatus::Unauthorized, reply->reason};
+      case ReplyStatus::Unauthorized:
+        return {reply->field == "pin" ? dialog::CancelStatus::NeedPin : dialog::CancelStatus::Unauthorized, reply->reason};
       case ReplyStatus::NotFound: return {dialog::CancelStatus::NoTask, reply->reason};
       default: return {dialog::CancelStatus::Failed, reply->reason};
     }

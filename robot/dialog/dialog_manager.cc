@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace cobot::dialog {
 namespace {
@@ -30,6 +31,24 @@ Question asking(Slot slot) {
 }
 
 bool needsPlace(TaskType type) { return type != TaskType::MultiObjectDeliver; }
+
+// The digits of a spoken PIN: "1 2 3 4", "1234", "one two three four", "my PIN is oh seven ...".
+std::string spokenDigits(const std::string& text) {
+  static const std::vector<std::pair<std::string, char>> words = {
+      {"zero", '0'}, {"oh", '0'}, {"one", '1'}, {"two", '2'}, {"three", '3'}, {"four", '4'},
+      {"five", '5'}, {"six", '6'}, {"seven", '7'}, {"eight", '8'}, {"nine", '9'}};
+  std::string digits;
+  for (const auto& token : tokenize(text)) {
+    const std::string& word = token.text;
+    if (!word.empty() && std::all_of(word.begin(), word.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      digits += word;
+      continue;
+    }
+    for (const auto& [name, digit] : words)
+      if (word == name) digits.push_back(digit);
+  }
+  return digits;
+}
 
 }  // namespace
 
@@ -58,6 +77,7 @@ std::string_view toString(Slot slot) {
     case Slot::Recipient: return "recipient";
     case Slot::Message: return "message";
     case Slot::UserName: return "user_name";
+    case Slot::Pin: return "pin";
     case Slot::PlaceOf: return "place_of";
   }
   return "none";
@@ -108,6 +128,7 @@ DialogStep DialogManager::begin(TimeMs now) {
   pending_.reset();
   last_request_.reset();
   user_.clear();
+  pin_.clear();
   misunderstood_ = 0;
   return step;
 }
@@ -469,6 +490,16 @@ void DialogManager::answerSlot(const Parse& p, DialogStep& step) {
       advance(step);
       return;
     }
+    case Slot::Pin: {
+      const std::string digits = spokenDigits(p.raw);
+      if (digits.empty()) {
+        misunderstood("Please say the digits of your PIN.", step);
+        return;
+      }
+      pin_ = digits.substr(0, 16);
+      advance(step);
+      return;
+    }
     case Slot::PlaceOf: {
       PlaceSlot* slot = unresolved();
       const Grounding g = kb_.groundPlace(slotPhrase(p));
@@ -518,6 +549,7 @@ void DialogManager::act(DialogStep& step) {
   GroundedRequest g;
   g.action = pending.action;
   g.user = user_;
+  g.pin = std::exchange(pin_, {});
   if (pending.request.type) {
     const TaskRequest& r = pending.request;
     Task& t = g.task;
@@ -545,6 +577,10 @@ void DialogManager::act(DialogStep& step) {
   enter(DialogState::Acting, step);
   context_ = status_();
   const Reply reply = handler_.handle(g, context_, now_);
+  if (reply.needs_pin) {
+    ask(DialogState::AskingSlot, asking(Slot::Pin), "Please tell me your PIN.", step);
+    return;
+  }
   if (g.action == Intent::NewTaskNow || g.action == Intent::NewTaskLater) last_request_ = pending;
   enter(DialogState::Replying, step);
   step.say.insert(step.say.end(), reply.say.begin(), reply.say.end());

@@ -1,7 +1,8 @@
 // The dialog FSM of the paper's interrupt handler: a passer-by presses "Speak" and the robot
 // listens, understands (parser), grounds the places (knowledge base), confirms a grounding it
 // is unsure of, offers candidates when it is very unsure, asks for a missing slot (destination,
-// object, recipient, message, the user's name for a cancel), acts (RequestHandler: the paper's
+// object, recipient, message, the user's name for a cancel, their PIN when the server asks for
+// one), acts (RequestHandler: the paper's
 // Algorithms 1 and 2), replies, asks "Anything else I can do for you?" and ends.
 //
 //   Idle -start/hear-> Listening -hear-> Understanding -> { Confirming | Choosing | AskingSlot }*
@@ -42,7 +43,7 @@ enum class DialogState {
 };
 std::string_view toString(DialogState state);  // "listening", ...
 
-enum class Slot { None, Destination, Start, Object, Recipient, Message, UserName, PlaceOf };
+enum class Slot { None, Destination, Start, Object, Recipient, Message, UserName, Pin, PlaceOf };
 std::string_view toString(Slot slot);
 
 struct DialogOptions {
@@ -144,6 +145,7 @@ class DialogManager {
   Question question_;
   std::string prompt_;  // the last question, repeated on a timeout
   std::string user_;
+  std::string pin_;  // said for the cancel being tried; forgotten once it was tried
   std::optional<Pending> pending_;
   std::optional<Pending> last_request_;  // for "do it after your current task"
   RobotContext context_;

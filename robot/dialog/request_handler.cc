@@ -93,9 +93,12 @@ Reply RequestHandler::handle(const GroundedRequest& request, const RobotContext&
     }
     case Intent::CancelTask: {
       if (!t0.current) return {{"I am not doing any task right now."}};
-      const CancelResult result = agent_.cancelCurrent(t0.robot, request.user);
+      const CancelResult result = agent_.cancelCurrent(t0.robot, request.user, request.pin);
       switch (result.status) {
         case CancelStatus::Cancelled: return {{"Task has been cancelled. Anything else I can do for you?"}, true};
+        case CancelStatus::NeedPin:
+          if (request.pin.empty()) return {{}, false, true};
+          return {{"Sorry, I cannot cancel the task for you."}};
         case CancelStatus::NoTask: return {{"I am not doing any task right now."}};
         case CancelStatus::Unauthorized:
         case CancelStatus::Failed: return {{"Sorry, I cannot cancel the task for you."}};

@@ -6,9 +6,11 @@
 //   NEW_TASK_LATER  T.start = T0.planned_end; TrySchedule(T, after current)   (idle: as now)
 //   TrySchedule     success: TaskToSpeech(T) + "."  /  + " after I finish my current task."
 //                   failure: "I am sorry I cannot schedule this task."
-//   CANCEL_TASK     the server decides (owner or administrator) and mails the owner:
+//   CANCEL_TASK     the server decides (its dialog policy: the owner's or an administrator's
+//                   name, a PIN, or not at all) and mails the owner:
 //                   "Task has been cancelled. Anything else I can do for you?"
 //                   / "Sorry, I cannot cancel the task for you."
+//                   When the server wants a PIN the reply asks the dialog for one (needs_pin).
 //   INQUIRY         "I am on my way " + where T0 takes the robot, or "I am free."
 //   THANKS_GOT_IT   from the owner of the delivery on board: completes it on the spot.
 #pragma once
@@ -32,7 +34,7 @@ struct BookResult {
   TaskId task_id = 0;
 };
 
-enum class CancelStatus { Cancelled, Unauthorized, NoTask, Failed };
+enum class CancelStatus { Cancelled, Unauthorized, NeedPin, NoTask, Failed };
 struct CancelResult {
   CancelStatus status = CancelStatus::Failed;
   std::string reason;
@@ -50,8 +52,10 @@ class SchedulingAgent {
  public:
   virtual ~SchedulingAgent() = default;
   virtual BookResult book(const Task& task, BookingMode mode, const std::string& robot) = 0;
-  // Cancels the robot's current task on behalf of `requester`.
-  virtual CancelResult cancelCurrent(const std::string& robot, const std::string& requester) = 0;
+  // Cancels the robot's current task on behalf of `requester`, with the PIN they said (may be
+  // empty): NeedPin when the server's policy wants one and none was given.
+  virtual CancelResult cancelCurrent(const std::string& robot, const std::string& requester,
+                                     const std::string& pin) = 0;
   // `requester` says they received the object the robot carries.
   virtual CompleteResult completeCarriedDelivery(const std::string& robot, const std::string& requester) = 0;
 };
@@ -72,6 +76,7 @@ struct GroundedRequest {
   std::string destination_phrase; // as said; empty when the robot chose the place itself
   std::string start_phrase;
   std::string user;               // the speaker's name, empty when unknown
+  std::string pin;                // CANCEL_TASK: the PIN the speaker said, empty when none
 };
 
 struct HandlerOptions {
@@ -82,6 +87,7 @@ struct HandlerOptions {
 struct Reply {
   std::vector<std::string> say;
   bool asked_anything_else = false;  // the reply already ends with "Anything else I can do for you?"
+  bool needs_pin = false;            // CANCEL_TASK: ask the speaker for their PIN and try again
 };
 
 // The object of an escort (a DeliverObject whose object is the person walking along).

@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cctype>
 
 namespace cobot::server {
 namespace {
@@ -15,12 +14,6 @@ using nlohmann::json;
 
 // The id a booking's task has while it is being tried, before the store gives it one.
 constexpr TaskId kTrialId = -1;
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 std::string replyKey(std::string_view kind, std::string_view request_id) {
   return std::string(kind) + ":" + std::string(request_id);
@@ -48,8 +41,8 @@ BookingReply bookingFromJson(const json& j, const BookingRequest& request) {
 }
 
 json toJson(const CancelReply& r) {
-  return {{"status", static_cast<int>(r.status)}, {"reason", r.reason}, {"task_id", r.task_id},
-          {"owner", r.owner_name}};
+  return {{"status", static_cast<int>(r.status)}, {"reason", r.reason}, {"field", r.field},
+          {"task_id", r.task_id}, {"owner", r.owner_name}};
 }
 
 CancelReply cancelFromJson(const json& j, const CancelRequest& request) {
@@ -58,6 +51,7 @@ CancelReply cancelFromJson(const json& j, const CancelRequest& request) {
   r.request_id = request.request_id;
   r.status = static_cast<ReplyStatus>(j.at("status").get<int>());
   r.reason = j.at("reason");
+  r.field = j.value("field", "");
   r.task_id = j.at("task_id");
   r.owner_name = j.at("owner");
   return r;
@@ -466,7 +460,7 @@ void BookingService::removeOpen(TaskId id) {
   dirty_since_improve_ = true;
 }
 
-CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now) {
+CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now, const CancelAuthorizer& authorize) {
   const bool remember = !request.client_id.empty() && !request.request_id.empty();
   if (remember)
     if (auto text = store_.findReply(request.client_id, replyKey("cancel", request.request_id)))
@@ -494,28 +488,23 @@ CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now) {
   if (isTerminal(stored->task.status))
     return done(ReplyStatus::Invalid, "task " + std::to_string(id) + " is already " +
                                           std::string(toString(stored->task.status)));
-  if (request.requester.empty()) return done(ReplyStatus::Unauthorized, "a cancel must say who asks");
-
-  const auto user = store_.findUser(request.requester);
-  const bool owner = lower(request.requester) == lower(stored->task.owner_name);
-  const bool admin = user && user->role == UserRole::Administrator;
-  if (!owner && !admin) {
-    log::warn("refused: '{}' asked to cancel task {} of '{}'", request.requester, id, stored->task.owner_name);
-    store_.appendEvent(id, now, "cancel-refused", stored->task.robot, "asked by " + request.requester);
-    return done(ReplyStatus::Unauthorized, "only the task's owner (" + stored->task.owner_name +
-                                               ") or an administrator may cancel task " + std::to_string(id));
+  const CancelVerdict verdict = authorize(stored->task);
+  if (!verdict.allowed) {
+    log::warn("refused: {} asked to cancel task {} of '{}': {}", verdict.by, id, stored->task.owner_name, verdict.reason);
+    store_.appendEvent(id, now, "cancel-refused", stored->task.robot, "asked by " + verdict.by);
+    reply.field = verdict.field;
+    return done(ReplyStatus::Unauthorized, verdict.reason);
   }
   store_.transaction([&] {
     stored->task.status = TaskStatus::Cancelled;
     stored->actual_end = now;
     store_.updateTask(*stored, now);
-    store_.appendEvent(id, now, "cancelled", stored->task.robot,
-                       "by " + request.requester + (admin && !owner ? " (administrator)" : ""));
-    if (auto notice = cancelNotice(stored->task, request.requester, now)) store_.enqueueNotice(*notice, now);
+    store_.appendEvent(id, now, "cancelled", stored->task.robot, "by " + verdict.by);
+    if (auto notice = cancelNotice(stored->task, verdict.by, now)) store_.enqueueNotice(*notice, now);
     reply.status = ReplyStatus::Success;
     if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), toJson(reply).dump(), now);
   });
-  log::info("task {} cancelled by {}", id, request.requester);
+  log::info("task {} cancelled by {}", id, verdict.by);
   removeOpen(id);
   replan(now, "cancel of task " + std::to_string(id), false);
   return reply;

@@ -2,8 +2,9 @@
 // with Interruption, Task Rescheduling): validates and books tasks in the three modes
 // (window, NEW_TASK_NOW, NEW_TASK_LATER), stores them durably before replying (the bookings
 // that arrive together share one commit), inserts each booking into the schedule and re-solves
-// it on every cancel, completion, failure, lost robot and late robot, decides
-// who may cancel (owner or administrator), and queues the owner's email notices. It hands out
+// it on every cancel, completion, failure, lost robot and late robot, cancels what the
+// caller's authorizer allows (authorization.h: accounts decide who may), and queues the owner's
+// email notices. It hands out
 // each robot's schedule with a rising revision whenever it changed.
 //
 // Single-threaded: the DDS adapter calls it from one worker thread. No middleware, no clock:
@@ -14,6 +15,7 @@
 #include "common/fleet.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
+#include "server/booking/authorization.h"
 #include "server/booking/fleet_state.h"
 #include "server/booking/planning.h"
 #include "server/scheduling/checker.h"
@@ -74,7 +76,9 @@ class BookingService {
   std::vector<BookingReply> bookBatch(const std::vector<BookingRequest>& requests, TimeMs now);
   // A batch of one.
   BookingReply book(const BookingRequest& request, TimeMs now);
-  CancelReply cancel(const CancelRequest& request, TimeMs now);
+  // Cancels the task (request.task_id, or the current task of request.robot) if `authorize`
+  // allows it for that task; a refusal is logged with the task and answered Unauthorized.
+  CancelReply cancel(const CancelRequest& request, TimeMs now, const CancelAuthorizer& authorize);
   QueryReply query(const QueryRequest& request, TimeMs now) const;
 
   void onStatus(const RobotStatus& status, TimeMs now);

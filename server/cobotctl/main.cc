@@ -1,7 +1,10 @@
-// cobotctl: the command-line client of the fleet. It talks to cobot-server over DDS (book,
-// cancel, tasks, users, ping), listens to the fleet's topics (schedule, status), talks to one
-// robot (say, interrupt, dialog; pose: where it is), and works offline on the map (places) and
-// on scheduling problem files (solve).
+// cobotctl: the command-line client of the fleet. It talks to cobot-server over DDS (login,
+// logout, book, cancel, tasks, users, audit, ping), listens to the fleet's topics (schedule,
+// status), talks to one robot (say, interrupt, dialog; pose: where it is), and works offline on
+// the map (places), on scheduling problem files (solve) and on passwords (hash-password).
+// Requests to the server carry the token of `cobotctl login` (credentials.h), or of a sign-in
+// for the one command with --user and --password-file.
+#include "common/accounts.h"
 #include "common/booking.h"
 #include "common/dds/convert.h"
 #include "common/dds/dialog_link.h"
@@ -13,6 +16,8 @@
 #include "common/map.h"
 #include "common/schedule_svg.h"
 #include "common/time.h"
+#include "server/accounts/secrets.h"
+#include "server/cobotctl/credentials.h"
 #include "server/cobotctl/output.h"
 
 #include <CLI/CLI.hpp>
@@ -41,6 +46,7 @@ struct Common {
   cobot::dds::DdsOptions dds;
   double timeout_s = 5.0;
   bool json = false;
+  std::string user, password_file;  // sign in for this one command
   std::string map_file = cobot::defaultMapPath().string();
   std::chrono::milliseconds timeout() const { return std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)); }
 };
@@ -87,6 +93,153 @@ std::optional<cobot::QueryReply> connect(cobot::dds::FleetClient& client, const 
   return std::nullopt;
 }
 
+int unauthorized(const std::string& what) {
+  std::cerr << "cobotctl: " << what << "\n";
+  return cobot::kExitUnauthorized;
+}
+
+// A client that is connected and signed in: with --user (a sign-in for this command, signed out
+// again at the end), or with the token `cobotctl login` stored. `failed` holds the exit code
+// when either did not work.
+class SignedIn {
+ public:
+  explicit SignedIn(const Common& c) : c_(c), node_(c.dds, "cobotctl"), client_(node_, "cobotctl") {
+    pong_ = connect(client_, c);
+    if (!pong_) {
+      failed = noServer(c);
+      return;
+    }
+    if (c.user.empty()) {
+      const auto stored = cobot::ctl::loadToken(cobot::ctl::tokenFile(c.dds.domain));
+      if (!stored) {
+        failed = unauthorized("not signed in on DDS domain " + std::to_string(c.dds.domain) +
+                              ": run `cobotctl login NAME` (or give --user NAME --password-file FILE)");
+        return;
+      }
+      client_.useToken(stored->token);
+      return;
+    }
+    const std::string password = cobot::ctl::readSecret("password for " + c.user, c.password_file);
+    const auto reply = client_.login(c.user, password, c.timeout());
+    if (!reply) {
+      failed = noServer(c);
+      return;
+    }
+    if (reply->status != cobot::ReplyStatus::Success) {
+      std::cerr << "cobotctl: sign-in as '" << c.user << "' refused: " << reply->reason << "\n";
+      failed = cobot::exitCodeFor(reply->status);
+      return;
+    }
+    signed_in_here_ = true;
+  }
+  ~SignedIn() {
+    if (signed_in_here_) client_.logout(c_.timeout());
+  }
+  cobot::dds::FleetClient& client() { return client_; }
+  cobot::TimeMs now() const { return pong_ ? pong_->server_time : 0; }
+  std::optional<int> failed;
+
+ private:
+  const Common& c_;
+  cobot::dds::Node node_;
+  cobot::dds::FleetClient client_;
+  std::optional<cobot::QueryReply> pong_;
+  bool signed_in_here_ = false;
+};
+
+int runLogin(const Common& c, const std::string& name) {
+  const std::string user = name.empty() ? c.user : name;
+  if (user.empty()) return invalid("login: give the user name (cobotctl login NAME)");
+  cobot::dds::Node node(c.dds, "cobotctl");
+  cobot::dds::FleetClient client(node, "cobotctl");
+  if (!connect(client, c)) return noServer(c);
+  const std::string password = cobot::ctl::readSecret("password for " + user, c.password_file);
+  const auto reply = client.login(user, password, c.timeout());
+  if (!reply) return noServer(c);
+  if (reply->status != cobot::ReplyStatus::Success) {
+    std::cerr << "cobotctl: sign-in as '" << user << "' refused: " << reply->reason << "\n";
+    return cobot::exitCodeFor(reply->status);
+  }
+  const auto file = cobot::ctl::tokenFile(c.dds.domain);
+  cobot::ctl::saveToken(file, {reply->token, reply->user, reply->administrator, reply->expires, c.dds.domain});
+  printOrJson(c, {{"user", reply->user}, {"administrator", reply->administrator},
+                  {"expires", cobot::formatIso8601(reply->expires)}, {"token_file", file.string()}},
+              "signed in as " + reply->user + (reply->administrator ? " (administrator)" : "") + " until " +
+                  cobot::formatIso8601(reply->expires) + " (fleet time); token in " + file.string() + "\n");
+  return cobot::kExitSuccess;
+}
+
+int runLogout(const Common& c) {
+  const auto file = cobot::ctl::tokenFile(c.dds.domain);
+  const auto stored = cobot::ctl::loadToken(file);
+  if (!stored) return unauthorized("not signed in on DDS domain " + std::to_string(c.dds.domain));
+  cobot::dds::Node node(c.dds, "cobotctl");
+  cobot::dds::FleetClient client(node, "cobotctl");
+  if (!connect(client, c)) return noServer(c);
+  const auto reply = client.logout(c.timeout(), stored->token);
+  if (!reply) return noServer(c);
+  cobot::ctl::forgetToken(file);
+  if (reply->status != cobot::ReplyStatus::Success) {
+    std::cerr << "cobotctl: the server did not revoke the token (" << reply->reason << "); removed it here\n";
+    return cobot::exitCodeFor(reply->status);
+  }
+  std::cout << "signed out " << stored->user << "; the token is revoked\n";
+  return cobot::kExitSuccess;
+}
+
+struct UserArgs {
+  std::string name, email, role, secret_file;
+  bool administrator = false, clear = false;
+};
+
+int runUserChange(const Common& c, cobot::UserOp op, const UserArgs& a) {
+  cobot::UserRequest request{.op = op, .name = a.name, .email = a.email};
+  if (op == cobot::UserOp::Add) request.administrator = a.administrator;
+  if (op == cobot::UserOp::Role) {
+    if (a.role != "user" && a.role != "administrator" && a.role != "admin")
+      return invalid("role: 'user' or 'administrator', not '" + a.role + "'");
+    request.administrator = a.role != "user";
+  }
+  const std::string whose = a.name.empty() ? "your" : a.name + "'s";
+  if (op == cobot::UserOp::Add || op == cobot::UserOp::Password)
+    request.secret = cobot::ctl::readSecret("new password for " + (a.name.empty() ? std::string("you") : a.name),
+                                            a.secret_file, true);
+  if (op == cobot::UserOp::Pin && !a.clear) request.secret = cobot::ctl::readSecret(whose + " new PIN", a.secret_file, true);
+  SignedIn session(c);
+  if (session.failed) return *session.failed;
+  const auto reply = session.client().manageUser(request, c.timeout());
+  if (!reply) return noServer(c);
+  if (reply->status != cobot::ReplyStatus::Success) {
+    std::cerr << "cobotctl: " << toString(reply->status) << ": " << reply->reason << "\n";
+    return cobot::exitCodeFor(reply->status);
+  }
+  std::cout << "users " << toString(op) << (a.name.empty() ? "" : " " + a.name) << ": done\n";
+  return cobot::kExitSuccess;
+}
+
+int runAudit(const Common& c, const std::string& since) {
+  SignedIn session(c);
+  if (session.failed) return *session.failed;
+  const auto from = since.empty() ? std::optional<cobot::TimeMs>(0) : cobot::parseTime(since, session.now());
+  if (!from) return invalid("--since: cannot read time '" + since + "' (ISO 8601 like 2026-12-12T14:30)");
+  const auto reply = session.client().audit({.since = *from}, c.timeout());
+  if (!reply) return noServer(c);
+  if (reply->status != cobot::ReplyStatus::Success) {
+    std::cerr << "cobotctl: " << reply->reason << "\n";
+    return cobot::exitCodeFor(reply->status);
+  }
+  std::cout << cobot::ctl::formatAudit(reply->entries, c.json);
+  if (reply->more) std::cerr << "cobotctl: more entries than one reply carries: ask again --since the last one's time\n";
+  return cobot::kExitSuccess;
+}
+
+int runHashPassword(const Common& c) {
+  const std::string password = cobot::ctl::readSecret("password", c.password_file, c.password_file.empty());
+  if (auto e = cobot::checkPassword("password", password)) return invalid(e->message());
+  std::cout << cobot::accounts::hashSecret(password) << "\n";
+  return cobot::kExitSuccess;
+}
+
 int runPing(const Common& c) {
   cobot::dds::Node node(c.dds, "cobotctl");
   cobot::dds::FleetClient client(node, "cobotctl");
@@ -127,11 +280,10 @@ int runBook(const Common& c, const BookArgs& a) {
   if ((a.now || a.after_current) && a.robot.empty()) return invalid("--now and --after-current need --robot");
   if (a.now && a.after_current) return invalid("choose one of --now and --after-current");
 
-  cobot::dds::Node node(c.dds, "cobotctl");
-  cobot::dds::FleetClient client(node, "cobotctl");
-  auto pong = connect(client, c);
-  if (!pong) return noServer(c);
-  const std::optional<cobot::TimeMs> now = pong->server_time;
+  SignedIn session(c);
+  if (session.failed) return *session.failed;
+  cobot::dds::FleetClient& client = session.client();
+  const std::optional<cobot::TimeMs> now = session.now();
 
   cobot::BookingRequest request;
   request.mode = a.now ? cobot::BookingMode::Now : a.after_current ? cobot::BookingMode::AfterCurrent : cobot::BookingMode::Window;
@@ -166,11 +318,13 @@ int runBook(const Common& c, const BookArgs& a) {
 }
 
 int runCancel(const Common& c, cobot::TaskId id, const std::string& robot, const std::string& as) {
+  if (!as.empty())
+    return invalid("cancel --as is gone: a cancel is decided on who is signed in, not on a typed name; "
+                   "sign in as that person (cobotctl login NAME, or --user NAME) and cancel");
   if (id == 0 && robot.empty()) return invalid("give a task id, or --robot R to cancel its current task");
-  cobot::dds::Node node(c.dds, "cobotctl");
-  cobot::dds::FleetClient client(node, "cobotctl");
-  if (!connect(client, c)) return noServer(c);
-  auto reply = client.cancel({.task_id = id, .robot = robot, .requester = as}, c.timeout());
+  SignedIn session(c);
+  if (session.failed) return *session.failed;
+  auto reply = session.client().cancel({.task_id = id, .robot = robot}, c.timeout());
   if (!reply) return noServer(c);
   std::cout << cobot::ctl::formatCancelReply(*reply, c.json);
   return cobot::exitCodeFor(reply->status);
@@ -179,10 +333,9 @@ int runCancel(const Common& c, cobot::TaskId id, const std::string& robot, const
 int runQuery(const Common& c, cobot::QueryKind kind, const std::string& robot, const std::string& status) {
   if (!status.empty() && !cobot::parseTaskStatus(status))
     return invalid("--status: unknown status '" + status + "' (pending, scheduled, active, completed, cancelled, failed)");
-  cobot::dds::Node node(c.dds, "cobotctl");
-  cobot::dds::FleetClient client(node, "cobotctl");
-  if (!connect(client, c)) return noServer(c);
-  auto reply = client.query({.kind = kind, .robot_filter = robot, .status_filter = status}, c.timeout());
+  SignedIn session(c);
+  if (session.failed) return *session.failed;
+  auto reply = session.client().query({.kind = kind, .robot_filter = robot, .status_filter = status}, c.timeout());
   if (!reply) return noServer(c);
   if (reply->status != cobot::ReplyStatus::Success) {
     std::cerr << "cobotctl: " << reply->reason << "\n";
@@ -435,6 +588,19 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", c.timeout_s, "seconds to wait for the server")->capture_default_str();
   app.add_flag("--json", c.json, "print JSON instead of text");
   app.add_option("--map", c.map_file, "building map (YAML)")->capture_default_str();
+  app.add_option("--user", c.user, "sign in as this user for this one command (instead of `cobotctl login`)")
+      ->envname("COBOT_USER");
+  app.add_option("--password-file", c.password_file,
+                 "the password for --user or login: this file's first line (\"-\": standard input); "
+                 "default: typed at the terminal")
+      ->envname("COBOT_PASSWORD_FILE");
+
+  std::string login_name;
+  auto* login = app.add_subcommand("login", "sign in; the token is kept 0600 in the config folder, one per domain");
+  login->add_option("name", login_name, "user name (default: --user)");
+  auto* logout = app.add_subcommand("logout", "sign out: the server revokes the token, the file is removed");
+  auto* hash_password = app.add_subcommand(
+      "hash-password", "print the argon2id hash of a password, for `password_hash:` in a users file (offline)");
 
   auto* ping = app.add_subcommand("ping", "check that a cobot-server answers on the domain (exit 4 if none)");
   auto* places = app.add_subcommand("places", "list the map's places");
@@ -452,7 +618,7 @@ int main(int argc, char** argv) {
   book->add_flag("--now", b.now, "NEW_TASK_NOW: start now on --robot, preempting its current task if allowed");
   book->add_flag("--after-current", b.after_current, "NEW_TASK_LATER: on --robot after its current task");
   book->add_option("--robot", b.robot, "the robot for --now / --after-current");
-  book->add_option("--owner", b.owner, "who books the task")->required();
+  book->add_option("--owner", b.owner, "who the task is for (default: you; someone else: administrators only)");
   book->add_option("--email", b.email, "the owner's email address");
   book->add_option("--priority", b.priority, "1 (low) .. 10 (high)")->capture_default_str();
 
@@ -461,7 +627,7 @@ int main(int argc, char** argv) {
   auto* cancel = app.add_subcommand("cancel", "cancel a task (its owner or an administrator only)");
   cancel->add_option("id", cancel_id, "task id (or 0 with --robot: its current task)");
   cancel->add_option("--robot", cancel_robot, "cancel the current task of this robot");
-  cancel->add_option("--as", cancel_as, "who asks (a user name)")->required();
+  cancel->add_option("--as", cancel_as, "no longer taken: a cancel is decided on the signed-in user");
 
   std::string filter_robot, filter_status;
   auto* tasks = app.add_subcommand("tasks", "list tasks");
@@ -474,7 +640,28 @@ int main(int argc, char** argv) {
   std::string schedule_svg;
   schedule->add_option("--svg", schedule_svg, "also draw the schedules as a Gantt chart (SVG) to this file");
   auto* status = app.add_subcommand("status", "print every robot's live status");
-  auto* users = app.add_subcommand("users", "list the users the server knows");
+  auto* users = app.add_subcommand("users", "list the users the server knows, or change them (administrators)");
+  UserArgs ua;
+  auto* users_add = users->add_subcommand("add", "add a user (administrators); the password is asked for");
+  users_add->add_option("name", ua.name, "user name")->required();
+  users_add->add_option("--email", ua.email, "email address")->required();
+  users_add->add_flag("--administrator,--admin", ua.administrator, "an administrator");
+  auto* users_remove = users->add_subcommand("remove", "remove a user and revoke their tokens (administrators)");
+  users_remove->add_option("name", ua.name, "user name")->required();
+  auto* users_passwd = users->add_subcommand("passwd", "set a password: your own, or anyone's (administrators)");
+  users_passwd->add_option("name", ua.name, "user name (default: you)");
+  auto* users_role = users->add_subcommand("role", "make a user a user or an administrator (administrators)");
+  users_role->add_option("name", ua.name, "user name")->required();
+  users_role->add_option("role", ua.role, "user or administrator")->required();
+  auto* users_pin = users->add_subcommand("pin", "set the PIN that cancels your tasks at a robot's dialog (policy pin)");
+  users_pin->add_option("name", ua.name, "user name (default: you; someone else: administrators)");
+  users_pin->add_flag("--clear", ua.clear, "remove the PIN");
+  for (auto* sub : {users_add, users_passwd, users_pin})
+    sub->add_option("--secret-file", ua.secret_file,
+                    "the new password or PIN: this file's first line (\"-\": standard input); default: typed twice");
+  std::string audit_since;
+  auto* audit = app.add_subcommand("audit", "the audit log: cancels, refusals, sign-ins, user changes (administrators)");
+  audit->add_option("--since", audit_since, "entries from this time on (ISO 8601, or epoch ms)");
   std::string problem_file;
   auto* solve = app.add_subcommand("solve", "solve a scheduling problem file offline and print the schedule as JSON");
   solve->add_option("file", problem_file, "problem JSON (see server/scheduling/README.md)")->required();
@@ -511,6 +698,15 @@ int main(int argc, char** argv) {
 
   try {
     if (*ping) return runPing(c);
+    if (*login) return runLogin(c, login_name);
+    if (*logout) return runLogout(c);
+    if (*hash_password) return runHashPassword(c);
+    if (*users_add) return runUserChange(c, cobot::UserOp::Add, ua);
+    if (*users_remove) return runUserChange(c, cobot::UserOp::Remove, ua);
+    if (*users_passwd) return runUserChange(c, cobot::UserOp::Password, ua);
+    if (*users_role) return runUserChange(c, cobot::UserOp::Role, ua);
+    if (*users_pin) return runUserChange(c, cobot::UserOp::Pin, ua);
+    if (*audit) return runAudit(c, audit_since);
     if (*places) return runPlaces(c);
     if (*book) return runBook(c, b);
     if (*cancel) return runCancel(c, cancel_id, cancel_robot, cancel_as);
@@ -523,6 +719,9 @@ int main(int argc, char** argv) {
     if (*interrupt) return runTalk(c, talk_robot, talk_as, "", false);
     if (*dialog) return runTalk(c, talk_robot, talk_as, "", true);
     if (*pose) return runPose(c, pose_args);
+  } catch (const cobot::ctl::CredentialError& e) {
+    std::cerr << "cobotctl: " << e.what() << "\n";
+    return cobot::kExitInvalid;
   } catch (const std::exception& e) {
     std::cerr << "cobotctl: " << e.what() << "\n";
     return cobot::kExitError;

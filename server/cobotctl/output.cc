@@ -95,7 +95,8 @@ std::string formatBookingReply(const BookingReply& r, bool as_json) {
 
 std::string formatCancelReply(const CancelReply& r, bool as_json) {
   if (as_json)
-    return json{{"status", toString(r.status)}, {"task_id", r.task_id}, {"owner", r.owner_name}, {"reason", r.reason}}
+    return json{{"status", toString(r.status)}, {"task_id", r.task_id}, {"owner", r.owner_name}, {"reason", r.reason},
+                {"field", r.field}}
                .dump(2) + "\n";
   if (r.status == ReplyStatus::Success)
     return "cancelled task " + std::to_string(r.task_id) + "; its owner " + r.owner_name + " is notified\n";
@@ -125,6 +126,22 @@ std::string formatUsers(const std::vector<UserInfo>& users, bool as_json) {
     out << std::left << std::setw(20) << u.name << std::setw(30) << u.email << (u.administrator ? "administrator" : "user")
         << "\n";
   return out.str();
+}
+
+std::string formatAudit(const std::vector<AuditEntry>& entries, bool as_json) {
+  if (as_json) {
+    json list = json::array();
+    for (const auto& e : entries)
+      list.push_back({{"seq", e.seq}, {"time", formatIso8601(e.time)}, {"kind", e.kind}, {"who", e.who},
+                      {"identity", e.identity}, {"robot", e.robot}, {"detail", e.detail}});
+    return list.dump(2) + "\n";
+  }
+  if (entries.empty()) return "no audit entries\n";
+  std::string out;
+  for (const auto& e : entries)
+    out += formatIso8601(e.time) + "  " + e.kind + "  " + (e.who.empty() ? "-" : e.who) + "  from " + e.identity +
+           (e.robot.empty() ? "" : " via " + e.robot) + ": " + e.detail + "\n";
+  return out;
 }
 
 std::string formatSchedules(const std::vector<RobotSchedule>& schedules, bool as_json) {

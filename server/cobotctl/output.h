@@ -2,6 +2,7 @@
 // of core types, so they are tested without DDS.
 #pragma once
 
+#include "common/accounts.h"
 #include "common/booking.h"
 #include "common/fleet.h"
 #include "common/map.h"
@@ -17,6 +18,8 @@ std::string formatBookingReply(const BookingReply& reply, bool json);
 std::string formatCancelReply(const CancelReply& reply, bool json);
 std::string formatTasks(const std::vector<Task>& tasks, bool json);
 std::string formatUsers(const std::vector<UserInfo>& users, bool json);
+// `cobotctl audit`: one line per entry (time, kind, who, identity, robot, detail).
+std::string formatAudit(const std::vector<AuditEntry>& entries, bool json);
 std::string formatSchedules(const std::vector<RobotSchedule>& schedules, bool json);
 std::string formatStatuses(const std::vector<RobotStatus>& statuses, bool json);
 // `cobotctl pose`: the robot's answer, with the pose it was told.

@@ -1,4 +1,4 @@
 # cobot-server's DDS adapter.
 cobot_library(cobot_server_dds
   SRCS server_node.cc
-  DEPS cobot_booking cobot_dds)
+  DEPS cobot_accounts cobot_dds)

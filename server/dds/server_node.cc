@@ -22,23 +22,51 @@ constexpr std::size_t kMaxBookingBatch = 64;
 struct RobotLost {
   std::string robot;
 };
-using Work = std::variant<BookingRequest, CancelRequest, QueryRequest, RobotStatus, TaskEvent, RobotLost>;
+using Work = std::variant<BookingRequest, CancelRequest, QueryRequest, SessionRequest, UserRequest, AuditRequest,
+                          RobotStatus, TaskEvent, RobotLost>;
+
+// The client id of a robot's dialog: the robot process's FleetClient ("cobot-robot-<id>-...").
+constexpr std::string_view kRobotClientPrefix = "cobot-robot-";
+
+// Where a request came from, from the channel it arrived on, never from its content: `identity`
+// who sent it, `via_robot` the robot whose dialog made it.
+template <typename Request>
+Request stamped(Request request) {
+  request.identity = request.client_id;  // TODO(bus): the sender's DDS Security identity
+  // TODO(bus): the robot whose per-robot request topic this came in on; until then a robot
+  // process is known by its client id, which anyone on the bus can claim.
+  if (request.client_id.starts_with(kRobotClientPrefix)) {
+    std::string robot;
+    if constexpr (requires { request.robot; }) robot = request.robot;
+    request.via_robot = robot.empty() ? request.client_id : robot;
+  }
+  return request;
+}
 }  // namespace
 
 struct ServerNode::Impl {
-  Impl(const dds::DdsOptions& options, BookingService& service, const Clock& clock)
-      : service(service), clock(clock), node(options, "cobot-server") {
+  Impl(const dds::DdsOptions& options, RequestGate& gate, const Clock& clock)
+      : gate(gate), service(gate.booking()), clock(clock), node(options, "cobot-server") {
     using namespace dds;
     booking_replies = node.writer<msg::BookingReply>(topics::kBookingReply, qos::kRequest);
     cancel_replies = node.writer<msg::CancelReply>(topics::kCancelReply, qos::kRequest);
     query_replies = node.writer<msg::QueryReply>(topics::kQueryReply, qos::kRequest);
+    session_replies = node.writer<msg::SessionReply>(topics::kSessionReply, qos::kRequest);
+    user_replies = node.writer<msg::UserReply>(topics::kUsersReply, qos::kRequest);
+    audit_replies = node.writer<msg::AuditReply>(topics::kAuditReply, qos::kRequest);
     schedules = node.writer<msg::RobotSchedule>(topics::kRobotSchedule, qos::kSchedule);
     booking_requests = node.reader<msg::BookingRequest>(topics::kBookingRequest, qos::kRequest,
-        [this](const msg::BookingRequest& w) { push(fromWire<BookingRequest>(w)); });
+        [this](const msg::BookingRequest& w) { push(stamped(fromWire<BookingRequest>(w))); });
     cancel_requests = node.reader<msg::CancelRequest>(topics::kCancelRequest, qos::kRequest,
-        [this](const msg::CancelRequest& w) { push(fromWire<CancelRequest>(w)); });
+        [this](const msg::CancelRequest& w) { push(stamped(fromWire<CancelRequest>(w))); });
     query_requests = node.reader<msg::QueryRequest>(topics::kQueryRequest, qos::kRequest,
-        [this](const msg::QueryRequest& w) { push(fromWire<QueryRequest>(w)); });
+        [this](const msg::QueryRequest& w) { push(stamped(fromWire<QueryRequest>(w))); });
+    session_requests = node.reader<msg::SessionRequest>(topics::kSessionRequest, qos::kRequest,
+        [this](const msg::SessionRequest& w) { push(stamped(fromWire<SessionRequest>(w))); });
+    user_requests = node.reader<msg::UserRequest>(topics::kUsersRequest, qos::kRequest,
+        [this](const msg::UserRequest& w) { push(stamped(fromWire<UserRequest>(w))); });
+    audit_requests = node.reader<msg::AuditRequest>(topics::kAuditRequest, qos::kRequest,
+        [this](const msg::AuditRequest& w) { push(stamped(fromWire<AuditRequest>(w))); });
     statuses = node.reader<msg::RobotStatus>(topics::kRobotStatus, qos::kStatus,
         [this](const msg::RobotStatus& w) { push(fromWire<RobotStatus>(w)); });
     statuses->onWriterLost([this](const msg::RobotStatus& last) {
@@ -68,14 +96,18 @@ struct ServerNode::Impl {
             bookings.push_back(item);
             if (bookings.size() >= kMaxBookingBatch) flushBookings();
           } else if constexpr (std::is_same_v<T, CancelRequest>) {
-            CancelReply reply{.client_id = item.client_id, .request_id = item.request_id};
-            answer(reply, [&] { reply = service.cancel(item, now); });
-            cancel_replies->write(dds::toWire<msg::CancelReply>(reply));
+            respond<CancelReply, msg::CancelReply>(item, *cancel_replies, [&] { return gate.cancel(item, now); });
           } else if constexpr (std::is_same_v<T, QueryRequest>) {
             QueryReply reply{.client_id = item.client_id, .request_id = item.request_id};
-            answer(reply, [&] { reply = service.query(item, now); });
+            answer(reply, [&] { reply = gate.query(item, now); });
             dds::convert(reply, query_wire);
             query_replies->write(query_wire);
+          } else if constexpr (std::is_same_v<T, SessionRequest>) {
+            respond<SessionReply, msg::SessionReply>(item, *session_replies, [&] { return gate.session(item, now); });
+          } else if constexpr (std::is_same_v<T, UserRequest>) {
+            respond<UserReply, msg::UserReply>(item, *user_replies, [&] { return gate.manageUser(item, now); });
+          } else if constexpr (std::is_same_v<T, AuditRequest>) {
+            respond<AuditReply, msg::AuditReply>(item, *audit_replies, [&] { return gate.audit(item, now); });
           } else if constexpr (std::is_same_v<T, RobotStatus>) {
             service.onStatus(item, now);
           } else if constexpr (std::is_same_v<T, TaskEvent>) {
@@ -93,7 +125,7 @@ struct ServerNode::Impl {
     if (bookings.empty()) return;
     std::vector<BookingReply> replies;
     try {
-      replies = service.bookBatch(bookings, clock.now());
+      replies = gate.bookBatch(bookings, clock.now());
     } catch (const std::exception& e) {
       log::error("a batch of {} bookings failed: {}", bookings.size(), e.what());
     }
@@ -128,6 +160,16 @@ struct ServerNode::Impl {
     flushBookings();
   }
 
+  // The core's reply to `request` (an Error reply when the core fails), written.
+  template <typename Reply, typename Wire, typename Request, typename Body>
+  static void respond(const Request& request, dds::Writer<Wire>& writer, Body&& body) {
+    Reply reply;
+    reply.client_id = request.client_id;
+    reply.request_id = request.request_id;
+    answer(reply, [&] { reply = body(); });
+    writer.write(dds::toWire<Wire>(reply));
+  }
+
   template <typename Reply, typename Body>
   static void answer(Reply& reply, Body&& body) {
     try {
@@ -150,6 +192,7 @@ struct ServerNode::Impl {
     }
   }
 
+  RequestGate& gate;
   BookingService& service;
   const Clock& clock;
   dds::Node node;
@@ -167,16 +210,22 @@ struct ServerNode::Impl {
   std::unique_ptr<dds::Writer<msg::BookingReply>> booking_replies;
   std::unique_ptr<dds::Writer<msg::CancelReply>> cancel_replies;
   std::unique_ptr<dds::Writer<msg::QueryReply>> query_replies;
+  std::unique_ptr<dds::Writer<msg::SessionReply>> session_replies;
+  std::unique_ptr<dds::Writer<msg::UserReply>> user_replies;
+  std::unique_ptr<dds::Writer<msg::AuditReply>> audit_replies;
   std::unique_ptr<dds::Writer<msg::RobotSchedule>> schedules;
   std::unique_ptr<dds::Reader<msg::BookingRequest>> booking_requests;
   std::unique_ptr<dds::Reader<msg::CancelRequest>> cancel_requests;
   std::unique_ptr<dds::Reader<msg::QueryRequest>> query_requests;
+  std::unique_ptr<dds::Reader<msg::SessionRequest>> session_requests;
+  std::unique_ptr<dds::Reader<msg::UserRequest>> user_requests;
+  std::unique_ptr<dds::Reader<msg::AuditRequest>> audit_requests;
   std::unique_ptr<dds::Reader<msg::RobotStatus>> statuses;
   std::unique_ptr<dds::Reader<msg::TaskEvent>> events;
 };
 
-ServerNode::ServerNode(const dds::DdsOptions& options, BookingService& service, const Clock& clock)
-    : impl_(std::make_unique<Impl>(options, service, clock)) {}
+ServerNode::ServerNode(const dds::DdsOptions& options, RequestGate& gate, const Clock& clock)
+    : impl_(std::make_unique<Impl>(options, gate, clock)) {}
 
 ServerNode::~ServerNode() = default;
 

@@ -1,13 +1,15 @@
-// cobot-server's DDS adapter: takes booking, cancel and query requests, robot status, task
-// events and lost robots off the wire and feeds them, in the order they came, to the
-// BookingService on one worker thread: the booking requests that are waiting together go in as
-// one batch (one durable commit, then their replies), everything else one at a time. It writes
-// the replies and publishes every schedule that changed.
+// cobot-server's DDS adapter: takes booking, cancel and query requests, sign-in, user and audit
+// requests, robot status, task events and lost robots off the wire and feeds them, in the order
+// they came, to the cores on one worker thread: client requests through the RequestGate (which
+// checks their tokens), the rest to the BookingService. The booking requests that are waiting
+// together go in as one batch (one durable commit, then their replies), everything else one at
+// a time. It stamps each request with where it came from (identity, via_robot: never read from
+// the wire), writes the replies and publishes every schedule that changed.
 #pragma once
 
 #include "common/dds/options.h"
 #include "common/time.h"
-#include "server/booking/booking_service.h"
+#include "server/accounts/request_gate.h"
 
 #include <atomic>
 #include <memory>
@@ -16,8 +18,8 @@ namespace cobot::server {
 
 class ServerNode {
  public:
-  // `clock` is the fleet's clock (wall time, or the simulator's); it must outlive the node.
-  ServerNode(const dds::DdsOptions& options, BookingService& service, const Clock& clock);
+  // `clock` is the fleet's clock (wall time, or the simulator's); it and `gate` must outlive the node.
+  ServerNode(const dds::DdsOptions& options, RequestGate& gate, const Clock& clock);
   ~ServerNode();
 
   // Runs until `stop` becomes true: requests are answered as they come, schedules published

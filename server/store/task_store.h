@@ -1,7 +1,8 @@
 // The server's task database: every booked task with its status, robot, planned and actual
 // times; an append-only event log per task; the users (name, email, role); the outbox of email
 // notices with their delivery attempts; and the replies already sent per client request, so a
-// duplicate request is answered again instead of booking twice.
+// duplicate request is answered again instead of booking twice. The accounts' passwords, tokens
+// and the audit log are tables of the same file, reached through AccountStore (account_store.h).
 //
 // One SQLite file with a versioned schema (forward migrations applied on open), WAL journal and
 // synchronous=FULL: whatever a call (or a transaction()) has returned from is on disk and
@@ -103,7 +104,7 @@ struct Backoff {
 
 class TaskStore {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   // Opens or creates the database at `path` and migrates it to kSchemaVersion. Throws StoreError
   // (with the path and SQLite's reason) when the file cannot be opened or written, is not a
@@ -165,6 +166,7 @@ class TaskStore {
   std::size_t forgetRepliesBefore(TimeMs before);
 
  private:
+  friend class AccountStore;  // the account tables of the same database (account_store.h)
   struct Impl;
   explicit TaskStore(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

@@ -52,6 +52,7 @@ struct SimNode::Impl {
   std::unique_ptr<dds::Writer<msg::PasserbyState>> people;
   std::unique_ptr<dds::Writer<msg::DialogInput>> dialog;
   dds::FleetClient fleet;
+  std::string user, password;  // the scenario's sign-in, until it was tried
 
   mutable std::mutex mutex;
   std::map<std::string, VelocityCommand> commands;
@@ -128,7 +129,24 @@ std::set<std::string> SimNode::robotsSeen() const {
 
 int SimNode::commandWriters() const { return impl_->commands_reader->matchedWriters(); }
 
-bool SimNode::waitForServer(std::chrono::milliseconds timeout) const { return impl_->fleet.waitForServer(timeout); }
+void SimNode::signInAs(std::string user, std::string password) {
+  impl_->user = std::move(user);
+  impl_->password = std::move(password);
+}
+
+bool SimNode::waitForServer(std::chrono::milliseconds timeout) {
+  if (!impl_->fleet.waitForServer(timeout)) return false;
+  if (impl_->user.empty() || !impl_->fleet.token().empty()) return true;
+  const auto reply = impl_->fleet.login(impl_->user, impl_->password, std::max(timeout, std::chrono::milliseconds(2000)));
+  if (!reply) return false;
+  if (reply->status != ReplyStatus::Success)
+    log::error("the scenario's sign-in as '{}' was refused: {}; its bookings will be too", impl_->user, reply->reason);
+  else
+    log::info("scenario signed in as {}{}", reply->user, reply->administrator ? " (administrator)" : "");
+  impl_->user.clear();  // one try
+  impl_->password.clear();
+  return true;
+}
 
 std::optional<BookingReply> SimNode::book(const BookingRequest& request, std::chrono::milliseconds timeout) {
   return impl_->fleet.book(request, timeout);

@@ -1,7 +1,8 @@
 // cobot-sim's DDS endpoints: it publishes the fleet clock and, per robot, what its drivers
 // would (odometry, laser scans), plus passers-by and ground truth for evaluation; it takes
 // velocity commands (keyed by robot id) and the fleet's task events, robot replies and robot
-// status; and it books tasks and speaks to robots for a scenario. Samples that arrive on the
+// status; and it books tasks (signed in as the scenario's account) and speaks to robots for a
+// scenario. Samples that arrive on the
 // middleware's threads are queued and handed to the simulation thread by take*().
 #pragma once
 
@@ -49,7 +50,11 @@ class SimNode {
   // Writers of velocity commands that matched (robot processes that are up, clock or not).
   int commandWriters() const;
 
-  bool waitForServer(std::chrono::milliseconds timeout) const;
+  // Signs the scenario's bookings in as `user` (once the server answers): its bookings carry
+  // that account's token. Without, they carry none and the server refuses them.
+  void signInAs(std::string user, std::string password);
+  // True once the server answers (and, with signInAs, the sign-in was answered).
+  bool waitForServer(std::chrono::milliseconds timeout);
   std::optional<BookingReply> book(const BookingRequest& request, std::chrono::milliseconds timeout);
   void say(const Utterance& utterance, TimeMs fleet_time);
 

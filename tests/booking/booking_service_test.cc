@@ -516,49 +516,60 @@ TEST_F(BookingTest, ConflictingWindowsNameTheTasksInTheWay) {
 
 // --- cancel ----------------------------------------------------------------------------------
 
-TEST_F(BookingTest, TheOwnerCancelsInAnyCaseAndIsNotified) {
+// Who may cancel is the authorizer's (server/accounts) to decide; the core finds the task,
+// asks, and does or refuses what it is told.
+CancelAuthorizer allow(std::string by, std::vector<Task>* asked = nullptr) {
+  return [by, asked](const Task& task) {
+    if (asked) asked->push_back(task);
+    return CancelVerdict{true, by, "", ""};
+  };
+}
+CancelAuthorizer refuse(std::string by, std::string reason, std::string field = {}) {
+  return [=](const Task&) { return CancelVerdict{false, by, reason, field}; };
+}
+
+TEST_F(BookingTest, AnAllowedCancelIsDoneAndTheOwnerNotified) {
   auto& s = start();
   const auto booked = s.book(window(go("7405", kT0, kT0 + kHourMs, "Alice")), kT0);
   ASSERT_EQ(booked.status, ReplyStatus::Success);
-  const auto reply = s.cancel({.task_id = booked.task_id, .requester = "aLiCe"}, kT0 + 1000);
+  std::vector<Task> asked;
+  const auto reply = s.cancel({.task_id = booked.task_id}, kT0 + 1000, allow("root (administrator)", &asked));
   EXPECT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
   EXPECT_EQ(reply.owner_name, "Alice");
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0].id, booked.task_id);
+  EXPECT_EQ(asked[0].owner_name, "Alice");
   EXPECT_EQ(stored(booked.task_id).status, TaskStatus::Cancelled);
-  EXPECT_TRUE(hasEvent(booked.task_id, "cancelled", "by aLiCe"));
+  EXPECT_TRUE(hasEvent(booked.task_id, "cancelled", "by root (administrator)"));
   const auto outbox = notices();
   ASSERT_EQ(outbox.size(), 1u);
   EXPECT_EQ(outbox[0].to_address, "alice@example.org");
   EXPECT_NE(outbox[0].subject.find("#" + std::to_string(booked.task_id) + " was cancelled"), std::string::npos)
       << outbox[0].subject;
+  EXPECT_NE(outbox[0].body.find("root (administrator)"), std::string::npos) << outbox[0].body;
   EXPECT_TRUE(orderOn(booked.robot, kT0 + 1000).empty());
 
-  // A second cancel of a finished task changes nothing.
-  const auto twice = s.cancel({.task_id = booked.task_id, .requester = "Alice"}, kT0 + 2000);
+  // A second cancel of a finished task changes nothing, and nobody is asked.
+  const auto twice = s.cancel({.task_id = booked.task_id}, kT0 + 2000, allow("Alice", &asked));
   EXPECT_EQ(twice.status, ReplyStatus::Invalid);
+  EXPECT_EQ(asked.size(), 1u);
   EXPECT_EQ(notices().size(), 1u);
 }
 
-TEST_F(BookingTest, AnAdministratorMayCancelAnyonesTask) {
-  auto& s = start();
-  const auto booked = s.book(window(go("7405", kT0, kT0 + kHourMs, "Alice")), kT0);
-  const auto reply = s.cancel({.task_id = booked.task_id, .requester = "root"}, kT0 + 1000);
-  EXPECT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
-  EXPECT_TRUE(hasEvent(booked.task_id, "cancelled", "(administrator)"));
-  ASSERT_EQ(notices().size(), 1u);
-  EXPECT_EQ(notices()[0].to_address, "alice@example.org");
-}
-
-TEST_F(BookingTest, SomeoneElsesCancelIsRefusedAndLogged) {
+TEST_F(BookingTest, ARefusedCancelChangesNothingAndIsLogged) {
   auto& s = start();
   const auto booked = s.book(window(go("7405", kT0, kT0 + kHourMs, "Alice")), kT0);
   const Task before = stored(booked.task_id);
-  for (const std::string who : {"Mallory", "a stranger", ""}) {
-    const auto reply = s.cancel({.task_id = booked.task_id, .requester = who}, kT0 + 1000);
-    EXPECT_EQ(reply.status, ReplyStatus::Unauthorized) << who;
-  }
+  const auto reply = s.cancel({.task_id = booked.task_id}, kT0 + 1000, refuse("Mallory", "not hers"));
+  EXPECT_EQ(reply.status, ReplyStatus::Unauthorized);
+  EXPECT_EQ(reply.reason, "not hers");
+  EXPECT_EQ(reply.owner_name, "Alice");
+  const auto pin = s.cancel({.task_id = booked.task_id}, kT0 + 1000, refuse("a passer-by", "a PIN is needed", "pin"));
+  EXPECT_EQ(pin.status, ReplyStatus::Unauthorized);
+  EXPECT_EQ(pin.field, "pin");
   EXPECT_EQ(stored(booked.task_id), before);
   EXPECT_TRUE(hasEvent(booked.task_id, "cancel-refused", "asked by Mallory"));
-  EXPECT_TRUE(hasEvent(booked.task_id, "cancel-refused", "asked by a stranger"));
+  EXPECT_TRUE(hasEvent(booked.task_id, "cancel-refused", "asked by a passer-by"));
   EXPECT_TRUE(notices().empty());
   EXPECT_EQ(orderOn(booked.robot, kT0 + 1000), std::vector<TaskId>{booked.task_id});
 }
@@ -566,9 +577,9 @@ TEST_F(BookingTest, SomeoneElsesCancelIsRefusedAndLogged) {
 TEST_F(BookingTest, CancelTheCurrentTaskOfARobot) {
   auto& s = start();
   const auto booked = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
-  EXPECT_EQ(s.cancel({.robot = booked.robot, .requester = "Alice"}, kT0).status, ReplyStatus::NotFound);
+  EXPECT_EQ(s.cancel({.robot = booked.robot}, kT0, allow("Alice")).status, ReplyStatus::NotFound);
   s.onEvent(event(booked.robot, booked.task_id, TaskEventKind::Started, kT0 + 1000), kT0 + 1000);
-  const auto reply = s.cancel({.robot = booked.robot, .requester = "Alice"}, kT0 + 2000);
+  const auto reply = s.cancel({.robot = booked.robot}, kT0 + 2000, allow("Alice"));
   EXPECT_EQ(reply.status, ReplyStatus::Success) << reply.reason;
   EXPECT_EQ(reply.task_id, booked.task_id);
   EXPECT_EQ(stored(booked.task_id).status, TaskStatus::Cancelled);
@@ -687,7 +698,7 @@ TEST_F(BookingTest, RestoreRebuildsOpenTasksAndPins) {
   const auto urgent = s.book(onRobot(BookingMode::Now, "cobot2", go("7430", 0, 0)), kT0);
   const auto later = s.book(onRobot(BookingMode::AfterCurrent, "cobot1", go("7402", kT0, kT0 + 2 * kHourMs)), kT0);
   const auto gone = s.book(window(go("7404", kT0, kT0 + 2 * kHourMs)), kT0);
-  ASSERT_EQ(s.cancel({.task_id = gone.task_id, .requester = "Alice"}, kT0).status, ReplyStatus::Success);
+  ASSERT_EQ(s.cancel({.task_id = gone.task_id}, kT0, allow("Alice")).status, ReplyStatus::Success);
   const auto before = s.takeChangedSchedules(kT0);
   std::int64_t highest = 0;
   for (const auto& sc : before) highest = std::max(highest, sc.revision);

@@ -274,5 +274,40 @@ TEST(DialogOptionsTest, InvalidOptionsAreRejected) {
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
+// The server's dialog policy "pin": asked for after the name, said in words or digits, tried
+// once; a wrong one is refused and the PIN is not kept.
+TEST(DialogManagerPin, TheRobotAsksForThePinTheServerWantsAndCancelsWithIt) {
+  World w;
+  w.agent.owner_pin = "4711";
+  w.agent.robot.current = testing::goTo("7405", "Manuela Veloso", kT0 + kMinuteMs);
+  w.dialog.start(kT0);
+  w.dialog.hear("cancel your task", kT0 + 1);
+  DialogStep s = w.dialog.hear("Manuela Veloso", kT0 + 2);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"Please tell me your PIN."}));
+  EXPECT_EQ(w.dialog.question().slot, Slot::Pin);
+  s = w.dialog.hear("hm", kT0 + 3);  // no digits: asked again
+  EXPECT_EQ(w.dialog.question().slot, Slot::Pin);
+  s = w.dialog.hear("four seven one 1", kT0 + 4);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"Task has been cancelled. Anything else I can do for you?"}));
+  EXPECT_FALSE(w.agent.robot.current);
+  EXPECT_EQ(w.agent.cancel_pins, (std::vector<std::string>{"", "4711"}));
+}
+
+TEST(DialogManagerPin, AWrongPinIsRefusedAndNotAskedAgain) {
+  World w;
+  w.agent.owner_pin = "4711";
+  w.agent.robot.current = testing::goTo("7405", "Manuela Veloso", kT0 + kMinuteMs);
+  w.dialog.start(kT0);
+  w.dialog.hear("cancel your task", kT0 + 1);
+  w.dialog.hear("Manuela Veloso", kT0 + 2);
+  const DialogStep s = w.dialog.hear("1 2 3 4", kT0 + 3);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"Sorry, I cannot cancel the task for you.", "Anything else I can do for you?"}));
+  ASSERT_TRUE(w.agent.robot.current);
+  // A second cancel in the same dialog asks for the PIN afresh: the wrong one was not kept.
+  const DialogStep again = w.dialog.hear("cancel your task", kT0 + 4);
+  EXPECT_EQ(again.say, (std::vector<std::string>{"Please tell me your PIN."}));
+  EXPECT_EQ(w.agent.cancel_pins, (std::vector<std::string>{"", "1234", ""}));
+}
+
 }  // namespace
 }  // namespace cobot::dialog

@@ -53,9 +53,19 @@ class FakeAgent final : public SchedulingAgent {
     bookings.push_back({task, mode, robot_id});
     return {true, "", static_cast<TaskId>(bookings.size())};
   }
-  CancelResult cancelCurrent(const std::string& robot_id, const std::string& requester) override {
+  // Non-empty: the server's dialog policy is "pin" and this is the owner's PIN.
+  std::string owner_pin;
+  std::vector<std::string> cancel_pins;
+  CancelResult cancelCurrent(const std::string& robot_id, const std::string& requester, const std::string& pin) override {
     cancel_requests.push_back(requester);
+    cancel_pins.push_back(pin);
     if (!robot.current) return {CancelStatus::NoTask, "no current task"};
+    if (!owner_pin.empty()) {
+      if (pin.empty()) return {CancelStatus::NeedPin, "a PIN is needed"};
+      if (pin != owner_pin) return {CancelStatus::Unauthorized, "wrong PIN"};
+      robot.current.reset();
+      return {CancelStatus::Cancelled, ""};
+    }
     const bool admin = std::find(admins.begin(), admins.end(), requester) != admins.end();
     if (requester != robot.current->owner_name && !admin) return {CancelStatus::Unauthorized, "not the owner"};
     robot.current.reset();

@@ -22,7 +22,7 @@ std::vector<std::string> violations() {
   const fs::path root = COBOT_SOURCE_DIR;
   // Fast DDS headers, and the headers fastddsgen writes for idl/*.idl.
   const std::regex forbidden(
-      R"(^\s*#\s*include\s*[<"]((fastdds|fastrtps|fastcdr)/|(Common|Booking|Fleet|Dialog|Sim)(PubSubTypes|TypeObject)?\.h))");
+      R"(^\s*#\s*include\s*[<"]((fastdds|fastrtps|fastcdr)/|(Common|Booking|Accounts|Fleet|Dialog|Sim)(PubSubTypes|TypeObject)?\.h))");
   std::vector<std::string> found;
   for (const char* area : {"common", "server", "robot", "sim", "deploy", "benchmarks"}) {
     if (!fs::exists(root / area)) continue;
