@@ -4,6 +4,9 @@
 # simulated robots (each a cobot-robot process it starts), the scripted scenario
 # deploy/demo.yaml (bookings of every kind, a passer-by who interrupts a robot), a picture
 # of the run and one of the robots' schedules. Then cobotctl shows what the server recorded. Everything goes under build/run/.
+# The scenario and cobotctl sign in as the demo account of deploy/users.yaml (an administrator,
+# so the scenario books for its owners); its password file deploy/demo.password is a demo
+# secret, public in this repository.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/deploy/setup.sh"
@@ -12,6 +15,8 @@ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/nu
 cmake --build "$build" --parallel "$(nproc)" --target cobot-server cobotctl cobot-sim cobot-robot
 
 export COBOT_DOMAIN=${COBOT_DOMAIN:-42}
+# cobot-sim and every cobotctl below sign in with these (their --user / --password-file).
+export COBOT_USER="Demo Operator" COBOT_PASSWORD_FILE="$here/deploy/demo.password"
 run="$build/run"
 rm -rf "$run" && mkdir -p "$run"
 bin="$build/bin"

@@ -18,6 +18,14 @@ server:
     speak_ms: 15000
     telepresence_ms: 900000
     telepresence_fills_window: true
+  accounts:
+    token_lifetime_h: 12         # how long a sign-in lasts (fleet time)
+    dialog_cancel: name          # what a passer-by gives a robot's dialog to cancel: name, pin or off
+    login_free_failures: 3       # failed sign-ins in a row before each try waits,
+    login_backoff_ms: 2000       #   first this long, twice as long after every further failure,
+    login_backoff_max_ms: 900000 #   at most this long
+    login_failures_per_window: 20  # failed sign-ins on the whole server within
+    login_window_ms: 60000         #   this long, after which every sign-in waits
   robots:
     - id: cobot1
       start: elevator

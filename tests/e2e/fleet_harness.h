@@ -2,7 +2,9 @@
 // cobot-sim, which spawns one cobot-robot per robot, all real processes on the test's DDS
 // domain and on the sim clock; plus a DDS participant of the test's own that follows the
 // clock, books through FleetClient, watches robot status, task events and passers-by, and
-// talks to the robots over the dialog topics as a passer-by would (DialogLink).
+// talks to the robots over the dialog topics as a passer-by would (DialogLink). The server
+// knows the test accounts (tests/testing/accounts.h): the harness's client, the scenario and
+// every cobotctl run sign in as the test administrator, who books for any owner.
 // Every process is killed when the harness goes away, pass or fail.
 #pragma once
 
@@ -16,6 +18,7 @@
 #include "server/store/task_store.h"
 #include "sim/dds/convert.h"
 #include "tests/simproc/process_guard.h"
+#include "tests/testing/accounts.h"
 #include "tests/testing/shell.h"
 
 #include <gtest/gtest.h>
@@ -64,6 +67,7 @@ struct FleetSetup {
   // Unanswered asks continue after this much sim time (the robots' default is 20 s).
   double ask_timeout_s = 5.0;
   std::vector<std::string> server_args;  // extra flags for cobot-server
+  std::vector<testing::TestUser> users;  // accounts besides the test administrator
   // id -> the start place its robot process is told instead of its true one (a wrong start).
   std::map<std::string, std::string> told_starts;
 };
@@ -73,6 +77,7 @@ class Fleet {
   explicit Fleet(FleetSetup setup)
       : setup_(std::move(setup)),
         dir_("e2e"),
+        accounts_(dir_.path() / "accounts", setup_.users),
         node_(dds::defaultDdsOptions(), "e2e-test"),
         client_(node_, "e2e"),
         follower_(node_, clock_),
@@ -118,6 +123,9 @@ class Fleet {
     }
     for (const auto& [id, place] : setup_.told_starts) sim_args.insert(sim_args.end(), {"--tell-start", id + "@" + place});
     server_args.insert(server_args.end(), setup_.server_args.begin(), setup_.server_args.end());
+    for (const auto& a : accounts_.serverArgs()) server_args.push_back(a);
+    for (const auto& a : accounts_.signInArgs()) sim_args.push_back(a);
+    accounts_.signInChildrenAs();  // the cobotctl runs
     if (!setup_.scenario.empty()) {
       std::ofstream(dir_.path() / "scenario.yaml") << setup_.scenario;
       sim_args.insert(sim_args.end(), {"--scenario", (dir_.path() / "scenario.yaml").string()});
@@ -139,6 +147,7 @@ class Fleet {
   testing::ChildProcess& sim() { return *sim_; }
   testing::ChildProcess& server() { return *server_; }
   dds::FleetClient& client() { return client_; }
+  const testing::TestAccounts& accounts() const { return accounts_; }
   const SimClock& clock() const { return clock_; }
   // Scenario time: fleet time since the epoch.
   TimeMs simNow() const { return clock_.now() - kEpoch; }
@@ -160,7 +169,7 @@ class Fleet {
   // The fleet is up: the server answers, every robot reported on a running clock and hears
   // the dialog topic.
   bool ready() {
-    if (!client_.waitForServer(60s) || !follower_.waitForClock(60s)) return false;
+    if (!client_.waitForServer(60s) || !follower_.waitForClock(60s) || !accounts_.signIn(client_)) return false;
     if (!dialog_.waitForRobots(static_cast<int>(setup_.robots.size()), 60s)) return false;
     return until([&] {
       for (const auto& [id, place] : setup_.robots)
@@ -311,6 +320,7 @@ class Fleet {
 
   FleetSetup setup_;
   testing::TempDir dir_;
+  testing::TestAccounts accounts_;
   dds::Node node_;
   dds::FleetClient client_;
   SimClock clock_;

@@ -10,6 +10,7 @@
 #include "common/dds/request_reply.h"
 #include "common/dds/topics.h"
 #include "common/map.h"
+#include "tests/testing/accounts.h"
 
 #include <gtest/gtest.h>
 
@@ -198,11 +199,13 @@ class RobotOverDds : public ::testing::Test {
         base_(node_, "cobot1", map_.findPlace("elevator")->pose) {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
+    accounts_.emplace(dir_ / "accounts", std::vector<testing::TestUser>{
+                                             {"Manuela Veloso", "mmv@example.org", false, "manuela-password"}});
     const std::string d = std::to_string(domain());
-    server_.emplace(binDir() + "/cobot-server",
-                    std::vector<std::string>{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator",
-                                             "--sim-clock", "--domain", d},
-                    dir_ / "server.log");
+    std::vector<std::string> server_args{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator",
+                                         "--sim-clock", "--domain", d};
+    for (const auto& a : accounts_->serverArgs()) server_args.push_back(a);
+    server_.emplace(binDir() + "/cobot-server", server_args, dir_ / "server.log");
     robot_.emplace(binDir() + "/cobot-robot",
                    std::vector<std::string>{"--id", "cobot1", "--start", "elevator", "--pose-source", "odometry",
                                             "--sim-clock", "--data-dir", (dir_ / "robot").string(), "--domain", d},
@@ -264,11 +267,12 @@ class RobotOverDds : public ::testing::Test {
   FakeBase base_;
   std::optional<Process> server_;
   std::optional<Process> robot_;
+  std::optional<testing::TestAccounts> accounts_;
   std::optional<dds::FleetClient> client_;
 };
 
 TEST_F(RobotOverDds, ABookedGoToLocationIsCarriedOutAndCompletedInTheServer) {
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto reply = bookGoTo("7415", "Ann");
   ASSERT_TRUE(reply) << logs();
   ASSERT_EQ(reply->status, ReplyStatus::Success) << reply->reason;
@@ -317,7 +321,7 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
     ASSERT_TRUE(speak->write(in));
   };
 
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto reply = bookGoTo("7431", "Manuela Veloso");  // 30 m down the corridor
   ASSERT_TRUE(reply && reply->status == ReplyStatus::Success) << logs();
   ASSERT_TRUE(waitFor([&] { return current().current_task == reply->task_id && current().mode == RobotMode::Executing; }))
@@ -368,7 +372,7 @@ TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
     return nonzero;
   };
 
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto first = bookGoTo("7431", "Ann");  // 30 m away
   ASSERT_TRUE(first && first->status == ReplyStatus::Success) << logs();
   ASSERT_TRUE(waitFor([&] { return seen() == std::vector<TaskId>{first->task_id}; })) << logs();
@@ -396,7 +400,7 @@ TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
 // between the corridors. The old plan's carrot, in the south corridor, is straight through
 // them: this fake base has no walls, so only the track tells.
 TEST_F(RobotOverDds, ANavigationInProgressReplansFromAPoseAnOperatorSets) {
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const Pose2 goal = map_.findPlace("7431")->pose;
   const auto trip = bookGoTo("7431", "Ann");  // 30 m down the south corridor
   ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << logs();

@@ -1,4 +1,5 @@
 #include "server/store/task_store.h"
+#include "server/store/account_store.h"
 #include "server/store/users_file.h"
 
 #include "common/config.h"
@@ -402,13 +403,16 @@ TEST_F(StoreTest, AnUnwritablePathGivesAClearError) {
   EXPECT_THROW(TaskStore::open(dir_), StoreError);
 }
 
+// The store keeps hashes, it does not make them (server/accounts does): a stand-in.
+std::string fakeHash(std::string_view password) { return "$argon2id$fake$" + std::string(password); }
+
 TEST_F(StoreTest, SeedsUsersFromAFile) {
   const fs::path file = dir_ / "users.yaml";
   std::ofstream(file) << "users:\n"
                          "  - name: Alice\n    email: alice@example.org\n    role: administrator\n"
                          "  - name: Zoë Müller\n    email: zoe@example.org\n";
   auto store = TaskStore::open(db());
-  EXPECT_EQ(seedUsers(store, file), 2u);
+  EXPECT_EQ(seedUsers(store, file, fakeHash), 2u);
   EXPECT_EQ(store.findUser("alice")->role, UserRole::Administrator);
   EXPECT_EQ(store.findUser("Zoë Müller")->role, UserRole::User);
   EXPECT_EQ(store.findUser("Zoë Müller")->email, "zoe@example.org");
@@ -430,6 +434,80 @@ TEST_F(StoreTest, UsersFileErrorsNameTheProblem) {
   rejected("users:\n  - name: A\n    email: a@b.org\n    role: boss\n", "boss");
   rejected("users:\n  - name: A\n    email: a@b.org\n  - name: a\n    email: c@d.org\n", "twice");
   rejected("users:\n  - name: A\n    email: a@b.org\n    phone: 1\n", "phone");
+  rejected("users:\n  - name: A\n    email: a@b.org\n    password_file: missing.pw\n", "cannot read the password file");
+  rejected("users:\n  - name: A\n    email: a@b.org\n    password_hash: secret\n", "not an argon2id hash");
+  std::ofstream(dir_ / "a.pw") << "pw-of-a\n";
+  rejected("users:\n  - name: A\n    email: a@b.org\n    password_file: a.pw\n    password_hash: \"$argon2id$x\"\n",
+           "not both");
+}
+
+TEST_F(StoreTest, TheUsersFileSeedsPasswordsOnlyForAccountsThatHaveNone) {
+  fs::create_directories(dir_ / "secrets");
+  std::ofstream(dir_ / "secrets" / "alice.pw") << "alice-first\r\nignored second line\n";
+  const fs::path file = dir_ / "users.yaml";
+  std::ofstream(file) << "users:\n"
+                         "  - name: Alice\n    email: alice@example.org\n    password_file: secrets/alice.pw\n"
+                         "  - name: Bob\n    email: bob@example.org\n    password_hash: \"$argon2id$given\"\n"
+                         "  - name: Carol\n    email: carol@example.org\n";
+  auto store = TaskStore::open(db());
+  AccountStore accounts(store);
+  seedUsers(store, file, fakeHash);
+  EXPECT_EQ(accounts.find("alice")->password_hash, "$argon2id$fake$alice-first");  // relative to the users file
+  EXPECT_EQ(accounts.find("Bob")->password_hash, "$argon2id$given");
+  EXPECT_EQ(accounts.find("Carol")->password_hash, "");  // cannot sign in
+  // A password changed since survives the next start; email and role are the file's again.
+  accounts.setPasswordHash("Alice", "$argon2id$changed");
+  store.upsertUser({"Alice", "old@example.org", UserRole::Administrator});
+  seedUsers(store, file, fakeHash);
+  EXPECT_EQ(accounts.find("Alice")->password_hash, "$argon2id$changed");
+  EXPECT_EQ(accounts.find("Alice")->user, (User{"Alice", "alice@example.org", UserRole::User}));
+}
+
+TEST_F(StoreTest, SessionsAreFoundByTheirSelectorAndRevoked) {
+  auto store = TaskStore::open(db());
+  AccountStore accounts(store);
+  store.upsertUser({"Alice", "alice@example.org", UserRole::User});
+  const std::string hash("\x01\x00\xff", 3);  // raw bytes, NULs too
+  accounts.addSession({"s1", hash, "Alice", 100, 1000, std::nullopt, "cli-1"});
+  accounts.addSession({"s2", hash, "alice", 100, 1000, std::nullopt, "cli-2"});
+  accounts.addSession({"s3", hash, "Alice", 100, 200, std::nullopt, "cli-3"});
+  EXPECT_EQ(accounts.session("s1"), (Session{"s1", hash, "Alice", 100, 1000, std::nullopt, "cli-1"}));
+  EXPECT_FALSE(accounts.session("s9"));
+  EXPECT_EQ(accounts.revoke("s1", 300), 1u);
+  EXPECT_EQ(accounts.revoke("s1", 301), 0u);  // once
+  EXPECT_EQ(accounts.session("s1")->revoked, TimeMs{300});
+  // All of a user's live sessions but one; an expired one (s3) is left as it is.
+  EXPECT_EQ(accounts.revokeAll("ALICE", 400, "none"), 1u);
+  EXPECT_EQ(accounts.session("s2")->revoked, TimeMs{400});
+  EXPECT_FALSE(accounts.session("s3")->revoked);
+  EXPECT_TRUE(accounts.remove("alice"));
+  EXPECT_FALSE(accounts.session("s2"));
+  EXPECT_FALSE(accounts.find("Alice"));
+  EXPECT_FALSE(accounts.remove("alice"));
+}
+
+TEST_F(StoreTest, AttemptsAndTheAuditLogSurviveReopening) {
+  {
+    auto store = TaskStore::open(db());
+    AccountStore accounts(store);
+    accounts.setAttempts("login:alice", {3, 1500});
+    accounts.appendAudit({.time = 1000, .kind = "login-failed", .who = "alice", .identity = "cli-1", .robot = "", .detail = "wrong password"});
+    accounts.appendAudit({.time = 2000, .kind = "cancel", .who = "bob", .identity = "cli-2", .robot = "cobot1", .detail = "task 3"});
+    accounts.appendAudit({.time = 3000, .kind = "login-failed", .who = "alice", .identity = "cli-1", .robot = "", .detail = "again"});
+  }
+  auto store = TaskStore::open(db());
+  AccountStore accounts(store);
+  EXPECT_EQ(store.schemaVersion(), 2);
+  EXPECT_EQ(accounts.attempts("login:alice"), (Attempts{3, 1500}));
+  accounts.clearAttempts("login:alice");
+  EXPECT_EQ(accounts.attempts("login:alice"), Attempts{});
+  const auto since = accounts.auditSince(2000, 10);
+  ASSERT_EQ(since.size(), 2u);
+  EXPECT_EQ(since[0].kind, "cancel");
+  EXPECT_EQ(since[0].robot, "cobot1");
+  EXPECT_LT(since[0].seq, since[1].seq);
+  EXPECT_EQ(accounts.auditSince(0, 1).size(), 1u);
+  EXPECT_EQ(accounts.auditTimes("login-failed", 0, 10), (std::vector<TimeMs>{3000, 1000}));
 }
 
 }  // namespace
