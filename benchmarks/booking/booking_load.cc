@@ -16,6 +16,7 @@
 #include "common/dds/fleet_client.h"
 #include "common/dds/options.h"
 #include "common/time.h"
+#include "tests/testing/accounts.h"
 
 #include <CLI/CLI.hpp>
 
@@ -72,9 +73,11 @@ Stats stats(std::vector<double> ms) {
 // cobot-server in a child process, stopped with SIGTERM when this goes away.
 class Server {
  public:
-  Server(const fs::path& binary, const fs::path& data_dir, const std::vector<std::string>& robots) {
+  Server(const fs::path& binary, const fs::path& data_dir, const std::vector<std::string>& robots,
+         const std::vector<std::string>& extra) {
     std::vector<std::string> argv = {binary.string(), "--data-dir", data_dir.string(), "--log-level", "warn"};
     for (const auto& r : robots) argv.insert(argv.end(), {"--robot", r});
+    argv.insert(argv.end(), extra.begin(), extra.end());
     fs::create_directories(data_dir);
     const fs::path log = data_dir / "server.out";
     pid_ = ::fork();
@@ -130,7 +133,9 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
   result.clients = clients;
   result.tasks = tasks;
   result.load_before = loadAverage();
-  Server server(server_bin, data_dir, robots);
+  // Every client signs in as the test administrator (tests/testing/accounts.h) before the clock starts.
+  const cobot::testing::TestAccounts accounts(data_dir / "accounts");
+  Server server(server_bin, data_dir, robots, accounts.serverArgs());
 
   // Every client has its own participant, as separate processes would.
   std::vector<std::unique_ptr<cobot::dds::Node>> nodes;
@@ -147,6 +152,7 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
     for (int attempt = 0; attempt < 60 && !pong; ++attempt)
       if (f->waitForServer(500ms)) pong = f->query({.kind = cobot::QueryKind::Ping}, 500ms);
     if (!pong) throw std::runtime_error("cobot-server does not answer; see " + (data_dir / "server.out").string());
+    if (!accounts.signIn(*f)) throw std::runtime_error("the test administrator's sign-in failed");
   }
   // ... and books once with a place that does not exist (refused, nothing stored): the ping
   // proves the query topics both ways, this the booking topics, whose first reply is otherwise

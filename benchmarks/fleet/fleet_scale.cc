@@ -35,6 +35,7 @@
 #include "common/time.h"
 #include "sim/dds/convert.h"
 #include "tests/simproc/process_guard.h"
+#include "tests/testing/accounts.h"
 
 #include <CLI/CLI.hpp>
 
@@ -512,6 +513,9 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     server_args.insert(server_args.end(), {"--robot", at});
     sim_args.insert(sim_args.end(), {"--robot", at});
   }
+  // The observer books as the test administrator (tests/testing/accounts.h).
+  const cobot::testing::TestAccounts accounts(dir / "accounts");
+  for (const auto& a : accounts.serverArgs()) server_args.push_back(a);
   result.load_before = loadAverage();
   Observer observer(setup.dds, plan);
   cobot::testing::ChildProcess server(setup.bin / "cobot-server", withDds(server_args), dir / "server.log");
@@ -550,6 +554,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
 
   // Up: the server answers and every robot reports on a running clock.
   if (!observer.client().waitForServer(60s) || !observer.waitForClock(60s)) return fail("no server or no clock");
+  if (!accounts.signIn(observer.client())) return fail("the test administrator's sign-in failed");
   while (observer.robotsReporting() < static_cast<std::size_t>(n)) {
     if (Steady::now() > limit || !alive()) return fail("not every robot reported");
     std::this_thread::sleep_for(100ms);

@@ -76,6 +76,12 @@ Node::~Node() {
 fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
   std::lock_guard lock(mutex_);
   if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  // No TypeObject in our endpoints' discovery data: a peer that receives one builds a dynamic
+  // type from it on a discovery thread, which raced with the generated code registering its
+  // TypeObjects on the main thread (every generated constructor does) and crashed cobot-server
+  // and cobotctl now and then (SIGSEGV in TypeObjectFactory). Nothing here needs remote
+  // TypeObjects: types match by name (the project uses no content filters, FASTDDS.md).
+  type->auto_fill_type_object(false);
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK &&
       !participant_->find_type(type.get_type_name()).get())
     throw DdsError("cannot register DDS type " + type.get_type_name());

@@ -28,6 +28,8 @@ Task fullTask() {
   return t;
 }
 
+const std::string kToken = "cbt1_0123456789abcdef_0000000000000000000000000000000000000000000000000000000000000000";
+
 template <typename Wire, typename Core>
 void expectRoundTrip(const Core& core) {
   const Wire wire = toWire<Wire>(core);
@@ -37,15 +39,56 @@ void expectRoundTrip(const Core& core) {
 TEST(Convert, TaskRoundTrip) { expectRoundTrip<msg::TaskDescriptor>(fullTask()); }
 
 TEST(Convert, BookingRoundTrips) {
-  expectRoundTrip<msg::BookingRequest>(BookingRequest{"cli", "r1", BookingMode::AfterCurrent, "cobot1", fullTask()});
+  expectRoundTrip<msg::BookingRequest>(BookingRequest{"cli", "r1", kToken, BookingMode::AfterCurrent, "cobot1", fullTask()});
   expectRoundTrip<msg::BookingReply>(BookingReply{"cli", "r1", ReplyStatus::Infeasible, "conflicts with 3", "end_time", 9,
                                                   "cobot1", 100, 200, 300});
-  expectRoundTrip<msg::CancelRequest>(CancelRequest{"cli", "r2", 0, "cobot1", "Adam"});
-  expectRoundTrip<msg::CancelReply>(CancelReply{"cli", "r2", ReplyStatus::Unauthorized, "not the owner", 5, "Eve"});
-  expectRoundTrip<msg::QueryRequest>(QueryRequest{"cli", "r3", QueryKind::Tasks, "cobot1", "pending"});
+  expectRoundTrip<msg::CancelRequest>(CancelRequest{"cli", "r2", kToken, 0, "cobot1", "Adam", "2468"});
+  expectRoundTrip<msg::CancelReply>(CancelReply{"cli", "r2", ReplyStatus::Unauthorized, "a PIN is needed", "pin", 5, "Eve"});
+  expectRoundTrip<msg::QueryRequest>(QueryRequest{"cli", "r3", kToken, QueryKind::Tasks, "cobot1", "pending"});
   QueryReply q{"cli", "r3", ReplyStatus::Success, "", "server", 77, {fullTask(), fullTask()},
                {{"Adam", "adam@example.org", false}, {"Root", "root@example.org", true}}};
   expectRoundTrip<msg::QueryReply>(q);
+}
+
+TEST(Convert, AccountRoundTrips) {
+  expectRoundTrip<msg::SessionRequest>(SessionRequest{"cli", "r5", SessionOp::Login, "Zoë", "pass word\t1", ""});
+  expectRoundTrip<msg::SessionRequest>(SessionRequest{"cli", "r6", SessionOp::Logout, "", "", kToken});
+  expectRoundTrip<msg::SessionReply>(
+      SessionReply{"cli", "r5", ReplyStatus::Success, "", "", kToken, "Zoë", true, 1'800'000'000'000});
+  expectRoundTrip<msg::UserRequest>(
+      UserRequest{"cli", "r7", kToken, UserOp::Pin, "Adam", "adam@example.org", true, "2468"});
+  expectRoundTrip<msg::UserReply>(UserReply{"cli", "r7", ReplyStatus::Invalid, "a PIN is 4 to 12 digits", "secret"});
+  expectRoundTrip<msg::AuditRequest>(AuditRequest{"cli", "r8", kToken, 1'800'000'000'000});
+  expectRoundTrip<msg::AuditReply>(AuditReply{"cli", "r8", ReplyStatus::Success, "",
+                                              {{1, 100, "cancel", "Adam", "cli", "cobot1", "task 3"},
+                                               {2, 200, "login-failed", "Eve", "cli-2", "", "wrong password"}},
+                                              true});
+}
+
+// Where a request came from is the adapter's to say: nothing on the wire sets it, and a
+// converted request never keeps what its target held.
+TEST(Convert, IdentityAndViaRobotNeverComeFromTheWire) {
+  BookingRequest booking;
+  booking.identity = "stale";
+  booking.via_robot = "cobot1";
+  convert(toWire<msg::BookingRequest>(BookingRequest{"cli", "r1"}), booking);
+  EXPECT_EQ(booking.identity, "");
+  EXPECT_EQ(booking.via_robot, "");
+  CancelRequest cancel{.via_robot = "cobot1"};
+  convert(toWire<msg::CancelRequest>(CancelRequest{"cli", "r2"}), cancel);
+  EXPECT_EQ(cancel.via_robot, "");
+  QueryRequest query{.via_robot = "cobot1"};
+  convert(toWire<msg::QueryRequest>(QueryRequest{"cli", "r3"}), query);
+  EXPECT_EQ(query.via_robot, "");
+  UserRequest user{.via_robot = "cobot1"};
+  convert(toWire<msg::UserRequest>(UserRequest{"cli", "r4"}), user);
+  EXPECT_EQ(user.via_robot, "");
+  SessionRequest session{.via_robot = "cobot1"};
+  convert(toWire<msg::SessionRequest>(SessionRequest{"cli", "r5"}), session);
+  EXPECT_EQ(session.via_robot, "");
+  AuditRequest audit{.via_robot = "cobot1"};
+  convert(toWire<msg::AuditRequest>(AuditRequest{"cli", "r6"}), audit);
+  EXPECT_EQ(audit.via_robot, "");
 }
 
 TEST(Convert, FleetRoundTrips) {

@@ -2,7 +2,12 @@
 // id is needed, a FleetClient) over DDS on this test's private domain (COBOT_DOMAIN): bookings
 // of every task type, infeasible and invalid input, duplicate requests, cancel by the owner and
 // refused cancels, no server, restart after kill -9, and cancel notices over SMTP (a real
-// aiosmtpd) and into the spool folder. Every wait is on a condition and bounded.
+// aiosmtpd) and into the spool folder; accounts: sign-in with the token file (0600) and
+// sign-out, wrong passwords refused, throttled and audited, user administration and the audit
+// for administrators only, and a robot's dialog cancel under the PIN policy. Every cobotctl run
+// signs in as the test administrator unless it says otherwise. Every wait is on a condition and
+// bounded.
+#include "tests/testing/accounts.h"
 #include "tests/testing/ports.h"
 #include "common/dds/convert.h"
 #include "common/dds/fleet_client.h"
@@ -16,6 +21,7 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -163,6 +169,14 @@ class ServerTest : public ::testing::Test {
               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
+    accounts_.emplace(dir_ / "accounts",
+                      std::vector<testing::TestUser>{{"Manuela Veloso", "manuela@example.org", true, "manuela-password"},
+                                                     {"Joydeep Biswas", "joydeep@example.org", false, "joydeep-password"},
+                                                     {"Brian Coltin", "brian@example.org", false, "brian-password"},
+                                                     {"Stephanie Rosenthal", "stephanie@example.org", false,
+                                                      "stephanie-password"}});
+    accounts_->signInChildrenAs();
+    ::setenv("XDG_CONFIG_HOME", (dir_ / "config").c_str(), 1);
   }
   ~ServerTest() override {
     stopServer();
@@ -177,7 +191,7 @@ class ServerTest : public ::testing::Test {
                                      "--log-level", "debug"};
     if (std::find(extra.begin(), extra.end(), "--config") == extra.end())
       argv.insert(argv.end(), {"--robot", "cobot1@elevator", "--robot", "cobot2@lobby", "--users",
-                               (fs::path(COBOT_SOURCE_DIR) / "deploy/users.yaml").string()});
+                               accounts_->usersFile().string()});
     argv.insert(argv.end(), extra.begin(), extra.end());
     ++starts_;
     server_ = std::make_unique<Child>(argv, dir_ / ("server" + std::to_string(starts_) + ".out"),
@@ -210,6 +224,13 @@ class ServerTest : public ::testing::Test {
     return run;
   }
 
+  // `cobotctl ARGS` signed in as `user`.
+  CtlRun as(const std::string& user, std::vector<std::string> args) {
+    const auto flags = accounts_->signInArgs(user);
+    args.insert(args.begin(), flags.begin(), flags.end());
+    return cobotctl(args);
+  }
+
   // `cobotctl --json book ...`: the reply's JSON.
   json book(std::vector<std::string> args, int expected_rc = 0) {
     args.insert(args.begin(), {"--json", "book"});
@@ -229,12 +250,14 @@ class ServerTest : public ::testing::Test {
   std::string bookAndCancel() {
     const json reply = book({"GoToLocation", "--to", "7405", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"});
     const std::string id = std::to_string(reply.value("task_id", 0));
-    const CtlRun cancelled = cobotctl({"cancel", id, "--as", "Joydeep Biswas"});
+    const CtlRun cancelled = signedInAsOwner_ ? as("Joydeep Biswas", {"cancel", id}) : cobotctl({"cancel", id});
     EXPECT_EQ(cancelled.rc, 0) << cancelled.out << cancelled.err;
     return id;
   }
 
   fs::path dir_;
+  std::optional<testing::TestAccounts> accounts_;
+  bool signedInAsOwner_ = true;  // bookAndCancel: the owner cancels (else whoever the environment says)
   std::unique_ptr<Child> server_;
   int starts_ = 0;
 };
@@ -309,7 +332,7 @@ TEST_F(ServerTest, ADuplicateRequestGetsTheSameReplyAndOneTask) {
   request.task.destination = "7405";
   request.task.owner_name = "Brian Coltin";
   const auto now = connect(client);
-  ASSERT_TRUE(now);
+  ASSERT_TRUE(now && accounts_->signIn(client));
   request.task.window_start = now->server_time;
   request.task.window_end = now->server_time + kHourMs;
 
@@ -330,17 +353,20 @@ TEST_F(ServerTest, OnlyTheOwnerCancelsAndARefusalLeavesTheServerServing) {
   const json reply = book({"GoToLocation", "--to", "7405", "--owner", "Joydeep Biswas"});
   const std::string id = std::to_string(reply.value("task_id", 0));
 
-  const CtlRun refused = cobotctl({"--json", "cancel", id, "--as", "Stephanie Rosenthal"});
+  const CtlRun typed = cobotctl({"cancel", id, "--as", "Joydeep Biswas"});
+  EXPECT_EQ(typed.rc, 2) << typed.err;  // a typed name decides nothing
+  EXPECT_NE(typed.err.find("signed in"), std::string::npos) << typed.err;
+  const CtlRun refused = as("Stephanie Rosenthal", {"--json", "cancel", id});
   EXPECT_EQ(refused.rc, 5) << refused.out << refused.err;
   EXPECT_EQ(refused.parsed().value("status", ""), "unauthorized");
   EXPECT_EQ(tasks()[0]["status"], "scheduled");
 
   // Still serving: it answers, books and cancels.
   EXPECT_EQ(cobotctl({"ping"}).rc, 0);
-  const json other = book({"GoToLocation", "--to", "7430", "--owner", "Stephanie Rosenthal"});
-  EXPECT_EQ(other.value("status", ""), "success");
+  const CtlRun other = as("Stephanie Rosenthal", {"--json", "book", "GoToLocation", "--to", "7430"});
+  EXPECT_EQ(other.parsed().value("status", ""), "success") << other.out << other.err;
 
-  const CtlRun cancelled = cobotctl({"--json", "cancel", id, "--as", "joydeep biswas"});
+  const CtlRun cancelled = as("Joydeep Biswas", {"--json", "cancel", id});
   EXPECT_EQ(cancelled.rc, 0) << cancelled.out << cancelled.err;
   EXPECT_EQ(cancelled.parsed().value("owner", ""), "Joydeep Biswas");
   const json gone = tasks({"--status", "cancelled"});
@@ -369,7 +395,7 @@ TEST_F(ServerTest, NoAcceptedBookingIsLostToKillNine) {
     ScheduleWatch watch(node);
     dds::FleetClient client(node, "kill9");
     const auto now = connect(client);
-    ASSERT_TRUE(now);
+    ASSERT_TRUE(now && accounts_->signIn(client));
     const char* places[] = {"7401", "7402", "7403", "7404", "7405", "7406", "7407", "7408"};
     for (int i = 0; i < kBookings; ++i) {
       BookingRequest request;
@@ -395,7 +421,7 @@ TEST_F(ServerTest, NoAcceptedBookingIsLostToKillNine) {
   dds::Node node(dds::defaultDdsOptions(), "server-test-after");
   ScheduleWatch watch(node);
   dds::FleetClient client(node, "kill9-after");
-  ASSERT_TRUE(connect(client));
+  ASSERT_TRUE(connect(client) && accounts_->signIn(client));
   const auto listed = client.query({.kind = QueryKind::Tasks}, 10s);
   ASSERT_TRUE(listed);
   std::set<TaskId> found;
@@ -408,8 +434,6 @@ TEST_F(ServerTest, NoAcceptedBookingIsLostToKillNine) {
   for (const auto& [robot, s] : watch.latest()) EXPECT_GT(s.revision, revision_before) << robot;
 }
 
-// --- notices --------------------------------------------------------------------------------
-
 std::vector<fs::path> filesIn(const fs::path& folder, const std::string& extension = {}) {
   std::vector<fs::path> files;
   std::error_code ec;
@@ -418,6 +442,156 @@ std::vector<fs::path> filesIn(const fs::path& folder, const std::string& extensi
       files.push_back(entry.path());
   return files;
 }
+
+// --- accounts --------------------------------------------------------------------------------
+
+mode_t modeOf(const fs::path& path) {
+  struct stat st {};
+  ::stat(path.c_str(), &st);
+  return st.st_mode & 0777;
+}
+
+TEST_F(ServerTest, LoginKeepsATokenFileOnly0600AndLogoutRevokesTheToken) {
+  startServer();
+  ::unsetenv("COBOT_USER");  // these runs use the token file
+  ::unsetenv("COBOT_PASSWORD_FILE");
+  EXPECT_EQ(cobotctl({"tasks"}).rc, 5);  // not signed in
+  const CtlRun login = cobotctl({"login", "joydeep biswas", "--password-file",
+                                 accounts_->passwordFile("Joydeep Biswas").string()});
+  ASSERT_EQ(login.rc, 0) << login.out << login.err;
+  EXPECT_NE(login.out.find("signed in as Joydeep Biswas"), std::string::npos) << login.out;
+  const fs::path file = dir_ / "config" / "cobot" / ("token-domain-" + std::to_string(dds::defaultDdsOptions().domain));
+  ASSERT_TRUE(fs::exists(file)) << login.out;
+  EXPECT_EQ(modeOf(file), 0600u);
+  EXPECT_EQ(modeOf(file.parent_path()), 0700u);
+  const std::string token = json::parse(readFile(file)).value("token", "");
+  EXPECT_EQ(readFile(file).find("joydeep-password"), std::string::npos);
+
+  const json booked = book({"GoToLocation", "--to", "7405"});  // owner: the signed-in user
+  EXPECT_EQ(booked.value("status", ""), "success") << booked.dump();
+  EXPECT_EQ(tasks()[0]["owner"], "Joydeep Biswas");
+  const CtlRun for_other = cobotctl({"book", "GoToLocation", "--to", "7405", "--owner", "Brian Coltin"});
+  EXPECT_EQ(for_other.rc, 5) << for_other.out << for_other.err;
+
+  const CtlRun logout = cobotctl({"logout"});
+  EXPECT_EQ(logout.rc, 0) << logout.out << logout.err;
+  EXPECT_FALSE(fs::exists(file));
+  // The old token is revoked at the server, not just forgotten here.
+  dds::Node node(dds::defaultDdsOptions(), "server-test");
+  dds::FleetClient client(node, "revoked");
+  ASSERT_TRUE(connect(client));
+  client.useToken(token);
+  const auto refused = client.query({.kind = QueryKind::Tasks}, 10s);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, ReplyStatus::Unauthorized);
+  EXPECT_NE(refused->reason.find("revoked"), std::string::npos) << refused->reason;
+}
+
+TEST_F(ServerTest, AWrongPasswordIsRefusedThrottledAndAudited) {
+  startServer();
+  const fs::path wrong = dir_ / "wrong.password";
+  std::ofstream(wrong) << "not-joydeeps-password\n";
+  for (int i = 0; i < 3; ++i) {
+    const CtlRun run = cobotctl({"--user", "Joydeep Biswas", "--password-file", wrong.string(), "tasks"});
+    EXPECT_EQ(run.rc, 5) << run.err;
+    EXPECT_NE(run.err.find("wrong user name or password"), std::string::npos) << run.err;
+  }
+  // The right password now waits (the backoff is seconds of wall time here, the test takes less).
+  const CtlRun held = as("Joydeep Biswas", {"tasks"});
+  EXPECT_EQ(held.rc, 5) << held.err;
+  EXPECT_NE(held.err.find("try again in"), std::string::npos) << held.err;
+
+  const CtlRun audit = cobotctl({"--json", "audit"});
+  ASSERT_EQ(audit.rc, 0) << audit.err;
+  int failed = 0;
+  for (const auto& e : audit.parsed())
+    if (e["kind"] == "login-failed" && e["who"] == "Joydeep Biswas") {
+      ++failed;
+      EXPECT_NE(e["identity"].get<std::string>().find("cobotctl-"), std::string::npos) << e.dump();
+    }
+  EXPECT_EQ(failed, 3) << audit.out;
+  const CtlRun not_admin = as("Stephanie Rosenthal", {"audit"});
+  EXPECT_EQ(not_admin.rc, 5) << not_admin.out << not_admin.err;
+}
+
+TEST_F(ServerTest, OnlyAnAdministratorManagesUsers) {
+  startServer();
+  const fs::path secret = dir_ / "eve.password";
+  std::ofstream(secret) << "eve-password-1\n";
+  const std::vector<std::string> add = {"users", "add", "Eve", "--email", "eve@example.org", "--secret-file", secret.string()};
+  const CtlRun refused = as("Stephanie Rosenthal", add);
+  EXPECT_EQ(refused.rc, 5) << refused.out << refused.err;
+  EXPECT_EQ(as("Stephanie Rosenthal", {"users", "role", "Stephanie Rosenthal", "administrator"}).rc, 5);
+  const CtlRun added = cobotctl(add);
+  ASSERT_EQ(added.rc, 0) << added.out << added.err;
+  const CtlRun eve = cobotctl({"--user", "Eve", "--password-file", secret.string(), "--json", "tasks"});
+  EXPECT_EQ(eve.rc, 0) << eve.err;
+  EXPECT_EQ(cobotctl({"users", "remove", "Eve"}).rc, 0);
+  EXPECT_EQ(cobotctl({"--user", "Eve", "--password-file", secret.string(), "tasks"}).rc, 5);
+}
+
+// A request through a robot (today: a client id of a robot process; the bus will say) carries
+// no token: the server's dialog policy decides its cancel. Here "pin".
+TEST_F(ServerTest, ARobotsDialogCancelsUnderThePinPolicy) {
+  startServer({"--dialog-cancel", "pin"});
+  const json booked = book({"GoToLocation", "--to", "7430", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"});
+  ASSERT_EQ(booked.value("status", ""), "success") << booked.dump();
+  const TaskId id = booked["task_id"].get<TaskId>();
+  const std::string robot = booked["robot"];
+  // The robot reports the task as its current one.
+  dds::Node node(dds::defaultDdsOptions(), "server-test-robot");
+  auto status = node.writer<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus);
+  RobotStatus s;
+  s.robot = robot;
+  s.mode = RobotMode::Executing;
+  s.current_task = id;
+  s.schedule_revision = std::int64_t{1} << 60;
+  dds::FleetClient dialog(node, "cobot-robot-" + robot);
+  ASSERT_TRUE(connect(dialog));
+  ASSERT_TRUE(waitFor([&] {
+    status->write(dds::toWire<msg::RobotStatus>(s));
+    return tasks({"--status", "active"}).size() == 1u;
+  }, 20s)) << serverLog();
+
+  const auto cancel = [&](const std::string& pin) {
+    const auto reply = dialog.cancel({.robot = robot, .requester = "Joydeep Biswas", .pin = pin}, 10s);
+    EXPECT_TRUE(reply);
+    return reply.value_or(CancelReply{});
+  };
+  const CancelReply no_pin_set = cancel("1234");
+  EXPECT_EQ(no_pin_set.status, ReplyStatus::Unauthorized);
+  EXPECT_NE(no_pin_set.reason.find("no PIN"), std::string::npos) << no_pin_set.reason;
+  const fs::path pin = dir_ / "pin";
+  std::ofstream(pin) << "2468\n";
+  const CtlRun set = as("Joydeep Biswas", {"users", "pin", "--secret-file", pin.string()});
+  ASSERT_EQ(set.rc, 0) << set.out << set.err;
+  EXPECT_EQ(cancel("").field, "pin");  // the dialog is told to ask for it
+  EXPECT_EQ(cancel("1357").status, ReplyStatus::Unauthorized);
+  EXPECT_EQ(tasks({"--status", "active"}).size(), 1u);
+  const CancelReply done = cancel("2468");
+  EXPECT_EQ(done.status, ReplyStatus::Success) << done.reason;
+  EXPECT_EQ(tasks({"--status", "cancelled"}).size(), 1u);
+  // Such a request may do nothing else.
+  const auto listed = dialog.query({.kind = QueryKind::Tasks}, 10s);
+  ASSERT_TRUE(listed);
+  EXPECT_EQ(listed->status, ReplyStatus::Unauthorized);
+
+  const CtlRun audit = cobotctl({"--json", "audit"});
+  ASSERT_EQ(audit.rc, 0) << audit.err;
+  int refused = 0, cancelled = 0;
+  for (const auto& e : audit.parsed()) {
+    if (e["robot"] != robot) continue;
+    refused += e["kind"] == "cancel-refused";
+    cancelled += e["kind"] == "cancel";
+  }
+  EXPECT_EQ(refused, 3) << audit.out;
+  EXPECT_EQ(cancelled, 1) << audit.out;
+  // The owner is mailed.
+  EXPECT_TRUE(waitFor([&] { return !filesIn(dataDir() / "notices", ".eml").empty(); }, 20s)) << serverLog();
+}
+
+// --- notices --------------------------------------------------------------------------------
+
 
 TEST_F(ServerTest, ACancelNoticeIsDeliveredOverSmtp) {
   if (std::system("/usr/bin/python3 -c 'import aiosmtpd' >/dev/null 2>&1") != 0)
@@ -446,6 +620,10 @@ TEST_F(ServerTest, ACancelNoticeIsDeliveredOverSmtp) {
 TEST_F(ServerTest, WithoutSmtpACancelNoticeIsSpooledWithTheExampleConfig) {
   // The example configuration (robots, users, notify settings) with the data folder moved here.
   startServer({"--config", (fs::path(COBOT_SOURCE_DIR) / "deploy/server.yaml").string()});
+  // The example's users are deploy/users.yaml's: the demo administrator books and cancels.
+  ::setenv("COBOT_USER", "Demo Operator", 1);
+  ::setenv("COBOT_PASSWORD_FILE", (fs::path(COBOT_SOURCE_DIR) / "deploy/demo.password").c_str(), 1);
+  signedInAsOwner_ = false;
   const std::string id = bookAndCancel();
   const fs::path spool = dataDir() / "notices";
   ASSERT_TRUE(waitFor([&] { return !filesIn(spool, ".eml").empty(); }, 20s))
