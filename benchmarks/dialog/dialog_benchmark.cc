@@ -84,7 +84,9 @@ class RecordingAgent final : public SchedulingAgent {
     booked = task;
     return {true, "", 1};
   }
-  CancelResult cancelCurrent(const std::string&, const std::string&) override { return {CancelStatus::Cancelled, ""}; }
+  CancelResult cancelCurrent(const std::string&, const std::string&, const std::string&) override {
+    return {CancelStatus::Cancelled, ""};
+  }
   CompleteResult completeCarriedDelivery(const std::string&, const std::string&) override {
     return {CompleteStatus::Completed, ""};
   }
@@ -118,6 +120,7 @@ std::string answer(const DialogManager& dialog, const Example& ex, const Map& ma
         case Slot::Recipient: return ex.recipient.empty() ? "never mind" : ex.recipient;
         case Slot::Message: return "the seminar is at noon";
         case Slot::UserName: return "Alex";
+        case Slot::Pin: return "one two three four";
         case Slot::None: return "never mind";
       }
       return "never mind";

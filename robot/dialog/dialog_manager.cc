@@ -465,9 +465,10 @@ void DialogManager::answerSlot(const Parse& p, DialogStep& step) {
     return;
   }
   // A new task is heard as the answer to a slot question ("go to the kitchen" for "where?"),
-  // unless the question was for a name or for where an unknown place is.
+  // unless the question was for a name, a PIN or where an unknown place is.
   const bool task = p.intent == Intent::NewTaskNow || p.intent == Intent::NewTaskLater;
-  if (isNewRequest(p) && (!task || question_.slot == Slot::UserName || question_.slot == Slot::PlaceOf)) {
+  if (isNewRequest(p) &&
+      (!task || question_.slot == Slot::UserName || question_.slot == Slot::Pin || question_.slot == Slot::PlaceOf)) {
     startRequest(p, step);
     return;
   }

@@ -83,6 +83,27 @@ class AccountsTest : public ::testing::Test {
   std::unique_ptr<RequestGate> gate_;
 };
 
+// --- secrets ---------------------------------------------------------------------------------
+
+TEST(Secrets, Argon2idHashesVerifyOnlyTheirSecretAndTokensHaveTheFixedForm) {
+  const std::string hash = accounts::hashSecret("correct horse");
+  EXPECT_TRUE(hash.starts_with("$argon2id$")) << hash;  // what a users file's password_hash takes
+  EXPECT_NE(hash, accounts::hashSecret("correct horse"));  // salted
+  EXPECT_TRUE(accounts::verifySecret(hash, "correct horse"));
+  EXPECT_FALSE(accounts::verifySecret(hash, "correct horse "));
+  EXPECT_FALSE(accounts::verifySecret("", "correct horse"));
+  EXPECT_FALSE(accounts::verifySecret("$argon2id$garbage", "correct horse"));
+  const auto token = accounts::newToken();
+  EXPECT_EQ(token.token.size(), kTokenLength);
+  const auto parts = accounts::splitToken(token.token);
+  ASSERT_TRUE(parts);
+  EXPECT_EQ(parts->selector, token.selector);
+  EXPECT_TRUE(accounts::sameHash(accounts::secretHash(parts->secret), token.secret_hash));
+  EXPECT_FALSE(accounts::sameHash(token.secret_hash, token.secret_hash.substr(1)));
+  EXPECT_FALSE(accounts::splitToken(token.token.substr(1)));
+  EXPECT_FALSE(accounts::splitToken(std::string(kTokenLength, 'x')));
+}
+
 // --- signing in and out ----------------------------------------------------------------------
 
 TEST_F(AccountsTest, ASignInGivesAFixedFormTokenOfWhichOnlyAHashIsStored) {

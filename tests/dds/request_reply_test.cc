@@ -36,11 +36,13 @@ using namespace std::chrono_literals;
         reply.robot = "cobot1";
         replies->write(toWire<msg::BookingReply>(reply));
       });
-  // The parent's other topics (cancel, query) need readers/writers too, for waitForServer.
+  // The parent's other topics (cancel, query, session) need readers/writers too, for waitForServer.
   auto cancel_reader = node.reader<msg::CancelRequest>(topics::kCancelRequest, qos::kRequest, [](const auto&) {});
   auto cancel_writer = node.writer<msg::CancelReply>(topics::kCancelReply, qos::kRequest);
   auto query_reader = node.reader<msg::QueryRequest>(topics::kQueryRequest, qos::kRequest, [](const auto&) {});
   auto query_writer = node.writer<msg::QueryReply>(topics::kQueryReply, qos::kRequest);
+  auto session_reader = node.reader<msg::SessionRequest>(topics::kSessionRequest, qos::kRequest, [](const auto&) {});
+  auto session_writer = node.writer<msg::SessionReply>(topics::kSessionReply, qos::kRequest);
   for (int i = 0; i < 600; ++i) std::this_thread::sleep_for(50ms);  // killed by the parent
   _exit(0);
 }
