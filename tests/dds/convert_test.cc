@@ -67,28 +67,26 @@ TEST(Convert, AccountRoundTrips) {
 
 // Where a request came from is the adapter's to say: nothing on the wire sets it, and a
 // converted request never keeps what its target held.
+template <typename Wire, typename Core>
+void expectNoOriginFromTheWire() {
+  Core sent;
+  sent.client_id = "cli";
+  Core stale;
+  stale.identity = "stale";
+  stale.via_robot = "cobot1";
+  convert(toWire<Wire>(sent), stale);
+  EXPECT_EQ(stale.client_id, "cli");
+  EXPECT_EQ(stale.identity, "");
+  EXPECT_EQ(stale.via_robot, "");
+}
+
 TEST(Convert, IdentityAndViaRobotNeverComeFromTheWire) {
-  BookingRequest booking;
-  booking.identity = "stale";
-  booking.via_robot = "cobot1";
-  convert(toWire<msg::BookingRequest>(BookingRequest{"cli", "r1"}), booking);
-  EXPECT_EQ(booking.identity, "");
-  EXPECT_EQ(booking.via_robot, "");
-  CancelRequest cancel{.via_robot = "cobot1"};
-  convert(toWire<msg::CancelRequest>(CancelRequest{"cli", "r2"}), cancel);
-  EXPECT_EQ(cancel.via_robot, "");
-  QueryRequest query{.via_robot = "cobot1"};
-  convert(toWire<msg::QueryRequest>(QueryRequest{"cli", "r3"}), query);
-  EXPECT_EQ(query.via_robot, "");
-  UserRequest user{.via_robot = "cobot1"};
-  convert(toWire<msg::UserRequest>(UserRequest{"cli", "r4"}), user);
-  EXPECT_EQ(user.via_robot, "");
-  SessionRequest session{.via_robot = "cobot1"};
-  convert(toWire<msg::SessionRequest>(SessionRequest{"cli", "r5"}), session);
-  EXPECT_EQ(session.via_robot, "");
-  AuditRequest audit{.via_robot = "cobot1"};
-  convert(toWire<msg::AuditRequest>(AuditRequest{"cli", "r6"}), audit);
-  EXPECT_EQ(audit.via_robot, "");
+  expectNoOriginFromTheWire<msg::BookingRequest, BookingRequest>();
+  expectNoOriginFromTheWire<msg::CancelRequest, CancelRequest>();
+  expectNoOriginFromTheWire<msg::QueryRequest, QueryRequest>();
+  expectNoOriginFromTheWire<msg::SessionRequest, SessionRequest>();
+  expectNoOriginFromTheWire<msg::UserRequest, UserRequest>();
+  expectNoOriginFromTheWire<msg::AuditRequest, AuditRequest>();
 }
 
 TEST(Convert, FleetRoundTrips) {

@@ -276,13 +276,19 @@ TEST(DialogOptionsTest, InvalidOptionsAreRejected) {
 
 // The server's dialog policy "pin": asked for after the name, said in words or digits, tried
 // once; a wrong one is refused and the PIN is not kept.
-TEST(DialogManagerPin, TheRobotAsksForThePinTheServerWantsAndCancelsWithIt) {
-  World w;
+// A robot on Manuela's task, the server wanting her PIN 4711; a passer-by asked to cancel and
+// gave her name: the dialog's answer to that.
+DialogStep cancelAsManuela(World& w) {
   w.agent.owner_pin = "4711";
   w.agent.robot.current = testing::goTo("7405", "Manuela Veloso", kT0 + kMinuteMs);
   w.dialog.start(kT0);
   w.dialog.hear("cancel your task", kT0 + 1);
-  DialogStep s = w.dialog.hear("Manuela Veloso", kT0 + 2);
+  return w.dialog.hear("Manuela Veloso", kT0 + 2);
+}
+
+TEST(DialogManagerPin, TheRobotAsksForThePinTheServerWantsAndCancelsWithIt) {
+  World w;
+  DialogStep s = cancelAsManuela(w);
   EXPECT_EQ(s.say, (std::vector<std::string>{"Please tell me your PIN."}));
   EXPECT_EQ(w.dialog.question().slot, Slot::Pin);
   s = w.dialog.hear("hm", kT0 + 3);  // no digits: asked again
@@ -295,11 +301,7 @@ TEST(DialogManagerPin, TheRobotAsksForThePinTheServerWantsAndCancelsWithIt) {
 
 TEST(DialogManagerPin, AWrongPinIsRefusedAndNotAskedAgain) {
   World w;
-  w.agent.owner_pin = "4711";
-  w.agent.robot.current = testing::goTo("7405", "Manuela Veloso", kT0 + kMinuteMs);
-  w.dialog.start(kT0);
-  w.dialog.hear("cancel your task", kT0 + 1);
-  w.dialog.hear("Manuela Veloso", kT0 + 2);
+  cancelAsManuela(w);
   const DialogStep s = w.dialog.hear("1 2 3 4", kT0 + 3);
   EXPECT_EQ(s.say, (std::vector<std::string>{"Sorry, I cannot cancel the task for you.", "Anything else I can do for you?"}));
   ASSERT_TRUE(w.agent.robot.current);
