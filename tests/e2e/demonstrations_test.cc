@@ -98,11 +98,14 @@ TEST(Demonstration, Table1GoToTheMeetingRoom) {
 // the robot to cancel it and is refused; the robot goes on. Then the owner asks, gives their
 // name, and the task is cancelled, with a notice mailed to the owner.
 TEST(Demonstration, Figure2OnlyTheOwnerCancelsByDialog) {
-  const std::string users = std::string(COBOT_SOURCE_DIR) + "/deploy/users.yaml";
-  Fleet fleet({.robots = {{kRobot, "lobby"}}, .rate = 10, .server_args = {"--users", users}});
+  // Both are users, not administrators; the server's dialog policy is the paper's name check.
+  Fleet fleet({.robots = {{kRobot, "lobby"}},
+               .rate = 10,
+               .users = {{"Joydeep Biswas", "joydeep@example.org", false, "joydeep-password"},
+                         {"Brian Coltin", "brian@example.org", false, "brian-password"}}});
   ASSERT_TRUE(fleet.ready()) << fleet.logs();
 
-  // Joydeep Biswas (a user, not an administrator in deploy/users.yaml) booked it on the web.
+  // Joydeep Biswas booked it on the web (the test administrator books it for him).
   const auto trip = fleet.book(windowTask(TaskType::GoToLocation, "7431", "Joydeep Biswas", "joydeep@example.org"),
                                BookingMode::AfterCurrent, kRobot);
   ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << (trip ? trip->reason : "no reply");
