@@ -1,5 +1,6 @@
 #include "server/accounts/request_gate.h"
 
+#include "common/accounts.h"
 #include "common/log.h"
 
 #include <algorithm>
@@ -105,6 +106,12 @@ CancelReply RequestGate::cancel(const CancelRequest& request, TimeMs now) {
     return refusedReply<CancelReply>(request, *refusal);
   }
   const Caller& caller = std::get<Caller>(who);
+  // What the passer-by said is only read through a robot; it goes into logs and the audit.
+  std::optional<FieldError> said;
+  if (!caller.via_robot.empty() && !request.requester.empty()) said = checkUserName("requester", request.requester);
+  if (!said && !caller.via_robot.empty() && request.pin.size() > kMaxPin)
+    said = FieldError{"pin", "too long: a PIN is at most " + std::to_string(kMaxPin) + " digits"};
+  if (said) return refusedReply<CancelReply>(request, {ReplyStatus::Invalid, said->message(), said->field});
   if (!caller.via_robot.empty() && (request.task_id != 0 || request.robot != caller.via_robot)) {
     const Refusal refusal{ReplyStatus::Unauthorized, "a robot's dialog cancels only its own robot's current task", ""};
     refused(request.requester, request.identity, caller.via_robot, what, refusal, now);

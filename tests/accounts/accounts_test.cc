@@ -480,6 +480,12 @@ TEST_F(GateTest, ARobotsDialogBooksOnItsRobotAndNothingElse) {
   EXPECT_EQ(listed.status, ReplyStatus::Unauthorized);
   EXPECT_TRUE(listed.tasks.empty());
   EXPECT_EQ(g.query({.kind = QueryKind::Ping, .via_robot = "cobot1"}, kT0).status, ReplyStatus::Success);
+  // What the passer-by said is bounded.
+  const auto long_name = g.cancel({.robot = "cobot1", .requester = std::string(65, 'n'), .via_robot = "cobot1"}, kT0);
+  EXPECT_EQ(long_name.status, ReplyStatus::Invalid);
+  EXPECT_EQ(long_name.field, "requester");
+  EXPECT_EQ(g.cancel({.robot = "cobot1", .requester = "Alice", .pin = std::string(13, '1'), .via_robot = "cobot1"}, kT0).field,
+            "pin");
   // Its cancel is the dialog policy's (name, by default), for its own robot's current task only.
   EXPECT_EQ(g.cancel({.task_id = replies[0].task_id, .requester = "a passer-by", .via_robot = "cobot1"}, kT0 + 1).status,
             ReplyStatus::Unauthorized);

@@ -169,7 +169,7 @@ class Fleet {
   // The fleet is up: the server answers, every robot reported on a running clock and hears
   // the dialog topic.
   bool ready() {
-    if (!client_.waitForServer(60s) || !follower_.waitForClock(60s) || !accounts_.signIn(client_)) return false;
+    if (!client_.waitForServer(60s) || !follower_.waitForClock(60s) || !signIn()) return false;
     if (!dialog_.waitForRobots(static_cast<int>(setup_.robots.size()), 60s)) return false;
     return until([&] {
       for (const auto& [id, place] : setup_.robots)
@@ -179,6 +179,7 @@ class Fleet {
   }
 
   std::optional<BookingReply> book(Task task, BookingMode mode = BookingMode::Window, std::string robot = {}) {
+    signIn();
     BookingRequest request;
     request.mode = mode;
     request.robot = std::move(robot);
@@ -187,6 +188,7 @@ class Fleet {
   }
 
   std::vector<Task> tasks() {
+    signIn();
     QueryRequest q;
     q.kind = QueryKind::Tasks;
     const auto reply = client_.query(q, 20s);
@@ -281,6 +283,10 @@ class Fleet {
   }
 
  private:
+  // The harness's client signs in as the test administrator the first time it needs to (tests
+  // that only run a scenario never call ready()).
+  bool signIn() { return !client_.token().empty() || accounts_.signIn(client_); }
+
   // A line of `robot`'s dialog (not what its tasks make it say).
   static bool inDialog(const dds::RobotWords& w, const std::string& robot) {
     return w.robot == robot && w.state != "executing";

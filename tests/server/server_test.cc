@@ -488,7 +488,11 @@ TEST_F(ServerTest, LoginKeepsATokenFileOnly0600AndLogoutRevokesTheToken) {
 }
 
 TEST_F(ServerTest, AWrongPasswordIsRefusedThrottledAndAudited) {
-  startServer();
+  // An hour of backoff after the third failure: the fourth try is held however slowly it comes.
+  std::ofstream(dir_ / "server.yaml") << "server:\n  users: accounts/users.yaml\n"
+                                         "  robots: [{id: cobot1, start: elevator}, {id: cobot2, start: lobby}]\n"
+                                         "  accounts: {login_backoff_ms: 3600000, login_backoff_max_ms: 3600000}\n";
+  startServer({"--config", (dir_ / "server.yaml").string()});
   const fs::path wrong = dir_ / "wrong.password";
   std::ofstream(wrong) << "not-joydeeps-password\n";
   for (int i = 0; i < 3; ++i) {
@@ -496,7 +500,7 @@ TEST_F(ServerTest, AWrongPasswordIsRefusedThrottledAndAudited) {
     EXPECT_EQ(run.rc, 5) << run.err;
     EXPECT_NE(run.err.find("wrong user name or password"), std::string::npos) << run.err;
   }
-  // The right password now waits (the backoff is seconds of wall time here, the test takes less).
+  // The right password now waits.
   const CtlRun held = as("Joydeep Biswas", {"tasks"});
   EXPECT_EQ(held.rc, 5) << held.err;
   EXPECT_NE(held.err.find("try again in"), std::string::npos) << held.err;
