@@ -4,7 +4,7 @@
 // clock, books through FleetClient, watches robot status, task events and passers-by, and
 // talks to the robots over the dialog topics as a passer-by would (DialogLink). The server
 // knows the test accounts (tests/testing/accounts.h): the harness's client, the scenario and
-// every cobotctl run sign in as the test administrator, who books for any owner.
+// cobotctl (once, with `cobotctl login`) sign in as the test administrator, who books for any owner.
 // Every process is killed when the harness goes away, pass or fail.
 #pragma once
 
@@ -125,7 +125,11 @@ class Fleet {
     server_args.insert(server_args.end(), setup_.server_args.begin(), setup_.server_args.end());
     for (const auto& a : accounts_.serverArgs()) server_args.push_back(a);
     for (const auto& a : accounts_.signInArgs()) sim_args.push_back(a);
-    accounts_.signInChildrenAs();  // the cobotctl runs
+    // cobotctl runs use a token file of the test's own (signIn() makes it), as a person who
+    // signed in once: a sign-in per run would cost each run a round trip and a password hash.
+    ::setenv("XDG_CONFIG_HOME", (dir_.path() / "config").c_str(), 1);
+    ::unsetenv("COBOT_USER");
+    ::unsetenv("COBOT_PASSWORD_FILE");
     if (!setup_.scenario.empty()) {
       std::ofstream(dir_.path() / "scenario.yaml") << setup_.scenario;
       sim_args.insert(sim_args.end(), {"--scenario", (dir_.path() / "scenario.yaml").string()});
@@ -283,9 +287,16 @@ class Fleet {
   }
 
  private:
-  // The harness's client signs in as the test administrator the first time it needs to (tests
-  // that only run a scenario never call ready()).
-  bool signIn() { return !client_.token().empty() || accounts_.signIn(client_); }
+  // The harness's client, and cobotctl (`cobotctl login`), sign in as the test administrator
+  // the first time they need to (tests that only run a scenario never call ready()).
+  bool signIn() {
+    if (!client_.token().empty()) return true;
+    if (!accounts_.signIn(client_)) return false;
+    const auto login = cobotctl("login '" + testing::kTestAdmin.name + "' --password-file '" +
+                                accounts_.passwordFile().string() + "'");
+    if (login.code != 0) ADD_FAILURE() << "cobotctl login: " << login.out;
+    return login.code == 0;
+  }
 
   // A line of `robot`'s dialog (not what its tasks make it say).
   static bool inDialog(const dds::RobotWords& w, const std::string& robot) {
