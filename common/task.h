@@ -87,6 +87,11 @@ struct TaskLimits {
 // 2200), so that arithmetic on them cannot overflow; with `allow_unset`, 0 ("not given") passes.
 std::optional<FieldError> checkWindowTimes(const Task& task, bool allow_unset = false);
 
+// A text field from outside: at most `max` bytes, valid UTF-8, no control characters (but
+// newlines and tabs where `allow_newlines`). The error names `field`.
+std::optional<FieldError> checkText(std::string_view field, std::string_view value, std::size_t max,
+                                    bool allow_newlines = false);
+
 // Checks a booked task against the map at time `now`: a known type's required fields
 // (destination, start place and object for DeliverObject, message for DeliverMessage,
 // stops for MultiObjectDeliver), every place known to the map, a window within the sane time

@@ -7,6 +7,9 @@
 # starts, as its own identity), the scripted scenario
 # deploy/demo.yaml (bookings of every kind, a passer-by who interrupts a robot), a picture
 # of the run and one of the robots' schedules. Then cobotctl shows what the server recorded. Everything goes under build/run/.
+# The scenario and cobotctl sign in as the demo account of deploy/users.yaml (an administrator,
+# so the scenario books for its owners); its password file deploy/demo.password is a demo
+# secret, public in this repository.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/deploy/setup.sh"
@@ -16,6 +19,8 @@ cmake --build "$build" --parallel "$(nproc)" --target cobot-server cobotctl cobo
 
 export COBOT_DOMAIN=${COBOT_DOMAIN:-42}
 export COBOT_DDS_PROFILE=${COBOT_DDS_PROFILE:-secure}
+# cobot-sim and every cobotctl below sign in with these (their --user / --password-file).
+export COBOT_USER="Demo Operator" COBOT_PASSWORD_FILE="$here/deploy/demo.password"
 run="$build/run"
 rm -rf "$run" && mkdir -p "$run"
 bin="$build/bin"

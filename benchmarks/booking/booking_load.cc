@@ -19,6 +19,7 @@
 #include "common/dds/fleet_client.h"
 #include "common/dds/options.h"
 #include "common/time.h"
+#include "tests/testing/accounts.h"
 
 #include <CLI/CLI.hpp>
 
@@ -76,11 +77,12 @@ Stats stats(std::vector<double> ms) {
 class Server {
  public:
   Server(const fs::path& binary, const fs::path& data_dir, const std::vector<std::string>& robots,
-         const cobot::dds::DdsOptions& dds) {
+         const cobot::dds::DdsOptions& dds, const std::vector<std::string>& extra) {
     std::vector<std::string> argv = {binary.string(), "--data-dir", data_dir.string(), "--log-level", "warn",
                                      "--domain", std::to_string(dds.domain), "--profile", dds.profile};
     if (!dds.keys_dir.empty()) argv.insert(argv.end(), {"--keys", dds.keys_dir, "--identity", "server"});
     for (const auto& r : robots) argv.insert(argv.end(), {"--robot", r});
+    argv.insert(argv.end(), extra.begin(), extra.end());
     fs::create_directories(data_dir);
     const fs::path log = data_dir / "server.out";
     pid_ = ::fork();
@@ -138,7 +140,9 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
   result.tasks = tasks;
   result.secure = !dds.keys_dir.empty();
   result.load_before = loadAverage();
-  Server server(server_bin, data_dir, robots, dds);
+  // Every client signs in as the test administrator (tests/testing/accounts.h) before the clock starts.
+  const cobot::testing::TestAccounts accounts(data_dir / "accounts");
+  Server server(server_bin, data_dir, robots, dds, accounts.serverArgs());
 
   // Every client has its own participant (and, secure, its own identity), as separate
   // processes would.
@@ -158,6 +162,7 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
     for (int attempt = 0; attempt < 60 && !pong; ++attempt)
       if (f->waitForServer(500ms)) pong = f->query({.kind = cobot::QueryKind::Ping}, 500ms);
     if (!pong) throw std::runtime_error("cobot-server does not answer; see " + (data_dir / "server.out").string());
+    if (!accounts.signIn(*f)) throw std::runtime_error("the test administrator's sign-in failed");
   }
   // ... and books once with a place that does not exist (refused, nothing stored): the ping
   // proves the query topics both ways, this the booking topics, whose first reply is otherwise

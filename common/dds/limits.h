@@ -20,6 +20,8 @@ inline constexpr std::size_t kMaxEmail = 254;      // RFC 5321's limit of a path
 inline constexpr std::size_t kMaxMessage = 1000;   // a DeliverMessage text
 inline constexpr std::size_t kMaxSpeech = 4000;    // what a person or the robot says in one sample
 inline constexpr std::size_t kMaxReason = 8192;    // reasons in replies, details of task events
+inline constexpr std::size_t kMaxToken = 128;      // a session token (common/accounts.h: 86 characters)
+inline constexpr std::size_t kMaxPassword = 1024;  // a password or PIN in a sign-in or user request
 inline constexpr std::size_t kMaxShort = 64;       // action names, dialog states, fields, filters, activities
 
 // Sequences, in elements.
@@ -29,6 +31,7 @@ inline constexpr std::size_t kMaxScanBeams = 4096;        // ranges of one laser
 inline constexpr std::size_t kMaxTasksPerSchedule = 500;  // one robot's schedule
 inline constexpr std::size_t kMaxTasksPerReply = 10'000;  // a QUERY_TASKS reply (the server sends the newest)
 inline constexpr std::size_t kMaxUsersPerReply = 10'000;
+inline constexpr std::size_t kMaxAuditPerReply = 1'000;
 inline constexpr std::size_t kMaxAlternatives = 10;       // n-best speech hypotheses
 
 // Numbers. Every double must be finite besides; times are 0 (not given) or within the fleet's

@@ -21,6 +21,9 @@ namespace cobot::dds::topics {
 inline constexpr const char* kBooking = "booking";
 inline constexpr const char* kCancel = "cancel";
 inline constexpr const char* kQuery = "query";
+inline constexpr const char* kSession = "session";  // sign-in and sign-out (Accounts.idl)
+inline constexpr const char* kUsers = "users";
+inline constexpr const char* kAudit = "audit";
 
 inline std::string request(std::string_view kind) { return "cobot/" + std::string(kind) + "/request"; }
 inline std::string robotRequest(std::string_view kind, std::string_view robot) {

@@ -124,6 +124,14 @@ void checkCorrelation(Check& c, const std::string& client_id, const std::string&
   c.text("client_id", client_id, kMaxClientId).text("request_id", request_id, kMaxRequestId);
 }
 
+// A request's correlation, the identity it asks the reply for (topics.h checks its form) and
+// the token of whoever signed in.
+template <typename Request>
+void checkRequest(Check& c, const Request& s) {
+  checkCorrelation(c, s.client_id(), s.request_id());
+  c.text("reply_to", s.reply_to(), kMaxRobotId).text("token", s.token(), kMaxToken);
+}
+
 void checkReply(Check& c, msg::ReplyStatus status, const std::string& reason) {
   c.enumeration("status", status, msg::REPLY_ERROR).text("reason", reason, kMaxReason, Check::Text::Free);
 }
@@ -137,7 +145,7 @@ std::string_view keyOf(const eprosima::fastrtps::fixed_string<N>& key) {
 
 std::optional<WireError> validate(const msg::BookingRequest& s) {
   Check c;
-  checkCorrelation(c, s.client_id(), s.request_id());
+  checkRequest(c, s);
   c.enumeration("mode", s.mode(), msg::BOOK_AFTER_CURRENT).text("robot_id", s.robot_id(), kMaxRobotId);
   checkTask(c, "task", s.task());
   return c.result();
@@ -158,10 +166,11 @@ std::optional<WireError> validate(const msg::BookingReply& s) {
 
 std::optional<WireError> validate(const msg::CancelRequest& s) {
   Check c;
-  checkCorrelation(c, s.client_id(), s.request_id());
+  checkRequest(c, s);
   c.integer("task_id", s.task_id(), 0, INT64_MAX)
       .text("robot_id", s.robot_id(), kMaxRobotId)
-      .text("requester", s.requester(), kMaxName);
+      .text("requester", s.requester(), kMaxName)
+      .text("pin", s.pin(), kMaxShort);
   return c.result();
 }
 
@@ -169,13 +178,13 @@ std::optional<WireError> validate(const msg::CancelReply& s) {
   Check c;
   checkCorrelation(c, s.client_id(), s.request_id());
   checkReply(c, s.status(), s.reason());
-  c.integer("task_id", s.task_id(), 0, INT64_MAX).text("owner_name", s.owner_name(), kMaxName);
+  c.text("field", s.field(), kMaxShort).integer("task_id", s.task_id(), 0, INT64_MAX).text("owner_name", s.owner_name(), kMaxName);
   return c.result();
 }
 
 std::optional<WireError> validate(const msg::QueryRequest& s) {
   Check c;
-  checkCorrelation(c, s.client_id(), s.request_id());
+  checkRequest(c, s);
   c.enumeration("kind", s.kind(), msg::QUERY_USERS)
       .text("robot_filter", s.robot_filter(), kMaxRobotId)
       .text("status_filter", s.status_filter(), kMaxShort);
@@ -194,6 +203,72 @@ std::optional<WireError> validate(const msg::QueryReply& s) {
   for (std::size_t i = 0; i < s.users().size() && !c.failed(); ++i)
     c.text(member(item("users", i), "name"), s.users()[i].name(), kMaxName)
         .text(member(item("users", i), "email"), s.users()[i].email(), kMaxEmail);
+  return c.result();
+}
+
+std::optional<WireError> validate(const msg::SessionRequest& s) {
+  Check c;
+  checkCorrelation(c, s.client_id(), s.request_id());
+  c.text("reply_to", s.reply_to(), kMaxRobotId)
+      .enumeration("op", s.op(), msg::SESSION_LOGOUT)
+      .text("user", s.user(), kMaxName)
+      .text("password", s.password(), kMaxPassword, Check::Text::Free)
+      .text("token", s.token(), kMaxToken);
+  return c.result();
+}
+
+std::optional<WireError> validate(const msg::SessionReply& s) {
+  Check c;
+  checkCorrelation(c, s.client_id(), s.request_id());
+  checkReply(c, s.status(), s.reason());
+  c.text("field", s.field(), kMaxShort)
+      .text("token", s.token(), kMaxToken)
+      .text("user", s.user(), kMaxName)
+      .time("expires_ms", s.expires_ms());
+  return c.result();
+}
+
+std::optional<WireError> validate(const msg::UserRequest& s) {
+  Check c;
+  checkRequest(c, s);
+  c.enumeration("op", s.op(), msg::USER_PIN)
+      .text("name", s.name(), kMaxName)
+      .text("email", s.email(), kMaxEmail)
+      .text("secret", s.secret(), kMaxPassword, Check::Text::Free);
+  return c.result();
+}
+
+std::optional<WireError> validate(const msg::UserReply& s) {
+  Check c;
+  checkCorrelation(c, s.client_id(), s.request_id());
+  checkReply(c, s.status(), s.reason());
+  c.text("field", s.field(), kMaxShort);
+  return c.result();
+}
+
+std::optional<WireError> validate(const msg::AuditRequest& s) {
+  Check c;
+  checkRequest(c, s);
+  c.time("since_ms", s.since_ms());
+  return c.result();
+}
+
+std::optional<WireError> validate(const msg::AuditReply& s) {
+  Check c;
+  checkCorrelation(c, s.client_id(), s.request_id());
+  checkReply(c, s.status(), s.reason());
+  c.count("entries", s.entries().size(), kMaxAuditPerReply);
+  for (std::size_t i = 0; i < s.entries().size() && !c.failed(); ++i) {
+    const auto& e = s.entries()[i];
+    const std::string at = item("entries", i);
+    c.integer(member(at, "seq"), e.seq(), 0, INT64_MAX)
+        .time(member(at, "time_ms"), e.time_ms())
+        .text(member(at, "kind"), e.kind(), kMaxShort)
+        .text(member(at, "who"), e.who(), kMaxName)
+        .text(member(at, "identity"), e.identity(), kMaxClientId)
+        .text(member(at, "robot"), e.robot(), kMaxRobotId)
+        .text(member(at, "detail"), e.detail(), kMaxReason, Check::Text::Free);
+  }
   return c.result();
 }
 

@@ -35,9 +35,20 @@ struct Routed {
   std::string reply_to;
 };
 // The Invalid reply to a request the boundary refused (common/dds/validate.h).
-using Refusal = std::variant<BookingReply, CancelReply, QueryReply>;
-using Work = std::variant<Routed<BookingRequest>, Routed<CancelRequest>, Routed<QueryRequest>, RobotStatus, TaskEvent,
-                          RobotLost, Routed<Refusal>>;
+using Refusal = std::variant<BookingReply, CancelReply, QueryReply, SessionReply, UserReply, AuditReply>;
+using Work = std::variant<Routed<BookingRequest>, Routed<CancelRequest>, Routed<QueryRequest>, Routed<SessionRequest>,
+                          Routed<UserRequest>, Routed<AuditRequest>, RobotStatus, TaskEvent, RobotLost, Routed<Refusal>>;
+
+// Where a request came from, from the topic it arrived on, never from its content: on a robot's
+// own request topic (which only that robot may write on a secure bus) it is the robot's dialog
+// (`via_robot`, and the robot is the identity); on people's topics the identity is the one it
+// names for its reply (a client that names another's only sends its reply where it cannot read it).
+template <typename Request>
+Request stamped(Request request, const std::string& robot, const std::string& reply_to) {
+  request.identity = robot.empty() ? reply_to : robot;
+  request.via_robot = robot;
+  return request;
+}
 
 // A refused request is answered when it names whom to answer: Invalid, with the field and why.
 template <typename Reply, typename Wire>
@@ -46,7 +57,7 @@ std::optional<Refusal> refusalOf(const Wire& w, const dds::WireError& e) {
   Reply reply{.client_id = w.client_id(), .request_id = w.request_id()};
   reply.status = ReplyStatus::Invalid;
   reply.reason = e.message();
-  if constexpr (std::is_same_v<Reply, BookingReply>) reply.field = e.field;
+  if constexpr (requires { reply.field; }) reply.field = e.field;
   return reply;
 }
 
@@ -83,10 +94,11 @@ class ReplyWriters {
 }  // namespace
 
 struct ServerNode::Impl {
-  Impl(const dds::DdsOptions& options, BookingService& service, const Clock& clock)
-      : service(service), clock(clock), node(options, "cobot-server"),
+  Impl(const dds::DdsOptions& options, RequestGate& gate, const Clock& clock)
+      : gate(gate), service(gate.booking()), clock(clock), node(options, "cobot-server"),
         booking_replies(node, dds::topics::kBooking), cancel_replies(node, dds::topics::kCancel),
-        query_replies(node, dds::topics::kQuery) {
+        query_replies(node, dds::topics::kQuery), session_replies(node, dds::topics::kSession),
+        user_replies(node, dds::topics::kUsers), audit_replies(node, dds::topics::kAudit) {
     using namespace dds;
     for (const auto& [id, state] : service.robots()) {
       if (!topics::validTopicPart(id))
@@ -97,6 +109,10 @@ struct ServerNode::Impl {
     listen<msg::BookingRequest, BookingRequest, BookingReply>(topics::kBooking, "");
     listen<msg::CancelRequest, CancelRequest, CancelReply>(topics::kCancel, "");
     listen<msg::QueryRequest, QueryRequest, QueryReply>(topics::kQuery, "");
+    listen<msg::SessionRequest, SessionRequest, SessionReply>(topics::kSession, "");
+    listen<msg::UserRequest, UserRequest, UserReply>(topics::kUsers, "");
+    listen<msg::AuditRequest, AuditRequest, AuditReply>(topics::kAudit, "");
+    // A robot's dialog books, cancels and asks for passers-by; it neither signs in nor administers.
     for (const auto& [id, state] : service.robots()) {
       listen<msg::BookingRequest, BookingRequest, BookingReply>(topics::kBooking, id);
       listen<msg::CancelRequest, CancelRequest, CancelReply>(topics::kCancel, id);
@@ -116,8 +132,7 @@ struct ServerNode::Impl {
       return std::nullopt;
     };
     auto reader = node.reader<Wire>(topic, dds::qos::kRequest, [this, route](const Wire& w) {
-      // TODO(accounts): mark the request as coming through `robot` (via_robot) for the core.
-      if (auto reply_to = route(w)) push(Routed<Core>{dds::fromWire<Core>(w), std::move(*reply_to)});
+      if (auto reply_to = route(w)) push(Routed<Core>{stamped(dds::fromWire<Core>(w), robot, *reply_to), *reply_to});
     });
     reader->onRefused([this, route](const Wire& w, const dds::WireError& e) {
       auto refusal = refusalOf<Reply>(w, e);
@@ -170,14 +185,15 @@ struct ServerNode::Impl {
             bookings.push_back(item);
             if (bookings.size() >= kMaxBookingBatch) flushBookings();
           } else if constexpr (std::is_same_v<T, Routed<CancelRequest>>) {
-            CancelReply reply{.client_id = item.request.client_id, .request_id = item.request.request_id};
-            answer(reply, [&] { reply = service.cancel(item.request, now); });
-            cancel_replies.write(item.reply_to, dds::toWire<msg::CancelReply>(reply));
+            respond<CancelReply>(item, [&] { return gate.cancel(item.request, now); });
           } else if constexpr (std::is_same_v<T, Routed<QueryRequest>>) {
-            QueryReply reply{.client_id = item.request.client_id, .request_id = item.request.request_id};
-            answer(reply, [&] { reply = service.query(item.request, now); });
-            dds::convert(reply, query_wire);
-            query_replies.write(item.reply_to, query_wire);
+            respond<QueryReply>(item, [&] { return gate.query(item.request, now); });
+          } else if constexpr (std::is_same_v<T, Routed<SessionRequest>>) {
+            respond<SessionReply>(item, [&] { return gate.session(item.request, now); });
+          } else if constexpr (std::is_same_v<T, Routed<UserRequest>>) {
+            respond<UserReply>(item, [&] { return gate.manageUser(item.request, now); });
+          } else if constexpr (std::is_same_v<T, Routed<AuditRequest>>) {
+            respond<AuditReply>(item, [&] { return gate.audit(item.request, now); });
           } else if constexpr (std::is_same_v<T, RobotStatus>) {
             service.onStatus(item, now);
           } else if constexpr (std::is_same_v<T, TaskEvent>) {
@@ -192,15 +208,22 @@ struct ServerNode::Impl {
   }
 
   void writeRefusal(const Refusal& refusal, const std::string& reply_to) {
-    if (const auto* b = std::get_if<BookingReply>(&refusal)) {
-      booking_replies.write(reply_to, dds::toWire<msg::BookingReply>(*b));
-    } else if (const auto* c = std::get_if<CancelReply>(&refusal)) {
-      cancel_replies.write(reply_to, dds::toWire<msg::CancelReply>(*c));
-    } else {
-      dds::convert(std::get<QueryReply>(refusal), query_wire);
-      query_replies.write(reply_to, query_wire);
-    }
+    std::visit([&](const auto& reply) { send(reply_to, reply); }, refusal);
   }
+
+  // Writes a reply to the reply topic of identity `to`.
+  void send(const std::string& to, const BookingReply& r) {
+    dds::convert(r, booking_wire);
+    booking_replies.write(to, booking_wire);
+  }
+  void send(const std::string& to, const QueryReply& r) {
+    dds::convert(r, query_wire);
+    query_replies.write(to, query_wire);
+  }
+  void send(const std::string& to, const CancelReply& r) { cancel_replies.write(to, dds::toWire<msg::CancelReply>(r)); }
+  void send(const std::string& to, const SessionReply& r) { session_replies.write(to, dds::toWire<msg::SessionReply>(r)); }
+  void send(const std::string& to, const UserReply& r) { user_replies.write(to, dds::toWire<msg::UserReply>(r)); }
+  void send(const std::string& to, const AuditReply& r) { audit_replies.write(to, dds::toWire<msg::AuditReply>(r)); }
 
   // Books the waiting booking requests as one batch and writes their replies, which the core
   // hands out only after the batch's commit.
@@ -211,7 +234,7 @@ struct ServerNode::Impl {
     for (const auto& b : bookings) batch.push_back(b.request);
     std::vector<BookingReply> replies;
     try {
-      replies = service.bookBatch(batch, clock.now());
+      replies = gate.bookBatch(batch, clock.now());
     } catch (const std::exception& e) {
       log::error("a batch of {} bookings failed: {}", bookings.size(), e.what());
     }
@@ -224,8 +247,7 @@ struct ServerNode::Impl {
         reply.status = ReplyStatus::Error;
         reply.reason = "server error: the booking could not be processed";
       }
-      dds::convert(reply, booking_wire);
-      booking_replies.write(bookings[i].reply_to, booking_wire);
+      send(bookings[i].reply_to, reply);
     }
     bookings.clear();
   }
@@ -244,6 +266,16 @@ struct ServerNode::Impl {
       }
     }
     flushBookings();
+  }
+
+  // The core's reply to a request (an Error reply when the core fails), sent where it asked.
+  template <typename Reply, typename Request, typename Body>
+  void respond(const Routed<Request>& routed, Body&& body) {
+    Reply reply;
+    reply.client_id = routed.request.client_id;
+    reply.request_id = routed.request.request_id;
+    answer(reply, [&] { reply = body(); });
+    send(routed.reply_to, reply);
   }
 
   template <typename Reply, typename Body>
@@ -273,6 +305,7 @@ struct ServerNode::Impl {
     }
   }
 
+  RequestGate& gate;
   BookingService& service;
   const Clock& clock;
   dds::Node node;
@@ -291,6 +324,9 @@ struct ServerNode::Impl {
   ReplyWriters<msg::BookingReply> booking_replies;  // worker only
   ReplyWriters<msg::CancelReply> cancel_replies;
   ReplyWriters<msg::QueryReply> query_replies;
+  ReplyWriters<msg::SessionReply> session_replies;
+  ReplyWriters<msg::UserReply> user_replies;
+  ReplyWriters<msg::AuditReply> audit_replies;
   std::map<std::string, std::unique_ptr<dds::Writer<msg::RobotSchedule>>> schedules;
   // Readers last: their callbacks use the members above.
   std::vector<std::unique_ptr<dds::ReaderBase>> requests;
@@ -298,8 +334,8 @@ struct ServerNode::Impl {
   std::vector<std::unique_ptr<dds::Reader<msg::TaskEvent>>> events;
 };
 
-ServerNode::ServerNode(const dds::DdsOptions& options, BookingService& service, const Clock& clock)
-    : impl_(std::make_unique<Impl>(options, service, clock)) {}
+ServerNode::ServerNode(const dds::DdsOptions& options, RequestGate& gate, const Clock& clock)
+    : impl_(std::make_unique<Impl>(options, gate, clock)) {}
 
 ServerNode::~ServerNode() = default;
 

@@ -34,9 +34,10 @@ using namespace std::chrono_literals;
                                                      std::lock_guard lock(mutex);
                                                      waiting.push_back(wire);
                                                    });
-  // The parent's other request topics (cancel, query) need readers too, for waitForServer.
+  // The parent's other request topics (cancel, query, session) need readers too, for waitForServer.
   auto cancel_reader = node.reader<msg::CancelRequest>(topics::request(topics::kCancel), qos::kRequest, [](const auto&) {});
   auto query_reader = node.reader<msg::QueryRequest>(topics::request(topics::kQuery), qos::kRequest, [](const auto&) {});
+  auto session_reader = node.reader<msg::SessionRequest>(topics::request(topics::kSession), qos::kRequest, [](const auto&) {});
   std::map<std::string, std::unique_ptr<Writer<msg::BookingReply>>> replies;
   int answered = 0;
   for (int i = 0; i < 6000; ++i) {  // killed by the parent

@@ -2,7 +2,9 @@
 // cobot-sim, which spawns one cobot-robot per robot, all real processes on the test's DDS
 // domain and on the sim clock; plus a DDS participant of the test's own that follows the
 // clock, books through FleetClient, watches robot status, task events and passers-by, and
-// talks to the robots over the dialog topics as a passer-by would (DialogLink).
+// talks to the robots over the dialog topics as a passer-by would (DialogLink). The server
+// knows the test accounts (tests/testing/accounts.h): the harness's client, the scenario and
+// cobotctl (once, with `cobotctl login`) sign in as the test administrator, who books for any owner.
 // Every process is killed when the harness goes away, pass or fail.
 #pragma once
 
@@ -16,6 +18,7 @@
 #include "server/store/task_store.h"
 #include "sim/dds/convert.h"
 #include "tests/simproc/process_guard.h"
+#include "tests/testing/accounts.h"
 #include "tests/testing/shell.h"
 
 #include <gtest/gtest.h>
@@ -64,6 +67,7 @@ struct FleetSetup {
   // Unanswered asks continue after this much sim time (the robots' default is 20 s).
   double ask_timeout_s = 5.0;
   std::vector<std::string> server_args;  // extra flags for cobot-server
+  std::vector<testing::TestUser> users;  // accounts besides the test administrator
   // id -> the start place its robot process is told instead of its true one (a wrong start).
   std::map<std::string, std::string> told_starts;
 };
@@ -79,6 +83,7 @@ class Fleet {
   explicit Fleet(FleetSetup setup)
       : setup_(std::move(setup)),
         dir_("e2e"),
+        accounts_(dir_.path() / "accounts", setup_.users),
         node_(dds::defaultDdsOptions(), "e2e-test"),
         client_(node_, "e2e"),
         follower_(node_, clock_),
@@ -126,6 +131,13 @@ class Fleet {
     }
     for (const auto& [id, place] : setup_.told_starts) sim_args.insert(sim_args.end(), {"--tell-start", id + "@" + place});
     server_args.insert(server_args.end(), setup_.server_args.begin(), setup_.server_args.end());
+    for (const auto& a : accounts_.serverArgs()) server_args.push_back(a);
+    for (const auto& a : accounts_.signInArgs()) sim_args.push_back(a);
+    // cobotctl runs use a token file of the test's own (signIn() makes it), as a person who
+    // signed in once: a sign-in per run would cost each run a round trip and a password hash.
+    ::setenv("XDG_CONFIG_HOME", (dir_.path() / "config").c_str(), 1);
+    ::unsetenv("COBOT_USER");
+    ::unsetenv("COBOT_PASSWORD_FILE");
     if (!setup_.scenario.empty()) {
       std::ofstream(dir_.path() / "scenario.yaml") << setup_.scenario;
       sim_args.insert(sim_args.end(), {"--scenario", (dir_.path() / "scenario.yaml").string()});
@@ -147,6 +159,7 @@ class Fleet {
   testing::ChildProcess& sim() { return *sim_; }
   testing::ChildProcess& server() { return *server_; }
   dds::FleetClient& client() { return client_; }
+  const testing::TestAccounts& accounts() const { return accounts_; }
   const SimClock& clock() const { return clock_; }
   // Scenario time: fleet time since the epoch.
   TimeMs simNow() const { return clock_.now() - kEpoch; }
@@ -168,7 +181,7 @@ class Fleet {
   // The fleet is up: the server answers, every robot reported on a running clock and hears
   // the dialog topic.
   bool ready() {
-    if (!client_.waitForServer(60s) || !follower_.waitForClock(60s)) return false;
+    if (!client_.waitForServer(60s) || !follower_.waitForClock(60s) || !signIn()) return false;
     if (!dialog_.waitForRobots(60s)) return false;
     return until([&] {
       for (const auto& [id, place] : setup_.robots)
@@ -178,6 +191,7 @@ class Fleet {
   }
 
   std::optional<BookingReply> book(Task task, BookingMode mode = BookingMode::Window, std::string robot = {}) {
+    signIn();
     BookingRequest request;
     request.mode = mode;
     request.robot = std::move(robot);
@@ -186,6 +200,7 @@ class Fleet {
   }
 
   std::vector<Task> tasks() {
+    signIn();
     QueryRequest q;
     q.kind = QueryKind::Tasks;
     const auto reply = client_.query(q, 20s);
@@ -280,6 +295,17 @@ class Fleet {
   }
 
  private:
+  // The harness's client, and cobotctl (`cobotctl login`), sign in as the test administrator
+  // the first time they need to (tests that only run a scenario never call ready()).
+  bool signIn() {
+    if (!client_.token().empty()) return true;
+    if (!accounts_.signIn(client_)) return false;
+    const auto login = cobotctl("login '" + testing::kTestAdmin.name + "' --password-file '" +
+                                accounts_.passwordFile().string() + "'");
+    if (login.code != 0) ADD_FAILURE() << "cobotctl login: " << login.out;
+    return login.code == 0;
+  }
+
   // A line of `robot`'s dialog (not what its tasks make it say).
   static bool inDialog(const dds::RobotWords& w, const std::string& robot) {
     return w.robot == robot && w.state != "executing";
@@ -319,6 +345,7 @@ class Fleet {
 
   FleetSetup setup_;
   testing::TempDir dir_;
+  testing::TestAccounts accounts_;
   dds::Node node_;
   dds::FleetClient client_;
   SimClock clock_;

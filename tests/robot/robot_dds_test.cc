@@ -10,6 +10,7 @@
 #include "common/dds/request_reply.h"
 #include "common/dds/topics.h"
 #include "common/map.h"
+#include "tests/testing/accounts.h"
 
 #include <gtest/gtest.h>
 
@@ -207,6 +208,8 @@ class RobotOverDds : public ::testing::Test {
         base_(node_, "cobot1", map_.findPlace("elevator")->pose) {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
+    accounts_.emplace(dir_ / "accounts", std::vector<testing::TestUser>{
+                                             {"Manuela Veloso", "mmv@example.org", false, "manuela-password"}});
     const std::string d = std::to_string(domain());
     startServer();
     robot_.emplace(binDir() + "/cobot-robot",
@@ -276,20 +279,21 @@ class RobotOverDds : public ::testing::Test {
   dds::Node node_;
   FakeBase base_;
   void startServer() {
-    server_.emplace(binDir() + "/cobot-server",
-                    std::vector<std::string>{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator",
-                                             "--sim-clock", "--domain", std::to_string(domain())},
-                    dir_ / ("server" + std::to_string(++server_starts_) + ".log"));
+    std::vector<std::string> args{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator",
+                                  "--sim-clock", "--domain", std::to_string(domain())};
+    for (const auto& a : accounts_->serverArgs()) args.push_back(a);
+    server_.emplace(binDir() + "/cobot-server", args, dir_ / ("server" + std::to_string(++server_starts_) + ".log"));
   }
 
   int server_starts_ = 0;
   std::optional<Process> server_;
   std::optional<Process> robot_;
+  std::optional<testing::TestAccounts> accounts_;
   std::optional<dds::FleetClient> client_;
 };
 
 TEST_F(RobotOverDds, ABookedGoToLocationIsCarriedOutAndCompletedInTheServer) {
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto reply = bookGoTo("7415", "Ann");
   ASSERT_TRUE(reply) << logs();
   ASSERT_EQ(reply->status, ReplyStatus::Success) << reply->reason;
@@ -338,7 +342,7 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
     ASSERT_TRUE(speak->write(in));
   };
 
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto reply = bookGoTo("7431", "Manuela Veloso");  // 30 m down the corridor
   ASSERT_TRUE(reply && reply->status == ReplyStatus::Success) << logs();
   ASSERT_TRUE(waitFor([&] { return current().current_task == reply->task_id && current().mode == RobotMode::Executing; }))
@@ -389,7 +393,7 @@ TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
     return nonzero;
   };
 
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto first = bookGoTo("7431", "Ann");  // 30 m away
   ASSERT_TRUE(first && first->status == ReplyStatus::Success) << logs();
   ASSERT_TRUE(waitFor([&] { return seen() == std::vector<TaskId>{first->task_id}; })) << logs();
@@ -417,7 +421,7 @@ TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
 // between the corridors. The old plan's carrot, in the south corridor, is straight through
 // them: this fake base has no walls, so only the track tells.
 TEST_F(RobotOverDds, ANavigationInProgressReplansFromAPoseAnOperatorSets) {
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const Pose2 goal = map_.findPlace("7431")->pose;
   const auto trip = bookGoTo("7431", "Ann");  // 30 m down the south corridor
   ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << logs();
