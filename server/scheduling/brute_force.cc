@@ -21,11 +21,11 @@ class Exhaustive {
   }
 
  private:
-  // Whether to stop: a schedule found that is enough, or the deadline passed (looked at every
-  // 1024 steps).
+  // Whether to stop: a schedule found that is enough, or the deadline passed (looked at on the
+  // first step and every 1024th after).
   bool done() {
     if (any_ && best_) return true;
-    if (!gave_up_ && deadline_ && (++steps_ & 1023u) == 0 && deadline_->expired()) gave_up_ = true;
+    if (!gave_up_ && deadline_ && (steps_++ & 1023u) == 0 && deadline_->expired()) gave_up_ = true;
     return gave_up_;
   }
 

@@ -253,8 +253,7 @@ TEST(WireFuzz, TheRobotCoresTakeAnySampleAndStillWork) {
           const auto w = source.schedule();
           if (!passes(w, "RobotSchedule", tally)) break;
           auto schedule = dds::fromWire<RobotSchedule>(w);
-          if (schedule.robot == "cobot1") highest_revision = std::max(highest_revision, schedule.revision);
-          r.executive.setSchedule(schedule, now);
+          if (r.executive.setSchedule(schedule, now)) highest_revision = std::max(highest_revision, schedule.revision);
           break;
         }
         case 1: {
@@ -328,7 +327,7 @@ TEST(WireFuzz, TheRobotCoresTakeAnySampleAndStillWork) {
   go.robot = "cobot1";
   go.planned_start = now;
   go.planned_end = now + kMinuteMs;
-  r.executive.setSchedule({"cobot1", highest_revision + 1, now, {go}}, now);
+  ASSERT_TRUE(r.executive.setSchedule({"cobot1", highest_revision + 1, now, {go}}, now));
   bool started_it = false, completed = false;
   for (int k = 0; k < 2000 && !completed; ++k) {
     for (const auto& e : r.step(now += 100)) {

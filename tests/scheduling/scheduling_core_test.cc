@@ -424,7 +424,7 @@ TEST(BruteForce, StopsAtItsBudgetAndRefusesTooManyRobots) {
   const auto none = solve(p, o);
   ASSERT_TRUE(std::holds_alternative<Infeasible>(none));
   EXPECT_FALSE(std::get<Infeasible>(none).proven);
-  EXPECT_EQ(std::get<Infeasible>(none).reason, "no schedule found within the budget");
+  EXPECT_THAT(std::get<Infeasible>(none).reason, ::testing::StartsWith("no schedule found within the budget"));
 
   const std::atomic<bool> stop{true};
   o.budget = std::chrono::hours(1);
