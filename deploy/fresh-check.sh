@@ -117,6 +117,7 @@ cleanup() {
   elif [ -n "$work" ]; then
     rmdir "$work"
   fi
+  ((status == 0)) || log "stopped (exit $status); $( ((left)) && echo "MOUNTS LEFT" || echo "no mounts left")" >&2
   exit "$status"
 }
 trap cleanup EXIT
