@@ -85,15 +85,12 @@ mounts_under() {
 # behind would hold its mounts), then takes down every mount at or below DIR, the deepest first
 # (lazily when something still holds one).
 unmount_all() {
-  local r=$1 pid m tries proc_root
+  local r=$1 m tries pids
   for tries in $(seq 50); do
-    local pids=()
-    for pid in /proc/[0-9]*; do
-      proc_root=$(readlink "$pid/root" 2>/dev/null) || continue
-      [[ $proc_root == "$r" || $proc_root == "$r"/* ]] && pids+=("${pid#/proc/}")
-    done
-    ((${#pids[@]})) || break
-    kill -9 "${pids[@]}" 2>/dev/null || true
+    pids=$(find /proc -mindepth 2 -maxdepth 2 -name root \( -lname "$r" -o -lname "$r/*" \) 2>/dev/null |
+      cut -d/ -f3)
+    [ -n "$pids" ] || break
+    kill -9 $pids 2>/dev/null || true
     sleep 0.1
   done
   for m in $(mounts_under "$r" | tac); do
