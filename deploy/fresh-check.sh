@@ -88,7 +88,7 @@ unmount_all() {
   local r=$1 m tries pids
   for tries in $(seq 50); do
     pids=$(find /proc -mindepth 2 -maxdepth 2 -name root \( -lname "$r" -o -lname "$r/*" \) 2>/dev/null |
-      cut -d/ -f3)
+      cut -d/ -f3 || true)
     [ -n "$pids" ] || break
     kill -9 $pids 2>/dev/null || true
     sleep 0.1
@@ -102,6 +102,7 @@ work=""
 cleanup() {
   local status=$? r left=0
   trap - EXIT INT TERM HUP
+  set +e  # clean up all that can be, whatever fails on the way
   for r in "${mounted[@]}"; do unmount_all "$r"; done
   for r in "${mounted[@]}"; do
     if [ -n "$(mounts_under "$r")" ]; then
