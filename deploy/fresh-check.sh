@@ -31,7 +31,7 @@ MIRROR=${COBOT_FRESH_MIRROR:-http://deb.debian.org/debian}
 BASE_PACKAGES=(g++ cmake make git ca-certificates)
 cache=${COBOT_FRESH_CACHE:-/var/cache/cobot-fresh}
 max_age_days=${COBOT_FRESH_MAX_AGE_DAYS:-7}
-step_timeout=${COBOT_FRESH_STEP_TIMEOUT:-40m}
+step_timeout=${COBOT_FRESH_STEP_TIMEOUT:-60m}
 
 log() { echo "[$(date +%H:%M:%S)] fresh-check: $*"; }
 die() { log "$*" >&2; exit 1; }
