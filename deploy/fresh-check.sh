@@ -16,6 +16,8 @@
 # is undone on exit, also when interrupted. Needs root; installs debootstrap on the host.
 #
 # Usage: deploy/fresh-check.sh [--main-only]
+# Settings: COBOT_FRESH_CACHE, COBOT_FRESH_MAX_AGE_DAYS, COBOT_FRESH_MIRROR, COBOT_FRESH_STEP_TIMEOUT
+# (60m, for each step), COBOT_FRESH_TMPFS_SIZE (10g, what one check may write).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 
@@ -168,7 +170,7 @@ else
     unmount_all "${old%.ready}"
     rm -rf --one-file-system "$old"
   done
-  # Downloads that no recent root or check has asked for again.
+  # Downloads older than 30 days go (apt fetches them again when a check still needs them).
   find "$cache/apt-archives" -name '*.deb' -mtime +30 -delete
   build_root "$root.new"
   mv "$root.new" "$root"
