@@ -278,7 +278,7 @@ BookingReply BookingService::decide(const BookingRequest& request, TimeMs now) {
   return bookValidated(request, std::move(task), now);
 }
 
-BookingReply BookingService::bookValidated(const BookingRequest& request, Task task, TimeMs now) {
+BookingReply BookingService::bookValidated(const BookingRequest& request, Task task, TimeMs now, bool after_replan) {
   OpenTask fresh{task, Pin::None, ""};
   fresh.task.id = kTrialId;
   std::optional<TaskId> preempted;
@@ -317,9 +317,12 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     old.pin_robot = request.robot;
   }
   open_[kTrialId] = fresh;
-  const auto refuse = [&](BookingReply reply) {
+  const auto rollback = [&] {
     open_.erase(kTrialId);
     if (preempted_before) open_.at(*preempted) = *preempted_before;
+  };
+  const auto refuse = [&](BookingReply reply) {
+    rollback();
     if (request.mode == BookingMode::Now && reply.status == ReplyStatus::Infeasible) offerAfterCurrent(request, task, now, reply);
     return finish(request, std::move(reply), now);
   };
@@ -345,6 +348,15 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     return refuse(makeReply(request, ReplyStatus::Error, "internal scheduling error: " + invalid->message()));
   }
   if (auto* infeasible = std::get_if<scheduling::Infeasible>(&result)) {
+    if (!after_replan && !infeasible->tasks.empty() && infeasible->tasks.front() != kTrialId) {
+      // Another task no longer fits (its window passed, its robot moved away): the plan is
+      // stale, not this booking. Re-plan (which fails what no longer fits, as every re-plan
+      // does) and try the booking once more.
+      log::info("booking: the plan no longer fits ({}); re-planning first", infeasible->reason);
+      rollback();
+      replan(now, "a booking found the plan no longer fits", false);
+      return bookValidated(request, std::move(task), now, true);
+    }
     BookingReply reply = makeReply(request, ReplyStatus::Infeasible, forClient(infeasible->reason));
     reply.earliest_fit = infeasible->earliest_start.value_or(0);
     reply.earliest_fit_proven = infeasible->earliest_proven;

@@ -120,7 +120,7 @@ class BookingService {
   // One booking's decision and its writes, inside the batch's transaction.
   BookingReply decide(const BookingRequest& request, TimeMs now);
   BookingReply finish(const BookingRequest& request, BookingReply reply, TimeMs now);
-  BookingReply bookValidated(const BookingRequest& request, Task task, TimeMs now);
+  BookingReply bookValidated(const BookingRequest& request, Task task, TimeMs now, bool after_replan = false);
   // The solve options of a booking: booking_budget for the solve, and as much for an offer.
   scheduling::SolveOptions bookingSolveOptions() const;
   // A refused NEW_TASK_NOW booking's offer: when its robot could start the task without an

@@ -60,6 +60,7 @@ PlanningProblem Planner::build(TimeMs now, const std::vector<RobotState>& robots
     return oracle_.placeTravelTime(a, b);
   };
 
+  std::vector<bool> running;  // per task of the problem: already started on its robot
   for (const auto& input : tasks) {
     const Task& t = input.task;
     auto index = [&](const std::string& id) { return map.indexOf(id); };
@@ -127,8 +128,35 @@ PlanningProblem Planner::build(TimeMs now, const std::vector<RobotState>& robots
       st.first = input.pin == Pin::RobotFirst;
     }
     p.tasks.push_back(st);
+    running.push_back(runner != nullptr);
   }
+  keepOneFirstPerRobot(p.tasks, running);
   return out;
+}
+
+// A robot has one first task: the one it runs, else the newest NEW_TASK_NOW booking (the trial,
+// id -1, else the highest id); the others stay pinned to it, not first. Two come about when a
+// second NOW booking arrives before the robot started the first, or a robot reports starting
+// another task while a NOW booking waits; the solver refuses a problem with both.
+void Planner::keepOneFirstPerRobot(std::vector<scheduling::Task>& tasks, const std::vector<bool>& running) {
+  std::unordered_map<std::string, std::size_t> chosen;
+  const auto better = [&](std::size_t a, std::size_t b) {
+    if (running[a] != running[b]) return running[a];
+    if ((tasks[a].id < 0) != (tasks[b].id < 0)) return tasks[a].id < 0;
+    return tasks[a].id > tasks[b].id;
+  };
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    if (!tasks[i].first) continue;
+    auto [it, added] = chosen.try_emplace(*tasks[i].robot, i);
+    if (added) continue;
+    std::size_t& kept = it->second;
+    if (better(i, kept)) {
+      tasks[kept].first = false;
+      kept = i;
+    } else {
+      tasks[i].first = false;
+    }
+  }
 }
 
 const std::vector<TimeMs>& Planner::travelFrom(const RobotState& robot) const {

@@ -58,6 +58,7 @@ class Planner {
   // Travel times from where a robot is to every place: the oracle's point queries are the
   // costly part of a build, and a robot's pose only changes with its status.
   const std::vector<TimeMs>& travelFrom(const RobotState& robot) const;
+  static void keepOneFirstPerRobot(std::vector<scheduling::Task>& tasks, const std::vector<bool>& running);
 
   const TravelOracle& oracle_;
   scheduling::ServiceTimes times_;
