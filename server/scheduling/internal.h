@@ -83,6 +83,8 @@ std::optional<std::optional<Route>> solveSingleRobot(const RouteEvaluator& evalu
 // Exhaustive search over every assignment and order; nullopt: infeasible. Tiny sizes only.
 inline constexpr std::size_t kBruteForceMaxTasks = 8;
 std::optional<Routes> bruteForce(const RouteEvaluator& evaluator);
+// The brute-force solver's limit on robots: 8 tasks on 4 robots are already millions of orders.
+inline constexpr std::size_t kBruteForceMaxRobots = 4;
 // The same, stopping at the first feasible schedule if `any`, and at the deadline if given
 // (then `complete` is false and an empty `routes` proves nothing).
 struct ExhaustiveOutcome {
