@@ -11,13 +11,15 @@ dds:
 
 server:
   log_level: info
-  # users: ../users.yaml
+  # users: ../users.yaml     # the accounts (cobotctl login; the demo operator's password: ../demo.password)
   # smtp: smtp://127.0.0.1:2525
 
 sim:
   rate: 1.0
   seed: 1
   # scenario: ../../sim/scenarios/fleet_morning.yaml
+  # user: Demo Operator          # the scenario books as this account (deploy/users.yaml)
+  # password_file: ../demo.password
 
 robots:
   - id: cobot1

@@ -115,6 +115,11 @@ Fleet parseFleet(const std::string& yaml, const std::string& source, const fs::p
     if (s.has("seed")) sim.seed = s.get<std::uint64_t>("seed", 0);
     sim.scenario = pathFrom(s, "scenario", base_dir);
     sim.picture = pathFrom(s, "picture", base_dir);
+    sim.user = s.get<std::string>("user", "");
+    sim.password_file = pathFrom(s, "password_file", base_dir);
+    if (sim.user.empty() != sim.password_file.empty())
+      throw ConfigError(s.where(sim.user.empty() ? "password_file" : "user") +
+                        ": the scenario's account needs both user and password_file");
     fleet.sim = sim;
   }
 

@@ -31,6 +31,8 @@ struct FleetSim {
   std::optional<std::uint64_t> seed;
   std::filesystem::path scenario;    // optional scenario file
   std::filesystem::path picture;     // optional SVG picture of the world written by the sim
+  std::string user;                  // the account the scenario books as (with password_file)
+  std::filesystem::path password_file;
 };
 
 // A Fast DDS discovery server (cobot-discovery) the launcher starts before everything else.

@@ -42,6 +42,7 @@ std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries)
     if (sim->seed) s.argv.insert(s.argv.end(), {"--seed", std::to_string(*sim->seed)});
     if (!sim->scenario.empty()) s.argv.insert(s.argv.end(), {"--scenario", sim->scenario.string()});
     if (!sim->picture.empty()) s.argv.insert(s.argv.end(), {"--picture", sim->picture.string()});
+    if (!sim->user.empty()) s.argv.insert(s.argv.end(), {"--user", sim->user, "--password-file", sim->password_file.string()});
     addDds(s.argv, fleet.dds);
     specs.push_back(std::move(s));
     before.push_back("sim");

@@ -27,7 +27,11 @@ Reply refusedReply(const Request& request, const Refusal& refusal) {
 
 }  // namespace
 
-RequestGate::RequestGate(BookingService& booking, AccountService& accounts) : booking_(booking), accounts_(accounts) {}
+RequestGate::RequestGate(BookingService& booking, AccountService& accounts) : booking_(booking), accounts_(accounts) {
+  booking_.onForgery([this](const std::string& identity, const std::string& what, const std::string& detail, TimeMs now) {
+    accounts_.recordForgery(identity, what, detail, now);
+  });
+}
 
 template <typename Request>
 std::variant<Caller, Refusal> RequestGate::callerOf(const Request& request, TimeMs now) const {

@@ -737,9 +737,14 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
   const std::string& assigned = open != open_.end() ? open->second.task.robot : t.robot;
   if (event.robot.empty() || event.robot != assigned) {
     ++refused_events_;
-    if (refusals_.admit("event-not-assigned", held))
-      log::warn("refused event '{}' from '{}' for task {}, which is assigned to '{}'{}", toString(event.kind), event.robot,
-                t.id, assigned, log::heldBack(held));
+    if (refusals_.admit("event-not-assigned", held)) {
+      const std::string detail = std::string(toString(event.kind)) + " of task " + std::to_string(t.id) + " claimed by '" +
+                                 event.robot + "', which is assigned to '" + assigned + "'" + log::heldBack(held);
+      if (forgery_report_)
+        forgery_report_(event.robot, "task event", detail, now);
+      else
+        log::warn("refused a task event: {}", detail);
+    }
     return;
   }
   const std::string detail = event.action.empty() ? event.detail : event.action + (event.detail.empty() ? "" : ": " + event.detail);

@@ -25,6 +25,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -93,6 +94,12 @@ class BookingService {
   void onEvent(const TaskEvent& event, TimeMs now);
   // Events refused since the start because their robot does not have the task.
   std::uint64_t refusedEvents() const { return refused_events_; }
+  // Who hears of a refused forgery (an event for a task not assigned to the robot that sent
+  // it): the identity it came from, what it was and the details, at most a few a minute per
+  // kind (the rest are counted in the next one): the server's audit log (RequestGate sets it).
+  using ForgeryReport = std::function<void(const std::string& identity, const std::string& what,
+                                           const std::string& detail, TimeMs now)>;
+  void onForgery(ForgeryReport report) { forgery_report_ = std::move(report); }
   // Starts the grace period of a robot that went silent; tick() ends it.
   void onRobotLost(const std::string& robot, TimeMs now);
   // Periodic work: robots silent for longer than the grace period are given up, and so are
@@ -176,6 +183,7 @@ class BookingService {
   std::optional<TimeMs> started_at_;  // restore() or the first tick(): never-seen robots count from it
   std::uint64_t refused_events_ = 0;
   log::Throttle refusals_;
+  ForgeryReport forgery_report_;
 };
 
 }  // namespace cobot::server

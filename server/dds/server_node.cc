@@ -28,6 +28,12 @@ constexpr std::size_t kMaxReplyIdentities = 256;
 struct RobotLost {
   std::string robot;
 };
+// A sample on a robot's own topic that claims to be about another robot: refused, and audited.
+struct Forgery {
+  std::string identity;  // the robot whose topic it came on
+  std::string what;
+  std::string detail;
+};
 // A request with the identity whose reply topic gets its reply.
 template <typename Request>
 struct Routed {
@@ -35,9 +41,10 @@ struct Routed {
   std::string reply_to;
 };
 // The Invalid reply to a request the boundary refused (common/dds/validate.h).
-using Refusal = std::variant<BookingReply, CancelReply, QueryReply, SessionReply, UserReply, AuditReply>;
+using RefusedReply = std::variant<BookingReply, CancelReply, QueryReply, SessionReply, UserReply, AuditReply>;
 using Work = std::variant<Routed<BookingRequest>, Routed<CancelRequest>, Routed<QueryRequest>, Routed<SessionRequest>,
-                          Routed<UserRequest>, Routed<AuditRequest>, RobotStatus, TaskEvent, RobotLost, Routed<Refusal>>;
+                          Routed<UserRequest>, Routed<AuditRequest>, RobotStatus, TaskEvent, RobotLost, Forgery,
+                          Routed<RefusedReply>>;
 
 // Where a request came from, from the topic it arrived on, never from its content: on a robot's
 // own request topic (which only that robot may write on a secure bus) it is the robot's dialog
@@ -52,7 +59,7 @@ Request stamped(Request request, const std::string& robot, const std::string& re
 
 // A refused request is answered when it names whom to answer: Invalid, with the field and why.
 template <typename Reply, typename Wire>
-std::optional<Refusal> refusalOf(const Wire& w, const dds::WireError& e) {
+std::optional<RefusedReply> refusalOf(const Wire& w, const dds::WireError& e) {
   if (e.field == "client_id" || e.field == "request_id" || w.client_id().empty()) return std::nullopt;
   Reply reply{.client_id = w.client_id(), .request_id = w.request_id()};
   reply.status = ReplyStatus::Invalid;
@@ -131,13 +138,13 @@ struct ServerNode::Impl {
       refuse("a request from client '{}' names no valid reply identity ('{}'): not answered", w.client_id(), w.reply_to());
       return std::nullopt;
     };
-    auto reader = node.reader<Wire>(topic, dds::qos::kRequest, [this, route](const Wire& w) {
+    auto reader = node.reader<Wire>(topic, dds::qos::kRequest, [this, route, robot](const Wire& w) {
       if (auto reply_to = route(w)) push(Routed<Core>{stamped(dds::fromWire<Core>(w), robot, *reply_to), *reply_to});
     });
     reader->onRefused([this, route](const Wire& w, const dds::WireError& e) {
       auto refusal = refusalOf<Reply>(w, e);
       auto reply_to = refusal ? route(w) : std::nullopt;
-      if (reply_to) push(Routed<Refusal>{std::move(*refusal), std::move(*reply_to)});
+      if (reply_to) push(Routed<RefusedReply>{std::move(*refusal), std::move(*reply_to)});
     });
     requests.push_back(std::move(reader));
   }
@@ -146,24 +153,30 @@ struct ServerNode::Impl {
   void listenToRobot(const std::string& id) {
     using namespace dds;
     auto status = node.reader<msg::RobotStatus>(topics::robot(id, topics::kStatus), qos::kStatus, [this, id](const msg::RobotStatus& w) {
-      if (w.robot_id().to_string() != id) return refuse("a status naming '{}' on robot '{}'s topic: ignored", w.robot_id().to_string(), id);
+      if (w.robot_id().to_string() != id) return forged(id, "status", "names robot '" + w.robot_id().to_string() + "'");
       push(fromWire<RobotStatus>(w));
     });
     status->onWriterLost([this, id](const msg::RobotStatus&) { push(RobotLost{id}); });
     statuses.push_back(std::move(status));
     events.push_back(node.reader<msg::TaskEvent>(topics::robot(id, topics::kTaskEvent), qos::kEvents, [this, id](const msg::TaskEvent& w) {
-      if (w.robot_id() != id) return refuse("a task event naming '{}' on robot '{}'s topic: ignored", w.robot_id(), id);
+      if (w.robot_id() != id) return forged(id, "task event", "names robot '" + w.robot_id() + "'");
       push(fromWire<TaskEvent>(w));
     }));
   }
 
-  // A sample that is not what its topic says, or cannot be answered: logged, never acted on.
+  // A sample that cannot be answered: logged, never acted on.
   template <typename... Args>
   void refuse(fmt::format_string<Args...> what, Args&&... args) {
     const long n = ++refused;
-    // The first ones, then every 1000th: a flood must not fill the log.
-    if (n <= 20 || n % 1000 == 0) log::warn("refused ({} so far): {}", n, fmt::format(what, std::forward<Args>(args)...));
+    if (worthTelling(n)) log::warn("refused ({} so far): {}", n, fmt::format(what, std::forward<Args>(args)...));
   }
+  // A sample on robot `robot`'s topic about another: never acted on; logged and audited (by the worker).
+  void forged(const std::string& robot, const std::string& what, const std::string& detail) {
+    const long n = ++refused;
+    if (worthTelling(n)) push(Forgery{robot, what, detail + " on robot '" + robot + "'s topic (" + std::to_string(n) + " refused so far)"});
+  }
+  // The first refusals, then every 1000th: a flood must fill neither the log nor the audit.
+  static bool worthTelling(long n) { return n <= 20 || n % 1000 == 0; }
 
   void push(Work work) {
     {
@@ -198,7 +211,9 @@ struct ServerNode::Impl {
             service.onStatus(item, now);
           } else if constexpr (std::is_same_v<T, TaskEvent>) {
             service.onEvent(item, now);
-          } else if constexpr (std::is_same_v<T, Routed<Refusal>>) {
+          } else if constexpr (std::is_same_v<T, Forgery>) {
+            gate.accounts().recordForgery(item.identity, item.what, item.detail, now);
+          } else if constexpr (std::is_same_v<T, Routed<RefusedReply>>) {
             writeRefusal(item.request, item.reply_to);
           } else {
             service.onRobotLost(item.robot, now);
@@ -207,7 +222,7 @@ struct ServerNode::Impl {
         work);
   }
 
-  void writeRefusal(const Refusal& refusal, const std::string& reply_to) {
+  void writeRefusal(const RefusedReply& refusal, const std::string& reply_to) {
     std::visit([&](const auto& reply) { send(reply_to, reply); }, refusal);
   }
 

@@ -848,11 +848,11 @@ TEST_F(BookingTest, ARequestIdReusedWithDifferentContentIsRefusedAndBooksNothing
 
   // Cancels too.
   CancelRequest cancel{.client_id = "test-client", .request_id = "c-1", .task_id = first.task_id, .requester = "Mallory"};
-  const auto refused = service_->cancel(cancel, kT0 + 4000);
+  const auto refused = service_->cancel(cancel, kT0 + 4000, refuse("Mallory", "not hers"));
   EXPECT_EQ(refused.status, ReplyStatus::Unauthorized);
-  EXPECT_EQ(service_->cancel(cancel, kT0 + 5000), refused);
+  EXPECT_EQ(service_->cancel(cancel, kT0 + 5000, refuse("Mallory", "not hers")), refused);
   cancel.requester = "Alice";
-  const auto reused = service_->cancel(cancel, kT0 + 6000);
+  const auto reused = service_->cancel(cancel, kT0 + 6000, allow("Alice"));
   EXPECT_EQ(reused.status, ReplyStatus::Invalid);
   EXPECT_EQ(reused.reason, "request id reused with different content");
   EXPECT_EQ(stored(first.task_id).status, TaskStatus::Scheduled);

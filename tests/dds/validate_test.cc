@@ -111,8 +111,8 @@ TEST(Validate, WhatTheFleetSendsPasses) {
   EXPECT_EQ(validate(toWire<msg::RobotSchedule>(schedule)), std::nullopt);
   EXPECT_EQ(validate(toWire<msg::TaskEvent>(TaskEvent{"cobot1", 3, TaskEventKind::Completed, 2, "ask", "done", kT0})),
             std::nullopt);
-  EXPECT_EQ(validate(toWire<msg::CancelRequest>(CancelRequest{"c", "r", 3, "cobot1", "Ann"})), std::nullopt);
-  EXPECT_EQ(validate(toWire<msg::QueryRequest>(QueryRequest{"c", "r", QueryKind::Tasks, "cobot1", "pending"})),
+  EXPECT_EQ(validate(toWire<msg::CancelRequest>(CancelRequest{"c", "r", "", 3, "cobot1", "Ann"})), std::nullopt);
+  EXPECT_EQ(validate(toWire<msg::QueryRequest>(QueryRequest{"c", "r", "", QueryKind::Tasks, "cobot1", "pending"})),
             std::nullopt);
   QueryReply reply{"c", "r", ReplyStatus::Success, "", "cobot-server", kT0, {fromWire<Task>(goodTask())},
                    {{"Ann", "ann@example.org", true}}};

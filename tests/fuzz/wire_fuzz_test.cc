@@ -142,7 +142,13 @@ TEST(WireFuzz, TheServerCoreTakesAnySampleAndStillBooks) {
         }
         case 1: {
           const auto w = source.cancel();
-          if (passes(w, "CancelRequest", tally)) service->cancel(dds::fromWire<CancelRequest>(w), now);
+          if (!passes(w, "CancelRequest", tally)) break;
+          // Who may cancel is the accounts' to decide (RequestGate): here the owner's name.
+          const auto request = dds::fromWire<CancelRequest>(w);
+          service->cancel(request, now, [&](const Task& task) {
+            const bool owner = !request.requester.empty() && request.requester == task.owner_name;
+            return server::CancelVerdict{owner, request.requester, owner ? "" : "not the owner", ""};
+          });
           break;
         }
         case 2: {

@@ -476,7 +476,7 @@ TEST_F(RobotOverDds, ATaskCompletedWhileTheServerIsDownIsCompletedWhenItIsBack) 
     std::lock_guard lock(mutex);
     return status;
   };
-  ASSERT_TRUE(client_->waitForServer(20s)) << logs();
+  ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto trip = bookGoTo("7431", "Ann");
   ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << logs();
   ASSERT_TRUE(waitFor([&] { return current().current_task == trip->task_id && current().mode == RobotMode::Executing; }))

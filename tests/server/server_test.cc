@@ -10,6 +10,7 @@
 #include "tests/testing/accounts.h"
 #include "tests/testing/ports.h"
 #include "common/dds/convert.h"
+#include "common/dds/limits.h"
 #include "common/dds/fleet_client.h"
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
@@ -204,6 +205,14 @@ class ServerTest : public ::testing::Test {
     dds::Node node(dds::defaultDdsOptions(), "server-test-ready");
     dds::FleetClient client(node, "ready");
     ASSERT_TRUE(connect(client)) << "cobot-server did not answer: " << serverLog();
+  }
+  // The example configuration (robots, users, notify settings) with the data folder moved here;
+  // its users are deploy/users.yaml's: cobotctl signs in as the demo administrator.
+  void startWithTheExampleConfig() {
+    startServer({"--config", (fs::path(COBOT_SOURCE_DIR) / "deploy/server.yaml").string()});
+    ::setenv("COBOT_USER", "Demo Operator", 1);
+    ::setenv("COBOT_PASSWORD_FILE", (fs::path(COBOT_SOURCE_DIR) / "deploy/demo.password").c_str(), 1);
+    signedInAsOwner_ = false;
   }
   void stopServer() {
     if (!server_) return;
@@ -618,8 +627,8 @@ TEST_F(ServerTest, OnlyAnAdministratorManagesUsers) {
   EXPECT_EQ(cobotctl({"--user", "Eve", "--password-file", secret.string(), "tasks"}).rc, 5);
 }
 
-// A request through a robot (today: a client id of a robot process; the bus will say) carries
-// no token: the server's dialog policy decides its cancel. Here "pin".
+// A request through a robot (on the robot's own request topics, which only it may write on a
+// secure bus) carries no token: the server's dialog policy decides its cancel. Here "pin".
 TEST_F(ServerTest, ARobotsDialogCancelsUnderThePinPolicy) {
   startServer({"--dialog-cancel", "pin"});
   const json booked = book({"GoToLocation", "--to", "7430", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"});
@@ -628,13 +637,13 @@ TEST_F(ServerTest, ARobotsDialogCancelsUnderThePinPolicy) {
   const std::string robot = booked["robot"];
   // The robot reports the task as its current one.
   dds::Node node(dds::defaultDdsOptions(), "server-test-robot");
-  auto status = node.writer<msg::RobotStatus>(dds::topics::kRobotStatus, dds::qos::kStatus);
+  auto status = node.writer<msg::RobotStatus>(dds::topics::robot(robot, dds::topics::kStatus), dds::qos::kStatus);
   RobotStatus s;
   s.robot = robot;
   s.mode = RobotMode::Executing;
   s.current_task = id;
-  s.schedule_revision = std::int64_t{1} << 60;
-  dds::FleetClient dialog(node, "cobot-robot-" + robot);
+  s.schedule_revision = dds::limits::kMaxRevision;
+  dds::FleetClient dialog(node, "cobot-robot-" + robot, robot);
   ASSERT_TRUE(connect(dialog));
   ASSERT_TRUE(waitFor([&] {
     status->write(dds::toWire<msg::RobotStatus>(s));
@@ -706,12 +715,7 @@ TEST_F(ServerTest, ACancelNoticeIsDeliveredOverSmtp) {
 }
 
 TEST_F(ServerTest, WithoutSmtpACancelNoticeIsSpooledWithTheExampleConfig) {
-  // The example configuration (robots, users, notify settings) with the data folder moved here.
-  startServer({"--config", (fs::path(COBOT_SOURCE_DIR) / "deploy/server.yaml").string()});
-  // The example's users are deploy/users.yaml's: the demo administrator books and cancels.
-  ::setenv("COBOT_USER", "Demo Operator", 1);
-  ::setenv("COBOT_PASSWORD_FILE", (fs::path(COBOT_SOURCE_DIR) / "deploy/demo.password").c_str(), 1);
-  signedInAsOwner_ = false;
+  startWithTheExampleConfig();
   const std::string id = bookAndCancel();
   const fs::path spool = dataDir() / "notices";
   ASSERT_TRUE(waitFor([&] { return !filesIn(spool, ".eml").empty(); }, 20s))
@@ -759,7 +763,7 @@ TEST_F(ServerTest, ABookingTheBoundaryRefusesIsAnsweredAndStoresNothing) {
 // A store error in the mailer thread (another program took the outbox away) does not end the
 // server: it logs, backs off and delivers once the store works again.
 TEST_F(ServerTest, TheServerOutlivesAStoreErrorInItsMailer) {
-  startServer({"--config", (fs::path(COBOT_SOURCE_DIR) / "deploy/server.yaml").string()});
+  startWithTheExampleConfig();
   const auto sql = [&](const std::string& statement) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dataDir() / "tasks.sqlite").c_str(), &db), SQLITE_OK);
