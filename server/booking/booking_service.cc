@@ -403,10 +403,11 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     if (!after_replan && !infeasible->tasks.empty() && infeasible->tasks.front() != kTrialId) {
       // Another task no longer fits (its window passed, its robot moved away): the plan is
       // stale, not this booking. Re-plan (which fails what no longer fits, as every re-plan
-      // does) and try the booking once more.
+      // does) and try the booking once more. With the re-plan's full search and budget, not the
+      // booking's: a heuristic cut short would fail tasks that still fit.
       log::info("booking: the plan no longer fits ({}); re-planning first", infeasible->reason);
       rollback();
-      replan(now, "a booking found the plan no longer fits", false);
+      replan(now, "a booking found the plan no longer fits", true);
       return bookValidated(request, std::move(task), now, true);
     }
     BookingReply reply = makeReply(request, ReplyStatus::Infeasible, forClient(infeasible->reason));

@@ -62,6 +62,7 @@ TEST(EndToEnd, EveryTaskTypeBookedWithCobotctlCompletes) {
   }
   EXPECT_EQ(types.size(), 5u);
   EXPECT_TRUE(std::filesystem::exists(fleet.picture()));
+  if (HasFailure()) std::cout << fleet.logs();
 }
 
 }  // namespace

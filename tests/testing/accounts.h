@@ -10,7 +10,6 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace cobot::testing {
@@ -71,17 +70,14 @@ class TestAccounts {
     ::setenv("COBOT_PASSWORD_FILE", passwordFile(name).c_str(), 1);
   }
 
-  // Signs a FleetClient in as `name`, trying again while the server's session endpoints may
-  // still be matching; false when it was refused or never answered within `limit`.
+  // Signs a FleetClient in as `name`; false when it was refused or never answered within
+  // `limit`. One request: the client sends it again (same id) until answered, which the server
+  // answers once -- a new request per try would queue a password hash per try on a slow machine.
   template <typename Client>
   bool signIn(Client& client, const std::string& name = kTestAdmin.name,
-              std::chrono::milliseconds limit = std::chrono::seconds(30)) const {
-    const auto give_up = std::chrono::steady_clock::now() + limit;
-    while (std::chrono::steady_clock::now() < give_up) {
-      if (const auto reply = client.login(name, password(name), std::chrono::seconds(2)))
-        return !reply->token.empty();
-    }
-    return false;
+              std::chrono::milliseconds limit = std::chrono::seconds(60)) const {
+    const auto reply = client.login(name, password(name), limit);
+    return reply && !reply->token.empty();
   }
 
  private:
