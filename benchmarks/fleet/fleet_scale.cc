@@ -34,7 +34,7 @@
 #include "common/map.h"
 #include "common/time.h"
 #include "sim/dds/convert.h"
-#include "tests/simproc/process_guard.h"
+#include "tests/testing/process.h"
 
 #include <CLI/CLI.hpp>
 

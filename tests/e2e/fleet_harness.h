@@ -15,7 +15,7 @@
 #include "common/dds/topics.h"
 #include "server/store/task_store.h"
 #include "sim/dds/convert.h"
-#include "tests/simproc/process_guard.h"
+#include "tests/testing/process.h"
 #include "tests/testing/shell.h"
 
 #include <gtest/gtest.h>

@@ -10,7 +10,7 @@
 #include "common/dds/node.h"
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
-#include "tests/simproc/process_guard.h"
+#include "tests/testing/process.h"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
 #include "sim/dds/convert.h"
-#include "tests/simproc/process_guard.h"
+#include "tests/testing/process.h"
 
 #include <gtest/gtest.h>
 
