@@ -47,6 +47,7 @@ class ConfigNode {
  private:
   template <typename T>
   T convert(const std::string& key) const;
+  std::string lineOf(const YAML::Node& node) const;  // "fleet.yaml:12 (robots[0])"
 
   YAML::Node node_;
   std::string source_;

@@ -1,5 +1,7 @@
 #include "common/map.h"
 
+#include "common/utf8.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -86,6 +88,9 @@ double number(const YAML::Node& node, std::string_view what) {
 std::string text(const YAML::Node& node, std::string_view what) {
   if (!node.IsScalar() || node.Scalar().empty())
     fail(node, std::string(what) + " must be a non-empty text, got " + describe(node));
+  // Names go out in replies and as JSON: strict UTF-8 only.
+  if (const auto bad = firstInvalidUtf8(node.Scalar()))
+    fail(node, std::string(what) + " is " + describeInvalidUtf8(node.Scalar(), *bad));
   return node.Scalar();
 }
 
@@ -176,7 +181,8 @@ PlaceAt parsePlace(const YAML::Node& node) {
 }
 
 Map parseMap(const YAML::Node& root) {
-  if (!root.IsMap()) fail(root, "a map file must be a mapping with name, walls and places");
+  // An empty file has no line of its own: the first.
+  if (!root.IsMap()) throw LoadFailure{std::max(1, lineOf(root)), "a map file must be a mapping with name, walls and places"};
   checkKeys(root, "map", {"name", "units", "clearance", "walls", "places"});
   if (!root["name"]) fail(root, "map has no 'name'");
   std::string name = text(root["name"], "map name");

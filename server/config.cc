@@ -1,5 +1,8 @@
 #include "server/config.h"
 
+#include "common/utf8.h"
+
+#include <cmath>
 #include <cstdlib>
 
 namespace cobot::server {
@@ -28,13 +31,22 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
   if (s.has("map")) config.map_file = relative(s.get<std::string>("map", ""));
   if (s.has("users")) config.users_file = relative(s.get<std::string>("users", ""));
   config.service.server_name = s.get("name", config.service.server_name);
+  if (!isValidUtf8(config.service.server_name)) throw ConfigError(s.where("name") + ": name must be UTF-8");
   config.sim_clock = s.get("sim_clock", false);
   config.travel.clearance = s.get("clearance", config.travel.clearance);
+  if (!(config.travel.clearance >= 0) || !std::isfinite(config.travel.clearance))
+    throw ConfigError(s.where("clearance") + ": clearance must be a finite number of metres, 0 or more");
   config.travel.speed = s.get("speed", config.travel.speed);
-  if (config.travel.speed <= 0) throw ConfigError(s.where("speed") + ": speed must be positive");
-  config.service.booking_budget = std::chrono::milliseconds(s.get<long>("booking_budget_ms", config.service.booking_budget.count()));
-  config.service.replan_budget = std::chrono::milliseconds(s.get<long>("replan_budget_ms", config.service.replan_budget.count()));
-  config.service.robot_lost_grace = s.get<TimeMs>("robot_lost_grace_ms", config.service.robot_lost_grace);
+  if (!(config.travel.speed > 0) || !std::isfinite(config.travel.speed))
+    throw ConfigError(s.where("speed") + ": speed must be a finite positive number of m/s");
+  const auto positiveMs = [&](const std::string& key, long fallback) {
+    const long ms = s.get<long>(key, fallback);
+    if (ms <= 0) throw ConfigError(s.where(key) + ": " + key + " must be positive");
+    return ms;
+  };
+  config.service.booking_budget = std::chrono::milliseconds(positiveMs("booking_budget_ms", config.service.booking_budget.count()));
+  config.service.replan_budget = std::chrono::milliseconds(positiveMs("replan_budget_ms", config.service.replan_budget.count()));
+  config.service.robot_lost_grace = positiveMs("robot_lost_grace_ms", config.service.robot_lost_grace);
 
   const ConfigNode service = s.child("service_times");
   auto& t = config.service.service_times;
@@ -53,11 +65,14 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
   for (const auto& r : s.children("robots")) {
     RobotConfig robot;
     robot.id = r.require<std::string>("id");
-    if (robot.id.empty() || robot.id.size() > 64) throw ConfigError(r.where("id") + ": robot id must be 1..64 characters");
+    if (robot.id.empty() || robot.id.size() > 64 || !isValidUtf8(robot.id))
+      throw ConfigError(r.where("id") + ": robot id must be 1..64 characters of UTF-8");
     robot.start_place = r.get<std::string>("start", "");
     if (r.has("pose")) {
       const auto pose = r.child("pose");
       robot.start_pose = Pose2{pose.require<double>("x"), pose.require<double>("y"), pose.get("theta", 0.0)};
+      if (!std::isfinite(robot.start_pose->x) || !std::isfinite(robot.start_pose->y) || !std::isfinite(robot.start_pose->theta))
+        throw ConfigError(pose.where() + ": robot '" + robot.id + "' pose must be finite numbers");
     }
     if (robot.start_place.empty() && !robot.start_pose)
       throw ConfigError(r.where() + ": robot '" + robot.id + "' needs a start place or a pose");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -111,7 +112,7 @@ Fleet parseFleet(const std::string& yaml, const std::string& source, const fs::p
     const ConfigNode s = root.child("sim");
     FleetSim sim;
     sim.rate = s.get("rate", sim.rate);
-    if (!(sim.rate >= 0)) throw ConfigError(s.where("rate") + ": rate must be 0 (as fast as possible) or more");
+    if (!(sim.rate >= 0) || !std::isfinite(sim.rate)) throw ConfigError(s.where("rate") + ": rate must be 0 (as fast as possible) or more");
     if (s.has("seed")) sim.seed = s.get<std::uint64_t>("seed", 0);
     sim.scenario = pathFrom(s, "scenario", base_dir);
     sim.picture = pathFrom(s, "picture", base_dir);

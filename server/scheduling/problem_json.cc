@@ -26,7 +26,7 @@ void onlyKeys(const json& object, const std::string& path, std::initializer_list
   for (const auto& [key, value] : object.items()) {
     bool known = false;
     for (std::string_view k : keys) known = known || key == k;
-    if (!known) fail(join(path, key), "unknown key");
+    if (!known) fail(join(path, key.empty() ? "\"\"" : key), "unknown key");
   }
 }
 
@@ -298,7 +298,7 @@ std::variant<ProblemFile, Invalid> parseProblem(std::string_view text, const Ser
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     return Invalid{"(file)", std::string("not JSON: ") + e.what()};
   }
   try {

@@ -1,6 +1,7 @@
 #include "server/store/users_file.h"
 
 #include "common/config.h"
+#include "common/utf8.h"
 
 #include <algorithm>
 #include <cctype>
@@ -18,6 +19,11 @@ std::vector<User> loadUsers(const std::filesystem::path& path) {
     user.email = entry.get<std::string>("email", "");
     const auto role_text = entry.get<std::string>("role", "user");
     if (user.name.empty()) throw ConfigError(entry.where("name") + ": empty name");
+    // Names and addresses are stored and written as JSON: strict UTF-8 only.
+    if (const auto bad = firstInvalidUtf8(user.name))
+      throw ConfigError(entry.where("name") + ": name " + describeInvalidUtf8(user.name, *bad));
+    if (const auto bad = firstInvalidUtf8(user.email))
+      throw ConfigError(entry.where("email") + ": email " + describeInvalidUtf8(user.email, *bad));
     const auto at = user.email.find('@');
     if (at == std::string::npos || at == 0 || at + 1 == user.email.size())
       throw ConfigError(entry.where("email") + ": not an email address: '" + user.email + "'");

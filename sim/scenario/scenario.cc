@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -23,13 +24,19 @@ int lineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 
 
 [[noreturn]] void fail(const YAML::Node& at, std::string reason) { throw Bad{lineOf(at), std::move(reason)}; }
 
+// A key as text (YAML also allows lists and maps as keys).
+std::string keyOf(const YAML::Node& key) {
+  if (!key.IsScalar()) fail(key, "a key must be a text");
+  return key.Scalar();
+}
+
 // A map node whose keys are checked against what its reader knows.
 class Fields {
  public:
   Fields(const YAML::Node& node, std::string what, std::set<std::string> known) : node_(node), what_(std::move(what)) {
     if (!node.IsMap()) fail(node, what_ + " must be a map");
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const auto key = it->first.as<std::string>();
+      const auto key = keyOf(it->first);
       if (!known.contains(key)) fail(it->first, "unknown key '" + key + "' in " + what_);
     }
   }
@@ -52,11 +59,20 @@ class Fields {
   double number(const std::string& key, double fallback) const {
     const YAML::Node n = node_[key];
     if (!n) return fallback;
+    double value = 0;
     try {
-      return n.as<double>();
+      value = n.as<double>();
     } catch (const YAML::Exception&) {
       fail(n, "'" + key + "' in " + what_ + " must be a number");
     }
+    if (!std::isfinite(value)) fail(n, "'" + key + "' in " + what_ + " must be a finite number");
+    return value;
+  }
+  int integer(const std::string& key, int fallback) const {
+    const double value = number(key, fallback);
+    if (value != std::floor(value) || value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+      fail(node_[key], "'" + key + "' in " + what_ + " must be a whole number");
+    return static_cast<int>(value);
   }
 
  private:
@@ -76,13 +92,17 @@ std::optional<TimeMs> parseSimTime(std::string text, std::optional<TimeMs> relat
   if (text.empty() || text.front() == '-' || text.front() == '+') return std::nullopt;
   double seconds = 0;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), seconds);
-  if (ec == std::errc() && ptr == text.data() + text.size())
-    return std::isfinite(seconds) ? std::optional(base + std::llround(seconds * 1000.0)) : std::nullopt;
+  if (ec == std::errc() && ptr == text.data() + text.size()) {
+    // Beyond about 292 million years a time no longer fits in TimeMs.
+    if (!std::isfinite(seconds) || seconds * 1000.0 >= 9.2e18) return std::nullopt;
+    return addTimes(base, std::llround(seconds * 1000.0));
+  }
   return parseTime("+" + text, base);  // the unit forms of common/time.h
 }
 
 TimeMs timeAt(const Fields& f, const std::string& key, std::optional<TimeMs> relative_base) {
   const YAML::Node n = f[key];
+  if (!n) fail(f.node(), "'" + key + "' is missing");
   const std::string text = n.IsScalar() ? n.as<std::string>() : std::string();
   const auto t = parseSimTime(text, relative_base);
   if (!t)
@@ -93,11 +113,21 @@ TimeMs timeAt(const Fields& f, const std::string& key, std::optional<TimeMs> rel
 
 Pose2 parsePose(const YAML::Node& n) {
   if (!n.IsSequence() || n.size() != 3) fail(n, "pose must be [x, y, theta]");
+  Pose2 pose;
   try {
-    return {n[0].as<double>(), n[1].as<double>(), n[2].as<double>()};
+    pose = {n[0].as<double>(), n[1].as<double>(), n[2].as<double>()};
   } catch (const YAML::Exception&) {
     fail(n, "pose must be three numbers");
   }
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) fail(n, "pose must be three finite numbers");
+  return pose;
+}
+
+// `t` + `d`, or a failure at `n` when that is past the end of time.
+TimeMs later(TimeMs t, TimeMs d, const YAML::Node& n) {
+  const auto sum = addTimes(t, d);
+  if (!sum) fail(n, "time out of range");
+  return *sum;
 }
 
 std::string robotOf(const YAML::Node& n, const std::string& what) {
@@ -119,7 +149,7 @@ BookTask parseBook(const YAML::Node& n, TimeMs at) {
   b.task.owner_name = f.text("owner", "");
   b.task.owner_email = f.text("email", "");
   b.task.message = f.text("message", "");
-  b.task.priority = static_cast<int>(f.number("priority", 1));
+  b.task.priority = f.integer("priority", 1);
   if (f.has("stops")) {
     if (!f["stops"].IsSequence()) fail(f["stops"], "'stops' must be a list");
     for (const auto& s : f["stops"]) {
@@ -134,11 +164,11 @@ BookTask parseBook(const YAML::Node& n, TimeMs at) {
     }
   }
   b.task.window_start = at;
-  b.task.window_end = at + kHourMs;
+  b.task.window_end = later(at, kHourMs, n);
   if (f.has("window")) {
     const Fields w(f["window"], "window", {"start", "end"});
     if (w.has("start")) b.task.window_start = timeAt(w, "start", at);
-    b.task.window_end = w.has("end") ? timeAt(w, "end", at) : b.task.window_start + kHourMs;
+    b.task.window_end = w.has("end") ? timeAt(w, "end", at) : later(b.task.window_start, kHourMs, f["window"]);
     if (b.task.window_end <= b.task.window_start) fail(f["window"], "window ends before it starts");
   }
   const std::string mode = f.text("mode", "window");
@@ -195,7 +225,7 @@ TimedAction parseTimedAction(const YAML::Node& n, TimeMs previous) {
   std::optional<std::pair<std::string, YAML::Node>> action;
   YAML::Node action_key;
   for (auto it = n.begin(); it != n.end(); ++it) {
-    const auto key = it->first.as<std::string>();
+    const auto key = keyOf(it->first);
     if (key == "at") continue;
     if (action) fail(it->first, "one action per item: '" + action->first + "' and '" + key + "'");
     if (std::find(std::begin(kActionKinds), std::end(kActionKinds), key) == std::end(kActionKinds))
@@ -213,7 +243,7 @@ TimedAction parseTimedAction(const YAML::Node& n, TimeMs previous) {
 ExpectationItem parseExpectation(const YAML::Node& n, const std::set<std::string>& labels) {
   if (!n.IsMap() || n.size() != 1) fail(n, "an expectation is a map with one kind");
   const auto it = n.begin();
-  const auto kind = it->first.as<std::string>();
+  const auto kind = keyOf(it->first);
   ExpectationItem out;
   out.line = lineOf(n);
   if (kind == "task_completes") {
@@ -238,7 +268,8 @@ ExpectationItem parseExpectation(const YAML::Node& n, const std::set<std::string
 }
 
 Scenario parseRoot(const YAML::Node& root) {
-  if (!root.IsMap()) fail(root, "a scenario file is a map");
+  // An empty file has no line of its own: the first.
+  if (!root.IsMap()) throw Bad{std::max(1, lineOf(root)), "a scenario file is a map"};
   const Fields f(root, "scenario", {"name", "description", "seed", "duration", "people", "actions", "expect"});
   Scenario s;
   s.name = f.text("name", "");

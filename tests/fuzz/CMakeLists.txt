@@ -3,9 +3,16 @@
 # processes (cobot-dds-fuzz); random and mutated configuration, fleet, scenario, map and
 # scheduling-problem files through their loaders (loader_fuzz_test).
 cobot_library(cobot_fuzz_samples SRCS wire_samples.cc DEPS cobot_dds)
+cobot_library(cobot_fuzz_text SRCS text_mutator.cc DEPS yaml-cpp nlohmann_json::nlohmann_json)
 
 cobot_test(wire_fuzz_test
   SRCS wire_fuzz_test.cc
   DEPS cobot_fuzz_samples cobot_booking cobot_store cobot_robot_dds
+  LABELS fuzz
+  TIMEOUT 300)
+
+cobot_test(loader_fuzz_test
+  SRCS loader_fuzz_test.cc
+  DEPS cobot_fuzz_text cobot_server_config cobot_launcher cobot_store cobot_sim_scenario cobot_scheduling
   LABELS fuzz
   TIMEOUT 300)
