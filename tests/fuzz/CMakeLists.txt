@@ -16,3 +16,15 @@ cobot_test(loader_fuzz_test
   DEPS cobot_fuzz_text cobot_server_config cobot_launcher cobot_store cobot_sim_scenario cobot_scheduling
   LABELS fuzz
   TIMEOUT 300)
+
+# cobot-dds-fuzz (in bin/ with the fleet's executables) and the test that turns it on a real
+# server and robot.
+cobot_library(cobot_fuzz_bus SRCS bus_topics.cc DEPS cobot_fuzz_samples)
+cobot_executable(cobot-dds-fuzz SRCS dds_fuzz_main.cc DEPS cobot_fuzz_bus CLI11::CLI11)
+
+cobot_test(bus_fuzz_test
+  SRCS bus_fuzz_test.cc
+  DEPS cobot_fuzz_bus
+  LABELS fuzz
+  TIMEOUT 300)
+add_dependencies(bus_fuzz_test cobot-dds-fuzz cobot-server cobot-robot)
