@@ -9,7 +9,8 @@
 // another exception, a crash or a hang (a watchdog aborts with the input's name after 20 s). A
 // value must keep what the loader promises (finite numbers, strict UTF-8 where the text is
 // stored or written as JSON). The shipped files must still load. COBOT_FUZZ_SCALE=N runs N
-// times as many inputs (a benchmark); the default keeps the test well under 30 s.
+// times as many inputs (a benchmark). yaml-cpp parses about 10 kB per millisecond here: 1,500
+// inputs per YAML format and 3,000 of the others take about 20 s of CPU.
 #include "common/config.h"
 #include "common/map.h"
 #include "common/utf8.h"
@@ -131,7 +132,7 @@ struct Format {
   TextSyntax syntax = TextSyntax::Yaml;
   std::vector<fs::path> shipped;  // the seeds; each must load as it is
   // How often each seed is mutated relative to the others (default: equally often). The shipped
-  // floor (43 kB, 300 walls) takes ten times as long to parse as a small map.
+  // floor (43 kB, 300 walls) takes ten times as long to parse, and thirty to copy as a tree.
   std::vector<std::size_t> weights;
   std::size_t inputs = 0;         // at scale 1
   std::uint64_t seed = 0;
@@ -284,7 +285,7 @@ TEST_F(LoaderFuzz, ServerConfig) {
   Format f;
   f.name = "server_config";
   f.shipped = {kSource / "deploy/server.yaml"};
-  f.inputs = 2000;
+  f.inputs = 1500;
   f.seed = 101;
   f.load = [&](const fs::path& file) {
     Outcome o;
@@ -321,7 +322,7 @@ TEST_F(LoaderFuzz, FleetFile) {
   Format f;
   f.name = "fleet";
   f.shipped = {kSource / "deploy/fleet/office.yaml"};
-  f.inputs = 2000;
+  f.inputs = 1500;
   f.seed = 202;
   const deploy::FleetDefaults defaults{.domain = 17, .data_root = dir_.path(), .map = dir_.path() / "maps/office_floor.yaml"};
   f.load = [defaults](const fs::path& file) {
@@ -345,7 +346,7 @@ TEST_F(LoaderFuzz, UsersFile) {
   Format f;
   f.name = "users";
   f.shipped = {kSource / "deploy/users.yaml"};
-  f.inputs = 2000;
+  f.inputs = 1500;
   f.seed = 303;
   f.load = [](const fs::path& file) {
     Outcome o;
@@ -373,7 +374,7 @@ TEST_F(LoaderFuzz, Scenario) {
   for (const auto& entry : fs::directory_iterator(kSource / "sim/scenarios"))
     if (entry.path().extension() == ".yaml") f.shipped.push_back(entry.path());
   std::sort(f.shipped.begin(), f.shipped.end());
-  f.inputs = 2000;
+  f.inputs = 1500;
   f.seed = 404;
   f.load = [&](const fs::path& file) {
     Outcome o;
@@ -411,8 +412,8 @@ TEST_F(LoaderFuzz, Map) {
   const fs::path small = dir_.path() / "small_map.yaml";
   writeFile(small, kSmallMap);
   f.shipped.push_back(small);
-  f.weights = {1, 9};
-  f.inputs = 2000;
+  f.weights = {1, 29};
+  f.inputs = 1500;
   f.seed = 505;
   f.load = [](const fs::path& file) {
     Outcome o;
@@ -454,7 +455,7 @@ TEST_F(LoaderFuzz, VectorMap) {
   f.name = "vector_map";
   f.syntax = TextSyntax::Plain;
   f.shipped = {seed};
-  f.inputs = 4000;
+  f.inputs = 3000;
   f.seed = 606;
   f.load = [](const fs::path& file) {
     Outcome o;
@@ -482,7 +483,7 @@ TEST_F(LoaderFuzz, SchedulingProblem) {
   for (const auto& entry : fs::directory_iterator(kSource / "server/scheduling/examples"))
     if (entry.path().extension() == ".json") f.shipped.push_back(entry.path());
   std::sort(f.shipped.begin(), f.shipped.end());
-  f.inputs = 4000;
+  f.inputs = 3000;
   f.seed = 707;
   f.load = [](const fs::path& file) {
     Outcome o;
