@@ -34,8 +34,8 @@
 #include "common/map.h"
 #include "common/time.h"
 #include "sim/dds/convert.h"
-#include "tests/simproc/process_guard.h"
 #include "tests/testing/accounts.h"
+#include "tests/testing/process.h"
 
 #include <CLI/CLI.hpp>
 

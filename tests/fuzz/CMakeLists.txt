@@ -1,11 +1,25 @@
 # Fuzz tests: seeded random and mutated samples of every wire type the server and the robots
 # read, in-process through their boundary and cores (wire_fuzz_test) and over DDS against real
-# processes (cobot-dds-fuzz); random and mutated configuration, fleet, scenario, map and
+# processes (cobot-dds-fuzz, a tool); random and mutated configuration, fleet, scenario, map and
 # scheduling-problem files through their loaders (loader_fuzz_test).
 cobot_library(cobot_fuzz_samples SRCS wire_samples.cc DEPS cobot_dds)
+cobot_library(cobot_fuzz_text SRCS text_mutator.cc DEPS yaml-cpp nlohmann_json::nlohmann_json)
 
 cobot_test(wire_fuzz_test
   SRCS wire_fuzz_test.cc
   DEPS cobot_fuzz_samples cobot_booking cobot_store cobot_robot_dds
   LABELS fuzz
   TIMEOUT 300)
+
+cobot_test(loader_fuzz_test
+  SRCS loader_fuzz_test.cc
+  DEPS cobot_fuzz_text cobot_server_config cobot_launcher cobot_store cobot_sim_scenario cobot_scheduling
+  LABELS fuzz
+  TIMEOUT 300)
+
+# cobot-dds-fuzz (in bin/ with the fleet's executables): the same samples over DDS against real
+# processes. Its test against a real server and robot is not in the suite yet: oversized keys on
+# the keep-last-1 keyed topics (schedule, status) abort a reader inside Fast DDS 2.9.1
+# (DataReaderHistory.cpp:822 update_instance_nts), as the README says.
+cobot_library(cobot_fuzz_bus SRCS bus_topics.cc DEPS cobot_fuzz_samples)
+cobot_executable(cobot-dds-fuzz SRCS dds_fuzz_main.cc DEPS cobot_fuzz_bus CLI11::CLI11)

@@ -13,8 +13,8 @@
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
 #include "common/map.h"
-#include "tests/simproc/process_guard.h"
 #include "tests/testing/accounts.h"
+#include "tests/testing/process.h"
 
 #include <gtest/gtest.h>
 
