@@ -355,7 +355,7 @@ TEST_F(LoaderFuzz, UsersFile) {
       o.loaded = true;
       // Names and addresses go into the database and out as JSON (cobotctl users --json).
       for (const auto& u : users)
-        if (!isValidUtf8(u.name) || !isValidUtf8(u.email)) o.broken = "a name or address that is not UTF-8";
+        if (!isValidUtf8(u.user.name) || !isValidUtf8(u.user.email)) o.broken = "a name or address that is not UTF-8";
     } catch (const ConfigError& e) {
       o.message = e.what();
     }
