@@ -35,9 +35,9 @@ struct Routed {
   std::string reply_to;
 };
 // The Invalid reply to a request the boundary refused (common/dds/validate.h).
-using Refusal = std::variant<BookingReply, CancelReply, QueryReply, SessionReply, UserReply, AuditReply>;
+using RefusedReply = std::variant<BookingReply, CancelReply, QueryReply, SessionReply, UserReply, AuditReply>;
 using Work = std::variant<Routed<BookingRequest>, Routed<CancelRequest>, Routed<QueryRequest>, Routed<SessionRequest>,
-                          Routed<UserRequest>, Routed<AuditRequest>, RobotStatus, TaskEvent, RobotLost, Routed<Refusal>>;
+                          Routed<UserRequest>, Routed<AuditRequest>, RobotStatus, TaskEvent, RobotLost, Routed<RefusedReply>>;
 
 // Where a request came from, from the topic it arrived on, never from its content: on a robot's
 // own request topic (which only that robot may write on a secure bus) it is the robot's dialog
@@ -52,7 +52,7 @@ Request stamped(Request request, const std::string& robot, const std::string& re
 
 // A refused request is answered when it names whom to answer: Invalid, with the field and why.
 template <typename Reply, typename Wire>
-std::optional<Refusal> refusalOf(const Wire& w, const dds::WireError& e) {
+std::optional<RefusedReply> refusalOf(const Wire& w, const dds::WireError& e) {
   if (e.field == "client_id" || e.field == "request_id" || w.client_id().empty()) return std::nullopt;
   Reply reply{.client_id = w.client_id(), .request_id = w.request_id()};
   reply.status = ReplyStatus::Invalid;
@@ -131,13 +131,13 @@ struct ServerNode::Impl {
       refuse("a request from client '{}' names no valid reply identity ('{}'): not answered", w.client_id(), w.reply_to());
       return std::nullopt;
     };
-    auto reader = node.reader<Wire>(topic, dds::qos::kRequest, [this, route](const Wire& w) {
+    auto reader = node.reader<Wire>(topic, dds::qos::kRequest, [this, route, robot](const Wire& w) {
       if (auto reply_to = route(w)) push(Routed<Core>{stamped(dds::fromWire<Core>(w), robot, *reply_to), *reply_to});
     });
     reader->onRefused([this, route](const Wire& w, const dds::WireError& e) {
       auto refusal = refusalOf<Reply>(w, e);
       auto reply_to = refusal ? route(w) : std::nullopt;
-      if (reply_to) push(Routed<Refusal>{std::move(*refusal), std::move(*reply_to)});
+      if (reply_to) push(Routed<RefusedReply>{std::move(*refusal), std::move(*reply_to)});
     });
     requests.push_back(std::move(reader));
   }
@@ -198,7 +198,7 @@ struct ServerNode::Impl {
             service.onStatus(item, now);
           } else if constexpr (std::is_same_v<T, TaskEvent>) {
             service.onEvent(item, now);
-          } else if constexpr (std::is_same_v<T, Routed<Refusal>>) {
+          } else if constexpr (std::is_same_v<T, Routed<RefusedReply>>) {
             writeRefusal(item.request, item.reply_to);
           } else {
             service.onRobotLost(item.robot, now);
@@ -207,7 +207,7 @@ struct ServerNode::Impl {
         work);
   }
 
-  void writeRefusal(const Refusal& refusal, const std::string& reply_to) {
+  void writeRefusal(const RefusedReply& refusal, const std::string& reply_to) {
     std::visit([&](const auto& reply) { send(reply_to, reply); }, refusal);
   }
 
