@@ -19,13 +19,20 @@ struct Frame {
 
 }  // namespace
 
-std::string renderSvg(const Map& map, const SvgLayers& layers) {
+SvgFrame svgFrame(const Map& map, const SvgLayers& layers) {
   const MapBounds b = map.bounds();
   const double titleSpace = layers.title.empty() ? 0.0 : 1.5;
-  const Frame f{b.min - Vec2(layers.margin, layers.margin), b.max.y() + layers.margin + titleSpace,
-                layers.pixelsPerMetre};
-  const double width = (b.max.x() - b.min.x() + 2 * layers.margin) * f.scale;
-  const double height = (b.max.y() - b.min.y() + 2 * layers.margin + titleSpace) * f.scale;
+  const double s = layers.pixelsPerMetre;
+  return {b.min.x() - layers.margin, b.max.y() + layers.margin + titleSpace, s,
+          (b.max.x() - b.min.x() + 2 * layers.margin) * s, (b.max.y() - b.min.y() + 2 * layers.margin + titleSpace) * s};
+}
+
+std::string renderSvg(const Map& map, const SvgLayers& layers) {
+  const MapBounds b = map.bounds();
+  const SvgFrame frame = svgFrame(map, layers);
+  const Frame f{Vec2(frame.origin_x, b.min.y() - layers.margin), frame.top, frame.scale};
+  const double width = frame.width;
+  const double height = frame.height;
   const double s = f.scale;
 
   std::ostringstream o;

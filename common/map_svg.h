@@ -48,6 +48,17 @@ struct SvgLayers {
   std::vector<SvgText> texts;
 };
 
+// Where renderSvg() draws map coordinates: pixel x = (x - origin_x) * scale, pixel y =
+// (top - y) * scale, in a picture width x height pixels (the website draws robots over it).
+struct SvgFrame {
+  double origin_x = 0.0;
+  double top = 0.0;
+  double scale = 1.0;
+  double width = 0.0;
+  double height = 0.0;
+};
+SvgFrame svgFrame(const Map& map, const SvgLayers& layers = {});
+
 // A complete SVG document; y of the map points up (the picture is flipped, as on a plan).
 std::string renderSvg(const Map& map, const SvgLayers& layers = {});
 // Writes renderSvg() to `path`; throws std::runtime_error when the file cannot be written.

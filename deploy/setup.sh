@@ -11,7 +11,7 @@ PACKAGES=(
   libsuitesparse-dev libceres-dev coinor-libcbc-dev zlib1g-dev
   libsqlite3-dev sqlite3 libsodium-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libcurl4-openssl-dev
-  python3-aiosmtpd librsvg2-bin docker-compose openssl
+  python3-aiosmtpd librsvg2-bin docker-compose openssl libcpp-httplib-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,6 +1,6 @@
 # cobot-server: scheduling/ (pure solver core), store/ (SQLite), notify/, booking/ (the
 # scheduling agent's core), dds/ (its adapter), main; and cobotctl/, the command-line client.
-foreach(part scheduling store notify booking accounts dds)
+foreach(part scheduling store notify booking accounts dds web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
