@@ -1,7 +1,7 @@
 # Unit tests of the pure cores, DDS integration tests and end-to-end tests.
 # Each area has its own folder; see cobot_test() for the per-binary DDS domain ids.
 foreach(area layering common map scheduling store notify dds booking accounts server sim simproc robot navigation localization
-             dialog deploy security fuzz e2e)
+             dialog deploy security fuzz e2e web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -175,16 +175,36 @@ std::variant<TimeMs, ApiError> parseTimeParam(const std::string& field, const st
   return *t;
 }
 
-std::optional<ApiError> errorOf(ReplyStatus status, const std::string& reason, const std::string& field) {
+std::string apiField(const std::string& server_field) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"destination", "to"},   {"start_location", "from"}, {"object_name", "object"}, {"start_time", "start"},
+      {"end_time", "end"},     {"owner_name", "owner"},    {"owner_email", "email"},  {"task_type", "type"},
+      {"secret", "password"},  {"window", "start"}};
+  std::string prefix, leaf = server_field;
+  if (const auto dot = server_field.rfind('.'); dot != std::string::npos) {
+    prefix = server_field.substr(0, dot + 1);
+    leaf = server_field.substr(dot + 1);
+  }
+  for (const auto& [wire, api] : kNames)
+    if (leaf == wire) return prefix + api;
+  return server_field;
+}
+
+std::optional<ApiError> errorOf(ReplyStatus status, const std::string& reason, const std::string& server_field) {
+  std::optional<ApiError> e;
   switch (status) {
     case ReplyStatus::Success: return std::nullopt;
-    case ReplyStatus::Invalid: return ApiError{422, "invalid", field, reason};
-    case ReplyStatus::Infeasible: return ApiError{409, "infeasible", field, reason};
-    case ReplyStatus::Unauthorized: return ApiError{403, "unauthorized", field, reason};
-    case ReplyStatus::NotFound: return ApiError{404, "not_found", field, reason};
-    case ReplyStatus::Error: break;
+    case ReplyStatus::Invalid: e = ApiError{422, "invalid", "", reason}; break;
+    case ReplyStatus::Infeasible: e = ApiError{409, "infeasible", "", reason}; break;
+    case ReplyStatus::Unauthorized: e = ApiError{403, "unauthorized", "", reason}; break;
+    case ReplyStatus::NotFound: e = ApiError{404, "not_found", "", reason}; break;
+    case ReplyStatus::Error: e = ApiError{502, "error", "", reason.empty() ? "the server failed" : reason}; break;
   }
-  return ApiError{502, "error", field, reason.empty() ? "the server failed" : reason};
+  if (!server_field.empty()) {
+    e->field = apiField(server_field);
+    e->extra["server_field"] = server_field;
+  }
+  return e;
 }
 
 ApiError noServer() {

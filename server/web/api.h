@@ -68,7 +68,12 @@ std::optional<TaskId> parseTaskId(const std::string& text);
 std::variant<TimeMs, ApiError> parseTimeParam(const std::string& field, const std::string& text, TimeMs now,
                                               TimeMs fallback);
 
-// The HTTP status and error of a reply that was not a success (Success -> nullopt).
+// The API's name of a field the server named in its wire terms ("destination" -> "to",
+// "object_name" -> "object", "stops[1].object_name" -> "stops[1].object", "secret" -> "password").
+std::string apiField(const std::string& server_field);
+
+// The HTTP status and error of a reply that was not a success (Success -> nullopt); its field is
+// the API's name (apiField), the server's own is kept as "server_field".
 std::optional<ApiError> errorOf(ReplyStatus status, const std::string& reason, const std::string& field = "");
 // No reply from the server within the timeout: 503.
 ApiError noServer();

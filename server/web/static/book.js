@@ -105,9 +105,7 @@ function fieldInput(field) {
     const row = document.querySelectorAll('#stops .stop-row')[Number(stop[1])];
     return row?.querySelector(stop[2] === 'action' ? '.stop-action' : stop[2] === 'object' ? '.stop-object' : '.stop-place');
   }
-  const names = { destination: 'to', start_location: 'from', window_start: 'start', window_end: 'end', end_time: 'end',
-                  start_time: 'start', owner_name: 'owner', owner_email: 'email' };
-  const name = names[field] || field;
+  const name = field;
   return form.elements.namedItem(name);
 }
 
