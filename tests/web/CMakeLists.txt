@@ -3,3 +3,13 @@
 cobot_test(web_core_test SRCS web_core_test.cc DEPS cobot_web_core LABELS web)
 cobot_test(web_api_test SRCS web_api_test.cc DEPS cobot_common PkgConfig::HTTPLIB nlohmann_json::nlohmann_json TIMEOUT 240 LABELS web)
 add_dependencies(web_api_test cobot-server cobot-web)
+
+# The pages in headless Chromium (Debian's chromium, chromium-driver, python3-selenium) against
+# server + simulator + robots + web; screenshots and measurements in build/test-output/web.
+get_property(web_browser_domain GLOBAL PROPERTY COBOT_NEXT_TEST_DOMAIN)
+math(EXPR next_domain "${web_browser_domain} + 1")
+set_property(GLOBAL PROPERTY COBOT_NEXT_TEST_DOMAIN ${next_domain})
+add_test(NAME web_browser_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py)
+set_tests_properties(web_browser_test PROPERTIES
+  ENVIRONMENT "COBOT_DOMAIN=${web_browser_domain};COBOT_BIN_DIR=${PROJECT_BINARY_DIR}/bin;COBOT_WEB_SCREENSHOTS=${PROJECT_BINARY_DIR}/test-output/web"
+  TIMEOUT 300 LABELS web)

@@ -53,6 +53,7 @@ function robotNode(id) {
 function draw(status) {
   const r = robotNode(status.robot);
   r.status = status;
+  window.__firstDraw ??= performance.now();  // measured by the browser test
   const x = px(status.x), y = py(status.y);
   r.g.setAttribute('transform', `translate(${x.toFixed(1)} ${y.toFixed(1)})`);
   r.g.dataset.x = x.toFixed(1);
