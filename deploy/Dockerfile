@@ -21,7 +21,7 @@ COPY tests /cobot/tests
 COPY benchmarks /cobot/benchmarks
 RUN cmake -S /cobot -B /cobot/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
  && cmake --build /cobot/build --parallel "$(nproc)" \
-      --target cobot-server cobotctl cobot-sim cobot-robot cobot-launch cobot-discovery \
+      --target cobot-server cobotctl cobot-sim cobot-robot cobot-launch cobot-discovery cobot-web \
  && mkdir -p /out/bin \
  && install -s /cobot/build/bin/* /out/bin/
 # The Debian packages that ship the libraries the executables load.
@@ -39,6 +39,7 @@ COPY --from=build /out/bin/ /usr/local/bin/
 COPY --from=build /cobot/deploy/maps /cobot/deploy/maps
 COPY --from=build /cobot/deploy/dds /cobot/deploy/dds
 COPY --from=build /cobot/deploy/fleet /cobot/deploy/fleet
+COPY --from=build /cobot/server/web/static /cobot/server/web/static
 RUN useradd --create-home --uid 1000 cobot && mkdir -p /data && chown cobot /data
 USER cobot
 ENV COBOT_DATA_DIR=/data COBOT_DDS_PROFILE=udp

@@ -6,7 +6,7 @@
 #   docker-compose -f deploy/compose.yaml exec server cobotctl --profile udp ping
 #
 # Secure (DDS Security, README "A secure fleet"): make the keys with deploy/cobot-keys (identities
-# server, sim, cobot1..3, a client `health` for the server's health check, and one for you), then
+# server, sim, cobot1..3, --web web, a client `health` for the server's health check, and one for you), then
 #   COBOT_DDS_PROFILE=secure_udp COBOT_KEYS_DIR=$PWD/keys docker-compose -f deploy/compose.yaml up
 #
 # Same order as cobot-launch: the simulator first (its clock is the fleet's time, which the
@@ -65,6 +65,15 @@ services:
   cobot3:
     <<: *cobot
     command: [cobot-robot, --profile, "${COBOT_DDS_PROFILE:-udp}", --id, cobot3, --start, kitchen, --sim-clock, --data-dir, /data]
+    depends_on: *robot-depends
+
+  # The website: listens on every address inside its container, published on the host's
+  # loopback only (http://127.0.0.1:8080/); on a secure profile it runs as identity "web".
+  web:
+    <<: *cobot
+    command: [cobot-web, --profile, "${COBOT_DDS_PROFILE:-udp}", --listen, 0.0.0.0, --port, "8080"]
+    ports:
+      - "127.0.0.1:${COBOT_WEB_PORT:-8080}:8080"
     depends_on: *robot-depends
 
 volumes:

@@ -21,6 +21,9 @@ sim:
   # user: Demo Operator          # the scenario books as this account (deploy/users.yaml)
   # password_file: ../demo.password
 
+web:                       # the booking website: http://127.0.0.1:8080/
+  port: 8080
+
 robots:
   - id: cobot1
     start: elevator

@@ -123,12 +123,25 @@ Fleet parseFleet(const std::string& yaml, const std::string& source, const fs::p
     fleet.sim = sim;
   }
 
+  if (root.has("web")) {
+    const ConfigNode w = root.child("web");
+    FleetWeb web;
+    web.listen = w.get("listen", web.listen);
+    web.port = w.get("port", web.port);
+    if (web.port < 0 || web.port > 65535) throw ConfigError(w.where("port") + ": a TCP port is 0..65535 (0: any free one)");
+    web.cert = pathFrom(w, "cert", base_dir);
+    web.key = pathFrom(w, "key", base_dir);
+    if (web.cert.empty() != web.key.empty())
+      throw ConfigError(w.where(web.cert.empty() ? "key" : "cert") + ": HTTPS needs both cert and key");
+    fleet.web = web;
+  }
+
   // Start places are checked here so that a typo is one clear error, not a crash loop.
   const auto loaded = loadMap(fleet.map);
   if (const auto* error = std::get_if<MapError>(&loaded))
     throw ConfigError(root.where("map") + ": " + error->message());
   const Map& map = std::get<Map>(loaded);
-  std::set<std::string> names{"server", "sim", "discovery"};
+  std::set<std::string> names{"server", "sim", "discovery", "web"};
   for (const auto& r : root.children("robots")) {
     FleetRobot robot;
     robot.id = r.require<std::string>("id");

@@ -35,6 +35,13 @@ struct FleetSim {
   std::filesystem::path password_file;
 };
 
+// The website (cobot-web), started after the server: loopback only unless `listen` says otherwise.
+struct FleetWeb {
+  std::string listen = "127.0.0.1";
+  int port = 8080;
+  std::filesystem::path cert, key;  // both: HTTPS
+};
+
 // A Fast DDS discovery server (cobot-discovery) the launcher starts before everything else.
 // Every process gets ROS_DISCOVERY_SERVER=address, which turns a simple-discovery profile
 // (loopback, udp) into a client of it; the discovery_client profile names the same address.
@@ -73,6 +80,7 @@ struct Fleet {
   FleetServer server;
   std::optional<FleetSim> sim;     // absent: no simulator, processes run on wall time
   std::vector<FleetRobot> robots;
+  std::optional<FleetWeb> web;     // absent: no website
   RestartOptions restart;
 };
 

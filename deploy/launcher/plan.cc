@@ -74,6 +74,17 @@ std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries)
     specs.push_back(std::move(robot));
   }
 
+  if (const auto& web = fleet.web) {
+    ProcessSpec w{.name = "web",
+                  .argv = {(binaries.dir / "cobot-web").string(), "--listen", web->listen, "--port",
+                           std::to_string(web->port), "--map", fleet.map.string()},
+                  .after = {"server"},
+                  .readiness = Readiness::Started};
+    if (!web->cert.empty()) w.argv.insert(w.argv.end(), {"--cert", web->cert.string(), "--key", web->key.string()});
+    addDds(w.argv, fleet.dds);
+    specs.push_back(std::move(w));
+  }
+
   for (auto& spec : specs) spec.log_file = paths.logFile(spec.name);
   return specs;
 }

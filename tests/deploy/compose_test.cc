@@ -55,6 +55,14 @@ void expectFleetServices(const YAML::Node& services, const std::string& profile)
   EXPECT_EQ(command(services["cobot2"])[0], "cobot-robot");
   EXPECT_EQ(flag(command(services["cobot2"]), "--id"), "cobot2");
   EXPECT_TRUE(services["server"]["healthcheck"].IsDefined());
+  ASSERT_TRUE(services["web"].IsDefined());
+  EXPECT_EQ(command(services["web"])[0], "cobot-web");
+  EXPECT_EQ(flag(command(services["web"]), "--profile"), profile);
+  // Published on the host's loopback only.
+  ASSERT_TRUE(services["web"]["ports"].IsSequence());
+  const YAML::Node port = services["web"]["ports"][0];
+  const std::string published = port.IsScalar() ? port.as<std::string>() : port["host_ip"].as<std::string>("");
+  EXPECT_EQ(published.rfind("127.0.0.1", 0), 0u) << published;
 }
 
 TEST(Compose, RunsTheFleetOnTheUdpProfile) {

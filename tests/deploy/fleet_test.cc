@@ -43,6 +43,20 @@ TEST(FleetFile, ShippedOfficeFleet) {
   EXPECT_EQ(fleet.robots[0].start, "elevator");
   EXPECT_EQ(fleet.robots[2].start, "kitchen");
   EXPECT_EQ(fleet.restart.policy, RestartOptions::Policy::OnFailure);
+  ASSERT_TRUE(fleet.web);
+  EXPECT_EQ(fleet.web->listen, "127.0.0.1");
+  EXPECT_EQ(fleet.web->port, 8080);
+}
+
+TEST(FleetFile, TheWebsiteSection) {
+  EXPECT_FALSE(parse("name: lone\n").web);
+  const Fleet fleet = parse("name: site\nweb:\n  port: 0\n  cert: c.pem\n  key: k.pem\n");
+  ASSERT_TRUE(fleet.web);
+  EXPECT_EQ(fleet.web->port, 0);
+  EXPECT_EQ(fleet.web->cert.filename(), "c.pem");
+  EXPECT_THAT(errorOf("name: site\nweb:\n  port: 70000\n"), HasSubstr("port"));
+  EXPECT_THAT(errorOf("name: site\nweb:\n  cert: c.pem\n"), HasSubstr("key"));
+  EXPECT_THAT(errorOf("name: site\nweb:\n  colour: red\n"), HasSubstr("unknown key 'colour'"));
 }
 
 TEST(FleetFile, ServerOnlyFleetTakesDefaults) {

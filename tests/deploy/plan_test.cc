@@ -32,7 +32,7 @@ std::vector<std::string> names(const std::vector<ProcessSpec>& specs) {
 TEST(Plan, OfficeFleetStartsSimThenServerThenRobots) {
   const Fleet fleet = loadFleet(fs::path(COBOT_SOURCE_DIR) / "deploy/fleet/office.yaml", testDefaults());
   const auto specs = planFleet(fleet, kBin);
-  ASSERT_THAT(names(specs), ElementsAre("sim", "server", "cobot1", "cobot2", "cobot3"));
+  ASSERT_THAT(names(specs), ElementsAre("sim", "server", "cobot1", "cobot2", "cobot3", "web"));
 
   const auto& server = specs[1];
   EXPECT_EQ(server.argv[0], "/opt/cobot/bin/cobot-server");
@@ -65,6 +65,14 @@ TEST(Plan, OfficeFleetStartsSimThenServerThenRobots) {
   EXPECT_EQ(flag(robot, "--data-dir"), "/data/fleets/office/robots/cobot3");
   EXPECT_TRUE(has(robot, "--sim-clock"));
   EXPECT_EQ(flag(robot, "--domain"), "17");
+
+  const auto& web = specs[5];
+  EXPECT_EQ(web.argv[0], "/opt/cobot/bin/cobot-web");
+  EXPECT_THAT(web.after, ElementsAre("server"));
+  EXPECT_EQ(flag(web, "--listen"), "127.0.0.1");
+  EXPECT_EQ(flag(web, "--port"), "8080");
+  EXPECT_EQ(flag(web, "--domain"), "17");
+  EXPECT_FALSE(has(web, "--cert"));
 }
 
 TEST(Plan, ServerOnlyFleetRunsOnWallTime) {
