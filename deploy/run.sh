@@ -65,6 +65,9 @@ echo "== website: $url (sign in as Demo Operator, password in deploy/demo.passwo
     sleep 0.1
   done
   "${ctl[@]}" schedule --svg "$run/schedule.svg" >"$run/schedule.txt" 2>&1 || true
+  # The website shows the same live fleet (signed in as the demo account, through the bus).
+  "$here/deploy/web-check.py" "$url" "$COBOT_USER" "$COBOT_PASSWORD_FILE" 3 >"$run/web-check.txt" 2>&1
+  echo $? >"$run/web-check.rc"
 ) &
 snapshot=$!
 
@@ -76,6 +79,12 @@ status=${PIPESTATUS[0]}
 set -e
 
 wait "$snapshot" || true
+
+cat "$run/web-check.txt" 2>/dev/null || true
+if [[ $(cat "$run/web-check.rc" 2>/dev/null) != 0 ]]; then
+  echo "the website did not show the fleet (build/run/web-check.txt, build/run/web.log)"
+  status=1
+fi
 
 echo "== what the server recorded"
 "${ctl[@]}" tasks || true

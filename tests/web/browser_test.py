@@ -49,7 +49,8 @@ class Fleet:
                     p.write(password + "\n")
                 f.write(f'  - name: "{name}"\n    email: {email}\n    role: {"administrator" if admin else "user"}\n'
                         f"    password_file: {i}.password\n")
-        self.procs = []
+        self.procs = {}
+        self.argv = {}
         common = ["--domain", DOMAIN, "--profile", "loopback"]
         robots = ["--robot", "cobot1@lobby", "--robot", "cobot2@elevator"]
         self.start("server", [f"{BIN}/cobot-server", "--data-dir", os.path.join(self.dir, "data"), "--sim-clock",
@@ -60,9 +61,15 @@ class Fleet:
         self.start("web", [f"{BIN}/cobot-web", "--port", "0", "--timeout", "5"] + common)
         self.url = self.wait_for(lambda: re.search(r"serving (http://127\.0\.0\.1:\d+/)", self.log("web")), 20).group(1)
 
-    def start(self, name, argv):
-        log = open(os.path.join(self.dir, name + ".log"), "w")
-        self.procs.append(subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, start_new_session=True))
+    def start(self, name, argv=None):
+        self.argv[name] = argv = argv or self.argv[name]
+        log = open(os.path.join(self.dir, name + ".log"), "a")
+        self.procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def kill(self, name):
+        p = self.procs.pop(name)
+        os.killpg(p.pid, signal.SIGTERM)
+        p.wait(20)
 
     def log(self, name):
         with open(os.path.join(self.dir, name + ".log")) as f:
@@ -79,12 +86,12 @@ class Fleet:
         raise TimeoutError(f"not within {seconds} s")
 
     def stop(self):
-        for p in reversed(self.procs):
+        for p in reversed(list(self.procs.values())):
             try:
                 os.killpg(p.pid, signal.SIGTERM)
             except ProcessLookupError:
                 pass
-        for p in self.procs:
+        for p in self.procs.values():
             try:
                 p.wait(10)
             except subprocess.TimeoutExpired:
@@ -246,6 +253,7 @@ class WebsiteInABrowser(unittest.TestCase):
 
         # Alice cancels her delivery from My tasks while its robot is on its way.
         d.get(self.fleet.url + "tasks.html")
+        self.assertFalse(d.find_element(By.ID, "filters").is_displayed())  # everyone's tasks: administrators only
         self.wait(d, EC.element_to_be_clickable((By.CSS_SELECTOR, f"button[data-cancel='{task}']"))).click()
         self.wait(d, lambda d: f"Task {task} cancelled" in d.find_element(By.ID, "tasks-message").text)
         self.wait(d, lambda d: d.find_element(By.CSS_SELECTOR, f"tr[data-task='{task}'] td.status-cancelled"))
@@ -299,6 +307,17 @@ class WebsiteInABrowser(unittest.TestCase):
             self.assertEqual(phone.execute_script("return innerWidth"), 390)
             self.assertLessEqual(width, 390, f"{page} is {width} px wide on a 390 px phone: {wide}")
             self.shot(phone, page + "-phone")
+
+        # The server goes away: the open page says so, and recovers by itself when it is back.
+        d.get(self.fleet.url + "map.html")
+        self.wait(d, EC.presence_of_element_located((By.CSS_SELECTOR, "g.robot[data-x]")))
+        self.assertFalse(d.find_element(By.ID, "banner").is_displayed())
+        self.fleet.kill("server")
+        self.wait(d, lambda d: d.find_element(By.ID, "banner").is_displayed()
+                  and "server does not answer" in d.find_element(By.ID, "banner").text, 30)
+        self.shot(d, "map-server-lost-desktop")
+        self.fleet.start("server")
+        self.wait(d, lambda d: not d.find_element(By.ID, "banner").is_displayed(), 60)
 
         # No page logged a script error.
         for drv in self.drivers:
