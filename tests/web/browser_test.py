@@ -180,13 +180,15 @@ class WebsiteInABrowser(unittest.TestCase):
         robot = re.search(r"on (\S+),", booked.text).group(1)
         return task, robot
 
-    def book_later(self, d, type_, to):
+    def book_later(self, d, type_, to, **fields):
         """A booking with a window two hours ahead (the custom window of the form)."""
         d.get(self.fleet.url + "book.html")
         self.wait(d, EC.element_to_be_clickable((By.ID, "book-button")))
         now = self.api(d, "GET", "fleet")["body"]["now"]
         Select(d.find_element(By.ID, "type")).select_by_value(type_)
         d.find_element(By.ID, "to").send_keys(to)
+        for name, value in fields.items():
+            d.find_element(By.ID, name).send_keys(value)
         d.find_element(By.CSS_SELECTOR, "input[name='when'][value='window']").click()
         fmt = lambda ms: time.strftime("%Y-%m-%dT%H:%M", time.gmtime(ms / 1000))
         d.execute_script("document.getElementById('start').value = arguments[0];"
@@ -259,7 +261,8 @@ class WebsiteInABrowser(unittest.TestCase):
         self.wait(d, lambda d: d.find_element(By.CSS_SELECTOR, f"tr[data-task='{task}'] td.status-cancelled"))
 
         # A hostile message is shown as text, never run.
-        hostile_task, _ = self.book(d, "DeliverMessage", "7401", message=HOSTILE)
+        # (Two hours ahead: still open when Bob tries to cancel it below.)
+        hostile_task, _ = self.book_later(d, "DeliverMessage", "7401", message=HOSTILE)
         d.get(self.fleet.url + "tasks.html")
         row = self.wait(d, EC.presence_of_element_located((By.CSS_SELECTOR, f"tr[data-task='{hostile_task}'] .task-message")))
         self.assertIn('<img src=x onerror="window.__pwned=1">', row.text)
