@@ -109,8 +109,12 @@ class WebApi : public ::testing::Test {
     // Until the server answers through the website (discovery).
     Browser probe(port_);
     const auto give_up = std::chrono::steady_clock::now() + 30s;
-    while (std::chrono::steady_clock::now() < give_up && probe.login(testing::kTestAdmin.name, testing::kTestAdmin.password).status != 200)
-      std::this_thread::sleep_for(200ms);
+    // Only "no server" (503) is waited out: discovery; any other answer ends the wait.
+    int status = 503;
+    while (std::chrono::steady_clock::now() < give_up && status == 503) {
+      status = probe.login(testing::kTestAdmin.name, testing::kTestAdmin.password).status;
+      if (status == 503) std::this_thread::sleep_for(200ms);
+    }
     ASSERT_FALSE(probe.cookie().empty()) << web_->output() << server_->output();
   }
   static void TearDownTestSuite() {
@@ -486,6 +490,55 @@ TEST_F(WebApi, SignOutEndsTheSessionAndRevokesTheToken) {
   replay.setCookie(cookie);
   EXPECT_EQ(replay.get("me").status, 401);
   EXPECT_EQ(replay.get("tasks").status, 401);
+}
+
+// HTTPS with a certificate and key (openssl makes a self-signed pair here): the same API, and
+// the session cookie is Secure.
+TEST_F(WebApi, ServesHttpsWhenGivenACertificateAndKey) {
+  const auto cert = dir_->path() / "site.pem", key = dir_->path() / "site.key";
+  const std::string make = "openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -days 2 -subj /CN=127.0.0.1 -keyout " +
+                           key.string() + " -out " + cert.string() + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(make.c_str()), 0);
+  ChildProcess secure(testing::binDir() / "cobot-web",
+                      {"--port", "0", "--domain", std::to_string(testing::testDomain()), "--profile", "loopback",
+                       "--cert", cert.string(), "--key", key.string()},
+                      dir_->path() / "web-https.log");
+  const std::regex serving(R"(serving https://127\.0\.0\.1:(\d+)/)");
+  int port = 0;
+  const auto give_up = std::chrono::steady_clock::now() + 20s;
+  while (port == 0 && std::chrono::steady_clock::now() < give_up) {
+    std::smatch m;
+    const std::string out = secure.output();
+    if (std::regex_search(out, m, serving)) port = std::stoi(m[1]);
+    else std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_GT(port, 0) << secure.output();
+  httplib::SSLClient client("127.0.0.1", port);
+  client.enable_server_certificate_verification(false);  // self-signed, made above
+  client.set_read_timeout(20, 0);
+  auto doc = client.Get("/api/v1/openapi.json");
+  ASSERT_TRUE(doc) << httplib::to_string(doc.error());
+  EXPECT_EQ(doc->status, 200);
+  int status = 0;
+  std::string cookie, body;
+  // Only "no server" is waited out (its new participant discovers the server first).
+  for (int i = 0; i < 100 && (status == 0 || status == 503); ++i) {
+    auto login = client.Post("/api/v1/login", json{{"user", kAlice.name}, {"password", kAlice.password}}.dump(),
+                             "application/json");
+    if (login) {
+      status = login->status;
+      body = login->body;
+      cookie = login->get_header_value("Set-Cookie");
+    }
+    if (status == 0 || status == 503) std::this_thread::sleep_for(200ms);
+  }
+  ASSERT_EQ(status, 200) << body;
+  EXPECT_NE(cookie.find("; Secure"), std::string::npos) << cookie;
+  // Plain HTTP to the HTTPS port gets nothing.
+  httplib::Client plain("127.0.0.1", port);
+  plain.set_read_timeout(3, 0);
+  auto r = plain.Get("/api/v1/openapi.json");
+  EXPECT_TRUE(!r || r->status != 200);
 }
 
 // Last (tests run in their order here): without a server on the bus the website says so, a 503
