@@ -46,7 +46,13 @@ std::shared_ptr<Subscription> LiveHub::subscribe(TimeMs now) {
 void LiveHub::onStatus(const RobotStatus& status) {
   std::lock_guard lock(mutex_);
   statuses_[status.robot] = status;
+  silent_.erase(status.robot);
   dirty_ = true;
+}
+
+void LiveHub::onStatusLost(const std::string& robot) {
+  std::lock_guard lock(mutex_);
+  dirty_ = silent_.insert(robot).second || dirty_;
 }
 
 void LiveHub::onPerson(const Person& person) {
@@ -87,7 +93,11 @@ void LiveHub::onTaskChanged(TaskId id, const std::string& what) {
 
 json LiveHub::posesJson(TimeMs now) const {
   json robots = json::array(), people = json::array();
-  for (const auto& [id, s] : statuses_) robots.push_back(toJson(s));
+  for (const auto& [id, s] : statuses_) {
+    json r = toJson(s);
+    r["reporting"] = !silent_.count(id);
+    robots.push_back(std::move(r));
+  }
   for (const auto& [id, p] : people_)
     people.push_back({{"id", p.id}, {"x", p.pose.x}, {"y", p.pose.y}, {"theta", p.pose.theta}, {"activity", p.activity}});
   return {{"now", now}, {"robots", robots}, {"people", people}};

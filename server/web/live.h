@@ -19,6 +19,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ class LiveHub {
   std::shared_ptr<Subscription> subscribe(TimeMs now);
 
   void onStatus(const RobotStatus& status);
+  // The robot's status writer went away or lost its liveliness (a killed robot): its last status
+  // stays, marked "reporting": false, until it reports again.
+  void onStatusLost(const std::string& robot);
   void onPerson(const Person& person);
   void onPersonGone(const std::string& id);
   void onSchedule(const RobotSchedule& schedule);
@@ -86,6 +90,7 @@ class LiveHub {
   std::size_t capacity_;
   mutable std::mutex mutex_;
   std::map<std::string, RobotStatus> statuses_;
+  std::set<std::string> silent_;
   std::map<std::string, RobotSchedule> schedules_;
   std::map<std::string, Person> people_;
   std::vector<std::string> robots_;

@@ -149,6 +149,17 @@ TEST(WebLive, ANewStreamStartsWithASnapshotThenGetsBatchedPoses) {
   EXPECT_TRUE(tick->starts_with("event: tick\n"));
 }
 
+TEST(WebLive, ARobotThatStoppedReportingIsMarkedUntilItReportsAgain) {
+  LiveHub hub;
+  hub.onStatus({.robot = "cobot1"});
+  hub.onStatusLost("cobot1");
+  auto sub = hub.subscribe(kNow);
+  EXPECT_NE(sub->next(0ms)->find("\"reporting\":false"), std::string::npos);
+  hub.onStatus({.robot = "cobot1"});
+  hub.tick(kNow);
+  EXPECT_NE(sub->next(0ms)->find("\"reporting\":true"), std::string::npos);
+}
+
 TEST(WebLive, SchedulesTasksAndTheServerAreSentAsTheyHappen) {
   LiveHub hub;
   auto a = hub.subscribe(kNow), b = hub.subscribe(kNow);

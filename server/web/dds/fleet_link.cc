@@ -81,11 +81,13 @@ struct FleetLink::Impl {
     for (const auto& id : robots) {
       if (!dds::topics::validTopicPart(id) || followed.count(id)) continue;
       followed.insert(id);
-      statuses.push_back(node.reader<msg::RobotStatus>(
+      auto status = node.reader<msg::RobotStatus>(
           dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus, [this, id](const msg::RobotStatus& m) {
             auto s = dds::fromWire<RobotStatus>(m);
             if (s.robot == id) hub.onStatus(s);  // only what its own topic may carry
-          }));
+          });
+      status->onWriterLost([this, id](const msg::RobotStatus&) { hub.onStatusLost(id); });
+      statuses.push_back(std::move(status));
       schedules.push_back(node.reader<msg::RobotSchedule>(
           dds::topics::robot(id, dds::topics::kSchedule), dds::qos::kSchedule, [this, id](const msg::RobotSchedule& m) {
             auto s = dds::fromWire<RobotSchedule>(m);

@@ -27,8 +27,11 @@ async function loadRobots() {
 }
 await loadRobots();
 
+const TO_LABEL = { GoToLocation: 'Place', DeliverObject: 'Deliver to', DeliverMessage: 'Deliver the message to',
+                   Telepresence: 'Place', MultiObjectDeliver: 'Place' };
 function showType() {
   const type = form.type.value;
+  document.querySelector('label[for="to"]').textContent = TO_LABEL[type];
   for (const part of form.querySelectorAll('[data-for]')) part.hidden = !part.dataset.for.split(' ').includes(type);
   if (type === 'MultiObjectDeliver' && !document.querySelector('#stops .stop-row')) { addStop('pickup'); addStop('dropoff'); }
 }

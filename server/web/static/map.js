@@ -60,7 +60,8 @@ function draw(status) {
   r.g.dataset.y = y.toFixed(1);
   r.heading.setAttribute('x2', (14 * Math.cos(status.theta)).toFixed(1));
   r.heading.setAttribute('y2', (-14 * Math.sin(status.theta)).toFixed(1));
-  const colour = MODE_COLOUR[status.mode] || '#7f7f7f';
+  const silent = status.reporting === false;
+  const colour = silent ? '#d62728' : MODE_COLOUR[status.mode] || '#7f7f7f';
   r.body.setAttribute('fill', colour);
   const dest = places.get(status.destination);
   if (dest && status.task) {
@@ -71,9 +72,9 @@ function draw(status) {
   } else {
     r.path.style.display = 'none';
   }
-  const mode = MODE_TEXT[status.mode] || status.mode;
+  const mode = silent ? 'not reporting' : MODE_TEXT[status.mode] || status.mode;
   r.g.setAttribute('aria-label', `robot ${status.robot}, ${mode}` + (status.task ? `, task ${status.task}` : ''));
-  r.button.replaceChildren(el('span', { class: `dot mode-${status.mode}` }),
+  r.button.replaceChildren(el('span', { class: `dot mode-${silent ? 'lost' : status.mode}` }),
                            `${status.robot}: ${mode}` + (status.task ? ` · task ${status.task}` : ''));
   if (selected === status.robot) showDetails();
 }
@@ -100,7 +101,7 @@ function showDetails() {
   const facts = el('dl', { class: 'facts' });
   const add = (k, v) => facts.append(el('dt', {}, k), el('dd', {}, v ?? '-'));
   if (s) {
-    add('Mode', MODE_TEXT[s.mode] || s.mode);
+    add('Mode', s.reporting === false ? `not reporting (last: ${MODE_TEXT[s.mode] || s.mode})` : MODE_TEXT[s.mode] || s.mode);
     add('Task', s.task ? `${s.task} (${s.task_type})` : 'none');
     add('Doing', s.action || '-');
     add('Destination', s.destination || '-');
