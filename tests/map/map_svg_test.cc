@@ -19,6 +19,28 @@ Map smallMap() {
   return Map("small", {{{0, 0}, {4, 0}}, {{4, 0}, {4, 2}}, {{0, 0}, {0, 2}}}, {p});
 }
 
+// The frame the website draws robots in is the one the picture uses: a circle at map point
+// (3, 1.5) is drawn at the frame's pixel of that point, with and without a title.
+TEST(MapSvg, TheFrameIsWherePointsAreDrawn) {
+  for (const std::string title : {"", "with a title"}) {
+    SvgLayers layers;
+    layers.title = title;
+    layers.pixelsPerMetre = 10;
+    layers.margin = 1;
+    layers.circles.push_back({{3, 1.5}, 0.25, "blue", true, std::nullopt, ""});
+    const SvgFrame f = svgFrame(smallMap(), layers);
+    const std::string svg = renderSvg(smallMap(), layers);
+    std::ostringstream circle;
+    circle.precision(2);
+    circle << std::fixed << "cx=\"" << (3 - f.origin_x) * f.scale << "\" cy=\"" << (f.top - 1.5) * f.scale << "\"";
+    EXPECT_NE(svg.find(circle.str()), std::string::npos) << circle.str() << "\n" << svg;
+    std::ostringstream size;
+    size.precision(2);
+    size << std::fixed << "width=\"" << f.width << "\" height=\"" << f.height << "\"";
+    EXPECT_NE(svg.find(size.str()), std::string::npos) << size.str() << "\n" << svg.substr(0, 200);
+  }
+}
+
 TEST(MapSvg, DrawsWallsPlacesAndLayers) {
   SvgLayers layers;
   layers.title = "run 1";
