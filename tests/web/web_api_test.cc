@@ -3,7 +3,7 @@
 // would (cookie, CSRF token). Every endpoint of the OpenAPI document and its documented
 // errors; bad input (missing fields, wrong types, oversized bodies, garbage JSON) gets a 4xx
 // naming the field, never a 500.
-#include "tests/simproc/process_guard.h"
+#include "tests/testing/process.h"
 #include "tests/testing/accounts.h"
 
 #include <gtest/gtest.h>
