@@ -76,6 +76,9 @@ mount_system() {
   mount -t tmpfs -o mode=1777 shm "$r/dev/shm"
   mount --bind "$cache/apt-archives" "$r/var/cache/apt/archives"
   cp -L /etc/resolv.conf "$r/etc/resolv.conf"
+  # An installed Debian 12 has /etc/hosts naming localhost (debootstrap writes none); programs
+  # that connect to "localhost" -- Selenium to chromedriver -- need it.
+  [ -s "$r/etc/hosts" ] || printf '127.0.0.1\tlocalhost\n::1\t\tlocalhost ip6-localhost ip6-loopback\n' >"$r/etc/hosts"
 }
 
 # mounts_under DIR: the mount points at or below DIR, the deepest last.
