@@ -26,4 +26,10 @@ std::string_view toString(TaskEventKind kind) {
   return "?";
 }
 
+std::optional<RobotAt> parseRobotAt(std::string_view text) {
+  const auto at = text.find('@');
+  if (at == std::string_view::npos || at == 0 || at + 1 == text.size()) return std::nullopt;
+  return RobotAt{std::string(text.substr(0, at)), std::string(text.substr(at + 1))};
+}
+
 }  // namespace cobot

@@ -7,6 +7,7 @@
 #include "common/geometry.h"
 #include "common/task.h"
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -76,5 +77,14 @@ struct SetPoseReply {
   Pose2 pose;  // the robot's estimate right after the reset
   bool operator==(const SetPoseReply&) const = default;
 };
+
+// "ID@PLACE": a robot and the place it starts at (cobot-server's and cobot-sim's --robot, and
+// fleet files); nothing when the '@' or either part is missing. The place is as written (an id,
+// name or alias, for Map::findPlace).
+struct RobotAt {
+  std::string robot;
+  std::string place;
+};
+std::optional<RobotAt> parseRobotAt(std::string_view text);
 
 }  // namespace cobot

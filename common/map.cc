@@ -1,5 +1,6 @@
 #include "common/map.h"
 
+#include "common/text.h"
 #include "common/utf8.h"
 
 #include <yaml-cpp/yaml.h>
@@ -18,8 +19,7 @@ namespace cobot {
 namespace {
 
 std::string lowerTrimmed(std::string_view text) {
-  std::string out;
-  for (char c : text) out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  const std::string out = asciiLower(text);
   const auto b = out.find_first_not_of(" \t");
   const auto e = out.find_last_not_of(" \t.?!");
   return b == std::string::npos ? std::string() : out.substr(b, e - b + 1);

@@ -1,5 +1,6 @@
 #include "common/task.h"
 
+#include "common/text.h"
 #include "common/utf8.h"
 
 #include <algorithm>
@@ -14,7 +15,7 @@ std::string normalized(std::string_view text) {
   std::string out;
   for (char c : text) {
     if (c == '-' || c == '_' || c == ' ') continue;
-    out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    out.push_back(asciiLower(c));
   }
   return out;
 }

@@ -198,6 +198,15 @@ log "cloning $commit into /root/cobot"
 git clone -q --no-hardlinks "$here" "$work/root/root/cobot"
 git -C "$work/root/root/cobot" checkout -q "$commit"
 
+# The failed run's logs outlive the throwaway root: the main job's build/run and the tests' logs.
+keep_logs() {
+  local kept=$cache/last-failure src=$work/root/root/cobot/build
+  rm -rf "$kept" && mkdir -p "$kept"
+  [ -d "$src/run" ] && cp -r "$src/run" "$kept/" 2>/dev/null
+  [ -d "$src/Testing/Temporary" ] && cp -r "$src/Testing/Temporary" "$kept/tests" 2>/dev/null
+  log "the failed run's logs: $kept"
+}
+
 # step NAME NETWORK COMMAND: runs the command line in the clone, inside the root. It runs in the
 # background so that a signal reaches the traps at once, not when the step is over.
 step() {
@@ -206,7 +215,10 @@ step() {
   log "$name: $command"
   in_root "$work/root" timeout --kill-after=30s "$step_timeout" bash -c "cd /root/cobot && $command" &
   wait $! || status=$?
-  ((status == 0)) || die "$name FAILED (exit $status) after $((SECONDS - start)) s: $command (in a fresh Debian 12 root)"
+  if ((status != 0)); then
+    keep_logs
+    die "$name FAILED (exit $status) after $((SECONDS - start)) s: $command (in a fresh Debian 12 root)"
+  fi
   log "$name passed in $((SECONDS - start)) s"
 }
 

@@ -82,7 +82,8 @@ wait "$snapshot" || true
 
 cat "$run/web-check.txt" 2>/dev/null || true
 if [[ $(cat "$run/web-check.rc" 2>/dev/null) != 0 ]]; then
-  echo "the website did not show the fleet (build/run/web-check.txt, build/run/web.log)"
+  echo "the website did not show the fleet (build/run/web-check.txt, build/run/web.log); the end of web.log:"
+  tail -n 20 "$run/web.log" | sed 's/^/    /'
   status=1
 fi
 

@@ -26,18 +26,21 @@ def main():
 
     start = time.monotonic()
     me = call("login", {"user": user, "password": password})
-    seen, scheduled, tasks = 0, 0, 0
-    while time.monotonic() - start < 30:
-        seen = len(call("robots")["robots"])
+    seen, fleet, scheduled, tasks = [], [], 0, 0
+    while time.monotonic() - start < 60:
+        live = call("robots")
+        seen, fleet = sorted(r["robot"] for r in live["robots"]), live["fleet"]
         scheduled = sum(len(s["tasks"]) for s in call("schedule")["schedules"])
         tasks = len(call("tasks?scope=all")["tasks"])
-        if seen >= robots and scheduled and tasks:
+        if len(seen) >= robots and scheduled and tasks:
             break
         time.sleep(0.5)
     call("logout", {}, me["csrf"])
-    ok = seen >= robots and scheduled > 0 and tasks > 0
-    print(f"website {url}: signed in as {me['user']}; {seen} robots live, {scheduled} tasks on their schedules, "
-          f"{tasks} tasks in all ({'ok' if ok else 'MISSING'})")
+    ok = len(seen) >= robots and scheduled > 0 and tasks > 0
+    missing = sorted(set(fleet) - set(seen))
+    print(f"website {url}: signed in as {me['user']}; {len(seen)} robots live, {scheduled} tasks on their schedules, "
+          f"{tasks} tasks in all ({'ok' if ok else 'MISSING'})"
+          + (f"; no status yet from {', '.join(missing)} of the server's fleet {', '.join(fleet)}" if missing else ""))
     return 0 if ok else 1
 
 

@@ -1,10 +1,7 @@
-# The robot process's parts; each is added once it exists.
-foreach(part navigation localization dialog executive dds)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+# The robot process's parts: the cores (navigation, localization, dialog, executive, and the
+# robot core over them), the DDS adapter, and cobot-robot.
+foreach(part navigation localization dialog executive core dds)
+  add_subdirectory(${part})
 endforeach()
 
-if(TARGET cobot_robot_dds)
-  cobot_executable(cobot-robot SRCS main.cc DEPS cobot_robot_dds CLI11::CLI11)
-endif()
+cobot_executable(cobot-robot SRCS main.cc DEPS cobot_robot_dds CLI11::CLI11)

@@ -1,9 +1,8 @@
 // cobot-robot: one robot (or several, `--id a,b,c`) of the fleet. Flags -> options -> map,
 // travel oracle, planner, knowledge base -> DDS node, fleet client, clock -> one RobotNode per
-// robot, fed by its own readers (RobotInputs) -> a control loop on the fleet clock
-// and a dialog thread -> run until SIGINT/SIGTERM.
-// With --stats-every, each robot logs a self-measurement line (control ticks and how late they
-// ran, scans localized and dropped, their age and CPU time) for benchmarks/fleet.
+// robot, fed by its own readers (RobotInputs) -> RobotRunner on the fleet clock (a control loop
+// and a dialog thread) until SIGINT/SIGTERM. With --stats-every, each robot logs a
+// self-measurement line (robot/core/self_measurement.h) for benchmarks/fleet.
 #include "common/dds/clock_follower.h"
 #include "common/dds/convert.h"
 #include "common/dds/node.h"
@@ -12,6 +11,7 @@
 #include "common/log.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
+#include "robot/core/robot_runner.h"
 #include "robot/dds/robot_inputs.h"
 #include "robot/dds/robot_node.h"
 
@@ -22,7 +22,6 @@
 #include <csignal>
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 namespace {
 
@@ -191,44 +190,11 @@ int main(int argc, char** argv) {
     cobot::log::info("cobot-robot {} ready on domain {} (profile {}), map '{}', pose from {}, {} clock", ids,
                      dds.domain, dds.profile, map.name(), pose_source, sim_clock ? "sim" : "wall");
 
-    // The dialog may wait on the server; it has its own thread so the robots keep moving.
-    std::thread dialogs([&] {
-      while (!g_stop) {
-        const cobot::TimeMs now = clock->now();
-        for (auto& r : robots) r->dialogStep(now);
-        clock->waitUntil(now + 100, std::chrono::milliseconds(100));
-      }
-    });
-    // The control loop ticks every 50 ms of fleet time, woken by the clock. A tick that starts
-    // a whole period or more after it was due is late (a tick was missed).
-    constexpr cobot::TimeMs kTick = 50;
-    const auto stats_every = static_cast<cobot::TimeMs>(stats_every_s * cobot::kSecondMs);
-    std::int64_t ticks = 0, late_ticks = 0;
-    cobot::TimeMs tick_late_max = 0;
-    cobot::TimeMs next = clock->now();
-    cobot::TimeMs next_stats = next + stats_every;
-    while (!g_stop) {
-      if (!clock->waitUntil(next, std::chrono::milliseconds(100))) continue;
-      const cobot::TimeMs now = clock->now();
-      ++ticks;
-      if (now - next >= kTick) ++late_ticks;
-      tick_late_max = std::max(tick_late_max, now - next);
-      for (auto& r : robots) r->step(now);
-      if (stats_every > 0 && now >= next_stats) {
-        for (auto& r : robots) {
-          const auto s = r->takeScanStats();
-          cobot::log::info("self-measurement robot={} fleet_ms={} ticks={} late_ticks={} tick_late_max_ms={} scans={} "
-                           "late_scans={} dropped_scans={} scan_age_max_ms={} scan_cpu_ms={:.1f} scan_cpu_max_ms={:.2f}",
-                           r->id(), now, ticks, late_ticks, tick_late_max, s.scans, s.late, s.dropped, s.age_max,
-                           s.cpu_ms, s.cpu_max_ms);
-        }
-        tick_late_max = 0;
-        next_stats = now + stats_every;
-      }
-      next = now + kTick;
-    }
-    dialogs.join();
-    for (auto& r : robots) r->halt(clock->now());
+    std::vector<cobot::robot::RunnableRobot*> runnable;
+    for (auto& r : robots) runnable.push_back(r.get());
+    cobot::robot::RobotRunner runner(std::move(runnable), *clock,
+                                     {.stats_every = static_cast<cobot::TimeMs>(stats_every_s * cobot::kSecondMs)});
+    runner.run(g_stop);
     cobot::log::info("cobot-robot {} stopped", ids);
   } catch (const std::exception& e) {
     std::cerr << "cobot-robot: " << e.what() << "\n";

@@ -77,12 +77,12 @@ int main(int argc, char** argv) {
     if (lost_grace_s >= 0) config.service.robot_lost_grace = static_cast<cobot::TimeMs>(lost_grace_s * 1000);
     if (config.notify.spool_dir.is_relative()) config.notify.spool_dir = config.data_dir / config.notify.spool_dir;
     for (const auto& r : robots) {
-      const auto at = r.find('@');
-      if (at == std::string::npos || at == 0) {
+      const auto robot = cobot::parseRobotAt(r);
+      if (!robot) {
         std::cerr << "cobot-server: --robot wants ID@PLACE, got '" << r << "'\n";
         return 2;
       }
-      config.robots.push_back({r.substr(0, at), r.substr(at + 1), std::nullopt});
+      config.robots.push_back({robot->robot, robot->place, std::nullopt});
     }
     std::filesystem::create_directories(config.data_dir);
     cobot::log::init("cobot-server", log_level, config.data_dir / "logs" / "cobot-server.log");

@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
                                    "the robots before the clock starts")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  bool free_running = false;
+  app.add_flag("--free-running", free_running,
+               "keep the clock's rate whatever the robots do (default: the clock waits for every robot's control "
+               "tick, so a run does not depend on the machine's load)");
   std::string user, password_file;
   app.add_option("--user", user, "the account the scenario books as (an administrator books for its owners)")
       ->envname("COBOT_USER");
@@ -116,15 +120,15 @@ int main(int argc, char** argv) {
 
     std::vector<std::pair<std::string, std::string>> fleet;  // id, start place
     for (const auto& r : robots) {
-      const auto at = r.find('@');
-      if (at == std::string::npos || at == 0) {
+      const auto robot = cobot::parseRobotAt(r);
+      if (!robot) {
         std::cerr << "cobot-sim: --robot wants ID@PLACE, got '" << r << "'\n";
         return 2;
       }
-      const std::string id = r.substr(0, at), place_name = r.substr(at + 1);
-      const cobot::Place* place = map.findPlace(place_name);
+      const std::string& id = robot->robot;
+      const cobot::Place* place = map.findPlace(robot->place);
       if (!place) {
-        std::cerr << "cobot-sim: --robot " << r << ": unknown place '" << place_name << "'\n";
+        std::cerr << "cobot-sim: --robot " << r << ": unknown place '" << robot->place << "'\n";
         return 2;
       }
       cobot::sim::RobotConfig config;
@@ -139,16 +143,16 @@ int main(int argc, char** argv) {
 
     std::map<std::string, std::string> told;  // id -> the start place its process is told
     for (const auto& t : told_starts) {
-      const auto at = t.find('@');
-      const cobot::Place* place = at == std::string::npos ? nullptr : map.findPlace(t.substr(at + 1));
-      const bool known = at != std::string::npos &&
-                         std::any_of(fleet.begin(), fleet.end(), [&](const auto& f) { return f.first == t.substr(0, at); });
+      const auto robot = cobot::parseRobotAt(t);
+      const cobot::Place* place = robot ? map.findPlace(robot->place) : nullptr;
+      const bool known =
+          robot && std::any_of(fleet.begin(), fleet.end(), [&](const auto& f) { return f.first == robot->robot; });
       if (!place || !known) {
         std::cerr << "cobot-sim: --tell-start wants ID@PLACE with a robot of --robot and a place on the map, got '" << t
                   << "'\n";
         return 2;
       }
-      told[t.substr(0, at)] = place->id;
+      told[robot->robot] = place->id;
     }
 
     std::unique_ptr<cobot::sim::ScenarioExecutor> executor;
@@ -186,6 +190,7 @@ int main(int argc, char** argv) {
     cobot::sim::SimulationOptions options;
     options.epoch = *epoch;
     options.rate = rate;
+    options.lockstep = !free_running;
     if (duration) options.duration = seconds(*duration);
     options.picture = picture;
     options.picture_every_ms = seconds(picture_every);

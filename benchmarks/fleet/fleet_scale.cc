@@ -33,6 +33,7 @@
 #include "common/dds/topics.h"
 #include "common/map.h"
 #include "common/time.h"
+#include "robot/core/self_measurement.h"
 #include "sim/dds/convert.h"
 #include "tests/testing/accounts.h"
 #include "tests/testing/process.h"
@@ -349,40 +350,14 @@ class Observer {
 
 // ---- the robots' self-measurement lines ----
 
-struct SelfLine {
-  TimeMs fleet_ms = 0;
-  long ticks = 0, late_ticks = 0, tick_late_max = 0, scans = 0, late_scans = 0, dropped_scans = 0, age_max = 0;
-  double cpu_ms = 0, cpu_max_ms = 0;
-};
+using cobot::robot::SelfMeasurement;
 
-std::map<std::string, std::vector<SelfLine>> readSelfMeasurement(const std::vector<fs::path>& logs) {
-  std::map<std::string, std::vector<SelfLine>> out;
+std::map<std::string, std::vector<SelfMeasurement>> readSelfMeasurement(const std::vector<fs::path>& logs) {
+  std::map<std::string, std::vector<SelfMeasurement>> out;
   for (const auto& log : logs) {
     std::ifstream in(log);
-    for (std::string line; std::getline(in, line);) {
-      const auto at = line.find("self-measurement ");
-      if (at == std::string::npos) continue;
-      std::istringstream words(line.substr(at + 17));
-      std::map<std::string, std::string> kv;
-      for (std::string w; words >> w;)
-        if (auto eq = w.find('='); eq != std::string::npos) kv[w.substr(0, eq)] = w.substr(eq + 1);
-      try {
-        SelfLine s;
-        s.fleet_ms = std::stoll(kv.at("fleet_ms"));
-        s.ticks = std::stol(kv.at("ticks"));
-        s.late_ticks = std::stol(kv.at("late_ticks"));
-        s.tick_late_max = std::stol(kv.at("tick_late_max_ms"));
-        s.scans = std::stol(kv.at("scans"));
-        s.late_scans = std::stol(kv.at("late_scans"));
-        s.dropped_scans = kv.count("dropped_scans") ? std::stol(kv.at("dropped_scans")) : 0;
-        s.age_max = std::stol(kv.at("scan_age_max_ms"));
-        s.cpu_ms = std::stod(kv.at("scan_cpu_ms"));
-        s.cpu_max_ms = std::stod(kv.at("scan_cpu_max_ms"));
-        out[kv.at("robot")].push_back(s);
-      } catch (const std::exception&) {
-        // a line cut off by the kill: skip it
-      }
-    }
+    for (std::string line; std::getline(in, line);)
+      if (auto m = cobot::robot::parseSelfMeasurement(line)) out[m->robot].push_back(*m);  // a cut-off line: none
   }
   return out;
 }
@@ -396,10 +371,10 @@ struct RobotSelf {
   double expected_scans = 0, cpu_ms = 0, cpu_max_ms = 0;
 };
 
-RobotSelf windowOf(const std::vector<SelfLine>& lines, TimeMs from, TimeMs to) {
+RobotSelf windowOf(const std::vector<SelfMeasurement>& lines, TimeMs from, TimeMs to) {
   RobotSelf r;
-  const SelfLine* first = nullptr;
-  const SelfLine* last = nullptr;
+  const SelfMeasurement* first = nullptr;
+  const SelfMeasurement* last = nullptr;
   for (const auto& l : lines) {
     if (l.fleet_ms < from || l.fleet_ms > to) continue;
     if (!first) {
@@ -407,9 +382,9 @@ RobotSelf windowOf(const std::vector<SelfLine>& lines, TimeMs from, TimeMs to) {
       continue;
     }
     last = &l;
-    r.tick_late_max = std::max(r.tick_late_max, l.tick_late_max);
-    r.age_max = std::max(r.age_max, l.age_max);
-    r.cpu_max_ms = std::max(r.cpu_max_ms, l.cpu_max_ms);
+    r.tick_late_max = std::max(r.tick_late_max, l.tick_late_max_ms);
+    r.age_max = std::max(r.age_max, l.scan_age_max_ms);
+    r.cpu_max_ms = std::max(r.cpu_max_ms, l.scan_cpu_max_ms);
   }
   if (!first || !last) return r;
   r.measured = true;
@@ -420,7 +395,7 @@ RobotSelf windowOf(const std::vector<SelfLine>& lines, TimeMs from, TimeMs to) {
   r.on_time = r.scans - (last->late_scans - first->late_scans);
   r.dropped = last->dropped_scans - first->dropped_scans;
   r.expected_scans = r.span_s * kScanHz;
-  r.cpu_ms = last->cpu_ms - first->cpu_ms;
+  r.cpu_ms = last->scan_cpu_ms - first->scan_cpu_ms;
   return r;
 }
 
@@ -507,7 +482,9 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   };
 
   std::vector<std::string> server_args{"--data-dir", (dir / "server").string(), "--sim-clock", "--log-level", "warn"};
-  std::vector<std::string> sim_args{"--rate", std::to_string(rate), "--start-time", kEpochText, "--log-level", "warn"};
+  // Free-running: the question is whether the robots keep up with the clock, not the other way.
+  std::vector<std::string> sim_args{"--rate", std::to_string(rate), "--start-time", kEpochText, "--log-level", "warn",
+                                    "--free-running"};
   for (int k = 0; k < n; ++k) {
     const std::string at = plan.ids[k] + "@" + loop[plan.start[k]];
     server_args.insert(server_args.end(), {"--robot", at});

@@ -1,5 +1,7 @@
 #include "benchmarks/scheduling/instances.h"
 
+#include "common/text.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -24,10 +26,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
+std::string lower(std::string_view s) { return asciiLower(s); }
 
 // Depot = node 0: every robot starts there and returns by its due time; each other node is
 // a task (id = its index) served inside [ready, due] (service may end after due).

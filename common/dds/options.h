@@ -1,16 +1,31 @@
 // How every executable chooses its DDS domain and participant profile: --domain N (default
-// $COBOT_DOMAIN, else 0), --profile NAME (loopback, udp, discovery_client, secure, secure_udp),
+// $COBOT_DOMAIN, else 0), --profile NAME (one of kShippedProfiles),
 // --profiles FILE, and for the secure profiles the fleet's keys (--keys DIR, made by
 // deploy/cobot-keys) and the identity in them this process runs as (--identity NAME).
 #pragma once
 
+#include <algorithm>
 #include <string>
+#include <string_view>
 
 namespace CLI {
 class App;
 }
 
 namespace cobot::dds {
+
+// The participant profiles of deploy/dds/profiles.xml (header-only: the launcher's pure core
+// checks fleet files with it).
+inline constexpr const char* kShippedProfiles = "loopback, loopback_udp, udp, discovery_client, secure, secure_udp";
+inline bool isShippedProfile(std::string_view name) {
+  const std::string_view list = kShippedProfiles;
+  for (std::size_t at = 0; at <= list.size();) {
+    const std::size_t end = std::min(list.find(", ", at), list.size());
+    if (list.substr(at, end - at) == name) return true;
+    at = end + 2;
+  }
+  return false;
+}
 
 struct DdsOptions {
   int domain = 0;

@@ -5,6 +5,10 @@
   Participant profiles (choose with ‑‑profile NAME on every executable):
     loopback          one host: shared memory + UDPv4 on 127.0.0.1 only (the default; tests and
                       local deploys). Nothing leaves the machine.
+    loopback_udp      one host, UDPv4 on 127.0.0.1 only, no shared memory: for processes that are
+                      killed with SIGKILL on purpose (tests of crashes). In Fast DDS 2.9 a process
+                      killed while it used a shared memory port can leave that port's lock taken,
+                      and a survivor crashed deleting its participant afterwards (server_test).
     udp               several hosts or containers on a LAN: UDPv4 on every interface, multicast
                       discovery, no shared memory (containers with separate IPC namespaces).
     discovery_client  beyond a LAN: discovery through a Fast DDS discovery server (started by the
@@ -56,6 +60,25 @@
       <rtps>
         <userTransports>
           <transport_id>cobot_shm</transport_id>
+          <transport_id>cobot_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="loopback_udp">
+      <rtps>
+        <userTransports>
           <transport_id>cobot_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -1,6 +1,7 @@
 #include "deploy/launcher/fleet.h"
 
 #include "common/config.h"
+#include "common/dds/options.h"
 #include "common/map.h"
 
 #include <algorithm>
@@ -41,10 +42,9 @@ FleetDds readDds(const ConfigNode& d, const fs::path& base, const FleetDefaults&
   if (dds.domain < 0 || dds.domain > 232) throw ConfigError(d.where("domain") + ": domain must be 0..232");
   dds.profiles_file = pathFrom(d, "profiles", base);
   dds.profile = d.get<std::string>("profile", dds.profile);
-  static const std::set<std::string> shipped{"loopback", "udp", "discovery_client", "secure", "secure_udp"};
-  if (dds.profiles_file.empty() && !shipped.count(dds.profile))
-    throw ConfigError(d.where("profile") + ": unknown profile '" + dds.profile +
-                      "' (loopback, udp, discovery_client, secure, secure_udp; or give a `profiles` file)");
+  if (dds.profiles_file.empty() && !dds::isShippedProfile(dds.profile))
+    throw ConfigError(d.where("profile") + ": unknown profile '" + dds.profile + "' (" + dds::kShippedProfiles +
+                      "; or give a `profiles` file)");
   dds.keys = pathFrom(d, "keys", base);
   if (dds.profile.starts_with("secure") && dds.keys.empty())
     throw ConfigError(d.where("profile") + ": profile '" + dds.profile + "' needs `keys:` (a folder made by deploy/cobot-keys)");

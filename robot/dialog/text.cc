@@ -1,5 +1,7 @@
 #include "robot/dialog/text.h"
 
+#include "common/text.h"
+
 #include <algorithm>
 #include <cctype>
 #include <array>
@@ -10,11 +12,7 @@ namespace {
 
 bool isWordByte(unsigned char c) { return std::isalnum(c) || c >= 0x80; }
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
+std::string lower(std::string_view s) { return asciiLower(s); }
 
 // Chat and recognizer spellings that stand for a plain word.
 std::string_view canonicalSpelling(std::string_view w) {

@@ -1,6 +1,7 @@
 #include "server/accounts/account_service.h"
 
 #include "common/log.h"
+#include "common/text.h"
 #include "server/accounts/secrets.h"
 
 #include <algorithm>
@@ -11,14 +12,8 @@ namespace {
 
 constexpr std::size_t kRecentLogins = 32;
 
-std::string folded(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
-
-std::string loginKey(std::string_view name) { return "login:" + folded(name); }
-std::string pinKey(std::string_view name) { return "pin:" + folded(name); }
+std::string loginKey(std::string_view name) { return "login:" + asciiLower(name); }
+std::string pinKey(std::string_view name) { return "pin:" + asciiLower(name); }
 
 std::string seconds(TimeMs ms) { return std::to_string((ms + kSecondMs - 1) / kSecondMs) + " s"; }
 
@@ -50,7 +45,7 @@ std::string_view toString(DialogCancelPolicy policy) {
 }
 
 std::optional<DialogCancelPolicy> parseDialogCancelPolicy(std::string_view text) {
-  const std::string t = folded(text);
+  const std::string t = asciiLower(text);
   if (t == "name") return DialogCancelPolicy::Name;
   if (t == "pin") return DialogCancelPolicy::Pin;
   if (t == "off") return DialogCancelPolicy::Off;
@@ -226,7 +221,7 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
   const bool own = request.op == UserOp::Password || request.op == UserOp::Pin;
   const std::string name = own && request.name.empty() ? caller.name : request.name;
   if (auto e = checkUserName("name", name)) return Refusal{ReplyStatus::Invalid, e->message(), e->field};
-  const bool self = folded(name) == folded(caller.name);
+  const bool self = asciiLower(name) == asciiLower(caller.name);
   if (!caller.administrator && !(own && self))
     return Refusal{ReplyStatus::Unauthorized,
                    own ? "only an administrator may change another user's " + std::string(request.op == UserOp::Pin ? "PIN" : "password")
@@ -310,7 +305,7 @@ AuditReply AccountService::audit(const AuditRequest& request, TimeMs now) {
 
 CancelVerdict AccountService::mayCancel(const Caller& caller, const CancelRequest& request, const Task& task, TimeMs now) {
   if (!caller.via_robot.empty()) return dialogCancel(caller, request, task, now);
-  const bool owner = folded(caller.name) == folded(task.owner_name);
+  const bool owner = asciiLower(caller.name) == asciiLower(task.owner_name);
   if (owner || caller.administrator)
     return {true, caller.name + (owner ? "" : " (administrator)"), "", ""};
   return {false, caller.name,
@@ -329,7 +324,7 @@ CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelReq
     case DialogCancelPolicy::Name: {
       if (request.requester.empty()) return {false, by, "a cancel must say who asks", "requester"};
       const auto account = store_.find(request.requester);
-      const bool owner = folded(request.requester) == folded(task.owner_name);
+      const bool owner = asciiLower(request.requester) == asciiLower(task.owner_name);
       const bool admin = account && account->user.role == UserRole::Administrator;
       if (owner || admin) return {true, by + (owner ? "" : " (administrator)"), "", ""};
       return {false, by,
@@ -342,7 +337,7 @@ CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelReq
       std::vector<Account> candidates;
       if (auto owner = store_.find(task.owner_name)) candidates.push_back(*owner);
       if (auto named = store_.find(request.requester);
-          named && named->user.role == UserRole::Administrator && folded(named->user.name) != folded(task.owner_name))
+          named && named->user.role == UserRole::Administrator && asciiLower(named->user.name) != asciiLower(task.owner_name))
         candidates.push_back(*named);
       bool any_pin = false;
       for (const Account& a : candidates) {
@@ -352,7 +347,7 @@ CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelReq
         if (auto [wait, why] = throttled(key, a.user.name, now); wait > 0) return {false, by, why, ""};
         if (accounts::verifySecret(a.pin_hash, request.pin)) {
           store_.clearAttempts(key);
-          const bool owner = folded(a.user.name) == folded(task.owner_name);
+          const bool owner = asciiLower(a.user.name) == asciiLower(task.owner_name);
           return {true, a.user.name + (owner ? "" : " (administrator)") + " with a PIN at " + caller.via_robot + "'s dialog",
                   "", ""};
         }

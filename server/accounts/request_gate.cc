@@ -2,17 +2,14 @@
 
 #include "common/accounts.h"
 #include "common/log.h"
+#include "common/text.h"
 
 #include <algorithm>
 
 namespace cobot::server {
 namespace {
 
-bool sameName(std::string_view a, std::string_view b) {
-  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](unsigned char x, unsigned char y) {
-    return std::tolower(x) == std::tolower(y);
-  });
-}
+bool sameName(std::string_view a, std::string_view b) { return equalsIgnoringAsciiCase(a, b); }
 
 template <typename Reply, typename Request>
 Reply refusedReply(const Request& request, const Refusal& refusal) {

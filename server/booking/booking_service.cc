@@ -541,10 +541,15 @@ void BookingService::replan(TimeMs now, const std::string& why, bool exact) {
       return;
     }
     const auto& infeasible = std::get<scheduling::Infeasible>(result);
-    TaskId victim = infeasible.tasks.empty() ? 0 : infeasible.tasks.front();
-    if (!open_.count(victim) || open_.at(victim).task.status == TaskStatus::Active) {
-      // Pick the latest-ending non-active task rather than loop forever.
-      victim = 0;
+    // The first task the scheduler names that may still be given up (not one a robot runs): the
+    // one that does not fit, else one in its way; the latest-ending one only when it names none.
+    TaskId victim = 0;
+    for (TaskId id : infeasible.tasks)
+      if (open_.count(id) && open_.at(id).task.status != TaskStatus::Active) {
+        victim = id;
+        break;
+      }
+    if (!victim) {
       for (const auto& [id, o] : open_)
         if (o.task.status != TaskStatus::Active && (!victim || o.task.window_end > open_.at(victim).task.window_end))
           victim = id;

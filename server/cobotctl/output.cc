@@ -1,5 +1,7 @@
 #include "server/cobotctl/output.h"
 
+#include "common/task_json.h"
+
 #include <nlohmann/json.hpp>
 
 #include <iomanip>
@@ -15,24 +17,7 @@ using nlohmann::json;
 std::string time(TimeMs t) { return t == 0 ? std::string("-") : formatIso8601(t); }
 
 json taskJson(const Task& t) {
-  json stops = json::array();
-  for (const auto& s : t.stops) stops.push_back({{"place", s.place}, {"action", toString(s.action)}, {"object", s.object}});
-  return {{"id", t.id},
-          {"type", toString(t.type)},
-          {"status", toString(t.status)},
-          {"robot", t.robot},
-          {"from", t.start_location},
-          {"to", t.destination},
-          {"object", t.object},
-          {"message", t.message},
-          {"stops", stops},
-          {"owner", t.owner_name},
-          {"email", t.owner_email},
-          {"priority", t.priority},
-          {"window_start", formatIso8601(t.window_start)},
-          {"window_end", formatIso8601(t.window_end)},
-          {"planned_start", t.planned_start ? json(formatIso8601(t.planned_start)) : json(nullptr)},
-          {"planned_end", t.planned_end ? json(formatIso8601(t.planned_end)) : json(nullptr)}};
+  return cobot::taskJson(t, isoOrNull);
 }
 
 std::string taskLine(const Task& t) {

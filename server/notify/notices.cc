@@ -1,16 +1,14 @@
 #include "server/notify/notices.h"
 
+#include "common/text.h"
+
 #include <algorithm>
 #include <cctype>
 
 namespace cobot {
 namespace {
 
-bool sameName(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
+bool sameName(std::string_view a, std::string_view b) { return equalsIgnoringAsciiCase(a, b); }
 
 std::string inQuotes(std::string_view text) { return "'" + std::string(text) + "'"; }
 

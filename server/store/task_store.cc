@@ -1,5 +1,6 @@
 #include "server/store/task_store.h"
 
+#include "common/text.h"
 #include "server/store/sqlite_db.h"
 
 #include <nlohmann/json.hpp>
@@ -228,9 +229,7 @@ std::string_view toString(UserRole role) {
 }
 
 std::optional<UserRole> parseUserRole(std::string_view text) {
-  std::string lower(text);
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string lower = asciiLower(text);
   if (lower == "user") return UserRole::User;
   if (lower == "administrator" || lower == "admin") return UserRole::Administrator;
   return std::nullopt;

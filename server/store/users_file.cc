@@ -1,6 +1,7 @@
 #include "server/store/users_file.h"
 
 #include "common/config.h"
+#include "common/text.h"
 #include "common/utf8.h"
 #include "server/store/account_store.h"
 
@@ -59,10 +60,7 @@ std::vector<UserEntry> loadUsers(const std::filesystem::path& path) {
         throw ConfigError(entry.where("password_hash") + ": not an argon2id hash (it starts with $argon2id$; "
                                                         "`cobotctl hash-password` prints one)");
     }
-    std::string folded = user.name;
-    std::transform(folded.begin(), folded.end(), folded.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (!seen.insert(folded).second)
+    if (!seen.insert(asciiLower(user.name)).second)
       throw ConfigError(entry.where("name") + ": user '" + user.name + "' is listed twice");
     users.push_back(std::move(e));
   }

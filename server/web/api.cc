@@ -1,5 +1,7 @@
 #include "server/web/api.h"
 
+#include "common/task_json.h"
+
 #include <charconv>
 
 namespace cobot::web {
@@ -11,7 +13,6 @@ ApiError bad(std::string field, std::string reason) {
 
 std::string typeName(const json& j) { return j.type_name(); }
 
-json time(TimeMs t) { return t == 0 ? json(nullptr) : json(formatIso8601(t)); }
 
 // A time field of a booking: a string (ISO 8601, relative, epoch ms as text) or a number of ms.
 std::variant<std::optional<TimeMs>, ApiError> timeField(const json& body, const std::string& key, TimeMs now) {
@@ -212,28 +213,10 @@ ApiError noServer() {
 }
 
 json toJson(const Task& t) {
-  json stops = json::array();
-  for (const auto& s : t.stops) stops.push_back({{"place", s.place}, {"action", toString(s.action)}, {"object", s.object}});
-  return {{"id", t.id},
-          {"type", toString(t.type)},
-          {"status", toString(t.status)},
-          {"robot", t.robot},
-          {"from", t.start_location},
-          {"to", t.destination},
-          {"object", t.object},
-          {"message", t.message},
-          {"stops", stops},
-          {"owner", t.owner_name},
-          {"email", t.owner_email},
-          {"priority", t.priority},
-          {"window_start", t.window_start},
-          {"window_end", t.window_end},
-          {"planned_start", t.planned_start},
-          {"planned_end", t.planned_end},
-          {"window_start_iso", time(t.window_start)},
-          {"window_end_iso", time(t.window_end)},
-          {"planned_start_iso", time(t.planned_start)},
-          {"planned_end_iso", time(t.planned_end)}};
+  json j = taskJson(t, [](TimeMs ms) { return ms; });
+  for (const char* field : {"window_start", "window_end", "planned_start", "planned_end"})
+    j[std::string(field) + "_iso"] = isoOrNull(j[field].get<TimeMs>());
+  return j;
 }
 
 json toJson(const RobotStatus& s) {
@@ -262,7 +245,7 @@ json toJson(const RobotSchedule& s) {
 json toJson(const UserInfo& u) { return {{"name", u.name}, {"email", u.email}, {"administrator", u.administrator}}; }
 
 json toJson(const AuditEntry& e) {
-  return {{"seq", e.seq},         {"time", e.time},         {"time_iso", time(e.time)}, {"kind", e.kind},
+  return {{"seq", e.seq},         {"time", e.time},         {"time_iso", isoOrNull(e.time)}, {"kind", e.kind},
           {"who", e.who},         {"identity", e.identity}, {"robot", e.robot},         {"detail", e.detail}};
 }
 
@@ -271,8 +254,8 @@ json toJson(const BookingReply& r) {
           {"robot", r.robot},
           {"planned_start", r.planned_start},
           {"planned_end", r.planned_end},
-          {"planned_start_iso", time(r.planned_start)},
-          {"planned_end_iso", time(r.planned_end)}};
+          {"planned_start_iso", isoOrNull(r.planned_start)},
+          {"planned_end_iso", isoOrNull(r.planned_end)}};
 }
 
 json placesJson(const Map& map) {

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   }
   const auto& map = std::get<cobot::Map>(loaded);
   try {
+    cobot::log::init("cobot-web");
     cobot::web::LiveHub hub;
     cobot::web::FleetLink fleet(link, hub);
     cobot::web::Site web(site, fleet, hub, map);

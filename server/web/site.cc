@@ -1,6 +1,7 @@
 #include "server/web/site.h"
 
 #include "common/map_svg.h"
+#include "common/text.h"
 #include "server/web/api.h"
 
 #include <httplib.h>
@@ -40,11 +41,7 @@ std::string cookieValue(const httplib::Request& req, const std::string& name) {
   return {};
 }
 
-bool sameName(const std::string& a, const std::string& b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](unsigned char x, unsigned char y) {
-           return std::tolower(x) == std::tolower(y);
-         });
-}
+bool sameName(const std::string& a, const std::string& b) { return equalsIgnoringAsciiCase(a, b); }
 
 std::string readFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

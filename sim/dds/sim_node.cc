@@ -7,6 +7,7 @@
 #include "common/dds/topics.h"
 #include "common/log.h"
 
+#include <condition_variable>
 #include <map>
 #include <mutex>
 
@@ -44,8 +45,13 @@ struct SimNode::Impl {
     // What comes on a robot's topics is that robot's: a sample naming another is dropped.
     r.commands = node.reader<msg::VelocityCommand>(topic(topics::kVelocityCommand), qos::kStream, [this, id](const msg::VelocityCommand& m) {
       if (m.robot_id().to_string() != id) return;
-      std::lock_guard lock(mutex);
-      commands[id] = fromWire<VelocityCommand>(m);
+      {
+        std::lock_guard lock(mutex);
+        commands[id] = fromWire<VelocityCommand>(m);
+        TimeMs& tick = ticks[id];
+        tick = std::max(tick, static_cast<TimeMs>(m.stamp_ms()));
+      }
+      ticked.notify_all();
     });
     r.events = node.reader<msg::TaskEvent>(topic(topics::kTaskEvent), qos::kRequest, [this, id](const msg::TaskEvent& m) {
       if (m.robot_id() != id) return;
@@ -73,7 +79,9 @@ struct SimNode::Impl {
   std::string user, password;  // the scenario's sign-in, until it was tried
 
   mutable std::mutex mutex;
+  std::condition_variable ticked;
   std::map<std::string, VelocityCommand> commands;
+  std::map<std::string, TimeMs> ticks;  // fleet time of each robot's newest command
   std::vector<TaskEvent> events;
   std::vector<RobotReply> replies;
   std::set<std::string> seen;
@@ -163,6 +171,22 @@ std::vector<RobotReply> SimNode::takeReplies() {
 std::set<std::string> SimNode::robotsSeen() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->seen;
+}
+
+std::map<std::string, TimeMs> SimNode::robotTicks() const {
+  std::map<std::string, TimeMs> out;
+  {
+    std::lock_guard lock(impl_->mutex);
+    out = impl_->ticks;
+  }
+  // A robot whose process is gone (its command writer unmatched) is not followed.
+  std::erase_if(out, [&](const auto& entry) { return impl_->robots.at(entry.first).commands->matchedWriters() == 0; });
+  return out;
+}
+
+void SimNode::waitForTick(std::chrono::microseconds at_most) const {
+  std::unique_lock lock(impl_->mutex);
+  impl_->ticked.wait_for(lock, at_most);
 }
 
 int SimNode::commandWriters() const {

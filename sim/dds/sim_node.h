@@ -14,6 +14,7 @@
 #include "sim/world/world.h"
 
 #include <chrono>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -47,6 +48,11 @@ class SimNode {
   std::vector<RobotReply> takeReplies();
   // Robots that published a status since the node started.
   std::set<std::string> robotsSeen() const;
+  // The fleet time of each robot's newest velocity command (its control loop's last tick), for
+  // the robots whose process is up.
+  std::map<std::string, TimeMs> robotTicks() const;
+  // Returns when a velocity command arrives, or after `at_most`.
+  void waitForTick(std::chrono::microseconds at_most) const;
   // Writers of velocity commands that matched (robot processes that are up, clock or not).
   int commandWriters() const;
 

@@ -43,12 +43,14 @@ void SimulationOptions::validate(TimeMs tick_ms) const {
     throw std::invalid_argument("clock_period_ms: must be a positive multiple of the tick (" +
                                 std::to_string(tick_ms) + " ms)");
   if (duration && *duration <= 0) throw std::invalid_argument("duration: must be positive");
+  if (robot_tick_ms <= 0) throw std::invalid_argument("robot_tick_ms: must be positive");
   if (picture_every_ms < 0) throw std::invalid_argument("picture_every_ms: must be >= 0");
 }
 
 Simulation::Simulation(World& world, SimNode& node, SimulationOptions options, ScenarioExecutor* executor,
                        RobotProcesses* processes)
-    : world_(world), node_(node), options_(std::move(options)), executor_(executor), processes_(processes) {
+    : world_(world), node_(node), options_(std::move(options)), executor_(executor), processes_(processes),
+      lockstep_(options_.robot_tick_ms) {
   options_.validate(world_.options().tick_ms);
   for (const auto& r : world_.robots()) trails_[r.id].push_back(r.pose.position());
 }
@@ -78,6 +80,23 @@ void Simulation::waitForFleet(const std::atomic<bool>& stop) {
       for (const auto& id : left) log::warn("no status from robot '{}' yet; starting anyway", id);
       return;
     }
+  }
+}
+
+void Simulation::waitForRobots(TimeMs fleet_time, const std::atomic<bool>& stop) {
+  const auto give_up = std::chrono::steady_clock::now() + options_.lockstep_patience;
+  while (!stop) {
+    const auto ticks = node_.robotTicks();
+    const auto behind = lockstep_.behind(ticks, fleet_time);
+    if (behind.empty()) return;
+    if (std::chrono::steady_clock::now() >= give_up) {
+      for (const auto& robot : behind)
+        log::warn("robot '{}' has not ticked since {} ({} s of wall time): the clock goes on without it until it does",
+                  robot, formatIso8601(ticks.at(robot)), options_.lockstep_patience.count() / 1000.0);
+      lockstep_.letGo(behind, ticks);
+      return;
+    }
+    node_.waitForTick(std::chrono::milliseconds(2));
   }
 }
 
@@ -112,7 +131,7 @@ int Simulation::run(const std::atomic<bool>& stop, std::atomic<bool>& picture_re
   if (options_.wait_fleet.count() > 0) waitForFleet(stop);
   log::info("sim clock starts at {} (rate {})", formatIso8601(options_.epoch), options_.rate);
 
-  const auto wall_start = std::chrono::steady_clock::now();
+  auto wall_start = std::chrono::steady_clock::now();
   TimeMs next_picture = options_.picture_every_ms;
   bool warned_late = false;
   while (!stop) {
@@ -125,6 +144,7 @@ int Simulation::run(const std::atomic<bool>& stop, std::atomic<bool>& picture_re
     const StepOutput out = world_.step(options_.clock_period_ms);
     node_.publish(out, options_.epoch);
     node_.publishClock(options_.epoch + world_.now(), options_.rate, false);
+    if (options_.lockstep) waitForRobots(options_.epoch + world_.now(), stop);
     record(out.ground_truth);
     if (executor_) executor_->groundTruth(out.ground_truth);
 
@@ -141,6 +161,15 @@ int Simulation::run(const std::atomic<bool>& stop, std::atomic<bool>& picture_re
       const auto wall = std::chrono::steady_clock::now();
       if (wall < due) {
         std::this_thread::sleep_until(due);
+      } else if (options_.lockstep) {
+        // Held back by the robots (or the machine): the clock goes on at its rate from here,
+        // never faster to catch up (the server and the people work on wall time).
+        wall_start += wall - due;
+        if (!warned_late && wall - due > std::chrono::seconds(1)) {
+          warned_late = true;
+          log::info("the simulation runs slower than rate {}: it waits for its robots (at sim {})", options_.rate,
+                    formatSimTime(now));
+        }
       } else if (!warned_late && wall - due > std::chrono::seconds(1)) {
         warned_late = true;
         log::warn("the simulation runs more than 1 s behind rate {} (at sim {})", options_.rate, formatSimTime(now));

@@ -8,6 +8,7 @@
 #include "sim/dds/robot_processes.h"
 #include "sim/dds/scenario_executor.h"
 #include "sim/dds/sim_node.h"
+#include "sim/world/lockstep.h"
 #include "sim/world/world.h"
 
 #include <atomic>
@@ -33,6 +34,12 @@ struct SimulationOptions {
   bool wait_for_server = false;
   std::vector<std::string> wait_for_robots;
   std::chrono::milliseconds booking_timeout{10'000};
+  // Lockstep (sim/world/lockstep.h): the clock waits for the robots' control loops, so that a
+  // run does not depend on the machine's load. Off: the clock keeps its rate whatever the robots
+  // do (the fleet benchmark measures whether they keep up).
+  bool lockstep = true;
+  TimeMs robot_tick_ms = 50;  // cobot-robot's control period
+  std::chrono::milliseconds lockstep_patience{5'000};  // wall time a silent robot is waited for
 
   // Throws std::invalid_argument naming the bad field (for a world with tick `tick_ms`).
   void validate(TimeMs tick_ms) const;
@@ -52,6 +59,9 @@ class Simulation {
 
  private:
   void waitForFleet(const std::atomic<bool>& stop);
+  // Lockstep: returns once every robot that follows the clock ticked within a control period
+  // of `fleet_time` (or was let go).
+  void waitForRobots(TimeMs fleet_time, const std::atomic<bool>& stop);
   void record(const std::vector<GroundTruth>& poses);
   int report() const;
 
@@ -61,6 +71,7 @@ class Simulation {
   ScenarioExecutor* executor_;
   RobotProcesses* processes_;
   std::map<std::string, std::vector<Vec2>> trails_;
+  Lockstep lockstep_;
 };
 
 }  // namespace cobot::sim

@@ -1,5 +1,7 @@
 #include "sim/scenario/scenario.h"
 
+#include "common/text.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -7,11 +9,7 @@
 namespace cobot::sim {
 namespace {
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
+std::string lower(std::string_view s) { return asciiLower(s); }
 
 std::string describe(const Expectation& e) {
   struct {

@@ -2,11 +2,14 @@
 // schedule up and completes the task. The server keeps a silent robot's tasks for a grace
 // period (generous here: at 15x a process start of a wall second is 15 s of fleet time).
 #include "tests/e2e/fleet_harness.h"
+#include "tests/testing/scoped_env.h"
 
 namespace cobot::e2e {
 namespace {
 
 TEST(EndToEnd, KilledRobotRestartsAndCompletesItsTask) {
+  // No shared memory with the process that is killed (deploy/dds/profiles.xml, loopback_udp).
+  const testing::ScopedEnv no_shared_memory("COBOT_DDS_PROFILE", "loopback_udp");
   Fleet fleet({.robots = {{"cobot2", "7441"}}, .rate = 10, .scenario = R"(
 name: restart
 duration: 6m

@@ -14,7 +14,7 @@
 #include "common/dds/validate.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
-#include "robot/dds/pose_source.h"
+#include "robot/core/pose_source.h"
 #include "robot/dds/robot_convert.h"
 #include "robot/dialog/dialog_manager.h"
 #include "robot/dialog/speak_gate.h"

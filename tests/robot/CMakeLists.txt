@@ -27,3 +27,9 @@ cobot_test(robot_inputs_test
   DEPS cobot_robot_dds
   LABELS dds
   TIMEOUT 60)
+
+# The robot core: RobotController's decisions and the self-measurement line, without DDS.
+cobot_test(robot_controller_test
+  SRCS robot_controller_test.cc
+  DEPS cobot_robot_core
+  TIMEOUT 60)

@@ -9,6 +9,7 @@
 // bounded.
 #include "tests/testing/accounts.h"
 #include "tests/testing/ports.h"
+#include "tests/testing/scoped_env.h"
 #include "common/dds/convert.h"
 #include "common/dds/limits.h"
 #include "common/dds/fleet_client.h"
@@ -480,6 +481,10 @@ TEST_F(ServerTest, PingWithoutAServerExitsWithFourWithinItsTimeout) {
 
 TEST_F(ServerTest, NoAcceptedBookingIsLostToKillNine) {
   constexpr int kBookings = 15;
+  // No shared memory between the server that is killed and this process (deploy/dds/profiles.xml,
+  // loopback_udp: a killed Fast DDS 2.9 process can leave a shared memory port locked, and this
+  // process crashed deleting its participant afterwards, about one run in ten under load).
+  const testing::ScopedEnv no_shared_memory("COBOT_DDS_PROFILE", "loopback_udp");
   startServer();
   std::set<TaskId> accepted;
   std::int64_t revision_before = 0;

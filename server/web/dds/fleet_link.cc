@@ -81,12 +81,18 @@ struct FleetLink::Impl {
     for (const auto& id : robots) {
       if (!dds::topics::validTopicPart(id) || followed.count(id)) continue;
       followed.insert(id);
+      log::info("following robot {} (the server names it)", id);
       auto status = node.reader<msg::RobotStatus>(
           dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus, [this, id](const msg::RobotStatus& m) {
             auto s = dds::fromWire<RobotStatus>(m);
-            if (s.robot == id) hub.onStatus(s);  // only what its own topic may carry
+            if (s.robot != id) return;  // only what its own topic may carry
+            if (std::lock_guard lock(heard_mutex); heard.insert(id).second) log::info("first status from robot {}", id);
+            hub.onStatus(s);
           });
-      status->onWriterLost([this, id](const msg::RobotStatus&) { hub.onStatusLost(id); });
+      status->onWriterLost([this, id](const msg::RobotStatus&) {
+        log::info("robot {} stopped reporting (its status writer went away or lost liveliness)", id);
+        hub.onStatusLost(id);
+      });
       statuses.push_back(std::move(status));
       schedules.push_back(node.reader<msg::RobotSchedule>(
           dds::topics::robot(id, dds::topics::kSchedule), dds::qos::kSchedule, [this, id](const msg::RobotSchedule& m) {
@@ -108,6 +114,8 @@ struct FleetLink::Impl {
   dds::ClockFollower follower;
   std::unique_ptr<dds::Reader<msg::PasserbyState>> people;
   std::mutex readers_mutex;
+  std::mutex heard_mutex;
+  std::set<std::string> heard;  // robots whose status came
   std::set<std::string> followed;
   std::vector<std::unique_ptr<dds::Reader<msg::RobotStatus>>> statuses;
   std::vector<std::unique_ptr<dds::Reader<msg::RobotSchedule>>> schedules;

@@ -1,4 +1,4 @@
-#include "robot/dds/pose_source.h"
+#include "robot/core/pose_source.h"
 
 #include "robot/localization/localizer.h"
 
