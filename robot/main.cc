@@ -11,6 +11,7 @@
 #include "common/log.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
+#include "robot/core/robot_config_file.h"
 #include "robot/core/robot_runner.h"
 #include "robot/dds/robot_inputs.h"
 #include "robot/dds/robot_node.h"
@@ -77,14 +78,17 @@ int main(int argc, char** argv) {
                "building, stops for people, and can be interrupted by dialog."};
   cobot::dds::DdsOptions dds;
   cobot::dds::addDdsOptions(app, dds);
-  std::string ids, map_file, start, pose, data_dir, pose_source = "localization", on_ask_timeout = "continue",
-                                                     log_level = "info";
+  std::string ids, map_file, config_file, start, pose, data_dir, pose_source = "localization",
+                                                                  on_ask_timeout = "continue", log_level = "info";
   bool sim_clock = false;
   double ask_timeout_s = 20.0, stats_every_s = 0.0;
   unsigned seed = 1;
   app.add_option("--id", ids, "the robot's id; a comma-separated list hosts several robots in this process")
       ->required();
   app.add_option("--map", map_file, "building map (default: the shipped office floor)");
+  app.add_option("--config", config_file,
+                 "the robot's settings (YAML; deploy/robot.yaml lists every key); the flags below override it")
+      ->check(CLI::ExistingFile);
   app.add_option("--start", start, "start place (id, name or alias); a comma-separated list, one per robot");
   app.add_option("--pose", pose, "start pose x,y,theta (m, m, rad); ';'-separated, one per robot");
   app.add_option("--pose-source", pose_source, "odometry | localization (scan matching on the map)")
@@ -121,6 +125,23 @@ int main(int argc, char** argv) {
       return 2;
     }
 
+  // Settings: cobot-robot's defaults, then --config, then the flags that were given.
+  cobot::robot::RobotConfig settings;
+  settings.pose_source = cobot::robot::PoseSourceKind::Localization;
+  if (!config_file.empty()) {
+    try {
+      settings = cobot::robot::loadRobotConfig(config_file, settings);
+    } catch (const cobot::ConfigError& e) {
+      std::cerr << "cobot-robot: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  if (app.count("--pose-source")) settings.pose_source = *cobot::robot::parsePoseSourceKind(pose_source);
+  if (app.count("--ask-timeout")) settings.executive.ask_timeout = static_cast<cobot::TimeMs>(ask_timeout_s * cobot::kSecondMs);
+  if (app.count("--on-ask-timeout"))
+    settings.executive.on_ask_timeout =
+        on_ask_timeout == "fail" ? cobot::executive::AskTimeout::Fail : cobot::executive::AskTimeout::Continue;
+
   try {
     std::optional<std::filesystem::path> log_file;
     if (!data_dir.empty()) {
@@ -142,8 +163,8 @@ int main(int argc, char** argv) {
     }
 
     const cobot::TravelOracle oracle(map);
-    cobot::nav::seedPlanners(seed);
-    cobot::nav::GlobalPlanner planner(map);
+    cobot::navigation::seedPlanners(seed);
+    cobot::navigation::GlobalPlanner planner(map);
     std::optional<cobot::dialog::KnowledgeBase> kb;
     if (data_dir.empty()) {
       kb.emplace(map);
@@ -176,19 +197,17 @@ int main(int argc, char** argv) {
     cobot::robot::RobotInputs inputs(node);
     std::vector<std::unique_ptr<cobot::robot::RobotNode>> robots;
     for (std::size_t i = 0; i < robot_ids.size(); ++i) {
-      cobot::robot::RobotConfig config;
+      cobot::robot::RobotConfig config = settings;
       config.id = robot_ids[i];
       config.start = poses[i];
-      config.pose_source = *cobot::robot::parsePoseSourceKind(pose_source);
-      config.executive.ask_timeout = static_cast<cobot::TimeMs>(ask_timeout_s * cobot::kSecondMs);
-      config.executive.on_ask_timeout =
-          on_ask_timeout == "fail" ? cobot::exec::AskTimeout::Fail : cobot::exec::AskTimeout::Continue;
       robots.push_back(
           std::make_unique<cobot::robot::RobotNode>(node, inputs, oracle, planner, *kb, config, clock->now()));
     }
     inputs.listen();
     cobot::log::info("cobot-robot {} ready on domain {} (profile {}), map '{}', pose from {}, {} clock", ids,
-                     dds.domain, dds.profile, map.name(), pose_source, sim_clock ? "sim" : "wall");
+                     dds.domain, dds.profile, map.name(),
+                     settings.pose_source == cobot::robot::PoseSourceKind::Localization ? "localization" : "odometry",
+                     sim_clock ? "sim" : "wall");
 
     std::vector<cobot::robot::RunnableRobot*> runnable;
     for (auto& r : robots) runnable.push_back(r.get());

@@ -1,9 +1,7 @@
 # cobot-server: scheduling/ (pure solver core), store/ (SQLite), notify/, booking/ (the
 # scheduling agent's core), dds/ (its adapter), main; and cobotctl/, the command-line client.
 foreach(part scheduling store notify booking accounts dds web)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()
 
 cobot_library(cobot_server_config SRCS config.cc DEPS cobot_booking cobot_accounts cobot_notify)

@@ -1,11 +1,7 @@
-# cobot-sim: the world (pure core), scenario files, and later the DDS adapter and main.
-foreach(part world scenario dds)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+# cobot-sim: the world (pure core), scenario files and their executor, the robot processes it
+# may own, the DDS adapter and main.
+foreach(part world scenario processes dds)
+  add_subdirectory(${part})
 endforeach()
 
-# The simulator process.
-if(TARGET cobot_sim_dds)
-  cobot_executable(cobot-sim SRCS main.cc DEPS cobot_sim_dds CLI11::CLI11)
-endif()
+cobot_executable(cobot-sim SRCS main.cc DEPS cobot_sim_dds CLI11::CLI11)

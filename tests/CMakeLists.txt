@@ -2,7 +2,5 @@
 # Each area has its own folder; see cobot_test() for the per-binary DDS domain ids.
 foreach(area layering common map scheduling store notify dds booking accounts server sim simproc robot navigation localization
              dialog deploy security fuzz e2e web)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+  add_subdirectory(${area})
 endforeach()

@@ -27,7 +27,7 @@ const std::filesystem::path kGhc4 = "/work/shared/data/maps/ghc4/GHC4_vector.txt
 struct Query {
   Vec2 a, b;
   std::optional<double> optimum;
-  std::optional<nav::Plan> plan;
+  std::optional<navigation::Plan> plan;
   std::string failure;
   double ms = 0.0;
   double clearance = 0.0;
@@ -110,7 +110,7 @@ void run(const std::string& name, const Map& map, const std::vector<std::pair<Ve
          const std::filesystem::path& svg_dir, const TravelOracle& oracle,
          const std::vector<std::optional<double>>& optima) {
   const auto t0 = Clock::now();
-  nav::GlobalPlanner planner(map);
+  navigation::GlobalPlanner planner(map);
   const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   std::vector<Query> queries;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
@@ -118,11 +118,11 @@ void run(const std::string& name, const Map& map, const std::vector<std::pair<Ve
     const auto s = Clock::now();
     auto result = planner.plan({q.a.x(), q.a.y(), 0}, {q.b.x(), q.b.y(), 0});
     q.ms = std::chrono::duration<double, std::milli>(Clock::now() - s).count();
-    if (auto* p = std::get_if<nav::Plan>(&result)) {
+    if (auto* p = std::get_if<navigation::Plan>(&result)) {
       q.plan = *p;
       q.clearance = minClearance(p->points, map.walls());
     } else {
-      q.failure = std::get<nav::PlanFailure>(result).reason;
+      q.failure = std::get<navigation::PlanFailure>(result).reason;
     }
     queries.push_back(std::move(q));
   }
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  nav::seedPlanners(seed);
+  navigation::seedPlanners(seed);
   std::printf("## Navigation\n\nGlobal planner (OMPL PRM* roadmap + A* + smoothing, clearance 0.35 m) against the\n"
               "visibility-graph optimum of common/travel_oracle. Command: `navigation_benchmark --points %zu --seed %u`.\n",
               points, seed);

@@ -58,7 +58,10 @@ class OdometryPose final : public PoseSource {
 
 class LocalizerPose final : public PoseSource {
  public:
-  LocalizerPose(const Map& map, const Pose2& start, TimeMs now) : localizer_(map) { localizer_.setPose(start, now); }
+  LocalizerPose(const Map& map, const Pose2& start, TimeMs now, const localization::LocalizerOptions& options)
+      : localizer_(map, options) {
+    localizer_.setPose(start, now);
+  }
   void addOdometry(const Pose2& odom, TimeMs stamp) override { localizer_.addOdometry(odom, stamp); }
   void addScan(const localization::ScanData& scan, TimeMs now) override { localizer_.addScan(scan, now); }
   void setPose(const Pose2& pose, TimeMs now, double sigma_xy, double sigma_theta) override {
@@ -88,8 +91,9 @@ class LocalizerPose final : public PoseSource {
 
 std::unique_ptr<PoseSource> makeOdometryPose(const Pose2& start) { return std::make_unique<OdometryPose>(start); }
 
-std::unique_ptr<PoseSource> makeLocalizerPose(const Map& map, const Pose2& start, TimeMs now) {
-  return std::make_unique<LocalizerPose>(map, start, now);
+std::unique_ptr<PoseSource> makeLocalizerPose(const Map& map, const Pose2& start, TimeMs now,
+                                              const localization::LocalizerOptions& options) {
+  return std::make_unique<LocalizerPose>(map, start, now, options);
 }
 
 }  // namespace cobot::robot

@@ -7,6 +7,7 @@
 #include "common/geometry.h"
 #include "common/map.h"
 #include "common/time.h"
+#include "robot/localization/localizer.h"
 #include "robot/localization/scan.h"
 
 #include <memory>
@@ -42,7 +43,9 @@ std::optional<PoseSourceKind> parsePoseSourceKind(std::string_view text);  // "o
 
 // Odometry: the first odometry pose is taken to be `start`; later ones move from there.
 std::unique_ptr<PoseSource> makeOdometryPose(const Pose2& start);
-// The Localizer on `map` (which must outlive it), started at `start`.
-std::unique_ptr<PoseSource> makeLocalizerPose(const Map& map, const Pose2& start, TimeMs now);
+// The Localizer on `map` (which must outlive it) with `options`, started at `start`. Throws
+// std::invalid_argument for options that cannot work.
+std::unique_ptr<PoseSource> makeLocalizerPose(const Map& map, const Pose2& start, TimeMs now,
+                                              const localization::LocalizerOptions& options = {});
 
 }  // namespace cobot::robot

@@ -16,7 +16,7 @@ namespace cobot::robot {
 
 namespace {
 
-nav::LaserScan toScan(const localization::ScanData& in) {
+navigation::LaserScan toScan(const localization::ScanData& in) {
   return {in.angle_min, in.angle_increment, in.range_min, in.range_max, in.ranges};
 }
 
@@ -38,7 +38,7 @@ constexpr std::size_t kRememberedPoseReplies = 32;
 }  // namespace
 
 struct RobotController::Impl final : dialog::SchedulingAgent {
-  Impl(const TravelOracle& oracle, nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, ServerLink& server,
+  Impl(const TravelOracle& oracle, navigation::GlobalPlanner& planner, dialog::KnowledgeBase& kb, ServerLink& server,
        RobotConfig cfg, TimeMs now)
       : config(std::move(cfg)),
         map(oracle.map()),
@@ -46,7 +46,7 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
         planner(planner),
         executive(config.id, oracle, config.executive),
         navigator(std::in_place, planner, config.navigator),
-        pose(config.pose_source == PoseSourceKind::Localization ? makeLocalizerPose(map, config.start, now)
+        pose(config.pose_source == PoseSourceKind::Localization ? makeLocalizerPose(map, config.start, now, config.localizer)
                                                                 : makeOdometryPose(config.start)),
         handler(*this, map, config.handler),
         manager(kb, handler, [this] { return exchangeContext(); }, config.dialog) {
@@ -61,7 +61,7 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
     for (const auto& s : in.schedules) {
       if (executive.setSchedule(s, now))
         log::info("{}: schedule revision {} ({} tasks)", config.id, s.revision, s.tasks.size());
-      else if (s.revision > now + exec::Executive::kMaxRevisionLead)
+      else if (s.revision > now + executive::Executive::kMaxRevisionLead)
         log::warn("{}: refused schedule revision {}: far ahead of the fleet clock (a forgery or a broken server)",
                   config.id, s.revision);
     }
@@ -78,10 +78,10 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
       log::warn("{}: the owner said they got the delivery, but it was no longer on board", config.id);
 
     const Pose2 here = pose->pose();
-    const exec::Directive directive = executive.tick(now, here, feedback);
-    const exec::NavigatorStep nav =
+    const executive::Directive directive = executive.tick(now, here, feedback);
+    const executive::NavigatorStep nav =
         navigator->update(directive, here, now, have_scan ? &last_scan : nullptr, last_scan_stamp);
-    if (nav.feedback.state == exec::NavFeedback::State::Failed && feedback.state != nav.feedback.state)
+    if (nav.feedback.state == executive::NavFeedback::State::Failed && feedback.state != nav.feedback.state)
       log::warn("{}: navigation to {} failed: {}", config.id, directive.place, nav.feedback.reason);
     feedback = nav.feedback;
     blocked = nav.blocked;
@@ -94,7 +94,7 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
     }
     for (auto& text : executive.takeUtterances()) out.say.push_back(said(std::move(text), "executing", false));
 
-    const exec::ExecutionStatus s = executive.status();
+    const executive::ExecutionStatus s = executive.status();
     out.status = status(s, here, now);
     std::lock_guard lock(exchange_mutex);
     context.current = s.task;
@@ -153,21 +153,21 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
     return reply;
   }
 
-  std::optional<nav::Twist> command(const nav::Twist& v, TimeMs now) {
+  std::optional<navigation::Twist> command(const navigation::Twist& v, TimeMs now) {
     if (v == last_command && now - last_command_sent < config.command_period) return std::nullopt;
     last_command = v;
     last_command_sent = now;
     return v;
   }
 
-  RobotMode mode(const exec::ExecutionStatus& s) const {
+  RobotMode mode(const executive::ExecutionStatus& s) const {
     if (executive.inDialog()) return RobotMode::InDialog;
     if (pose->lost()) return RobotMode::Lost;
     if (blocked) return RobotMode::Blocked;
     return s.task ? RobotMode::Executing : RobotMode::Idle;
   }
 
-  std::optional<RobotStatus> status(const exec::ExecutionStatus& s, const Pose2& here, TimeMs now) {
+  std::optional<RobotStatus> status(const executive::ExecutionStatus& s, const Pose2& here, TimeMs now) {
     RobotStatus status;
     status.robot = config.id;
     status.stamp = now;
@@ -290,9 +290,9 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
   RobotConfig config;
   const Map& map;
   ServerLink& server;
-  nav::GlobalPlanner& planner;
-  exec::Executive executive;
-  std::optional<exec::Navigator> navigator;  // always set; a pose reset makes a fresh one
+  navigation::GlobalPlanner& planner;
+  executive::Executive executive;
+  std::optional<executive::Navigator> navigator;  // always set; a pose reset makes a fresh one
   std::unique_ptr<PoseSource> pose;
   dialog::RequestHandler handler;
   dialog::DialogManager manager;
@@ -307,18 +307,18 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
 
   // Control state.
   ScanStats scan_stats;
-  nav::LaserScan last_scan;
+  navigation::LaserScan last_scan;
   TimeMs last_scan_stamp = 0;
   bool have_scan = false;
-  exec::NavFeedback feedback;
+  executive::NavFeedback feedback;
   bool blocked = false;
   std::deque<std::pair<SetPoseRequest, SetPoseReply>> pose_replies;  // the latest answered, for repeated requests
-  nav::Twist last_command;
+  navigation::Twist last_command;
   TimeMs last_command_sent = std::numeric_limits<TimeMs>::min() / 2;
   RobotStatus last_status{.stamp = std::numeric_limits<TimeMs>::min() / 2};
 };
 
-RobotController::RobotController(const TravelOracle& oracle, nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb,
+RobotController::RobotController(const TravelOracle& oracle, navigation::GlobalPlanner& planner, dialog::KnowledgeBase& kb,
                                  ServerLink& server, RobotConfig config, TimeMs now)
     : impl_(std::make_unique<Impl>(oracle, planner, kb, server, std::move(config), now)) {}
 

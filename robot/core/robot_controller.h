@@ -58,8 +58,9 @@ struct RobotConfig {
   std::string id;
   Pose2 start;
   PoseSourceKind pose_source = PoseSourceKind::Odometry;
-  exec::ExecutiveOptions executive;
-  exec::NavigatorOptions navigator;
+  executive::ExecutiveOptions executive;
+  executive::NavigatorOptions navigator;
+  localization::LocalizerOptions localizer;  // PoseSourceKind::Localization
   dialog::DialogOptions dialog;
   dialog::SpeakPolicy speak;
   dialog::HandlerOptions handler;
@@ -114,7 +115,7 @@ struct Utterance {
 };
 
 struct ControlOutputs {
-  std::optional<nav::Twist> command;  // a velocity command to send now
+  std::optional<navigation::Twist> command;  // a velocity command to send now
   std::optional<RobotStatus> status;  // a status to publish
   std::vector<TaskEvent> events;
   std::vector<Utterance> say;
@@ -132,7 +133,7 @@ class RobotController {
  public:
   // Everything passed by reference must outlive the controller; `planner` and `kb` may be shared
   // by the robots of one process (the control steps and the dialog steps each from one thread).
-  RobotController(const TravelOracle& oracle, nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb,
+  RobotController(const TravelOracle& oracle, navigation::GlobalPlanner& planner, dialog::KnowledgeBase& kb,
                   ServerLink& server, RobotConfig config, TimeMs now);
   ~RobotController();
   RobotController(const RobotController&) = delete;

@@ -48,7 +48,7 @@ class FleetServerLink final : public ServerLink {
 };
 
 struct RobotNode::Impl final : RobotInputHandler {
-  Impl(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle, nav::GlobalPlanner& planner,
+  Impl(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle, navigation::GlobalPlanner& planner,
        dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now)
       : id(config.id),
         inputs(inputs),
@@ -118,7 +118,7 @@ struct RobotNode::Impl final : RobotInputHandler {
     say(controller.dialogStep(now, std::move(taken)), now);
   }
 
-  void sendCommand(const nav::Twist& v, TimeMs now) {
+  void sendCommand(const navigation::Twist& v, TimeMs now) {
     msg::VelocityCommand w;
     w.robot_id() = id;
     w.stamp_ms(now);
@@ -158,7 +158,7 @@ struct RobotNode::Impl final : RobotInputHandler {
 };
 
 RobotNode::RobotNode(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle,
-                     nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now)
+                     navigation::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now)
     : impl_(std::make_unique<Impl>(node, inputs, oracle, planner, kb, std::move(config), now)) {}
 
 RobotNode::~RobotNode() = default;

@@ -30,7 +30,7 @@ class RobotNode final : public RunnableRobot {
   // shared by the robots of one process. The node adds itself to `inputs` (call inputs.listen()
   // once every robot of the process is made) and removes itself when destroyed.
   RobotNode(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle,
-            nav::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now);
+            navigation::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now);
   ~RobotNode() override;
 
   const std::string& id() const override;

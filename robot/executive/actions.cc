@@ -1,6 +1,6 @@
 #include "robot/executive/actions.h"
 
-namespace cobot::exec {
+namespace cobot::executive {
 
 std::string_view toString(ActionKind kind) {
   switch (kind) {
@@ -101,4 +101,4 @@ std::string describe(const Action& action) {
   }
 }
 
-}  // namespace cobot::exec
+}  // namespace cobot::executive

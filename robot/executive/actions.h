@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-namespace cobot::exec {
+namespace cobot::executive {
 
 enum class ActionKind { Navigate, Ask, Speak, Display, Telepresence };
 enum class AskKind { Confirm, Load, Unload, Acknowledge };
@@ -39,4 +39,4 @@ std::vector<Action> actionsFor(const Task& task);
 // "navigate to 7405", "ask load 'stapler' at 7412", "speak at 7405", ...
 std::string describe(const Action& action);
 
-}  // namespace cobot::exec
+}  // namespace cobot::executive

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
-namespace cobot::exec {
+namespace cobot::executive {
 
 void ExecutiveOptions::validate() const {
   if (ask_timeout <= 0) throw std::invalid_argument("ask_timeout must be positive");
@@ -278,4 +278,4 @@ TimeMs Executive::eta(TimeMs now, const Pose2& pose) const {
 std::vector<TaskEvent> Executive::takeEvents() { return std::exchange(events_, {}); }
 std::vector<std::string> Executive::takeUtterances() { return std::exchange(utterances_, {}); }
 
-}  // namespace cobot::exec
+}  // namespace cobot::executive

@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-namespace cobot::exec {
+namespace cobot::executive {
 
 enum class AskTimeout { Continue, Fail };
 
@@ -147,4 +147,4 @@ class Executive {
   std::string display_;
 };
 
-}  // namespace cobot::exec
+}  // namespace cobot::executive

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace cobot::exec {
+namespace cobot::executive {
 
 void NavigatorOptions::validate() const {
   follower.validate();
@@ -17,27 +17,27 @@ void NavigatorOptions::validate() const {
   if (give_up_blocked_after <= 0) throw std::invalid_argument("give_up_blocked_after must be positive");
 }
 
-Navigator::Navigator(nav::GlobalPlanner& planner, NavigatorOptions options)
+Navigator::Navigator(navigation::GlobalPlanner& planner, NavigatorOptions options)
     : planner_(planner), options_(options), monitor_(options.stop.replan_after) {
   options_.validate();
 }
 
-void Navigator::plan(const Pose2& pose, const std::vector<nav::Circle>& obstacles) {
+void Navigator::plan(const Pose2& pose, const std::vector<navigation::Circle>& obstacles) {
   auto result = planner_.plan(pose, goal_, obstacles);
-  if (auto* p = std::get_if<nav::Plan>(&result)) {
+  if (auto* p = std::get_if<navigation::Plan>(&result)) {
     follower_.emplace(p->points, p->goal_heading, options_.follower);
     state_.state = NavFeedback::State::Working;
     return;
   }
-  const auto& failure = std::get<nav::PlanFailure>(result);
+  const auto& failure = std::get<navigation::PlanFailure>(result);
   if (!obstacles.empty()) return;  // no way around the blockage yet: keep waiting for it to clear
   follower_.reset();
   state_.state = NavFeedback::State::Failed;
-  state_.reason = std::string(nav::toString(failure.error)) + ": " + failure.reason;
+  state_.reason = std::string(navigation::toString(failure.error)) + ": " + failure.reason;
 }
 
 NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, TimeMs now,
-                                const nav::LaserScan* scan, TimeMs scan_stamp) {
+                                const navigation::LaserScan* scan, TimeMs scan_stamp) {
   const TimeMs step_ms = last_update_ ? std::clamp<TimeMs>(now - *last_update_, 0, options_.max_step) : 0;
   last_update_ = now;
   NavigatorStep out;
@@ -60,7 +60,7 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
   out.feedback = state_;
   if (!follower_ || state_.state != NavFeedback::State::Working) return out;
 
-  const nav::FollowerOutput follow = follower_->update(pose, static_cast<double>(step_ms) / kSecondMs);
+  const navigation::FollowerOutput follow = follower_->update(pose, static_cast<double>(step_ms) / kSecondMs);
   out.remaining = follow.remaining;
   if (follow.arrived) {
     state_.state = NavFeedback::State::Arrived;
@@ -69,21 +69,21 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
   }
   const bool fresh = scan && now - scan_stamp <= options_.scan_max_age;
   const WallGrid& walls = planner_.clearanceMap().wallGrid();
-  const nav::KnownWalls known{walls, pose};
-  const nav::AheadCheck ahead = fresh ? nav::checkAhead(*scan, follow.command, options_.stop, &known) : nav::AheadCheck{};
+  const navigation::KnownWalls known{walls, pose};
+  const navigation::AheadCheck ahead = fresh ? navigation::checkAhead(*scan, follow.command, options_.stop, &known) : navigation::AheadCheck{};
   // Stopped for something: go on only once the way is clear by the resume distance.
   const bool blocked = ahead.blocked || (held_ && ahead.gap && *ahead.gap < options_.stop.resume_distance);
   held_ = blocked;
   switch (monitor_.update(now, blocked)) {
-    case nav::StopAction::Go: out.command = follow.command; break;
-    case nav::StopAction::Wait:
+    case navigation::StopAction::Go: out.command = follow.command; break;
+    case navigation::StopAction::Wait:
       follower_->resetMotion();
       out.blocked = true;
       break;
-    case nav::StopAction::Replan:
+    case navigation::StopAction::Replan:
       ++replans_;
       monitor_.reset();
-      plan(pose, nav::blockageObstacles(*scan, follow.command, pose, options_.stop, &walls));
+      plan(pose, navigation::blockageObstacles(*scan, follow.command, pose, options_.stop, &walls));
       if (follower_) follower_->resetMotion();
       out.blocked = true;
       break;
@@ -132,4 +132,4 @@ void Navigator::watchStall(const Pose2& pose, TimeMs now, double remaining, Navi
   progress_at_ = now;
 }
 
-}  // namespace cobot::exec
+}  // namespace cobot::executive

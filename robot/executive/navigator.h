@@ -17,11 +17,11 @@
 #include <optional>
 #include <string>
 
-namespace cobot::exec {
+namespace cobot::executive {
 
 struct NavigatorOptions {
-  nav::FollowerOptions follower;
-  nav::ObstacleStopOptions stop;
+  navigation::FollowerOptions follower;
+  navigation::ObstacleStopOptions stop;
   TimeMs max_step = 200;        // ms: a longer gap between updates is taken as this (a stalled clock)
   TimeMs scan_max_age = 1000;   // ms: an older scan does not count for the obstacle stop
   // No progress (0.2 m less to go) for this long while not stopped for an obstacle: plan again
@@ -36,7 +36,7 @@ struct NavigatorOptions {
 };
 
 struct NavigatorStep {
-  nav::Twist command;
+  navigation::Twist command;
   NavFeedback feedback;
   bool blocked = false;         // stopped by an obstacle ahead
   double remaining = 0.0;       // m along the path
@@ -45,20 +45,20 @@ struct NavigatorStep {
 class Navigator {
  public:
   // `planner` must outlive the navigator; it may be shared by navigators updated one at a time.
-  Navigator(nav::GlobalPlanner& planner, NavigatorOptions options = {});
+  Navigator(navigation::GlobalPlanner& planner, NavigatorOptions options = {});
 
   // Carries out `directive` from `pose` at `now`: a new goal id plans anew (from the current
   // pose), any other directive than Navigate stops the robot.
   NavigatorStep update(const Directive& directive, const Pose2& pose, TimeMs now,
-                       const nav::LaserScan* scan = nullptr, TimeMs scan_stamp = 0);
+                       const navigation::LaserScan* scan = nullptr, TimeMs scan_stamp = 0);
   int replans() const { return replans_; }
 
  private:
-  void plan(const Pose2& pose, const std::vector<nav::Circle>& obstacles);
+  void plan(const Pose2& pose, const std::vector<navigation::Circle>& obstacles);
 
-  nav::GlobalPlanner& planner_;
+  navigation::GlobalPlanner& planner_;
   NavigatorOptions options_;
-  nav::BlockageMonitor monitor_;
+  navigation::BlockageMonitor monitor_;
   // Replans, then fails, a navigation that stopped making progress.
   void watchStall(const Pose2& pose, TimeMs now, double remaining, NavigatorStep& out);
   // Fails a navigation held by an obstacle for give_up_blocked_after.
@@ -71,10 +71,10 @@ class Navigator {
   int stall_replans_ = 0;
   std::uint64_t goal_id_ = 0;
   Pose2 goal_;
-  std::optional<nav::PathFollower> follower_;
+  std::optional<navigation::PathFollower> follower_;
   NavFeedback state_;
   std::optional<TimeMs> last_update_;
   int replans_ = 0;
 };
 
-}  // namespace cobot::exec
+}  // namespace cobot::executive

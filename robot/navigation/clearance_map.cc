@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 
 ClearanceMap::ClearanceMap(std::vector<Segment> walls, double cell) : grid_(std::move(walls), cell) {
   // The planner samples inside bounds(), so they keep a margin around the walls: the same box
@@ -33,4 +33,4 @@ bool ClearanceMap::isMotionFree(const Vec2& a, const Vec2& b, double clearance) 
   return isMotionFreeOfObstacles(a, b, clearance) && grid_.isMotionFree(a, b, clearance);
 }
 
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

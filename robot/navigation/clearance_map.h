@@ -10,7 +10,7 @@
 
 #include <vector>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 
 // A round obstacle that is not in the map (a person, a cart seen by the laser), world frame.
 struct Circle {
@@ -49,4 +49,4 @@ class ClearanceMap {
   std::vector<Circle> obstacles_;
 };
 
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace {
 
 constexpr double kStill = 1e-3;  // m/s below which the base is not translating
@@ -109,4 +109,4 @@ StopAction BlockageMonitor::update(TimeMs now, bool blocked) {
   return StopAction::Replan;
 }
 
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

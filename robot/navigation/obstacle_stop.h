@@ -14,7 +14,7 @@
 #include <optional>
 #include <vector>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 
 // One planar laser sweep in the robot's frame (beam i at angle_min + i * angle_increment).
 // A range outside [range_min, range_max] or not finite is no return.
@@ -94,4 +94,4 @@ class BlockageMonitor {
   std::optional<TimeMs> blocked_since_;
 };
 
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace {
 
 // Clamps the change from `last` to `want` to at most `step` in norm.
@@ -151,4 +151,4 @@ FollowerOutput PathFollower::update(const Pose2& pose, double dt) {
   return out;
 }
 
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

@@ -9,7 +9,7 @@
 
 #include <vector>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 
 // A velocity command in the robot's frame.
 struct Twist {
@@ -74,4 +74,4 @@ class PathFollower {
   double last_omega_ = 0.0;
 };
 
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

@@ -21,7 +21,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
@@ -408,4 +408,4 @@ const ClearanceMap& GlobalPlanner::clearanceMap() const { return impl_->map; }
 std::size_t GlobalPlanner::roadmapMilestones() const { return impl_->nodes.size(); }
 std::size_t GlobalPlanner::roadmapEdges() const { return impl_->edges; }
 
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

@@ -19,7 +19,7 @@
 #include <variant>
 #include <vector>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 
 struct PlannerOptions {
   double robot_radius = 0.25;  // m
@@ -86,4 +86,4 @@ class GlobalPlanner {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

@@ -10,7 +10,7 @@
 #include "common/dds/options.h"
 #include "common/fleet.h"
 #include "sim/dds/convert.h"
-#include "sim/dds/scenario_executor.h"
+#include "sim/scenario/executor.h"
 #include "sim/world/world.h"
 
 #include <chrono>

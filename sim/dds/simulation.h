@@ -5,8 +5,8 @@
 #pragma once
 
 #include "common/time.h"
-#include "sim/dds/robot_processes.h"
-#include "sim/dds/scenario_executor.h"
+#include "sim/processes/robot_processes.h"
+#include "sim/scenario/executor.h"
 #include "sim/dds/sim_node.h"
 #include "sim/world/lockstep.h"
 #include "sim/world/world.h"

@@ -215,8 +215,8 @@ struct Robot {
 
   // One control step, as RobotNode's; the task events it gives.
   std::vector<TaskEvent> step(TimeMs now) {
-    const exec::Directive d = executive.tick(now, odometry_pose->pose(), feedback);
-    if (d.kind == exec::Directive::Kind::Navigate) feedback = {d.goal_id, exec::NavFeedback::State::Arrived, ""};
+    const executive::Directive d = executive.tick(now, odometry_pose->pose(), feedback);
+    if (d.kind == executive::Directive::Kind::Navigate) feedback = {d.goal_id, executive::NavFeedback::State::Arrived, ""};
     if (executive.status().asking && now % 3 == 0) executive.respond(now);
     executive.setInDialog(dialog.active(), now);
     executive.takeUtterances();
@@ -224,8 +224,8 @@ struct Robot {
     return executive.takeEvents();
   }
 
-  exec::Executive executive;
-  exec::NavFeedback feedback;
+  executive::Executive executive;
+  executive::NavFeedback feedback;
   std::unique_ptr<robot::PoseSource> odometry_pose;
   std::unique_ptr<robot::PoseSource> localizer_pose;
   dialog::testing::FakeAgent agent;

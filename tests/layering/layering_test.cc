@@ -1,5 +1,7 @@
 // The layering rule of the project: only `*/dds/` folders and `main` files may include Fast DDS
-// or the generated wire types. Cores stay testable without middleware.
+// or the generated wire types, so cores stay testable without middleware; and a `dds/` folder
+// holds only middleware code: each of its sources includes Fast DDS, the generated types or a
+// header of a `dds/` folder (pure code there belongs in a core).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -42,6 +44,35 @@ std::vector<std::string> violations() {
     }
   }
   return found;
+}
+
+// Sources (.cc) in a dds/ folder that use no middleware.
+std::vector<std::string> pureSourcesInDdsFolders() {
+  const fs::path root = COBOT_SOURCE_DIR;
+  const std::regex middleware(
+      R"(^\s*#\s*include\s*[<"]((fastdds|fastrtps|fastcdr)/|(Common|Booking|Accounts|Fleet|Dialog|Sim)(PubSubTypes|TypeObject)?\.h|([a-z_]+/)*dds/))");
+  std::vector<std::string> found;
+  for (const char* area : {"common", "server", "robot", "sim", "deploy", "benchmarks"}) {
+    if (!fs::exists(root / area)) continue;
+    for (const auto& entry : fs::recursive_directory_iterator(root / area)) {
+      const fs::path relative = fs::relative(entry.path(), root);
+      if (!entry.is_regular_file() || entry.path().extension() != ".cc" || !mayUseDds(relative) ||
+          relative.stem() == "main")
+        continue;
+      std::ifstream in(entry.path());
+      bool uses = false;
+      for (std::string line; !uses && std::getline(in, line);) uses = std::regex_search(line, middleware);
+      if (!uses) found.push_back(relative.string());
+    }
+  }
+  return found;
+}
+
+TEST(Layering, DdsFoldersHoldOnlyMiddlewareCode) {
+  const auto found = pureSourcesInDdsFolders();
+  std::string report;
+  for (const auto& v : found) report += "\n  " + v;
+  EXPECT_TRUE(found.empty()) << "these use no middleware: move them into a core folder:" << report;
 }
 
 TEST(Layering, CoresDoNotIncludeFastDdsOrGeneratedTypes) {

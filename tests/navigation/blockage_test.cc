@@ -11,7 +11,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace {
 
 constexpr TimeMs kStepMs = 50;
@@ -118,4 +118,4 @@ TEST(Blockage, PersonWhoLeavesIsWaitedFor) {
 }
 
 }  // namespace
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

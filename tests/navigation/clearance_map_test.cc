@@ -6,7 +6,7 @@
 
 #include <random>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace {
 
 using testing::corridorWithRooms;
@@ -58,4 +58,4 @@ TEST(ClearanceMap, ObstaclesCountLikeWalls) {
 }
 
 }  // namespace
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

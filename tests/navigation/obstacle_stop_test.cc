@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace {
 
 // A 360-beam scan with no returns except at the given robot-frame points.
@@ -112,4 +112,4 @@ TEST(BlockageMonitor, AClearScanStartsTheWaitAgain) {
 }
 
 }  // namespace
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace {
 
 constexpr double kDt = 0.05;
@@ -130,4 +130,4 @@ TEST(FollowerOptions, RejectsNonsense) {
 }
 
 }  // namespace
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

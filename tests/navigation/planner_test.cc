@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace {
 
 using testing::corridorWithRooms;
@@ -179,9 +179,9 @@ TEST(PlannerOptions, RejectsNonsense) {
 }
 
 }  // namespace
-}  // namespace cobot::nav
+}  // namespace cobot::navigation
 
-namespace cobot::nav {
+namespace cobot::navigation {
 namespace {
 
 TEST(GlobalPlanner, JoinsEveryPairOfPlacesOfTheDefaultMapKeepingClearance) {
@@ -207,4 +207,4 @@ TEST(GlobalPlanner, JoinsEveryPairOfPlacesOfTheDefaultMapKeepingClearance) {
 }
 
 }  // namespace
-}  // namespace cobot::nav
+}  // namespace cobot::navigation

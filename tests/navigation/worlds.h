@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-namespace cobot::nav::testing {
+namespace cobot::navigation::testing {
 
 inline std::vector<Segment> box(double x0, double y0, double x1, double y1) {
   return {{{x0, y0}, {x1, y0}}, {{x1, y0}, {x1, y1}}, {{x1, y1}, {x0, y1}}, {{x0, y1}, {x0, y0}}};
@@ -62,4 +62,4 @@ inline double minClearance(const std::vector<Vec2>& path, const std::vector<Segm
   return best;
 }
 
-}  // namespace cobot::nav::testing
+}  // namespace cobot::navigation::testing

@@ -8,14 +8,12 @@ cobot_test(executive_test
   DEPS cobot_executive
   TIMEOUT 60)
 
-if(TARGET cobot-robot AND TARGET cobot-server)
-  cobot_test(robot_dds_test
-    SRCS robot_dds_test.cc
-    DEPS cobot_dds
-    LABELS dds
-    TIMEOUT 90)
-  add_dependencies(robot_dds_test cobot-robot cobot-server)
-endif()
+cobot_test(robot_dds_test
+  SRCS robot_dds_test.cc
+  DEPS cobot_dds
+  LABELS dds
+  TIMEOUT 90)
+add_dependencies(robot_dds_test cobot-robot cobot-server)
 
 cobot_test(closed_loop_test
   SRCS closed_loop_test.cc
@@ -28,8 +26,9 @@ cobot_test(robot_inputs_test
   LABELS dds
   TIMEOUT 60)
 
-# The robot core: RobotController's decisions and the self-measurement line, without DDS.
+# The robot core: RobotController's decisions, the self-measurement line and the robot's
+# config file, without DDS.
 cobot_test(robot_controller_test
-  SRCS robot_controller_test.cc
+  SRCS robot_controller_test.cc robot_config_file_test.cc
   DEPS cobot_robot_core
   TIMEOUT 60)

@@ -15,12 +15,12 @@
 #include <string>
 #include <vector>
 
-namespace cobot::exec {
+namespace cobot::executive {
 namespace {
 
 constexpr TimeMs kTickMs = 50;  // the robot process's control tick
 
-nav::LaserScan toNav(const sim::LaserScan& s) { return {s.angle_min, s.angle_increment, s.range_min, s.range_max, s.ranges}; }
+navigation::LaserScan toNav(const sim::LaserScan& s) { return {s.angle_min, s.angle_increment, s.range_min, s.range_max, s.ranges}; }
 localization::ScanData toData(const sim::LaserScan& s) {
   return {s.stamp, s.angle_min, s.angle_increment, s.ranges, s.range_min, s.range_max};
 }
@@ -38,7 +38,7 @@ class ClosedLoop : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     map_ = std::make_unique<Map>(std::get<Map>(loadMap(defaultMapPath())));
-    planner_ = std::make_unique<nav::GlobalPlanner>(*map_);
+    planner_ = std::make_unique<navigation::GlobalPlanner>(*map_);
     oracle_ = std::make_unique<TravelOracle>(*map_);
   }
   static void TearDownTestSuite() {
@@ -67,7 +67,7 @@ class ClosedLoop : public ::testing::Test {
     const TimeMs bound = static_cast<TimeMs>((30.0 + 4.0 * metres) * kSecondMs);
 
     Drive out;
-    nav::LaserScan scan;
+    navigation::LaserScan scan;
     TimeMs scan_stamp = -1;
     for (TimeMs now = 0; now <= bound; now += kTickMs) {
       const Pose2 truth = world.robots()[0].pose;
@@ -104,12 +104,12 @@ class ClosedLoop : public ::testing::Test {
   }
 
   static std::unique_ptr<Map> map_;
-  static std::unique_ptr<nav::GlobalPlanner> planner_;
+  static std::unique_ptr<navigation::GlobalPlanner> planner_;
   static std::unique_ptr<TravelOracle> oracle_;
 };
 
 std::unique_ptr<Map> ClosedLoop::map_;
-std::unique_ptr<nav::GlobalPlanner> ClosedLoop::planner_;
+std::unique_ptr<navigation::GlobalPlanner> ClosedLoop::planner_;
 std::unique_ptr<TravelOracle> ClosedLoop::oracle_;
 
 // Starts in rooms whose doors turn straight into a corridor bend or sit near a wall's end.
@@ -148,4 +148,4 @@ TEST_F(ClosedLoop, WithTheLocalizerInTheLoopTheRobotGetsOutOfItsRoomAndArrives) 
 }
 
 }  // namespace
-}  // namespace cobot::exec
+}  // namespace cobot::executive

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <functional>
 
-namespace cobot::exec {
+namespace cobot::executive {
 namespace {
 
 std::vector<Segment> box(double x0, double y0, double x1, double y1) {
@@ -447,4 +447,4 @@ TEST(ExecutiveOptionsTest, RejectsANonPositiveAskTimeout) {
 }
 
 }  // namespace
-}  // namespace cobot::exec
+}  // namespace cobot::executive

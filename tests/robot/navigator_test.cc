@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace cobot::exec {
+namespace cobot::executive {
 namespace {
 
 Map hall() {
@@ -17,8 +17,8 @@ Map hall() {
 }
 
 // A scan of nothing, or of one point `ahead` metres in front of the robot.
-nav::LaserScan scanWith(std::optional<double> ahead) {
-  nav::LaserScan scan;
+navigation::LaserScan scanWith(std::optional<double> ahead) {
+  navigation::LaserScan scan;
   scan.angle_min = -M_PI / 2;
   scan.angle_increment = M_PI / 180;
   scan.range_min = 0.05;
@@ -29,8 +29,8 @@ nav::LaserScan scanWith(std::optional<double> ahead) {
 }
 
 // A scan of a round obstacle at `center` (world frame) seen from `pose`; nothing else returns.
-nav::LaserScan scanOfCircle(const Pose2& pose, const Vec2& center, double radius) {
-  nav::LaserScan scan = scanWith(std::nullopt);
+navigation::LaserScan scanOfCircle(const Pose2& pose, const Vec2& center, double radius) {
+  navigation::LaserScan scan = scanWith(std::nullopt);
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double a = pose.theta + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const Vec2 d(std::cos(a), std::sin(a));
@@ -43,7 +43,7 @@ nav::LaserScan scanOfCircle(const Pose2& pose, const Vec2& center, double radius
   return scan;
 }
 
-Pose2 integrate(const Pose2& p, const nav::Twist& v, double dt) {
+Pose2 integrate(const Pose2& p, const navigation::Twist& v, double dt) {
   const double c = std::cos(p.theta), s = std::sin(p.theta);
   return {p.x + (c * v.vx - s * v.vy) * dt, p.y + (s * v.vx + c * v.vy) * dt, normalizeAngle(p.theta + v.omega * dt)};
 }
@@ -55,7 +55,7 @@ class NavigatorTest : public ::testing::Test {
   Directive go(std::uint64_t id, Pose2 goal) { return {Directive::Kind::Navigate, id, "goal", goal}; }
 
   NavigatorStep step(const Directive& d, std::optional<double> obstacle = std::nullopt) {
-    const nav::LaserScan scan = scanWith(obstacle);
+    const navigation::LaserScan scan = scanWith(obstacle);
     NavigatorStep s = navigator_.update(d, pose_, now_, &scan, now_);
     pose_ = integrate(pose_, s.command, 0.05);
     now_ += 50;
@@ -63,7 +63,7 @@ class NavigatorTest : public ::testing::Test {
   }
 
   Map map_;
-  nav::GlobalPlanner planner_;
+  navigation::GlobalPlanner planner_;
   Navigator navigator_;
   Pose2 pose_{2, 2, 0};
   TimeMs now_ = 0;
@@ -76,14 +76,14 @@ TEST_F(NavigatorTest, ReachesTheGoal) {
   ASSERT_EQ(s.feedback.state, NavFeedback::State::Arrived);
   EXPECT_EQ(s.feedback.goal_id, 1u);
   EXPECT_LT((pose_.position() - Vec2(12, 3)).norm(), 0.1);
-  EXPECT_EQ(s.command, nav::Twist{});
+  EXPECT_EQ(s.command, navigation::Twist{});
 }
 
 TEST_F(NavigatorTest, AnUnreachableGoalFailsWithThePlannersReason) {
   const NavigatorStep s = step(go(1, {16.5, 5, 0}));
   EXPECT_EQ(s.feedback.state, NavFeedback::State::Failed);
   EXPECT_FALSE(s.feedback.reason.empty());
-  EXPECT_EQ(s.command, nav::Twist{});
+  EXPECT_EQ(s.command, navigation::Twist{});
 }
 
 TEST_F(NavigatorTest, StopsForSomethingInFrontAndGoesOnWhenItLeaves) {
@@ -92,7 +92,7 @@ TEST_F(NavigatorTest, StopsForSomethingInFrontAndGoesOnWhenItLeaves) {
   for (int i = 0; i < 20; ++i) {
     const NavigatorStep s = step(d, 0.5);  // someone steps in front, half a metre away
     EXPECT_TRUE(s.blocked);
-    EXPECT_EQ(s.command, nav::Twist{});
+    EXPECT_EQ(s.command, navigation::Twist{});
   }
   NavigatorStep s;
   for (int i = 0; i < 2000 && s.feedback.state == NavFeedback::State::Working; ++i) s = step(d);
@@ -127,7 +127,7 @@ TEST_F(NavigatorTest, ANavigationThatMakesNoProgressReplansThenFailsWithAReason)
   NavigatorStep s;
   int steps = 0;
   for (; steps < 4000 && s.feedback.state == NavFeedback::State::Working; ++steps) {
-    const nav::LaserScan scan = scanWith(std::nullopt);
+    const navigation::LaserScan scan = scanWith(std::nullopt);
     s = navigator_.update(d, wedged, now_, &scan, now_);
     now_ += 50;
   }
@@ -135,7 +135,7 @@ TEST_F(NavigatorTest, ANavigationThatMakesNoProgressReplansThenFailsWithAReason)
   EXPECT_NE(s.feedback.reason.find("no progress"), std::string::npos) << s.feedback.reason;
   EXPECT_EQ(navigator_.replans(), options.max_stall_replans);
   EXPECT_GE(steps * 50, (options.max_stall_replans + 1) * options.stall_after - 100);
-  EXPECT_EQ(s.command, nav::Twist{});
+  EXPECT_EQ(s.command, navigation::Twist{});
 }
 
 TEST_F(NavigatorTest, WaitsForABlockageThatStaysThenPlansAroundIt) {
@@ -146,7 +146,7 @@ TEST_F(NavigatorTest, WaitsForABlockageThatStaysThenPlansAroundIt) {
   int blocked_steps = 0;
   double closest = 1e9;
   for (int i = 0; i < 4000 && s.feedback.state == NavFeedback::State::Working; ++i) {
-    const nav::LaserScan scan = scanOfCircle(pose_, person, radius);
+    const navigation::LaserScan scan = scanOfCircle(pose_, person, radius);
     s = navigator_.update(d, pose_, now_, &scan, now_);
     blocked_steps += s.blocked;
     pose_ = integrate(pose_, s.command, 0.05);
@@ -155,14 +155,14 @@ TEST_F(NavigatorTest, WaitsForABlockageThatStaysThenPlansAroundIt) {
   }
   EXPECT_EQ(s.feedback.state, NavFeedback::State::Arrived);
   EXPECT_GE(navigator_.replans(), 1);
-  EXPECT_GE(blocked_steps * 50, nav::ObstacleStopOptions{}.replan_after - 50);  // it waited first
-  EXPECT_GT(closest, radius + nav::ObstacleStopOptions{}.robot_radius);
+  EXPECT_GE(blocked_steps * 50, navigation::ObstacleStopOptions{}.replan_after - 50);  // it waited first
+  EXPECT_GT(closest, radius + navigation::ObstacleStopOptions{}.robot_radius);
 }
 
 TEST(NavigatorBlocked, ABlockageWithNoWayAroundFailsTheNavigationWithAReason) {
   // A corridor 1.2 m wide: something standing in its middle leaves no way past.
   const Map corridor("corridor", {{{0, 0}, {20, 0}}, {{20, 0}, {20, 1.2}}, {{20, 1.2}, {0, 1.2}}, {{0, 1.2}, {0, 0}}}, {});
-  nav::GlobalPlanner planner(corridor);
+  navigation::GlobalPlanner planner(corridor);
   const NavigatorOptions options;
   Navigator navigator(planner, options);
   const Directive d{Directive::Kind::Navigate, 1, "end", {18, 0.6, 0}};
@@ -171,7 +171,7 @@ TEST(NavigatorBlocked, ABlockageWithNoWayAroundFailsTheNavigationWithAReason) {
   NavigatorStep s;
   TimeMs now = 0, blocked_ms = 0;
   for (; now < 400'000 && s.feedback.state == NavFeedback::State::Working; now += 50) {
-    const nav::LaserScan scan = scanOfCircle(pose, person, 0.25);
+    const navigation::LaserScan scan = scanOfCircle(pose, person, 0.25);
     s = navigator.update(d, pose, now, &scan, now);
     blocked_ms += s.blocked ? 50 : 0;
     pose = integrate(pose, s.command, 0.05);
@@ -180,12 +180,12 @@ TEST(NavigatorBlocked, ABlockageWithNoWayAroundFailsTheNavigationWithAReason) {
   EXPECT_NE(s.feedback.reason.find("blocked by an obstacle"), std::string::npos) << s.feedback.reason;
   EXPECT_GE(blocked_ms, options.give_up_blocked_after);
   EXPECT_GT((pose.position() - person).norm(), 0.5);
-  EXPECT_EQ(s.command, nav::Twist{});
+  EXPECT_EQ(s.command, navigation::Twist{});
 }
 
 TEST_F(NavigatorTest, ANewGoalIdReplansFromTheCurrentPoseAndHoldStops) {
   for (int i = 0; i < 40; ++i) step(go(1, {12, 2, 0}));
-  EXPECT_EQ(step({Directive::Kind::Hold}).command, nav::Twist{});
+  EXPECT_EQ(step({Directive::Kind::Hold}).command, navigation::Twist{});
   NavigatorStep s;
   for (int i = 0; i < 2000 && s.feedback.state != NavFeedback::State::Arrived; ++i) s = step(go(2, {4, 4, 0}));
   EXPECT_EQ(s.feedback.goal_id, 2u);
@@ -193,4 +193,4 @@ TEST_F(NavigatorTest, ANewGoalIdReplansFromTheCurrentPoseAndHoldStops) {
 }
 
 }  // namespace
-}  // namespace cobot::exec
+}  // namespace cobot::executive

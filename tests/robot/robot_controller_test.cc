@@ -85,7 +85,7 @@ class RobotControllerTest : public ::testing::Test {
 
   std::string start_place = "7405";
   TravelOracle oracle_{officeMap()};
-  nav::GlobalPlanner planner_{officeMap()};
+  navigation::GlobalPlanner planner_{officeMap()};
   dialog::KnowledgeBase kb_{officeMap()};
   FakeServer server_;
   TimeMs now_ = 1'000'000;
@@ -113,7 +113,7 @@ TEST_F(RobotControllerTest, StatusOnEveryChangeElseEveryStatusPeriod) {
 TEST_F(RobotControllerTest, ASchedulerFarAheadOfTheClockIsRefused) {
   make();
   step();
-  const std::int64_t forged = now_ + exec::Executive::kMaxRevisionLead + 1000;
+  const std::int64_t forged = now_ + executive::Executive::kMaxRevisionLead + 1000;
   auto out = step({.schedules = {{"cobot1", forged, now_, {task(1, TaskType::GoToLocation, "7401")}}}});
   for (int i = 0; i < 4 && !out.status; ++i) out = step();
   ASSERT_TRUE(out.status);
@@ -197,7 +197,7 @@ TEST_F(RobotControllerTest, SpeakStartsADialogTheRobotStopsForAndTheGateHoldsRep
   ASSERT_TRUE(status);
   auto out = step();
   ASSERT_TRUE(out.command);
-  EXPECT_EQ(*out.command, nav::Twist{});
+  EXPECT_EQ(*out.command, navigation::Twist{});
   EXPECT_TRUE(hear("", true).empty()) << "a second press at once is ignored";
   said = hear("what are you doing");
   EXPECT_TRUE(says(said, "I am free")) << (said.empty() ? "" : said.front().text);

@@ -1,6 +1,6 @@
 // The scenario executor against a small world and a fake fleet: actions happen at their sim
 // times with windows on the fleet clock, facts decide the expectations, refusals are reported.
-#include "sim/dds/scenario_executor.h"
+#include "sim/scenario/executor.h"
 
 #include <gtest/gtest.h>
 

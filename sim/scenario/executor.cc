@@ -1,4 +1,4 @@
-#include "sim/dds/scenario_executor.h"
+#include "sim/scenario/executor.h"
 
 #include "common/log.h"
 

@@ -1,4 +1,4 @@
-#include "sim/dds/robot_processes.h"
+#include "sim/processes/robot_processes.h"
 
 #include "common/log.h"
 
