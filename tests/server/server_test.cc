@@ -302,8 +302,17 @@ TEST_F(ServerTest, BooksEveryTaskTypeWithCobotctl) {
   for (const auto& t : list) {
     EXPECT_EQ(t["type"], booked[t["id"].get<TaskId>()]);
     EXPECT_EQ(t["status"], "scheduled");
+    EXPECT_TRUE(t["robot"] == "cobot1" || t["robot"] == "cobot2") << t.dump();
   }
-  EXPECT_EQ(tasks({"--robot", "cobot1"}).size() + tasks({"--robot", "cobot2"}).size(), 5u);
+  // The robot filter lists that robot's tasks only. (Not a count against the list above: the
+  // server's re-solve after the bookings may move a task from one robot to the other meanwhile.)
+  std::size_t filtered = 0;
+  for (const std::string robot : {"cobot1", "cobot2"}) {
+    const json of_robot = tasks({"--robot", robot});
+    filtered += of_robot.size();
+    for (const auto& t : of_robot) EXPECT_EQ(t["robot"], robot) << t.dump();
+  }
+  EXPECT_GT(filtered, 0u);
   EXPECT_EQ(list[1]["to"], "7402");  // "Manuela's office", canonical
 
   // The users file was read.
