@@ -1,6 +1,7 @@
 #include "common/dds/clock_follower.h"
 
 #include "common/dds/qos.h"
+#include "common/log.h"
 #include "common/dds/topics.h"
 
 #include <thread>
@@ -9,7 +10,15 @@ namespace cobot::dds {
 
 ClockFollower::ClockFollower(Node& node, SimClock& clock) : clock_(clock) {
   reader_ = node.reader<msg::SimClock>(topics::kSimClock, qos::kClock, [this](const msg::SimClock& c) {
-    clock_.set(c.sim_time_ms(), c.rate());
+    switch (guard_.check(c.sim_time_ms(), c.rate(), std::chrono::steady_clock::now())) {
+      case ClockGuard::Verdict::Take: clock_.set(c.sim_time_ms(), c.rate()); break;
+      case ClockGuard::Verdict::Behind: break;
+      case ClockGuard::Verdict::TooFarAhead:
+        if (std::uint64_t held = 0; refusals_.admit("ahead", held))
+          log::warn("refused a sample on {}: {} is further ahead of the fleet clock ({}) than it could have run{}",
+                    topics::kSimClock, formatIso8601(c.sim_time_ms()), formatIso8601(clock_.now()), log::heldBack(held));
+        break;
+    }
   });
 }
 

@@ -1,8 +1,12 @@
 // Keeps a SimClock on the simulator's fleet clock topic: server and robots in simulation
 // mode read time from it, so they run at the simulator's pace (up to many times real time).
+// Samples go through a ClockGuard (common/clock_guard.h): one far ahead of what the clock could
+// have run is refused (and logged), so a forged sample cannot stop the clock for good.
 #pragma once
 
+#include "common/clock_guard.h"
 #include "common/dds/node.h"
+#include "common/throttle.h"
 #include "common/time.h"
 
 #include <chrono>
@@ -19,6 +23,8 @@ class ClockFollower {
 
  private:
   SimClock& clock_;
+  ClockGuard guard_;  // the reader's callbacks come one at a time
+  log::Throttle refusals_;
   std::unique_ptr<Reader<msg::SimClock>> reader_;
 };
 

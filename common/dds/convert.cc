@@ -4,22 +4,12 @@
 #include "common/dds/wire_enum.h"
 
 namespace cobot::dds {
-namespace {
 
-template <std::size_t N>
-void setKey(eprosima::fastrtps::fixed_string<N>& out, const std::string& key) {
-  if (key.size() > N)
-    throw DdsError("key '" + key.substr(0, 16) + "...' is " + std::to_string(key.size()) +
-                   " bytes; the wire allows at most " + std::to_string(N));
-  out = key;
+void checkIdLength(const std::string& id, std::size_t limit) {
+  if (id.size() > limit)
+    throw DdsError("id '" + id.substr(0, 16) + "...' is " + std::to_string(id.size()) +
+                   " bytes; the wire allows at most " + std::to_string(limit));
 }
-
-template <std::size_t N>
-std::string getKey(const eprosima::fastrtps::fixed_string<N>& in) {
-  return in.to_string();
-}
-
-}  // namespace
 
 void convert(const Pose2& in, msg::Pose2D& out) {
   out.x(in.x);
@@ -222,7 +212,7 @@ void convert(const msg::QueryReply& in, QueryReply& out) {
 }
 
 void convert(const RobotSchedule& in, msg::RobotSchedule& out) {
-  setKey(out.robot_id(), in.robot);
+  setId(out.robot_id(), in.robot);
   out.revision(in.revision);
   out.computed_at_ms(in.computed_at);
   out.tasks().resize(in.tasks.size());
@@ -230,7 +220,7 @@ void convert(const RobotSchedule& in, msg::RobotSchedule& out) {
 }
 
 void convert(const msg::RobotSchedule& in, RobotSchedule& out) {
-  out.robot = getKey(in.robot_id());
+  out.robot = in.robot_id();
   out.revision = in.revision();
   out.computed_at = in.computed_at_ms();
   out.tasks.resize(in.tasks().size());
@@ -238,7 +228,7 @@ void convert(const msg::RobotSchedule& in, RobotSchedule& out) {
 }
 
 void convert(const RobotStatus& in, msg::RobotStatus& out) {
-  setKey(out.robot_id(), in.robot);
+  setId(out.robot_id(), in.robot);
   out.stamp_ms(in.stamp);
   convert(in.pose, out.pose());
   out.pose_confidence(in.pose_confidence);
@@ -253,7 +243,7 @@ void convert(const RobotStatus& in, msg::RobotStatus& out) {
 }
 
 void convert(const msg::RobotStatus& in, RobotStatus& out) {
-  out.robot = getKey(in.robot_id());
+  out.robot = in.robot_id();
   out.stamp = in.stamp_ms();
   convert(in.pose(), out.pose);
   out.pose_confidence = in.pose_confidence();

@@ -14,6 +14,19 @@ namespace cobot::dds {
 
 inline constexpr std::size_t kMaxKeyLength = 64;
 
+// A robot's or a person's id into a wire sample (a key of the shared topics, a plain string on a
+// robot's own): throws DdsError when it is longer than kMaxKeyLength, never truncates.
+void checkIdLength(const std::string& id, std::size_t limit);
+inline void setId(std::string& out, const std::string& id) {
+  checkIdLength(id, kMaxKeyLength);
+  out = id;
+}
+template <std::size_t N>
+void setId(eprosima::fastrtps::fixed_string<N>& out, const std::string& id) {
+  checkIdLength(id, N);
+  out = id;
+}
+
 void convert(const Task& in, msg::TaskDescriptor& out);
 void convert(const msg::TaskDescriptor& in, Task& out);
 

@@ -28,7 +28,7 @@ DialogLink::DialogLink(Node& node, std::string speaker, const std::vector<std::s
     robot.output = node.reader<msg::DialogOutput>(topics::robot(id, topics::kDialogOutput), qos::kRequest,
                                                   [impl = impl_.get(), id](const msg::DialogOutput& o) {
                                                     // Its topic says whose words these are.
-                                                    if (!impl->on_words || o.robot_id().to_string() != id) return;
+                                                    if (!impl->on_words || o.robot_id() != id) return;
                                                     impl->on_words({id, o.stamp_ms(), o.text(), o.dialog_state(), o.end_of_dialog()});
                                                   });
   }

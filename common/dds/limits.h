@@ -11,7 +11,7 @@
 namespace cobot::dds::limits {
 
 // Texts, in bytes of strict UTF-8.
-inline constexpr std::size_t kMaxRobotId = 64;     // the wire's @key string<64>
+inline constexpr std::size_t kMaxRobotId = 64;     // = kMaxKeyLength (common/dds/convert.h)
 inline constexpr std::size_t kMaxClientId = 256;   // prefix, host name, pid and a counter (makeClientId)
 inline constexpr std::size_t kMaxRequestId = 320;  // the client id and a counter
 inline constexpr std::size_t kMaxSpeakerId = 128;  // who speaks to a robot

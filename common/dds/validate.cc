@@ -140,6 +140,7 @@ template <std::size_t N>
 std::string_view keyOf(const eprosima::fastrtps::fixed_string<N>& key) {
   return {key.c_str(), key.size()};
 }
+std::string_view keyOf(const std::string& id) { return id; }  // the per-robot types: no key
 
 }  // namespace
 

@@ -549,7 +549,7 @@ int runPose(const Common& c, const PoseArgs& a) {
   std::atomic<bool> seen{false};
   auto status = node.reader<cobot::msg::RobotStatus>(cobot::dds::topics::robot(a.robot, cobot::dds::topics::kStatus),
                                                      cobot::dds::qos::kStatus,
-                                                     [&](const cobot::msg::RobotStatus& s) { seen = s.robot_id().to_string() == a.robot; });
+                                                     [&](const cobot::msg::RobotStatus& s) { seen = s.robot_id() == a.robot; });
   cobot::dds::RequestClient<cobot::msg::SetPoseRequest, cobot::msg::SetPoseReply> client(
       node, cobot::dds::setPoseChannel(a.robot), cobot::dds::makeClientId("cobotctl"));
   const auto deadline = std::chrono::steady_clock::now() + c.timeout();

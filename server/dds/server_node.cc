@@ -153,7 +153,7 @@ struct ServerNode::Impl {
   void listenToRobot(const std::string& id) {
     using namespace dds;
     auto status = node.reader<msg::RobotStatus>(topics::robot(id, topics::kStatus), qos::kStatus, [this, id](const msg::RobotStatus& w) {
-      if (w.robot_id().to_string() != id) return forged(id, "status", "names robot '" + w.robot_id().to_string() + "'");
+      if (w.robot_id() != id) return forged(id, "status", "names robot '" + w.robot_id() + "'");
       push(fromWire<RobotStatus>(w));
     });
     status->onWriterLost([this, id](const msg::RobotStatus&) { push(RobotLost{id}); });

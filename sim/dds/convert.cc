@@ -6,13 +6,6 @@
 namespace cobot::sim {
 namespace {
 
-template <std::size_t N>
-void setKey(eprosima::fastrtps::fixed_string<N>& out, const std::string& key) {
-  if (key.size() > N)
-    throw dds::DdsError("key '" + key.substr(0, 16) + "...' is " + std::to_string(key.size()) +
-                        " bytes; the wire allows at most " + std::to_string(N));
-  out = key;
-}
 
 Activity activityFromName(const std::string& name) {
   for (auto a : {Activity::Standing, Activity::Walking, Activity::Approaching, Activity::InFront, Activity::Leaving})
@@ -23,7 +16,7 @@ Activity activityFromName(const std::string& name) {
 }  // namespace
 
 void convert(const Odometry& in, msg::Odometry& out) {
-  setKey(out.robot_id(), in.robot_id);
+  dds::setId(out.robot_id(), in.robot_id);
   out.stamp_ms(in.stamp);
   dds::convert(in.pose, out.pose());
   out.vx(in.twist.vx);
@@ -32,14 +25,14 @@ void convert(const Odometry& in, msg::Odometry& out) {
 }
 
 void convert(const msg::Odometry& in, Odometry& out) {
-  out.robot_id = in.robot_id().to_string();
+  out.robot_id = in.robot_id();
   out.stamp = in.stamp_ms();
   dds::convert(in.pose(), out.pose);
   out.twist = {in.vx(), in.vy(), in.omega()};
 }
 
 void convert(const LaserScan& in, msg::LaserScan& out) {
-  setKey(out.robot_id(), in.robot_id);
+  dds::setId(out.robot_id(), in.robot_id);
   out.stamp_ms(in.stamp);
   out.angle_min(in.angle_min);
   out.angle_increment(in.angle_increment);
@@ -49,7 +42,7 @@ void convert(const LaserScan& in, msg::LaserScan& out) {
 }
 
 void convert(const msg::LaserScan& in, LaserScan& out) {
-  out.robot_id = in.robot_id().to_string();
+  out.robot_id = in.robot_id();
   out.stamp = in.stamp_ms();
   out.angle_min = in.angle_min();
   out.angle_increment = in.angle_increment();
@@ -59,7 +52,7 @@ void convert(const msg::LaserScan& in, LaserScan& out) {
 }
 
 void convert(const VelocityCommand& in, msg::VelocityCommand& out) {
-  setKey(out.robot_id(), in.robot_id);
+  dds::setId(out.robot_id(), in.robot_id);
   out.stamp_ms(in.stamp);
   out.vx(in.twist.vx);
   out.vy(in.twist.vy);
@@ -67,13 +60,13 @@ void convert(const VelocityCommand& in, msg::VelocityCommand& out) {
 }
 
 void convert(const msg::VelocityCommand& in, VelocityCommand& out) {
-  out.robot_id = in.robot_id().to_string();
+  out.robot_id = in.robot_id();
   out.stamp = in.stamp_ms();
   out.twist = {in.vx(), in.vy(), in.omega()};
 }
 
 void convert(const GroundTruth& in, msg::GroundTruthPose& out) {
-  setKey(out.robot_id(), in.robot_id);
+  dds::setId(out.robot_id(), in.robot_id);
   out.stamp_ms(in.stamp);
   dds::convert(in.pose, out.pose());
 }
@@ -85,7 +78,7 @@ void convert(const msg::GroundTruthPose& in, GroundTruth& out) {
 }
 
 void convert(const PersonState& in, msg::PasserbyState& out) {
-  setKey(out.person_id(), in.id);
+  dds::setId(out.person_id(), in.id);
   out.stamp_ms(in.stamp);
   dds::convert(in.pose, out.pose());
   out.radius(in.radius);

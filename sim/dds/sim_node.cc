@@ -44,7 +44,7 @@ struct SimNode::Impl {
     r.dialog = node.writer<msg::DialogInput>(topic(topics::kDialogInput), qos::kRequest);
     // What comes on a robot's topics is that robot's: a sample naming another is dropped.
     r.commands = node.reader<msg::VelocityCommand>(topic(topics::kVelocityCommand), qos::kStream, [this, id](const msg::VelocityCommand& m) {
-      if (m.robot_id().to_string() != id) return;
+      if (m.robot_id() != id) return;
       {
         std::lock_guard lock(mutex);
         commands[id] = fromWire<VelocityCommand>(m);
@@ -60,12 +60,12 @@ struct SimNode::Impl {
       events.push_back(std::move(e));
     });
     r.replies = node.reader<msg::DialogOutput>(topic(topics::kDialogOutput), qos::kRequest, [this, id](const msg::DialogOutput& m) {
-      if (m.robot_id().to_string() != id) return;
+      if (m.robot_id() != id) return;
       std::lock_guard lock(mutex);
       replies.push_back({id, m.text(), m.stamp_ms()});
     });
     r.status = node.reader<msg::RobotStatus>(topic(topics::kStatus), qos::kStatus, [this, id](const msg::RobotStatus& m) {
-      if (m.robot_id().to_string() != id) return;
+      if (m.robot_id() != id) return;
       std::lock_guard lock(mutex);
       seen.insert(id);
     });
@@ -127,7 +127,7 @@ void writeEach(const std::vector<Core>& samples, TimeMs epoch, WriterOf writer_o
   Wire wire;
   for (const auto& s : samples) {
     convert(s, wire);
-    dds::Writer<Wire>* writer = writer_of(wire.robot_id().to_string());
+    dds::Writer<Wire>* writer = writer_of(wire.robot_id());
     if (!writer) continue;
     wire.stamp_ms(wire.stamp_ms() + epoch);
     writer->write(wire);

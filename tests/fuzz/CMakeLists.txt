@@ -1,6 +1,6 @@
 # Fuzz tests: seeded random and mutated samples of every wire type the server and the robots
-# read, in-process through their boundary and cores (wire_fuzz_test) and over DDS against real
-# processes (cobot-dds-fuzz, a tool); random and mutated configuration, fleet, scenario, map and
+# read, in-process through their boundary and cores (wire_fuzz_test) and over DDS against a real
+# cobot-server and cobot-robot (bus_fuzz_test, with the cobot-dds-fuzz tool); random and mutated configuration, fleet, scenario, map and
 # scheduling-problem files through their loaders (loader_fuzz_test).
 cobot_library(cobot_fuzz_samples SRCS wire_samples.cc DEPS cobot_dds)
 cobot_library(cobot_fuzz_text SRCS text_mutator.cc DEPS yaml-cpp nlohmann_json::nlohmann_json)
@@ -17,9 +17,14 @@ cobot_test(loader_fuzz_test
   LABELS fuzz
   TIMEOUT 300)
 
-# cobot-dds-fuzz (in bin/ with the fleet's executables): the same samples over DDS against real
-# processes. Its test against a real server and robot is not in the suite yet: oversized keys on
-# the keep-last-1 keyed topics (schedule, status) abort a reader inside Fast DDS 2.9.1
-# (DataReaderHistory.cpp:822 update_instance_nts), as the README says.
+# cobot-dds-fuzz (in bin/ with the fleet's executables) and bus_fuzz_test, which turns it on a
+# real server and robot.
 cobot_library(cobot_fuzz_bus SRCS bus_topics.cc DEPS cobot_fuzz_samples)
 cobot_executable(cobot-dds-fuzz SRCS dds_fuzz_main.cc DEPS cobot_fuzz_bus CLI11::CLI11)
+
+cobot_test(bus_fuzz_test
+  SRCS bus_fuzz_test.cc
+  DEPS cobot_fuzz_bus
+  LABELS fuzz
+  TIMEOUT 300)
+add_dependencies(bus_fuzz_test cobot-dds-fuzz cobot-server cobot-robot)

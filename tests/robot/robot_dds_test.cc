@@ -97,7 +97,7 @@ class FakeBase {
     scans_ = node.writer<msg::LaserScan>(dds::topics::robot(robot_, dds::topics::kLaserScan), dds::qos::kStream);
     commands_ = node.reader<msg::VelocityCommand>(dds::topics::robot(robot_, dds::topics::kVelocityCommand), dds::qos::kStream,
         [this](const msg::VelocityCommand& c) {
-          if (c.robot_id().to_string() != robot_) return;
+          if (c.robot_id() != robot_) return;
           std::lock_guard lock(mutex_);
           command_ = {c.vx(), c.vy(), c.omega()};
           ++commands_seen_;

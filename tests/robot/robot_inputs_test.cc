@@ -28,11 +28,11 @@ class Recorder final : public robot::RobotInputHandler {
   struct Seen {
     std::vector<std::string> schedules, odometry, scans, set_pose, dialog;
   };
-  void onSchedule(const msg::RobotSchedule& w) override { note(seen_.schedules, w.robot_id().to_string()); }
-  void onOdometry(const msg::Odometry& w) override { note(seen_.odometry, w.robot_id().to_string()); }
-  void onScan(const msg::LaserScan& w) override { note(seen_.scans, w.robot_id().to_string()); }
+  void onSchedule(const msg::RobotSchedule& w) override { note(seen_.schedules, w.robot_id()); }
+  void onOdometry(const msg::Odometry& w) override { note(seen_.odometry, w.robot_id()); }
+  void onScan(const msg::LaserScan& w) override { note(seen_.scans, w.robot_id()); }
   void onSetPose(const msg::SetPoseRequest& w) override { note(seen_.set_pose, w.robot_id()); }
-  void onDialogInput(const msg::DialogInput& w) override { note(seen_.dialog, w.robot_id().to_string()); }
+  void onDialogInput(const msg::DialogInput& w) override { note(seen_.dialog, w.robot_id()); }
   Seen seen() const {
     std::lock_guard lock(mutex_);
     return seen_;

@@ -230,7 +230,7 @@ expect:
   })) << sim.output();
   {
     std::lock_guard lock(mutex);
-    EXPECT_EQ(inputs[0].robot_id().to_string(), "r1");
+    EXPECT_EQ(inputs[0].robot_id(), "r1");
     EXPECT_TRUE(inputs[0].speak_button());
     EXPECT_EQ(inputs[0].speaker_id(), "ana");
     EXPECT_EQ(inputs[0].stamp_ms(), kEpoch + 1000);

@@ -29,7 +29,7 @@ struct ReadinessProbes::Impl {
     for (const auto& id : robots) {
       statuses.push_back(node.reader<msg::RobotStatus>(dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus,
                                                        [this, id](const msg::RobotStatus& s) {
-                                                         if (s.robot_id().to_string() != id) return;
+                                                         if (s.robot_id() != id) return;
                                                          std::lock_guard lock(mutex);
                                                          robot_seen[id] = now();
                                                        }));
