@@ -44,13 +44,22 @@ Kind samplesOf(const char* qos, T (SampleSource::*make)()) {
           }};
 }
 
-// The request kinds the server answers, each on cobot/<kind>/request and on every robot's
-// cobot/<kind>/request/<robot>. A new kind is one line here (and its sample in wire_samples.h).
-const std::vector<std::pair<const char*, Kind>>& requestKinds() {
-  static const std::vector<std::pair<const char*, Kind>> kinds{
-      {dds::topics::kBooking, samplesOf(dds::qos::kRequest, &SampleSource::booking)},
-      {dds::topics::kCancel, samplesOf(dds::qos::kRequest, &SampleSource::cancel)},
-      {dds::topics::kQuery, samplesOf(dds::qos::kRequest, &SampleSource::query)},
+// The request kinds the server answers, each on cobot/<kind>/request and, for the kinds a robot
+// sends (booking, cancel and query from its dialog), on every robot's cobot/<kind>/request/<robot>.
+// A new kind is one line here (and its sample in wire_samples.h).
+struct RequestKind {
+  const char* name;
+  bool per_robot;
+  Kind kind;
+};
+const std::vector<RequestKind>& requestKinds() {
+  static const std::vector<RequestKind> kinds{
+      {dds::topics::kBooking, true, samplesOf(dds::qos::kRequest, &SampleSource::booking)},
+      {dds::topics::kCancel, true, samplesOf(dds::qos::kRequest, &SampleSource::cancel)},
+      {dds::topics::kQuery, true, samplesOf(dds::qos::kRequest, &SampleSource::query)},
+      {dds::topics::kSession, false, samplesOf(dds::qos::kRequest, &SampleSource::session)},
+      {dds::topics::kUsers, false, samplesOf(dds::qos::kRequest, &SampleSource::users)},
+      {dds::topics::kAudit, false, samplesOf(dds::qos::kRequest, &SampleSource::audit)},
   };
   return kinds;
 }
@@ -85,9 +94,11 @@ BusTopic named(std::string name, bool server_reads, bool robot_reads, const Kind
 
 std::vector<BusTopic> busTopics(const std::vector<std::string>& robots, bool clock) {
   std::vector<BusTopic> topics;
-  for (const auto& [kind, samples] : requestKinds()) {
-    topics.push_back(named(dds::topics::request(kind), true, false, samples));
-    for (const auto& robot : robots) topics.push_back(named(dds::topics::robotRequest(kind, robot), true, false, samples));
+  for (const auto& request : requestKinds()) {
+    topics.push_back(named(dds::topics::request(request.name), true, false, request.kind));
+    if (request.per_robot)
+      for (const auto& robot : robots)
+        topics.push_back(named(dds::topics::robotRequest(request.name, robot), true, false, request.kind));
   }
   for (const auto& robot : robots)
     for (const auto& leaf : robotLeaves())

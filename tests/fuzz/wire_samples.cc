@@ -29,6 +29,9 @@ struct SampleSource::Prototypes {
   msg::BookingRequest booking;
   msg::CancelRequest cancel;
   msg::QueryRequest query;
+  msg::SessionRequest session;
+  msg::UserRequest user;
+  msg::AuditRequest audit;
   msg::RobotStatus status;
   msg::TaskEvent event;
   msg::RobotSchedule schedule;
@@ -279,6 +282,72 @@ msg::QueryRequest SampleSource::query() {
     }
   }
   return q;
+}
+
+msg::SessionRequest SampleSource::session() {
+  msg::SessionRequest s = proto_->session;
+  s.client_id("fuzz-client");
+  s.request_id("fuzz-" + std::to_string(++counter_));
+  s.op(static_cast<msg::SessionOp>(pick(2)));
+  s.user(chance(0.5) ? "Demo Operator" : wellFormed(24));
+  s.password(wellFormed(32));
+  s.token(wellFormed(48));
+  if (kind() != Kind::Good) {
+    for (std::uint64_t i = 0, n = 1 + pick(3); i < n; ++i) {
+      switch (pick(6)) {
+        case 0: s.client_id(text()); break;
+        case 1: s.reply_to(text()); break;
+        case 2: s.op(static_cast<msg::SessionOp>(enumeration(2))); break;
+        case 3: s.user(text()); break;
+        case 4: s.password(text()); break;
+        default: s.token(text()); break;
+      }
+    }
+  }
+  return s;
+}
+
+msg::UserRequest SampleSource::users() {
+  msg::UserRequest u = proto_->user;
+  u.client_id("fuzz-client");
+  u.request_id("fuzz-" + std::to_string(++counter_));
+  u.token(wellFormed(48));
+  u.op(static_cast<msg::UserOp>(pick(5)));
+  u.name(wellFormed(24));
+  u.email(wellFormed(16) + "@example.org");
+  u.administrator(chance(0.5));
+  u.secret(wellFormed(16));
+  if (kind() != Kind::Good) {
+    for (std::uint64_t i = 0, n = 1 + pick(3); i < n; ++i) {
+      switch (pick(6)) {
+        case 0: u.request_id(text()); break;
+        case 1: u.token(text()); break;
+        case 2: u.op(static_cast<msg::UserOp>(enumeration(5))); break;
+        case 3: u.name(text()); break;
+        case 4: u.email(text()); break;
+        default: u.secret(text()); break;
+      }
+    }
+  }
+  return u;
+}
+
+msg::AuditRequest SampleSource::audit() {
+  msg::AuditRequest a = proto_->audit;
+  a.client_id("fuzz-client");
+  a.request_id("fuzz-" + std::to_string(++counter_));
+  a.token(wellFormed(48));
+  a.since_ms(chance(0.5) ? 0 : options_.now - static_cast<TimeMs>(pick(kHourMs)));
+  if (kind() != Kind::Good) {
+    for (std::uint64_t i = 0, n = 1 + pick(2); i < n; ++i) {
+      switch (pick(3)) {
+        case 0: a.reply_to(text()); break;
+        case 1: a.token(text()); break;
+        default: a.since_ms(integer()); break;
+      }
+    }
+  }
+  return a;
 }
 
 msg::RobotStatus SampleSource::status() {

@@ -35,6 +35,9 @@ class SampleSource {
   msg::BookingRequest booking();
   msg::CancelRequest cancel();
   msg::QueryRequest query();
+  msg::SessionRequest session();  // sign-ins mostly with wrong passwords, sign-outs of made-up tokens
+  msg::UserRequest users();
+  msg::AuditRequest audit();
   msg::RobotStatus status();
   msg::TaskEvent event();
   msg::RobotSchedule schedule();
