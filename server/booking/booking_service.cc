@@ -71,7 +71,7 @@ json toJson(const BookingReply& r) {
           {"no_fit_reason", r.no_fit_reason}};
 }
 
-BookingReply bookingFromJson(const json& j, const BookingRequest& request) {
+BookingReply fromJson(const json& j, const BookingRequest& request) {
   BookingReply r;
   r.client_id = request.client_id;
   r.request_id = request.request_id;
@@ -93,7 +93,7 @@ json toJson(const CancelReply& r) {
           {"task_id", r.task_id}, {"owner", r.owner_name}};
 }
 
-CancelReply cancelFromJson(const json& j, const CancelRequest& request) {
+CancelReply fromJson(const json& j, const CancelRequest& request) {
   CancelReply r;
   r.client_id = request.client_id;
   r.request_id = request.request_id;
@@ -105,15 +105,54 @@ CancelReply cancelFromJson(const json& j, const CancelRequest& request) {
   return r;
 }
 
-BookingReply makeReply(const BookingRequest& request, ReplyStatus status, std::string reason,
-                       std::string field = {}) {
-  BookingReply r;
+template <typename Reply, typename Request>
+Reply replyTo(const Request& request, ReplyStatus status, std::string reason, std::string field = {}) {
+  Reply r;
   r.client_id = request.client_id;
   r.request_id = request.request_id;
   r.status = status;
   r.reason = std::move(reason);
   r.field = std::move(field);
   return r;
+}
+
+BookingReply makeReply(const BookingRequest& request, ReplyStatus status, std::string reason,
+                       std::string field = {}) {
+  return replyTo<BookingReply>(request, status, std::move(reason), std::move(field));
+}
+
+// The replies a client's requests got, remembered durably under (client, kind, request id) with
+// the request's fingerprint, for every request kind the service de-duplicates: a repeat gets the
+// first reply, a request id used again for another request is refused, a request without an id
+// is never remembered.
+const char* kindOf(const BookingRequest&) { return "book"; }
+const char* kindOf(const CancelRequest&) { return "cancel"; }
+
+template <typename Request>
+bool rememberable(const Request& request) {
+  return !request.client_id.empty() && !request.request_id.empty();
+}
+
+template <typename Reply, typename Request>
+std::optional<Reply> recall(const TaskStore& store, const Request& request) {
+  if (!rememberable(request)) return std::nullopt;
+  const auto text = store.findReply(request.client_id, replyKey(kindOf(request), request.request_id));
+  if (!text) return std::nullopt;
+  const json j = json::parse(*text);
+  // Replies remembered before fingerprints were kept have none: those are answered as before.
+  if (j.contains("request") && j["request"] != fingerprintOf(request)) {
+    log::warn("{} {} of {}: {}", kindOf(request), request.request_id, request.client_id, kReusedRequestId);
+    return replyTo<Reply>(request, ReplyStatus::Invalid, kReusedRequestId, "request_id");
+  }
+  return fromJson(j, request);
+}
+
+template <typename Reply, typename Request>
+void remember(TaskStore& store, const Request& request, const Reply& reply, TimeMs now) {
+  if (!rememberable(request)) return;
+  json j = toJson(reply);
+  j["request"] = fingerprintOf(request);
+  store.rememberReply(request.client_id, replyKey(kindOf(request), request.request_id), dumped(j), now);
 }
 
 // The scheduler knows the trial task by its trial id; the client hears "this task".
@@ -206,24 +245,11 @@ void BookingService::restore(TimeMs now) {
 }
 
 std::optional<BookingReply> BookingService::rememberedBooking(const BookingRequest& request) const {
-  if (request.client_id.empty() || request.request_id.empty()) return std::nullopt;
-  auto text = store_.findReply(request.client_id, replyKey("book", request.request_id));
-  if (!text) return std::nullopt;
-  const json j = json::parse(*text);
-  // Replies remembered before fingerprints were kept have none: those are answered as before.
-  if (j.contains("request") && j["request"] != fingerprintOf(request)) {
-    log::warn("booking {} of {}: {}", request.request_id, request.client_id, kReusedRequestId);
-    return makeReply(request, ReplyStatus::Invalid, kReusedRequestId, "request_id");
-  }
-  return bookingFromJson(j, request);
+  return recall<BookingReply>(store_, request);
 }
 
 BookingReply BookingService::finish(const BookingRequest& request, BookingReply reply, TimeMs now) {
-  if (!request.client_id.empty() && !request.request_id.empty()) {
-    json j = toJson(reply);
-    j["request"] = fingerprintOf(request);
-    store_.rememberReply(request.client_id, replyKey("book", request.request_id), dumped(j), now);
-  }
+  remember(store_, request, reply, now);
   return reply;
 }
 
@@ -565,16 +591,26 @@ void BookingService::failTask(TaskId id, const std::string& reason, TimeMs now, 
     removeOpen(id);
     return;
   }
-  store_.transaction([&] {
-    stored->task.status = TaskStatus::Failed;
-    stored->actual_end = now;
-    store_.updateTask(*stored, now);
-    store_.appendEvent(id, now, "failed", stored->task.robot, reason);
-    auto notice = infeasible ? infeasibleNotice(stored->task, reason, now) : failedNotice(stored->task, reason, now);
-    if (notice) store_.enqueueNotice(*notice, now);
+  endTask(*stored, TaskStatus::Failed, now, now, "failed", stored->task.robot, reason, [&](const Task& t) {
+    return infeasible ? infeasibleNotice(t, reason, now) : failedNotice(t, reason, now);
   });
   log::warn("task {} failed: {}", id, reason);
-  removeOpen(id);
+}
+
+void BookingService::endTask(StoredTask& stored, TaskStatus status, TimeMs at, TimeMs now, const std::string& event,
+                             const std::string& robot, const std::string& detail,
+                             const std::function<std::optional<NewNotice>(const Task&)>& notice,
+                             const std::function<void()>& also) {
+  store_.transaction([&] {
+    stored.task.status = status;
+    stored.actual_end = at;
+    store_.updateTask(stored, now);
+    store_.appendEvent(stored.task.id, at, event, robot, detail);
+    if (notice)
+      if (auto n = notice(stored.task)) store_.enqueueNotice(*n, now);
+    if (also) also();
+  });
+  removeOpen(stored.task.id);
 }
 
 void BookingService::removeOpen(TaskId id) {
@@ -586,29 +622,14 @@ void BookingService::removeOpen(TaskId id) {
 }
 
 CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now, const CancelAuthorizer& authorize) {
-  const bool remember = !request.client_id.empty() && !request.request_id.empty();
+  if (auto repeat = recall<CancelReply>(store_, request)) return *repeat;
   CancelReply reply;
   reply.client_id = request.client_id;
   reply.request_id = request.request_id;
-  const auto remembered = [&] {
-    json j = toJson(reply);
-    j["request"] = fingerprintOf(request);
-    return dumped(j);
-  };
-  if (remember) {
-    if (auto text = store_.findReply(request.client_id, replyKey("cancel", request.request_id))) {
-      const json j = json::parse(*text);
-      if (!j.contains("request") || j["request"] == fingerprintOf(request)) return cancelFromJson(j, request);
-      log::warn("cancel {} of {}: {}", request.request_id, request.client_id, kReusedRequestId);
-      reply.status = ReplyStatus::Invalid;
-      reply.reason = kReusedRequestId;
-      return reply;
-    }
-  }
   auto done = [&](ReplyStatus status, std::string reason) {
     reply.status = status;
     reply.reason = std::move(reason);
-    if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), remembered(), now);
+    remember(store_, request, reply, now);
     return reply;
   };
 
@@ -632,17 +653,14 @@ CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now, con
     reply.field = verdict.field;
     return done(ReplyStatus::Unauthorized, verdict.reason);
   }
-  store_.transaction([&] {
-    stored->task.status = TaskStatus::Cancelled;
-    stored->actual_end = now;
-    store_.updateTask(*stored, now);
-    store_.appendEvent(id, now, "cancelled", stored->task.robot, "by " + verdict.by);
-    if (auto notice = cancelNotice(stored->task, verdict.by, now)) store_.enqueueNotice(*notice, now);
-    reply.status = ReplyStatus::Success;
-    if (remember) store_.rememberReply(request.client_id, replyKey("cancel", request.request_id), remembered(), now);
-  });
+  endTask(
+      *stored, TaskStatus::Cancelled, now, now, "cancelled", stored->task.robot, "by " + verdict.by,
+      [&](const Task& t) { return cancelNotice(t, verdict.by, now); },
+      [&] {
+        reply.status = ReplyStatus::Success;
+        remember(store_, request, reply, now);
+      });
   log::info("task {} cancelled by {}", id, verdict.by);
-  removeOpen(id);
   replan(now, "cancel of task " + std::to_string(id), false);
   return reply;
 }
@@ -797,15 +815,10 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
       return;
     case TaskEventKind::Completed:
     case TaskEventKind::Cancelled:
-      store_.transaction([&] {
-        t.status = event.kind == TaskEventKind::Completed ? TaskStatus::Completed : TaskStatus::Cancelled;
-        if (!stored->actual_start) stored->actual_start = at;
-        stored->actual_end = at;
-        store_.updateTask(*stored, now);
-        store_.appendEvent(t.id, at, std::string(toString(event.kind)), event.robot, detail);
-      });
+      if (!stored->actual_start) stored->actual_start = at;  // its start event never came
+      endTask(*stored, event.kind == TaskEventKind::Completed ? TaskStatus::Completed : TaskStatus::Cancelled, at, now,
+              std::string(toString(event.kind)), event.robot, detail, {});
       log::info("task {} {} by {}", t.id, toString(event.kind), event.robot);
-      removeOpen(t.id);
       replan(now, "task " + std::to_string(t.id) + " " + std::string(toString(event.kind)), false);
       return;
     case TaskEventKind::Failed:

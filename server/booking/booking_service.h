@@ -162,6 +162,14 @@ class BookingService {
   // the caller's: a batch of bookings writes a task that moved several times only once.
   void savePlan(TimeMs now);
   void failTask(TaskId id, const std::string& reason, TimeMs now, bool infeasible);
+  // A task's one way to a terminal state: the status and the end time (at `at`, fleet time)
+  // stored, the event logged (`event`, by `robot`, with `detail`), the owner's notice queued
+  // when `notice` makes one, and the caller's `also` writes, all in one transaction; then the
+  // task leaves the open set. The caller re-plans when it should.
+  void endTask(StoredTask& stored, TaskStatus status, TimeMs at, TimeMs now, const std::string& event,
+               const std::string& robot, const std::string& detail,
+               const std::function<std::optional<NewNotice>(const Task&)>& notice,
+               const std::function<void()>& also = {});
   void removeOpen(TaskId id);
   void giveUpRobot(RobotState& robot, TimeMs now);
   std::vector<RobotState> robotList() const;
