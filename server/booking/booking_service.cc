@@ -186,12 +186,19 @@ bool scheduleMoved(const std::vector<Task>& sent, const std::vector<Task>& next,
   return false;
 }
 
-std::pair<Pin, std::string> parsePinDetail(const std::string& detail) {
-  const auto robot_at = detail.find("robot=");
-  const std::string robot = robot_at == std::string::npos ? "" : detail.substr(robot_at + 6);
-  if (detail.rfind("pin=first", 0) == 0) return {Pin::RobotFirst, robot};
-  if (detail.rfind("pin=robot", 0) == 0) return {Pin::Robot, robot};
-  return {Pin::None, ""};
+// A pin as the store keeps it (StoredTask::pin).
+std::string pinText(Pin pin) {
+  switch (pin) {
+    case Pin::None: return "";
+    case Pin::Robot: return "robot";
+    case Pin::RobotFirst: return "first";
+  }
+  return "";
+}
+Pin pinFromText(const std::string& text) {
+  if (text == "first") return Pin::RobotFirst;
+  if (text == "robot") return Pin::Robot;
+  return Pin::None;
 }
 
 }  // namespace
@@ -225,15 +232,8 @@ BookingService::SavedPlan BookingService::planOf(const Task& task) {
 void BookingService::restore(TimeMs now) {
   open_.clear();
   for (const auto& stored : store_.openTasks()) {
-    OpenTask o{stored.task, Pin::None, "", planOf(stored.task)};
-    for (const auto& e : store_.events(stored.task.id)) {
-      if (e.kind == "booked" || e.kind == "preempted" || e.kind == "unpinned") {
-        auto [pin, robot] = parsePinDetail(e.detail);
-        o.pin = pin;
-        o.pin_robot = robot;
-      }
-    }
-    open_[o.task.id] = o;
+    const Pin pin = pinFromText(stored.pin);
+    open_[stored.task.id] = OpenTask{stored.task, pin, pin == Pin::None ? "" : stored.pin_robot, planOf(stored.task)};
   }
   // A new server lifetime starts its revisions above anything the previous one could have sent.
   // Nothing counts as published yet: every robot gets its schedule, even an empty one.
@@ -458,10 +458,13 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     for (auto& pt : plan.tasks)
       if (pt.id == kTrialId) pt.id = id;
   const OpenTask& booked = open_.at(id);
+  store_.setPin(id, pinText(booked.pin), booked.pin_robot, now);
   store_.appendEvent(id, now, "booked", "", pinDetail(booked.pin, booked.pin_robot) + " mode=" +
                                                  std::string(toString(request.mode)) + " by=" + task.owner_name);
-  if (preempted)
+  if (preempted) {
+    store_.setPin(*preempted, pinText(Pin::Robot), request.robot, now);
     store_.appendEvent(*preempted, now, "preempted", request.robot, pinDetail(Pin::Robot, request.robot));
+  }
   adopt(solution, "booking of task " + std::to_string(id));
   const Task& planned = booked.task;
   BookingReply reply = makeReply(request, ReplyStatus::Success, "");
@@ -789,6 +792,7 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
         t.robot = event.robot;
         if (!stored->actual_start) stored->actual_start = at;
         store_.updateTask(*stored, now);
+        store_.setPin(t.id, pinText(Pin::Robot), event.robot, now);
         store_.appendEvent(t.id, at, "started", event.robot, detail);
       });
       if (open_.count(t.id)) {
@@ -804,6 +808,7 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
       store_.transaction([&] {
         t.status = TaskStatus::Scheduled;
         store_.updateTask(*stored, now);
+        store_.setPin(t.id, pinText(Pin::Robot), event.robot, now);
         store_.appendEvent(t.id, at, "preempted", event.robot, pinDetail(Pin::Robot, event.robot));
       });
       if (open_.count(t.id)) {
@@ -864,7 +869,10 @@ void BookingService::giveUpRobot(RobotState& r, TimeMs now) {
     entry.task.status = TaskStatus::Scheduled;
     entry.pin = Pin::None;
     entry.pin_robot.clear();
-    store_.appendEvent(id, now, "unpinned", robot, "pin=none robot " + robot + " lost");
+    store_.transaction([&] {
+      store_.setPin(id, pinText(Pin::None), "", now);
+      store_.appendEvent(id, now, "unpinned", robot, "pin=none robot " + robot + " lost");
+    });
   }
   replan(now, "loss of robot " + robot, false);
 }

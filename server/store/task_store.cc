@@ -115,13 +115,33 @@ CREATE TABLE audit (
 CREATE INDEX audit_by_time ON audit(time);
 CREATE INDEX audit_by_kind ON audit(kind, time);
 )sql",
+    // 3: a task's pin (what the scheduler may not change: its robot, or its robot and first
+    // place) as columns. Before, it was only in the details of the task's booked, preempted and
+    // unpinned events ("pin=robot robot=cobot1 mode=now ..."): taken from the latest of those.
+    R"sql(
+ALTER TABLE tasks ADD COLUMN pin       TEXT NOT NULL DEFAULT '';  -- '', 'robot' or 'first'
+ALTER TABLE tasks ADD COLUMN pin_robot TEXT NOT NULL DEFAULT '';
+CREATE TEMP TABLE pin_details AS
+  SELECT e.task AS task, e.detail AS detail FROM task_events e
+  WHERE e.kind IN ('booked', 'preempted', 'unpinned')
+    AND e.seq = (SELECT MAX(seq) FROM task_events l WHERE l.task = e.task AND l.kind IN ('booked', 'preempted', 'unpinned'));
+UPDATE tasks SET
+  pin = COALESCE((SELECT CASE WHEN detail LIKE 'pin=first robot=%' THEN 'first'
+                              WHEN detail LIKE 'pin=robot robot=%' THEN 'robot' ELSE '' END
+                  FROM pin_details WHERE pin_details.task = tasks.id), ''),
+  pin_robot = COALESCE((SELECT CASE WHEN detail LIKE 'pin=first robot=%' OR detail LIKE 'pin=robot robot=%' THEN
+                                      rtrim(substr(substr(detail, 17), 1, instr(substr(detail, 17) || ' ', ' ') - 1))
+                                    ELSE '' END
+                        FROM pin_details WHERE pin_details.task = tasks.id), '');
+DROP TABLE pin_details;
+)sql",
 };
 static_assert(std::size(kMigrations) == TaskStore::kSchemaVersion);
 
 constexpr const char* kTaskColumns =
     "id, type, start_location, destination, window_start, window_end, object, owner_name, "
     "owner_email, message, stops, priority, status, robot, planned_start, planned_end, "
-    "actual_start, actual_end, created, updated";
+    "actual_start, actual_end, created, updated, pin, pin_robot";
 
 constexpr const char* kNoticeColumns =
     "id, to_name, to_address, subject, body, created, attempts, next_attempt, delivered, last_error";
@@ -198,6 +218,8 @@ StoredTask readTask(const Database& store, const Statement& s) {
   r.actual_end = s.optionalInteger(17);
   r.created = s.integer(18);
   r.updated = s.integer(19);
+  r.pin = s.text(20);
+  r.pin_robot = s.text(21);
   return r;
 }
 
@@ -335,6 +357,12 @@ bool TaskStore::updateTask(const StoredTask& record, TimeMs now) {
               "actual_start = ?, actual_end = ?, updated = ? WHERE id = ?");
   bindTaskFields(s, record.task);
   s.bind(record.actual_start).bind(record.actual_end).bind(now).bind(record.task.id).run();
+  return sqlite3_changes(impl_->db) > 0;
+}
+
+bool TaskStore::setPin(TaskId id, const std::string& pin, const std::string& robot, TimeMs now) {
+  std::lock_guard lock(impl_->mutex);
+  Statement(*impl_, "UPDATE tasks SET pin = ?, pin_robot = ?, updated = ? WHERE id = ?").bind(pin).bind(robot).bind(now).bind(id).run();
   return sqlite3_changes(impl_->db) > 0;
 }
 

@@ -38,6 +38,10 @@ struct StoredTask {
   std::optional<TimeMs> actual_end;
   TimeMs created = 0;
   TimeMs updated = 0;
+  // What the scheduler may not change (the booking service's Pin, kept as text): "" none,
+  // "robot" (its robot), "first" (its robot, and first in its schedule), with that robot.
+  std::string pin;
+  std::string pin_robot;
   bool operator==(const StoredTask&) const = default;
 };
 
@@ -104,7 +108,7 @@ struct Backoff {
 
 class TaskStore {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   // Opens or creates the database at `path` and migrates it to kSchemaVersion. Throws StoreError
   // (with the path and SQLite's reason) when the file cannot be opened or written, is not a
@@ -131,6 +135,8 @@ class TaskStore {
   // Writes only a task's plan -- status, robot, planned start and end -- and updated = now;
   // everything the booking said and the actual times are kept. False if there is no such task.
   bool updatePlan(const Task& task, TimeMs now);
+  // Sets a task's pin (StoredTask::pin); false when there is no such task.
+  bool setPin(TaskId id, const std::string& pin, const std::string& robot, TimeMs now);
   std::optional<StoredTask> getTask(TaskId id) const;
   std::vector<StoredTask> listTasks(const TaskFilter& filter = {}) const;  // by id
   // Pending, scheduled and active tasks: what the scheduler works on after a restart.

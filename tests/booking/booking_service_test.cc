@@ -785,6 +785,12 @@ TEST_F(BookingTest, RestoreRebuildsOpenTasksAndPins) {
     }
   EXPECT_EQ(stored(later.task_id).robot, "cobot1");                          // still pinned
   EXPECT_TRUE(again.takeChangedSchedules(kT0 + 11 * kSecondMs).empty());
+  // The pins are the store's columns, which the restart read back.
+  const auto pinned = store_->getTask(later.task_id);
+  EXPECT_EQ(pinned->pin, "robot");
+  EXPECT_EQ(pinned->pin_robot, "cobot1");
+  EXPECT_EQ(store_->getTask(urgent.task_id)->pin_robot, "cobot2");
+  EXPECT_EQ(store_->getTask(a.task_id)->pin, "");
 }
 
 TEST_F(BookingTest, OnlyChangedSchedulesArePublishedWithRisingRevisions) {

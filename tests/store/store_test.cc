@@ -64,6 +64,44 @@ TEST_F(StoreTest, CreatesTheSchemaAndReopensAtTheSameVersion) {
   EXPECT_EQ(again.listTasks().size(), 1u);
 }
 
+TEST_F(StoreTest, VersionThreeTakesEachTasksPinFromItsLatestPinEvent) {
+  TaskId pinned = 0, first = 0, unpinned = 0, free = 0;
+  {
+    auto store = TaskStore::open(db());
+    pinned = store.insertTask(everyField(), 5);
+    first = store.insertTask(everyField(), 5);
+    unpinned = store.insertTask(everyField(), 5);
+    free = store.insertTask(everyField(), 5);
+    store.appendEvent(pinned, 6, "booked", "", "pin=robot robot=cobot1 mode=after_current by=Ann");
+    store.appendEvent(first, 6, "booked", "", "pin=first robot=cobot2 mode=now by=Bo");
+    store.appendEvent(unpinned, 6, "booked", "", "pin=robot robot=cobot2 mode=now by=Cy");
+    store.appendEvent(unpinned, 7, "unpinned", "cobot2", "pin=none robot cobot2 lost");
+    store.appendEvent(free, 6, "booked", "", "pin=none mode=window by=Di");
+    store.appendEvent(pinned, 8, "progress", "cobot1", "pin=first robot=cobot9");  // not a pin event
+  }
+  // The file as version 2 left it: no pin columns.
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(db().c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "ALTER TABLE tasks DROP COLUMN pin; ALTER TABLE tasks DROP COLUMN pin_robot; "
+                              "UPDATE schema_version SET version = 2", nullptr, nullptr, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(raw);
+  sqlite3_close(raw);
+
+  auto store = TaskStore::open(db());
+  EXPECT_EQ(store.schemaVersion(), 3);
+  EXPECT_EQ(store.getTask(pinned)->pin, "robot");
+  EXPECT_EQ(store.getTask(pinned)->pin_robot, "cobot1");
+  EXPECT_EQ(store.getTask(first)->pin, "first");
+  EXPECT_EQ(store.getTask(first)->pin_robot, "cobot2");
+  EXPECT_EQ(store.getTask(unpinned)->pin, "");
+  EXPECT_EQ(store.getTask(unpinned)->pin_robot, "");
+  EXPECT_EQ(store.getTask(free)->pin, "");
+  EXPECT_TRUE(store.setPin(free, "robot", "cobot3", 9));
+  EXPECT_EQ(store.getTask(free)->pin_robot, "cobot3");
+  EXPECT_FALSE(store.setPin(999, "robot", "cobot3", 9));
+}
+
 TEST_F(StoreTest, RefusesADatabaseFromANewerProgram) {
   TaskStore::open(db());
   // A newer program migrated the file further.
@@ -497,7 +535,7 @@ TEST_F(StoreTest, AttemptsAndTheAuditLogSurviveReopening) {
   }
   auto store = TaskStore::open(db());
   AccountStore accounts(store);
-  EXPECT_EQ(store.schemaVersion(), 2);
+  EXPECT_EQ(store.schemaVersion(), TaskStore::kSchemaVersion);
   EXPECT_EQ(accounts.attempts("login:alice"), (Attempts{3, 1500}));
   accounts.clearAttempts("login:alice");
   EXPECT_EQ(accounts.attempts("login:alice"), Attempts{});
