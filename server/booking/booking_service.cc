@@ -431,7 +431,14 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
       // stale, not this booking. Re-plan (which fails what no longer fits, as every re-plan
       // does) and try the booking once more. With the re-plan's full search and budget, not the
       // booking's: a heuristic cut short would fail tasks that still fit.
+      if (last_stale_replan_ && now >= *last_stale_replan_ && now - *last_stale_replan_ < options_.stale_replan_gap) {
+        BookingReply reply = makeReply(request, ReplyStatus::Infeasible,
+                                       "the current plan no longer fits (" + forClient(infeasible->reason) +
+                                           ") and was re-planned moments ago: try again in a few seconds");
+        return refuse(std::move(reply));
+      }
       log::info("booking: the plan no longer fits ({}); re-planning first", infeasible->reason);
+      last_stale_replan_ = now;
       rollback();
       replan(now, "a booking found the plan no longer fits", true);
       return bookValidated(request, std::move(task), now, true);

@@ -55,6 +55,11 @@ struct ServiceOptions {
   // busy or idle robot a little; rewriting all open tasks and schedules for that made each
   // booking cost a write per open task. Robots time their departure to the second anyway.
   TimeMs plan_tolerance = kSecondMs;
+  // A booking that finds another task no longer fitting the plan (the plan went stale) re-plans
+  // everything first, with the re-plan's budget. At most once in this much fleet time: within
+  // it such a booking is refused (try again), so that a stream of bookings against a plan that
+  // keeps going stale (a task without slack while time passes) cannot keep the server re-planning.
+  TimeMs stale_replan_gap = 5 * kSecondMs;
   // A task query answers with the newest this many tasks at most (the wire's limit,
   // common/dds/limits.h kMaxTasksPerReply) and says so in its reason.
   std::size_t max_query_tasks = 10'000;
@@ -188,6 +193,7 @@ class BookingService {
   std::int64_t revision_base_ = 0;
   bool dirty_since_improve_ = false;
   TimeMs last_late_replan_ = 0;
+  std::optional<TimeMs> last_stale_replan_;  // fleet time of the last re-plan a booking asked for
   std::optional<TimeMs> started_at_;  // restore() or the first tick(): never-seen robots count from it
   std::uint64_t refused_events_ = 0;
   log::Throttle refusals_;

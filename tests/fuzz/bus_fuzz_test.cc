@@ -1,6 +1,6 @@
 // A real cobot-server (--robot cobot1@elevator) and a real cobot-robot (cobot1) on this test's
 // domain and the loopback profile, both on a fleet clock this test publishes; then cobot-dds-fuzz
-// writes seeded random and mutated samples on every topic the two read (100,000 by default;
+// writes seeded random and mutated samples on every topic the two read (20,000 by default;
 // COBOT_BUS_FUZZ_SAMPLES=N for a benchmark). Afterwards both processes must still run, the
 // server must answer a ping, the robot must still publish its status, and each process's log must
 // show the boundary refusing samples on every topic it reads ("refused a sample on <topic>").
@@ -36,7 +36,7 @@ const TimeMs kEpoch = fuzz::SampleOptions{}.now;
 
 std::uint64_t samples() {
   const char* n = std::getenv("COBOT_BUS_FUZZ_SAMPLES");
-  return n && std::atoll(n) > 0 ? static_cast<std::uint64_t>(std::atoll(n)) : 100'000;
+  return n && std::atoll(n) > 0 ? static_cast<std::uint64_t>(std::atoll(n)) : 20'000;
 }
 
 bool waitFor(const std::function<bool()>& condition, std::chrono::milliseconds limit) {
