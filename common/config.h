@@ -34,6 +34,10 @@ class ConfigNode {
   T get(const std::string& key, const T& fallback) const;
   template <typename T>
   T require(const std::string& key) const;
+  // get(), and a ConfigError naming the key when the value is below `least` (1: "must be
+  // positive", 0: "must be 0 or more").
+  template <typename T>
+  T atLeast(const std::string& key, const T& fallback, const T& least) const;
   ConfigNode child(const std::string& key) const;       // empty map when absent
   std::vector<ConfigNode> children(const std::string& key) const;  // a sequence of maps
   std::vector<std::string> keys() const;
@@ -70,6 +74,15 @@ T ConfigNode::get(const std::string& key, const T& fallback) const {
   used_->insert(key);
   if (!has(key)) return fallback;
   return convert<T>(key);
+}
+
+template <typename T>
+T ConfigNode::atLeast(const std::string& key, const T& fallback, const T& least) const {
+  const T value = get<T>(key, fallback);
+  if (value < least)
+    throw ConfigError(where(key) + ": " + key + " must be " +
+                      (least == T(1) ? std::string("positive") : std::to_string(least) + " or more"));
+  return value;
 }
 
 template <typename T>

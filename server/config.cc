@@ -39,14 +39,11 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
   config.travel.speed = s.get("speed", config.travel.speed);
   if (!(config.travel.speed > 0) || !std::isfinite(config.travel.speed))
     throw ConfigError(s.where("speed") + ": speed must be a finite positive number of m/s");
-  const auto positiveMs = [&](const std::string& key, long fallback) {
-    const long ms = s.get<long>(key, fallback);
-    if (ms <= 0) throw ConfigError(s.where(key) + ": " + key + " must be positive");
-    return ms;
-  };
-  config.service.booking_budget = std::chrono::milliseconds(positiveMs("booking_budget_ms", config.service.booking_budget.count()));
-  config.service.replan_budget = std::chrono::milliseconds(positiveMs("replan_budget_ms", config.service.replan_budget.count()));
-  config.service.robot_lost_grace = positiveMs("robot_lost_grace_ms", config.service.robot_lost_grace);
+  config.service.booking_budget =
+      std::chrono::milliseconds(s.atLeast<long>("booking_budget_ms", config.service.booking_budget.count(), 1));
+  config.service.replan_budget =
+      std::chrono::milliseconds(s.atLeast<long>("replan_budget_ms", config.service.replan_budget.count(), 1));
+  config.service.robot_lost_grace = s.atLeast<TimeMs>("robot_lost_grace_ms", config.service.robot_lost_grace, 1);
 
   const ConfigNode service = s.child("service_times");
   auto& t = config.service.service_times;

@@ -1,8 +1,8 @@
 #include "common/dds/clock_follower.h"
 
 #include "common/dds/qos.h"
-#include "common/log.h"
 #include "common/dds/topics.h"
+#include "common/log.h"
 
 #include <thread>
 

@@ -88,7 +88,7 @@ Node::Node(const DdsOptions& options, const std::string& name) : domain_(options
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("no participant profile '" + options.profile + "' in " + file +
-                   " (known: " + kShippedProfiles + ")");
+                   " (known: " + shippedProfileList() + ")");
   if (!identity_.empty() && !topics::validTopicPart(identity_))
     throw DdsError("identity '" + identity_ + "' is not a valid name (1-64 letters, digits, '_', '.', '-')");
   if (hasProperty(qos, "dds.sec.auth.plugin")) addSecurityFiles(qos, options);

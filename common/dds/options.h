@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <string>
 #include <string_view>
 
@@ -16,15 +17,16 @@ namespace cobot::dds {
 
 // The participant profiles of deploy/dds/profiles.xml (header-only: the launcher's pure core
 // checks fleet files with it).
-inline constexpr const char* kShippedProfiles = "loopback, loopback_udp, udp, discovery_client, secure, secure_udp";
+inline constexpr std::array<std::string_view, 6> kShippedProfiles{"loopback", "loopback_udp", "udp",
+                                                                   "discovery_client", "secure", "secure_udp"};
 inline bool isShippedProfile(std::string_view name) {
-  const std::string_view list = kShippedProfiles;
-  for (std::size_t at = 0; at <= list.size();) {
-    const std::size_t end = std::min(list.find(", ", at), list.size());
-    if (list.substr(at, end - at) == name) return true;
-    at = end + 2;
-  }
-  return false;
+  return std::find(kShippedProfiles.begin(), kShippedProfiles.end(), name) != kShippedProfiles.end();
+}
+// "loopback, loopback_udp, ...", for messages that name them.
+inline std::string shippedProfileList() {
+  std::string out;
+  for (auto p : kShippedProfiles) out += (out.empty() ? "" : ", ") + std::string(p);
+  return out;
 }
 
 struct DdsOptions {

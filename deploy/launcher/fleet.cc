@@ -43,7 +43,7 @@ FleetDds readDds(const ConfigNode& d, const fs::path& base, const FleetDefaults&
   dds.profiles_file = pathFrom(d, "profiles", base);
   dds.profile = d.get<std::string>("profile", dds.profile);
   if (dds.profiles_file.empty() && !dds::isShippedProfile(dds.profile))
-    throw ConfigError(d.where("profile") + ": unknown profile '" + dds.profile + "' (" + dds::kShippedProfiles +
+    throw ConfigError(d.where("profile") + ": unknown profile '" + dds.profile + "' (" + dds::shippedProfileList() +
                       "; or give a `profiles` file)");
   dds.keys = pathFrom(d, "keys", base);
   if (dds.profile.starts_with("secure") && dds.keys.empty())

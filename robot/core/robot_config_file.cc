@@ -16,12 +16,6 @@ void check(const ConfigNode& section, Validate&& validate) {
   }
 }
 
-TimeMs positiveMs(const ConfigNode& n, const std::string& key, TimeMs fallback, bool zero_ok = false) {
-  const auto ms = n.get<TimeMs>(key, fallback);
-  if (ms < 0 || (ms == 0 && !zero_ok)) throw ConfigError(n.where(key) + ": " + key + " must be " + (zero_ok ? "0 or more" : "positive"));
-  return ms;
-}
-
 void readExecutive(const ConfigNode& n, executive::ExecutiveOptions& o) {
   o.ask_timeout = n.get<TimeMs>("ask_timeout_ms", o.ask_timeout);
   if (n.has("on_ask_timeout")) {
@@ -90,7 +84,7 @@ void readDialog(const ConfigNode& n, RobotConfig& c) {
   d.max_misunderstood = n.get("max_misunderstood", d.max_misunderstood);
   c.speak.per_speaker = n.get<TimeMs>("speak_per_speaker_ms", c.speak.per_speaker);
   c.speak.overall = n.get<TimeMs>("speak_overall_ms", c.speak.overall);
-  c.handler.window = positiveMs(n, "task_window_ms", c.handler.window);
+  c.handler.window = n.atLeast<TimeMs>("task_window_ms", c.handler.window, 1);
   c.handler.guest_owner = n.get("guest_owner", c.handler.guest_owner);
   if (c.handler.guest_owner.empty()) throw ConfigError(n.where("guest_owner") + ": guest_owner must not be empty");
   check(n, [&] {
@@ -109,10 +103,11 @@ RobotConfig applyRobotConfig(const ConfigNode& root, RobotConfig config) {
     if (!kind) throw ConfigError(r.where("pose_source") + ": pose_source is 'odometry' or 'localization', not '" + text + "'");
     config.pose_source = *kind;
   }
-  config.status_period = positiveMs(r, "status_period_ms", config.status_period);
-  config.command_period = positiveMs(r, "command_period_ms", config.command_period, true);
-  config.scan_late_after = positiveMs(r, "scan_late_after_ms", config.scan_late_after);
-  config.server_timeout = std::chrono::milliseconds(positiveMs(r, "server_timeout_ms", config.server_timeout.count()));
+  config.status_period = r.atLeast<TimeMs>("status_period_ms", config.status_period, 1);
+  config.command_period = r.atLeast<TimeMs>("command_period_ms", config.command_period, 0);
+  config.scan_late_after = r.atLeast<TimeMs>("scan_late_after_ms", config.scan_late_after, 1);
+  config.server_timeout =
+      std::chrono::milliseconds(r.atLeast<long>("server_timeout_ms", config.server_timeout.count(), 1));
   readExecutive(r.child("executive"), config.executive);
   readNavigation(r.child("navigation"), config.navigator);
   readLocalization(r.child("localization"), config.localizer);

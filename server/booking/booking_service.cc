@@ -453,7 +453,7 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
   auto& solution = std::get<scheduling::Solution>(result);
   // Stored with the batch's transaction (decide() runs inside it): the row, its events, the
   // plan and the remembered reply commit together or not at all.
-  const TaskId id = store_.insertTask(fresh.task, now);
+  const TaskId id = store_.insertTask(fresh.task, now, pinText(fresh.pin), fresh.pin_robot);
   // Re-key the trial task under its real id everywhere.
   auto node = open_.extract(kTrialId);
   node.key() = id;
@@ -465,7 +465,6 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     for (auto& pt : plan.tasks)
       if (pt.id == kTrialId) pt.id = id;
   const OpenTask& booked = open_.at(id);
-  store_.setPin(id, pinText(booked.pin), booked.pin_robot, now);
   store_.appendEvent(id, now, "booked", "", pinDetail(booked.pin, booked.pin_robot) + " mode=" +
                                                  std::string(toString(request.mode)) + " by=" + task.owner_name);
   if (preempted) {

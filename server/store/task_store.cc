@@ -336,15 +336,15 @@ void TaskStore::transaction(const std::function<void()>& body) {
   }
 }
 
-TaskId TaskStore::insertTask(const Task& task, TimeMs now) {
+TaskId TaskStore::insertTask(const Task& task, TimeMs now, const std::string& pin, const std::string& pin_robot) {
   std::lock_guard lock(impl_->mutex);
   Statement s(*impl_,
               "INSERT INTO tasks (type, start_location, destination, window_start, window_end, "
               "object, owner_name, owner_email, message, stops, priority, status, robot, "
-              "planned_start, planned_end, actual_start, actual_end, created, updated) "
-              "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NULL, NULL, ?, ?)");
+              "planned_start, planned_end, actual_start, actual_end, created, updated, pin, pin_robot) "
+              "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NULL, NULL, ?, ?, ?, ?)");
   bindTaskFields(s, task);
-  s.bind(now).bind(now).run();
+  s.bind(now).bind(now).bind(pin).bind(pin_robot).run();
   return sqlite3_last_insert_rowid(impl_->db);
 }
 

@@ -128,7 +128,7 @@ class TaskStore {
   void transaction(const std::function<void()>& body);
 
   // Tasks. insertTask ignores task.id and returns the new one; created = updated = now.
-  TaskId insertTask(const Task& task, TimeMs now);
+  TaskId insertTask(const Task& task, TimeMs now, const std::string& pin = "", const std::string& pin_robot = "");
   // Writes every field of record.task (found by its id) and the actual times; updated = now,
   // created is kept. False if there is no such task.
   bool updateTask(const StoredTask& record, TimeMs now);
