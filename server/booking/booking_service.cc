@@ -155,12 +155,6 @@ void remember(TaskStore& store, const Request& request, const Reply& reply, Time
   store.rememberReply(request.client_id, replyKey(kindOf(request), request.request_id), dumped(j), now);
 }
 
-// The scheduler knows the trial task by its trial id; the client hears "this task".
-std::string forClient(std::string text) {
-  for (std::string::size_type at; (at = text.find("task -1")) != std::string::npos;) text.replace(at, 7, "this task");
-  return text;
-}
-
 std::string pinDetail(Pin pin, const std::string& robot) {
   switch (pin) {
     case Pin::None: return "pin=none";
@@ -168,22 +162,6 @@ std::string pinDetail(Pin pin, const std::string& robot) {
     case Pin::RobotFirst: return "pin=first robot=" + robot;
   }
   return "pin=none";
-}
-
-bool movedBy(TimeMs a, TimeMs b, TimeMs tolerance) { return (a > b ? a - b : b - a) >= std::max<TimeMs>(tolerance, 1); }
-
-// Whether a robot would act differently on `next` than on `sent`: other tasks, another order,
-// another field, or a planned time moved by `tolerance` or more.
-bool scheduleMoved(const std::vector<Task>& sent, const std::vector<Task>& next, TimeMs tolerance) {
-  if (sent.size() != next.size()) return true;
-  for (std::size_t i = 0; i < sent.size(); ++i) {
-    Task a = sent[i];
-    const Task& b = next[i];
-    if (!movedBy(a.planned_start, b.planned_start, tolerance)) a.planned_start = b.planned_start;
-    if (!movedBy(a.planned_end, b.planned_end, tolerance)) a.planned_end = b.planned_end;
-    if (!(a == b)) return true;
-  }
-  return false;
 }
 
 // A pin as the store keeps it (StoredTask::pin).
@@ -209,20 +187,18 @@ BookingService::BookingService(const TravelOracle& oracle, TaskStore& store, std
       map_(oracle.map()),
       store_(store),
       options_(std::move(options)),
-      planner_(oracle, options_.service_times) {
-  for (auto& r : robots) robots_[r.id] = std::move(r);
-}
+      planner_(oracle, options_.service_times),
+      fleet_(std::move(robots), options_.robot_lost_grace),
+      publisher_(options_.plan_tolerance) {}
 
-std::vector<RobotState> BookingService::robotList() const {
-  std::vector<RobotState> out;
-  for (const auto& [id, r] : robots_) out.push_back(r);
-  return out;
-}
-
-std::vector<PlannedTaskInput> BookingService::inputs(const std::map<TaskId, OpenTask>& open) const {
-  std::vector<PlannedTaskInput> out;
-  for (const auto& [id, o] : open) out.push_back({o.task, o.pin, o.pin_robot});
-  return out;
+PlanningProblem BookingService::build(TimeMs now) const {
+  std::vector<PlannedTaskInput> tasks;
+  for (const auto& [id, o] : open_) tasks.push_back({o.task, o.pin, o.pin_robot});
+  PlanningProblem built = planner_.build(now, fleet_.list(), tasks);
+  // The client hears of the task it is booking, which has no id yet, as "this task".
+  for (auto& t : built.problem.tasks)
+    if (t.id == kTrialId) t.name = "this task";
+  return built;
 }
 
 BookingService::SavedPlan BookingService::planOf(const Task& task) {
@@ -235,12 +211,9 @@ void BookingService::restore(TimeMs now) {
     const Pin pin = pinFromText(stored.pin);
     open_[stored.task.id] = OpenTask{stored.task, pin, pin == Pin::None ? "" : stored.pin_robot, planOf(stored.task)};
   }
-  // A new server lifetime starts its revisions above anything the previous one could have sent.
-  // Nothing counts as published yet: every robot gets its schedule, even an empty one.
-  revision_base_ = now;
-  started_at_ = now;
-  published_.clear();
-  log::info("restored {} open tasks for {} robots", open_.size(), robots_.size());
+  publisher_.restart(now);
+  fleet_.start(now);
+  log::info("restored {} open tasks for {} robots", open_.size(), fleet_.robots().size());
   replan(now, "restart", true);
 }
 
@@ -256,9 +229,8 @@ BookingReply BookingService::finish(const BookingRequest& request, BookingReply 
 std::optional<TaskId> BookingService::currentTaskOf(const std::string& robot) const {
   for (const auto& [id, o] : open_)
     if (o.task.status == TaskStatus::Active && o.task.robot == robot) return id;
-  auto it = robots_.find(robot);
-  if (it != robots_.end() && it->second.current_task && open_.count(it->second.current_task))
-    return it->second.current_task;
+  const RobotState* state = fleet_.find(robot);
+  if (state && state->current_task && open_.count(state->current_task)) return state->current_task;
   return std::nullopt;
 }
 
@@ -331,13 +303,13 @@ BookingReply BookingService::decide(const BookingRequest& request, TimeMs now) {
     return finish(request, makeReply(request, ReplyStatus::Invalid, error->reason, error->field), now);
 
   if (request.mode != BookingMode::Window) {
-    auto it = robots_.find(request.robot);
-    if (request.robot.empty() || it == robots_.end())
+    const RobotState* robot = fleet_.find(request.robot);
+    if (request.robot.empty() || !robot)
       return finish(request, makeReply(request, ReplyStatus::Invalid,
                                        "unknown robot '" + request.robot + "': a '" +
                                            std::string(toString(request.mode)) + "' booking names the robot it is for",
                                        "robot_id"), now);
-    if (!it->second.alive)
+    if (!robot->alive)
       return finish(request, makeReply(request, ReplyStatus::Infeasible, "robot '" + request.robot + "' is not available"), now);
     const TimeMs length = task.window_end > task.window_start ? task.window_end - task.window_start : options_.default_window;
     if (request.mode == BookingMode::Now) {
@@ -362,7 +334,7 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
   std::optional<TaskId> preempted;
 
   if (request.mode == BookingMode::Now) {
-    const RobotState& robot = robots_.at(request.robot);
+    const RobotState& robot = *fleet_.find(request.robot);
     if (auto current = currentTaskOf(request.robot)) {
       if (!robot.carrying.empty()) {
         std::string objects;
@@ -405,7 +377,7 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     return finish(request, std::move(reply), now);
   };
 
-  PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
+  PlanningProblem built = build(now);
   if (built.unplannable.count(kTrialId))
     return refuse(makeReply(request, ReplyStatus::Infeasible, built.unplannable.at(kTrialId)));
   if (built.problem.robots.empty()) return refuse(makeReply(request, ReplyStatus::Infeasible, "no robot is available"));
@@ -433,7 +405,7 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
       // booking's: a heuristic cut short would fail tasks that still fit.
       if (last_stale_replan_ && now >= *last_stale_replan_ && now - *last_stale_replan_ < options_.stale_replan_gap) {
         BookingReply reply = makeReply(request, ReplyStatus::Infeasible,
-                                       "the current plan no longer fits (" + forClient(infeasible->reason) +
+                                       "the current plan no longer fits (" + infeasible->reason +
                                            ") and was re-planned moments ago: try again in a few seconds");
         return refuse(std::move(reply));
       }
@@ -443,10 +415,10 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
       replan(now, "a booking found the plan no longer fits", true);
       return bookValidated(request, std::move(task), now, true);
     }
-    BookingReply reply = makeReply(request, ReplyStatus::Infeasible, forClient(infeasible->reason));
+    BookingReply reply = makeReply(request, ReplyStatus::Infeasible, infeasible->reason);
     reply.earliest_fit = infeasible->earliest_start.value_or(0);
     reply.earliest_fit_proven = infeasible->earliest_proven;
-    reply.no_fit_reason = forClient(infeasible->no_offer);
+    reply.no_fit_reason = infeasible->no_offer;
     return refuse(std::move(reply));
   }
 
@@ -498,7 +470,7 @@ void BookingService::offerAfterCurrent(const BookingRequest& request, const Task
   trial.task.window_end = from + (task.window_end - task.window_start);
   trial.task.window_start = from;
   open_[kTrialId] = trial;
-  PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
+  PlanningProblem built = build(now);
   open_.erase(kTrialId);
   if (built.unplannable.count(kTrialId) || built.problem.robots.empty()) return;
   const auto result = scheduling::insertTask(built.problem, schedule_, kTrialId, bookingSolveOptions());
@@ -508,7 +480,7 @@ void BookingService::offerAfterCurrent(const BookingRequest& request, const Task
   } else if (const auto* infeasible = std::get_if<scheduling::Infeasible>(&result)) {
     reply.earliest_fit = infeasible->earliest_start.value_or(0);
     reply.earliest_fit_proven = infeasible->earliest_proven;
-    reply.no_fit_reason = forClient(infeasible->no_offer);
+    reply.no_fit_reason = infeasible->no_offer;
   }
   if (reply.earliest_fit) {
     reply.reason += "; " + request.robot + " could start it " + (reply.earliest_fit_proven ? "" : "(the earliest found) ") +
@@ -533,8 +505,8 @@ void BookingService::savePlan(TimeMs now) {
   for (auto& [id, o] : open_) {
     const SavedPlan& saved = o.saved;
     if (saved.status != o.task.status || saved.robot != o.task.robot ||
-        movedBy(saved.planned_start, o.task.planned_start, tolerance) ||
-        movedBy(saved.planned_end, o.task.planned_end, tolerance))
+        plannedTimeMoved(saved.planned_start, o.task.planned_start, tolerance) ||
+        plannedTimeMoved(saved.planned_end, o.task.planned_end, tolerance))
       moved.push_back(&o);
   }
   if (moved.empty()) return;
@@ -547,7 +519,7 @@ void BookingService::savePlan(TimeMs now) {
 void BookingService::replan(TimeMs now, const std::string& why, bool exact) {
   // Tasks that no longer fit are failed one at a time, the offending one first, until the rest fit.
   for (int attempt = 0; attempt < 50; ++attempt) {
-    PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
+    PlanningProblem built = build(now);
     for (const auto& [id, reason] : built.unplannable) failTask(id, reason, now, true);
     if (!built.unplannable.empty()) continue;
     if (built.problem.tasks.empty()) {
@@ -681,7 +653,7 @@ QueryReply BookingService::query(const QueryRequest& request, TimeMs now) const 
   reply.server_name = options_.server_name;
   reply.server_time = now;
   reply.status = ReplyStatus::Success;
-  for (const auto& [id, robot] : robots_) reply.robots.push_back(id);
+  for (const auto& [id, robot] : fleet_.robots()) reply.robots.push_back(id);
   if (request.kind == QueryKind::Tasks) {
     TaskFilter filter;
     if (!request.robot_filter.empty()) filter.robot = request.robot_filter;
@@ -708,26 +680,14 @@ QueryReply BookingService::query(const QueryRequest& request, TimeMs now) const 
 
 void BookingService::onStatus(const RobotStatus& status, TimeMs now) {
   if (status.robot.empty()) return;
-  auto [it, added] = robots_.try_emplace(status.robot, RobotState{.id = status.robot});
-  RobotState& r = it->second;
-  const bool revived = !r.alive;
-  if (r.silent_since) log::info("robot {} is back within its grace period; it keeps its tasks", status.robot);
-  r.silent_since.reset();
-  r.pose = status.pose;
-  r.alive = true;
-  r.seen = true;
-  r.current_task = status.current_task;
-  r.carrying = status.objects_carried;
-  r.last_status = now;
-  r.eta = status.eta;
-  if (added || revived) {
-    log::info("robot {} {}", status.robot, added ? "joined the fleet" : "is back");
-    published_.erase(status.robot);
-    replan(now, "robot " + status.robot + (added ? " joined" : " returned"), false);
+  const auto arrival = fleet_.onStatus(status, now);
+  if (arrival != FleetTracker::Arrival::Known) {
+    publisher_.resend(status.robot);
+    replan(now, "robot " + status.robot + (arrival == FleetTracker::Arrival::Joined ? " joined" : " returned"), false);
   }
   // A started task the event for which was missed still becomes active, but only once the robot
   // acts on its latest schedule: before that it may still report a task the schedule preempted.
-  const bool up_to_date = status.schedule_revision >= revisions_[status.robot];
+  const bool up_to_date = status.schedule_revision >= publisher_.revision(status.robot);
   if (up_to_date && status.current_task && open_.count(status.current_task) &&
       open_.at(status.current_task).task.status != TaskStatus::Active &&
       open_.at(status.current_task).task.robot == status.robot) {
@@ -839,35 +799,18 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
   }
 }
 
-void BookingService::onRobotLost(const std::string& robot, TimeMs now) {
-  auto it = robots_.find(robot);
-  if (it == robots_.end() || !it->second.alive || it->second.silent_since) return;
-  it->second.silent_since = now;
-  log::warn("robot {} went silent (liveliness lost): its tasks move to others unless it is back within {} s",
-            robot, options_.robot_lost_grace / kSecondMs);
-}
+void BookingService::onRobotLost(const std::string& robot, TimeMs now) { fleet_.onLost(robot, now); }
 
 void BookingService::tick(TimeMs now) {
-  if (!started_at_) started_at_ = now;
-  for (auto& [id, r] : robots_) {
-    if (r.silent_since && now - *r.silent_since >= options_.robot_lost_grace) {
-      giveUpRobot(r, now);
-    } else if (!r.seen && r.alive && now - *started_at_ >= options_.robot_lost_grace) {
-      // Configured but never heard from: not a robot to plan on until its first status.
-      log::warn("robot {} has not reported in the {} s since the start", id, options_.robot_lost_grace / kSecondMs);
-      giveUpRobot(r, now);
-    }
-  }
+  for (const auto& robot : fleet_.takeGivenUp(now)) giveUpRobot(robot, now);
 }
 
-void BookingService::giveUpRobot(RobotState& r, TimeMs now) {
-  const std::string robot = r.id;
-  r.silent_since.reset();
-  r.alive = false;
+void BookingService::giveUpRobot(const std::string& robot, TimeMs now) {
+  const bool carrying = !fleet_.find(robot)->carrying.empty();
   log::warn("robot {} is gone: re-planning its tasks", robot);
   for (auto& [id, o] : std::map<TaskId, OpenTask>(open_)) {
     if (o.task.robot != robot && o.pin_robot != robot) continue;
-    if (o.task.status == TaskStatus::Active && !r.carrying.empty()) {
+    if (o.task.status == TaskStatus::Active && carrying) {
       failTask(id, "robot " + robot + " went away while carrying its object", now, false);
       continue;
     }
@@ -885,7 +828,7 @@ void BookingService::giveUpRobot(RobotState& r, TimeMs now) {
 
 bool BookingService::improve(TimeMs now, const std::atomic<bool>* stop) {
   dirty_since_improve_ = false;
-  PlanningProblem built = planner_.build(now, robotList(), inputs(open_));
+  PlanningProblem built = build(now);
   if (built.problem.tasks.empty() || built.problem.robots.empty() || !built.unplannable.empty()) return false;
   scheduling::SolveOptions solve_options;
   solve_options.budget = options_.replan_budget;
@@ -911,18 +854,9 @@ bool BookingService::improve(TimeMs now, const std::atomic<bool>* stop) {
 std::vector<RobotSchedule> BookingService::takeChangedSchedules(TimeMs now) {
   std::vector<Task> tasks;
   for (const auto& [id, o] : open_) tasks.push_back(o.task);
-  auto per_robot = Planner::perRobot(schedule_, tasks);
-  std::vector<RobotSchedule> changed;
-  for (const auto& [id, r] : robots_) {
-    const auto& list = per_robot[id];
-    auto it = published_.find(id);
-    if (it != published_.end() && !scheduleMoved(it->second, list, options_.plan_tolerance)) continue;
-    published_[id] = list;
-    const std::int64_t revision = std::max(revisions_[id] + 1, revision_base_);
-    revisions_[id] = revision;
-    changed.push_back({id, revision, now, list});
-  }
-  return changed;
+  std::vector<std::string> robots;
+  for (const auto& [id, r] : fleet_.robots()) robots.push_back(id);
+  return publisher_.takeChanged(robots, Planner::perRobot(schedule_, tasks), now);
 }
 
 }  // namespace cobot::server

@@ -18,7 +18,9 @@
 #include "common/travel_oracle.h"
 #include "server/booking/authorization.h"
 #include "server/booking/fleet_state.h"
+#include "server/booking/fleet_tracker.h"
 #include "server/booking/planning.h"
+#include "server/booking/schedule_publisher.h"
 #include "server/scheduling/checker.h"
 #include "server/scheduling/solver.h"
 #include "server/store/task_store.h"
@@ -121,7 +123,7 @@ class BookingService {
   // The schedules that changed since the last call, each with its new revision.
   std::vector<RobotSchedule> takeChangedSchedules(TimeMs now);
 
-  const std::map<std::string, RobotState>& robots() const { return robots_; }
+  const std::map<std::string, RobotState>& robots() const { return fleet_.robots(); }
   // The solver behind the latest plan ("insertion", "heuristic", "mip", ...).
   const std::string& lastSolver() const { return last_solver_; }
 
@@ -157,7 +159,6 @@ class BookingService {
   std::optional<TaskId> currentTaskOf(const std::string& robot) const;
   bool alreadyLogged(TaskId id, std::string_view kind, const std::string& robot, TimeMs at,
                      const std::string& detail) const;
-  std::vector<PlannedTaskInput> inputs(const std::map<TaskId, OpenTask>& open) const;
   // Re-solves all open tasks; tasks that no longer fit are failed with a notice.
   void replan(TimeMs now, const std::string& why, bool exact);
   // Takes the solution (of the tasks in open_) as the plan in memory; savePlan() writes it.
@@ -176,25 +177,25 @@ class BookingService {
                const std::function<std::optional<NewNotice>(const Task&)>& notice,
                const std::function<void()>& also = {});
   void removeOpen(TaskId id);
-  void giveUpRobot(RobotState& robot, TimeMs now);
-  std::vector<RobotState> robotList() const;
+  // A robot given up: its tasks lose their pins to it (one carrying its object fails) and are
+  // re-planned on the others.
+  void giveUpRobot(const std::string& robot, TimeMs now);
+  // The problem of the open tasks (with the trial task, if any, named for the client).
+  PlanningProblem build(TimeMs now) const;
 
   const TravelOracle& oracle_;
   const Map& map_;
   TaskStore& store_;
   ServiceOptions options_;
   Planner planner_;
-  std::map<std::string, RobotState> robots_;
+  FleetTracker fleet_;
+  SchedulePublisher publisher_;
   std::map<TaskId, OpenTask> open_;
   scheduling::Schedule schedule_;
   std::string last_solver_;
-  std::map<std::string, std::vector<Task>> published_;
-  std::map<std::string, std::int64_t> revisions_;
-  std::int64_t revision_base_ = 0;
   bool dirty_since_improve_ = false;
   TimeMs last_late_replan_ = 0;
   std::optional<TimeMs> last_stale_replan_;  // fleet time of the last re-plan a booking asked for
-  std::optional<TimeMs> started_at_;  // restore() or the first tick(): never-seen robots count from it
   std::uint64_t refused_events_ = 0;
   log::Throttle refusals_;
   ForgeryReport forgery_report_;

@@ -53,7 +53,7 @@ std::optional<Infeasible> precheck(const RouteEvaluator& evaluator);
 Infeasible explain(const RouteEvaluator& evaluator, const Routes& routes,
                    const std::vector<std::size_t>& unassigned);
 
-inline std::string taskName(const Task& task) { return "task " + std::to_string(task.id); }
+inline std::string taskName(const Task& task) { return task.name.empty() ? "task " + std::to_string(task.id) : task.name; }
 
 // The offer of an infeasible answer (offer.cc): searches a later start for its offending task
 // (Problem::new_task if set, else out.tasks' first) from `plan` (the schedule the solve started

@@ -65,6 +65,9 @@ struct Task {
   // Load change when the task is done: > 0 picks up (a Solomon customer's demand, a Li & Lim
   // pickup), < 0 delivers. Checked against Robot::capacity.
   std::int64_t demand = 0;
+  // What an Infeasible's reasons call this task ("this task", for a booking's task that has no
+  // id yet); empty: "task <id>".
+  std::string name;
   bool operator==(const Task&) const = default;
 };
 

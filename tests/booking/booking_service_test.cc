@@ -495,6 +495,7 @@ TEST_F(BookingTest, AWindowTooShortToReachIsInfeasibleWithTheEarliestFit) {
   EXPECT_EQ(reply.status, ReplyStatus::Infeasible);
   EXPECT_FALSE(reply.reason.empty());
   EXPECT_NE(reply.reason.find("this task"), std::string::npos) << reply.reason;
+  EXPECT_EQ(reply.reason.find("task -1"), std::string::npos) << "the trial id leaked: " << reply.reason;
   EXPECT_GT(reply.earliest_fit, kT0);
   EXPECT_TRUE(store_->listTasks().empty());
   // Shorter than the service itself: no start would ever fit.

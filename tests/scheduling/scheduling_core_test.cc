@@ -285,6 +285,16 @@ TEST(InfeasibleTest, ConflictNamesBothTasksAndTheEarliestFit) {
   }
 }
 
+TEST(InfeasibleTest, ReasonsCallATaskByItsNameWhenItHasOne) {
+  Problem p = conflict();
+  p.tasks[1].name = "the new booking";
+  const Infeasible i = std::get<Infeasible>(solve(p, heuristicOptions()));
+  EXPECT_THAT(i.reason, HasSubstr("the new booking"));
+  EXPECT_THAT(i.reason, HasSubstr("task 1"));
+  EXPECT_THAT(i.reason, ::testing::Not(HasSubstr("task 2")));
+  EXPECT_EQ(i.tasks, (std::vector<TaskId>{2, 1})) << "the ids stay the ids";
+}
+
 TEST(InfeasibleTest, BookingFastPathReportsTheTasksInTheWay) {
   Problem p = conflict();
   p.robots.push_back({"r2", 2, 0, std::nullopt});
