@@ -64,7 +64,7 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
   a.token_lifetime = static_cast<TimeMs>(accounts.get<double>("token_lifetime_h", static_cast<double>(a.token_lifetime) / kHourMs) * kHourMs);
   if (accounts.has("dialog_cancel")) {
     const auto text = accounts.get<std::string>("dialog_cancel", "");
-    const auto policy = parseDialogCancelPolicy(text);
+    const auto policy = accounts::parseDialogCancelPolicy(text);
     if (!policy) throw ConfigError(accounts.where("dialog_cancel") + ": 'name', 'pin' or 'off', not '" + text + "'");
     a.dialog_cancel = *policy;
   }
@@ -96,7 +96,7 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
     config.robots.push_back(robot);
   }
   // A relative spool_dir stays relative: it lives in the data folder, which --data-dir may still move.
-  if (s.has("notify")) config.notify = readNotifyOptions(s.child("notify"));
+  if (s.has("notify")) config.notify = notify::readNotifyOptions(s.child("notify"));
   root.finish();
   return config;
 }

@@ -31,8 +31,8 @@ struct ServerConfig {
   TravelOptions travel;
   std::vector<RobotConfig> robots;
   ServiceOptions service;
-  AccountOptions accounts;
-  NotifyOptions notify;
+  accounts::AccountOptions accounts;
+  notify::NotifyOptions notify;
   bool sim_clock = false;           // follow the simulator's clock topic
 };
 

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     if (!users_file.empty()) config.users_file = users_file;
     if (!smtp_url.empty()) config.notify.smtp.url = smtp_url;
     if (sim_clock) config.sim_clock = true;
-    if (!dialog_cancel.empty()) config.accounts.dialog_cancel = *cobot::server::parseDialogCancelPolicy(dialog_cancel);
+    if (!dialog_cancel.empty()) config.accounts.dialog_cancel = *cobot::accounts::parseDialogCancelPolicy(dialog_cancel);
     if (token_hours > 0) config.accounts.token_lifetime = static_cast<cobot::TimeMs>(token_hours * cobot::kHourMs);
     if (lost_grace_s >= 0) config.service.robot_lost_grace = static_cast<cobot::TimeMs>(lost_grace_s * 1000);
     if (config.notify.spool_dir.is_relative()) config.notify.spool_dir = config.data_dir / config.notify.spool_dir;
@@ -94,16 +94,16 @@ int main(int argc, char** argv) {
     }
     const auto& map = std::get<cobot::Map>(loaded);
     cobot::TravelOracle oracle(map, config.travel);
-    auto store = cobot::TaskStore::open(config.data_dir / "tasks.sqlite");
+    auto store = cobot::store::TaskStore::open(config.data_dir / "tasks.sqlite");
     if (!config.users_file.empty())
-      cobot::seedUsers(store, config.users_file, [](std::string_view p) { return cobot::accounts::hashSecret(p); });
+      cobot::store::seedUsers(store, config.users_file, [](std::string_view p) { return cobot::accounts::hashSecret(p); });
 
     cobot::server::BookingService service(oracle, store, cobot::server::initialRobots(config, map), config.service);
-    cobot::AccountStore account_store(store);
-    cobot::server::AccountService accounts(account_store, config.accounts);
-    cobot::server::RequestGate gate(service, accounts);
-    auto transport = cobot::makeTransport(config.notify);
-    cobot::NoticeDispatcher dispatcher(store, *transport, config.notify.from, config.notify.retry,
+    cobot::store::AccountStore account_store(store);
+    cobot::accounts::AccountService accounts(account_store, config.accounts);
+    cobot::accounts::RequestGate gate(service, accounts);
+    auto transport = cobot::notify::makeTransport(config.notify);
+    cobot::notify::NoticeDispatcher dispatcher(store, *transport, config.notify.from, config.notify.retry,
                                        config.notify.max_per_round);
 
     cobot::SystemClock wall;
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
 
     // Notices leave on their own thread: a slow or dead mail server never delays a booking, and
     // a fault there (a store error) is caught and retried later (server/notify/mailer.h).
-    cobot::Mailer mail_loop(dispatcher, store);
+    cobot::notify::Mailer mail_loop(dispatcher, store);
     std::thread mailer([&] { mail_loop.run(*clock, g_stop); });
     cobot::log::info("cobot-server '{}' ready on domain {} (profile {}), map '{}' with {} places, {} robots, data in {}, "
                      "cancel by dialog: {}",

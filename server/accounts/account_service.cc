@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace cobot::server {
+namespace cobot::accounts {
 namespace {
 
 constexpr std::size_t kRecentLogins = 32;
@@ -61,7 +61,7 @@ void AccountOptions::validate() const {
     throw std::invalid_argument("global_failures and global_window must be positive");
 }
 
-AccountService::AccountService(AccountStore& store, AccountOptions options) : store_(store), options_(options) {
+AccountService::AccountService(store::AccountStore& store, AccountOptions options) : store_(store), options_(options) {
   options_.validate();
 }
 
@@ -85,7 +85,7 @@ std::pair<TimeMs, std::string> AccountService::throttled(const std::string& key,
     return {wait, "too many failed sign-ins on this server (" + std::to_string(options_.global_failures) + " within " +
                       seconds(options_.global_window) + "): every sign-in waits; try again in " + seconds(wait)};
   }
-  const Attempts a = store_.attempts(key);
+  const store::Attempts a = store_.attempts(key);
   if (a.failures < options_.free_failures) return {0, ""};
   const int doublings = std::min(a.failures - options_.free_failures, 40);
   const TimeMs backoff = std::min(options_.backoff_max, options_.backoff_initial << doublings);
@@ -98,7 +98,7 @@ std::pair<TimeMs, std::string> AccountService::throttled(const std::string& key,
 }
 
 void AccountService::failed(const std::string& key, TimeMs now) {
-  Attempts a = store_.attempts(key);
+  store::Attempts a = store_.attempts(key);
   ++a.failures;
   a.last_failure = now;
   store_.setAttempts(key, a);
@@ -155,7 +155,7 @@ SessionReply AccountService::login(const SessionRequest& request, TimeMs now) {
   SessionReply reply = replyTo<SessionReply>(request, ReplyStatus::Success);
   reply.token = token.token;
   reply.user = account->user.name;
-  reply.administrator = account->user.role == UserRole::Administrator;
+  reply.administrator = account->user.role == store::UserRole::Administrator;
   reply.expires = now + options_.token_lifetime;
   return remember(reply);
 }
@@ -192,7 +192,7 @@ std::variant<Caller, Refusal> AccountService::authenticate(std::string_view toke
                    "token"};
   const auto account = store_.find(session->user);
   if (!account) return Refusal{ReplyStatus::Unauthorized, "the account '" + session->user + "' no longer exists", "token"};
-  return Caller{account->user.name, account->user.role == UserRole::Administrator, session->selector, "", ""};
+  return Caller{account->user.name, account->user.role == store::UserRole::Administrator, session->selector, "", ""};
 }
 
 UserReply AccountService::manageUser(const UserRequest& request, TimeMs now) {
@@ -237,13 +237,13 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
     if (auto e = checkPassword("secret", request.secret)) return Refusal{ReplyStatus::Invalid, "password " + e->reason, "secret"};
     const std::string hash = accounts::hashSecret(request.secret);
     store_.tasks().transaction([&] {
-      store_.tasks().upsertUser({name, request.email, request.administrator ? UserRole::Administrator : UserRole::User});
+      store_.tasks().upsertUser({name, request.email, request.administrator ? store::UserRole::Administrator : store::UserRole::User});
       store_.setPasswordHash(name, hash);
     });
     return std::nullopt;
   }
   if (!account) return Refusal{ReplyStatus::NotFound, "no user '" + name + "'", "name"};
-  const bool last_admin = account->user.role == UserRole::Administrator && store_.administratorCount() <= 1;
+  const bool last_admin = account->user.role == store::UserRole::Administrator && store_.administratorCount() <= 1;
   switch (request.op) {
     case UserOp::Add: break;
     case UserOp::Remove:
@@ -253,8 +253,8 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
     case UserOp::Role: {
       if (last_admin && !request.administrator)
         return Refusal{ReplyStatus::Invalid, "'" + account->user.name + "' is the last administrator", "name"};
-      User user = account->user;
-      user.role = request.administrator ? UserRole::Administrator : UserRole::User;
+      store::User user = account->user;
+      user.role = request.administrator ? store::UserRole::Administrator : store::UserRole::User;
       store_.tasks().upsertUser(user);
       break;
     }
@@ -303,7 +303,7 @@ AuditReply AccountService::audit(const AuditRequest& request, TimeMs now) {
   return reply;
 }
 
-CancelVerdict AccountService::mayCancel(const Caller& caller, const CancelRequest& request, const Task& task, TimeMs now) {
+server::CancelVerdict AccountService::mayCancel(const Caller& caller, const CancelRequest& request, const Task& task, TimeMs now) {
   if (!caller.via_robot.empty()) return dialogCancel(caller, request, task, now);
   const bool owner = asciiLower(caller.name) == asciiLower(task.owner_name);
   if (owner || caller.administrator)
@@ -314,7 +314,7 @@ CancelVerdict AccountService::mayCancel(const Caller& caller, const CancelReques
           ""};
 }
 
-CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelRequest& request, const Task& task,
+server::CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelRequest& request, const Task& task,
                                            TimeMs now) {
   const std::string said = request.requester.empty() ? "someone who gave no name" : "'" + request.requester + "'";
   const std::string by = said + " at " + caller.via_robot + "'s dialog";
@@ -325,7 +325,7 @@ CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelReq
       if (request.requester.empty()) return {false, by, "a cancel must say who asks", "requester"};
       const auto account = store_.find(request.requester);
       const bool owner = asciiLower(request.requester) == asciiLower(task.owner_name);
-      const bool admin = account && account->user.role == UserRole::Administrator;
+      const bool admin = account && account->user.role == store::UserRole::Administrator;
       if (owner || admin) return {true, by + (owner ? "" : " (administrator)"), "", ""};
       return {false, by,
               "only the task's owner (" + task.owner_name + ") or an administrator may cancel task " + std::to_string(task.id),
@@ -334,13 +334,13 @@ CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelReq
     case DialogCancelPolicy::Pin: {
       if (request.pin.empty()) return {false, by, "a PIN is needed to cancel by dialog", "pin"};
       // The owner's PIN, or the PIN of the administrator the passer-by named.
-      std::vector<Account> candidates;
+      std::vector<store::Account> candidates;
       if (auto owner = store_.find(task.owner_name)) candidates.push_back(*owner);
       if (auto named = store_.find(request.requester);
-          named && named->user.role == UserRole::Administrator && asciiLower(named->user.name) != asciiLower(task.owner_name))
+          named && named->user.role == store::UserRole::Administrator && asciiLower(named->user.name) != asciiLower(task.owner_name))
         candidates.push_back(*named);
       bool any_pin = false;
-      for (const Account& a : candidates) {
+      for (const store::Account& a : candidates) {
         if (a.pin_hash.empty()) continue;
         any_pin = true;
         const std::string key = pinKey(a.user.name);
@@ -361,4 +361,4 @@ CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelReq
   return {false, by, "unknown dialog policy", ""};
 }
 
-}  // namespace cobot::server
+}  // namespace cobot::accounts

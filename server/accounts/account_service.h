@@ -6,7 +6,7 @@
 // change and refused forgery, with who, what, when and from which identity.
 //
 // Pure: no middleware, no clock (every call takes `now`, the fleet's time); one thread at a time
-// (the DDS adapter's worker). Expected outcomes are replies; StoreError passes through.
+// (the DDS adapter's worker). Expected outcomes are replies; store::StoreError passes through.
 #pragma once
 
 #include "common/accounts.h"
@@ -19,7 +19,7 @@
 #include <string_view>
 #include <variant>
 
-namespace cobot::server {
+namespace cobot::accounts {
 
 // What a passer-by must give a robot's dialog to cancel its current task.
 enum class DialogCancelPolicy {
@@ -65,10 +65,10 @@ struct Refusal {
 class AccountService {
  public:
   // `store` must outlive the service. Throws std::invalid_argument for bad options.
-  AccountService(AccountStore& store, AccountOptions options = {});
+  AccountService(store::AccountStore& store, AccountOptions options = {});
 
   const AccountOptions& options() const { return options_; }
-  std::optional<Account> find(std::string_view name) const { return store_.find(name); }
+  std::optional<store::Account> find(std::string_view name) const { return store_.find(name); }
 
   SessionReply session(const SessionRequest& request, TimeMs now);
   UserReply manageUser(const UserRequest& request, TimeMs now);
@@ -80,7 +80,7 @@ class AccountService {
 
   // Whether `caller` may cancel `task`: a signed-in owner or administrator; via a robot, as
   // the dialog policy says (`request` has the name and PIN the passer-by gave).
-  CancelVerdict mayCancel(const Caller& caller, const CancelRequest& request, const Task& task, TimeMs now);
+  server::CancelVerdict mayCancel(const Caller& caller, const CancelRequest& request, const Task& task, TimeMs now);
 
   // Appends to the audit log (entry.time is set to `now`).
   void record(AuditEntry entry, TimeMs now);
@@ -95,13 +95,13 @@ class AccountService {
   SessionReply login(const SessionRequest& request, TimeMs now);
   SessionReply logout(const SessionRequest& request, TimeMs now);
   std::optional<Refusal> changeUser(const UserRequest& request, const Caller& caller, TimeMs now);
-  CancelVerdict dialogCancel(const Caller& caller, const CancelRequest& request, const Task& task, TimeMs now);
+  server::CancelVerdict dialogCancel(const Caller& caller, const CancelRequest& request, const Task& task, TimeMs now);
 
-  AccountStore& store_;
+  store::AccountStore& store_;
   AccountOptions options_;
   // Login replies by client and request id, for a client's resend of the same request (the
   // first reply may be lost in discovery): a resend is answered again, not counted again.
   std::deque<std::pair<std::string, SessionReply>> recent_logins_;
 };
 
-}  // namespace cobot::server
+}  // namespace cobot::accounts

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-namespace cobot::server {
+namespace cobot::accounts {
 namespace {
 
 bool sameName(std::string_view a, std::string_view b) { return equalsIgnoringAsciiCase(a, b); }
@@ -24,7 +24,7 @@ Reply refusedReply(const Request& request, const Refusal& refusal) {
 
 }  // namespace
 
-RequestGate::RequestGate(BookingService& booking, AccountService& accounts) : booking_(booking), accounts_(accounts) {
+RequestGate::RequestGate(server::BookingService& booking, AccountService& accounts) : booking_(booking), accounts_(accounts) {
   booking_.onForgery([this](const std::string& identity, const std::string& what, const std::string& detail, TimeMs now) {
     accounts_.recordForgery(identity, what, detail, now);
   });
@@ -118,7 +118,7 @@ CancelReply RequestGate::cancel(const CancelRequest& request, TimeMs now) {
     refused(request.requester, request.identity, caller.via_robot, what, refusal, now);
     return refusedReply<CancelReply>(request, refusal);
   }
-  std::optional<CancelVerdict> verdict;
+  std::optional<server::CancelVerdict> verdict;
   CancelReply reply = booking_.cancel(request, now, [&](const Task& task) {
     verdict = accounts_.mayCancel(caller, request, task, now);
     return *verdict;
@@ -163,4 +163,4 @@ QueryReply RequestGate::query(const QueryRequest& request, TimeMs now) {
   return reply;
 }
 
-}  // namespace cobot::server
+}  // namespace cobot::accounts

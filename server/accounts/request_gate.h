@@ -14,15 +14,15 @@
 
 #include <vector>
 
-namespace cobot::server {
+namespace cobot::accounts {
 
 class RequestGate {
  public:
   // Both must outlive the gate.
-  RequestGate(BookingService& booking, AccountService& accounts);
+  RequestGate(server::BookingService& booking, AccountService& accounts);
 
   AccountService& accounts() { return accounts_; }
-  BookingService& booking() { return booking_; }
+  server::BookingService& booking() { return booking_; }
 
   // As BookingService::bookBatch: the accepted requests are booked as one batch, in order;
   // the refused ones are answered without it. Replies in request order.
@@ -42,8 +42,8 @@ class RequestGate {
   void refused(const std::string& who, const std::string& identity, const std::string& robot, const std::string& what,
                const Refusal& refusal, TimeMs now);
 
-  BookingService& booking_;
+  server::BookingService& booking_;
   AccountService& accounts_;
 };
 
-}  // namespace cobot::server
+}  // namespace cobot::accounts

@@ -134,7 +134,7 @@ bool rememberable(const Request& request) {
 }
 
 template <typename Reply, typename Request>
-std::optional<Reply> recall(const TaskStore& store, const Request& request) {
+std::optional<Reply> recall(const store::TaskStore& store, const Request& request) {
   if (!rememberable(request)) return std::nullopt;
   const auto text = store.findReply(request.client_id, replyKey(kindOf(request), request.request_id));
   if (!text) return std::nullopt;
@@ -148,7 +148,7 @@ std::optional<Reply> recall(const TaskStore& store, const Request& request) {
 }
 
 template <typename Reply, typename Request>
-void remember(TaskStore& store, const Request& request, const Reply& reply, TimeMs now) {
+void remember(store::TaskStore& store, const Request& request, const Reply& reply, TimeMs now) {
   if (!rememberable(request)) return;
   json j = toJson(reply);
   j["request"] = fingerprintOf(request);
@@ -164,7 +164,7 @@ std::string pinDetail(Pin pin, const std::string& robot) {
   return "pin=none";
 }
 
-// A pin as the store keeps it (StoredTask::pin).
+// A pin as the store keeps it (store::StoredTask::pin).
 std::string pinText(Pin pin) {
   switch (pin) {
     case Pin::None: return "";
@@ -181,7 +181,7 @@ Pin pinFromText(const std::string& text) {
 
 }  // namespace
 
-BookingService::BookingService(const TravelOracle& oracle, TaskStore& store, std::vector<RobotState> robots,
+BookingService::BookingService(const TravelOracle& oracle, store::TaskStore& store, std::vector<RobotState> robots,
                                ServiceOptions options)
     : oracle_(oracle),
       map_(oracle.map()),
@@ -573,14 +573,14 @@ void BookingService::failTask(TaskId id, const std::string& reason, TimeMs now, 
     return;
   }
   endTask(*stored, TaskStatus::Failed, now, now, "failed", stored->task.robot, reason, [&](const Task& t) {
-    return infeasible ? infeasibleNotice(t, reason, now) : failedNotice(t, reason, now);
+    return infeasible ? notify::infeasibleNotice(t, reason, now) : notify::failedNotice(t, reason, now);
   });
   log::warn("task {} failed: {}", id, reason);
 }
 
-void BookingService::endTask(StoredTask& stored, TaskStatus status, TimeMs at, TimeMs now, const std::string& event,
+void BookingService::endTask(store::StoredTask& stored, TaskStatus status, TimeMs at, TimeMs now, const std::string& event,
                              const std::string& robot, const std::string& detail,
-                             const std::function<std::optional<NewNotice>(const Task&)>& notice,
+                             const std::function<std::optional<store::NewNotice>(const Task&)>& notice,
                              const std::function<void()>& also) {
   store_.transaction([&] {
     stored.task.status = status;
@@ -636,7 +636,7 @@ CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now, con
   }
   endTask(
       *stored, TaskStatus::Cancelled, now, now, "cancelled", stored->task.robot, "by " + verdict.by,
-      [&](const Task& t) { return cancelNotice(t, verdict.by, now); },
+      [&](const Task& t) { return notify::cancelNotice(t, verdict.by, now); },
       [&] {
         reply.status = ReplyStatus::Success;
         remember(store_, request, reply, now);
@@ -655,7 +655,7 @@ QueryReply BookingService::query(const QueryRequest& request, TimeMs now) const 
   reply.status = ReplyStatus::Success;
   for (const auto& [id, robot] : fleet_.robots()) reply.robots.push_back(id);
   if (request.kind == QueryKind::Tasks) {
-    TaskFilter filter;
+    store::TaskFilter filter;
     if (!request.robot_filter.empty()) filter.robot = request.robot_filter;
     if (!request.status_filter.empty()) {
       auto status = parseTaskStatus(request.status_filter);
@@ -673,7 +673,7 @@ QueryReply BookingService::query(const QueryRequest& request, TimeMs now) const 
       reply.reason = "the newest " + std::to_string(reply.tasks.size()) + " of " + std::to_string(tasks.size()) + " tasks";
   } else if (request.kind == QueryKind::Users) {
     for (const auto& u : store_.listUsers())
-      reply.users.push_back({u.name, u.email, u.role == UserRole::Administrator});
+      reply.users.push_back({u.name, u.email, u.role == store::UserRole::Administrator});
   }
   return reply;
 }

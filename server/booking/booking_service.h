@@ -69,7 +69,7 @@ struct ServiceOptions {
 
 class BookingService {
  public:
-  BookingService(const TravelOracle& oracle, TaskStore& store, std::vector<RobotState> robots,
+  BookingService(const TravelOracle& oracle, store::TaskStore& store, std::vector<RobotState> robots,
                  ServiceOptions options = {});
 
   // After a (re)start: reloads the open tasks and their pins, re-solves, and marks every
@@ -172,9 +172,9 @@ class BookingService {
   // stored, the event logged (`event`, by `robot`, with `detail`), the owner's notice queued
   // when `notice` makes one, and the caller's `also` writes, all in one transaction; then the
   // task leaves the open set. The caller re-plans when it should.
-  void endTask(StoredTask& stored, TaskStatus status, TimeMs at, TimeMs now, const std::string& event,
+  void endTask(store::StoredTask& stored, TaskStatus status, TimeMs at, TimeMs now, const std::string& event,
                const std::string& robot, const std::string& detail,
-               const std::function<std::optional<NewNotice>(const Task&)>& notice,
+               const std::function<std::optional<store::NewNotice>(const Task&)>& notice,
                const std::function<void()>& also = {});
   void removeOpen(TaskId id);
   // A robot given up: its tasks lose their pins to it (one carrying its object fails) and are
@@ -185,7 +185,7 @@ class BookingService {
 
   const TravelOracle& oracle_;
   const Map& map_;
-  TaskStore& store_;
+  store::TaskStore& store_;
   ServiceOptions options_;
   Planner planner_;
   FleetTracker fleet_;

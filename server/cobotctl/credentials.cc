@@ -12,7 +12,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace cobot::ctl {
+namespace cobot::cobotctl {
 namespace {
 
 std::string firstLine(std::istream& in) {
@@ -105,4 +105,4 @@ std::string readSecret(const std::string& prompt, const std::string& file, bool 
   return *first;
 }
 
-}  // namespace cobot::ctl
+}  // namespace cobot::cobotctl

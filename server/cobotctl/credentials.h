@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace cobot::ctl {
+namespace cobot::cobotctl {
 
 struct StoredToken {
   std::string token;
@@ -43,4 +43,4 @@ void forgetToken(const std::filesystem::path& file);
 // two typed differ.
 std::string readSecret(const std::string& prompt, const std::string& file, bool confirm = false);
 
-}  // namespace cobot::ctl
+}  // namespace cobot::cobotctl

@@ -111,7 +111,7 @@ class SignedIn {
       return;
     }
     if (c.user.empty()) {
-      const auto stored = cobot::ctl::loadToken(cobot::ctl::tokenFile(c.dds.domain));
+      const auto stored = cobot::cobotctl::loadToken(cobot::cobotctl::tokenFile(c.dds.domain));
       if (!stored) {
         failed = unauthorized("not signed in on DDS domain " + std::to_string(c.dds.domain) +
                               ": run `cobotctl login NAME` (or give --user NAME --password-file FILE)");
@@ -120,7 +120,7 @@ class SignedIn {
       client_.useToken(stored->token);
       return;
     }
-    const std::string password = cobot::ctl::readSecret("password for " + c.user, c.password_file);
+    const std::string password = cobot::cobotctl::readSecret("password for " + c.user, c.password_file);
     const auto reply = client_.login(c.user, password, c.timeout());
     if (!reply) {
       failed = noServer(c);
@@ -154,15 +154,15 @@ int runLogin(const Common& c, const std::string& name) {
   cobot::dds::Node node(c.dds, "cobotctl");
   cobot::dds::FleetClient client(node, "cobotctl");
   if (!connect(client, c)) return noServer(c);
-  const std::string password = cobot::ctl::readSecret("password for " + user, c.password_file);
+  const std::string password = cobot::cobotctl::readSecret("password for " + user, c.password_file);
   const auto reply = client.login(user, password, c.timeout());
   if (!reply) return noServer(c);
   if (reply->status != cobot::ReplyStatus::Success) {
     std::cerr << "cobotctl: sign-in as '" << user << "' refused: " << reply->reason << "\n";
     return cobot::exitCodeFor(reply->status);
   }
-  const auto file = cobot::ctl::tokenFile(c.dds.domain);
-  cobot::ctl::saveToken(file, {reply->token, reply->user, reply->administrator, reply->expires, c.dds.domain});
+  const auto file = cobot::cobotctl::tokenFile(c.dds.domain);
+  cobot::cobotctl::saveToken(file, {reply->token, reply->user, reply->administrator, reply->expires, c.dds.domain});
   printOrJson(c, {{"user", reply->user}, {"administrator", reply->administrator},
                   {"expires", cobot::formatIso8601(reply->expires)}, {"token_file", file.string()}},
               "signed in as " + reply->user + (reply->administrator ? " (administrator)" : "") + " until " +
@@ -171,15 +171,15 @@ int runLogin(const Common& c, const std::string& name) {
 }
 
 int runLogout(const Common& c) {
-  const auto file = cobot::ctl::tokenFile(c.dds.domain);
-  const auto stored = cobot::ctl::loadToken(file);
+  const auto file = cobot::cobotctl::tokenFile(c.dds.domain);
+  const auto stored = cobot::cobotctl::loadToken(file);
   if (!stored) return unauthorized("not signed in on DDS domain " + std::to_string(c.dds.domain));
   cobot::dds::Node node(c.dds, "cobotctl");
   cobot::dds::FleetClient client(node, "cobotctl");
   if (!connect(client, c)) return noServer(c);
   const auto reply = client.logout(c.timeout(), stored->token);
   if (!reply) return noServer(c);
-  cobot::ctl::forgetToken(file);
+  cobot::cobotctl::forgetToken(file);
   if (reply->status != cobot::ReplyStatus::Success) {
     std::cerr << "cobotctl: the server did not revoke the token (" << reply->reason << "); removed it here\n";
     return cobot::exitCodeFor(reply->status);
@@ -203,9 +203,9 @@ int runUserChange(const Common& c, cobot::UserOp op, const UserArgs& a) {
   }
   const std::string whose = a.name.empty() ? "your" : a.name + "'s";
   if (op == cobot::UserOp::Add || op == cobot::UserOp::Password)
-    request.secret = cobot::ctl::readSecret("new password for " + (a.name.empty() ? std::string("you") : a.name),
+    request.secret = cobot::cobotctl::readSecret("new password for " + (a.name.empty() ? std::string("you") : a.name),
                                             a.secret_file, true);
-  if (op == cobot::UserOp::Pin && !a.clear) request.secret = cobot::ctl::readSecret(whose + " new PIN", a.secret_file, true);
+  if (op == cobot::UserOp::Pin && !a.clear) request.secret = cobot::cobotctl::readSecret(whose + " new PIN", a.secret_file, true);
   SignedIn session(c);
   if (session.failed) return *session.failed;
   const auto reply = session.client().manageUser(request, c.timeout());
@@ -229,13 +229,13 @@ int runAudit(const Common& c, const std::string& since) {
     std::cerr << "cobotctl: " << reply->reason << "\n";
     return cobot::exitCodeFor(reply->status);
   }
-  std::cout << cobot::ctl::formatAudit(reply->entries, c.json);
+  std::cout << cobot::cobotctl::formatAudit(reply->entries, c.json);
   if (reply->more) std::cerr << "cobotctl: more entries than one reply carries: ask again --since the last one's time\n";
   return cobot::kExitSuccess;
 }
 
 int runHashPassword(const Common& c) {
-  const std::string password = cobot::ctl::readSecret("password", c.password_file, c.password_file.empty());
+  const std::string password = cobot::cobotctl::readSecret("password", c.password_file, c.password_file.empty());
   if (auto e = cobot::checkPassword("password", password)) return invalid(e->message());
   std::cout << cobot::accounts::hashSecret(password) << "\n";
   return cobot::kExitSuccess;
@@ -262,7 +262,7 @@ int runPlaces(const Common& c) {
     return cobot::kExitInvalid;
   }
   const auto& map = std::get<cobot::Map>(loaded);
-  std::cout << cobot::ctl::formatPlaces(map, c.json);
+  std::cout << cobot::cobotctl::formatPlaces(map, c.json);
   return cobot::kExitSuccess;
 }
 
@@ -314,7 +314,7 @@ int runBook(const Common& c, const BookArgs& a) {
 
   auto reply = client.book(request, c.timeout());
   if (!reply) return noServer(c);
-  std::cout << cobot::ctl::formatBookingReply(*reply, c.json);
+  std::cout << cobot::cobotctl::formatBookingReply(*reply, c.json);
   return cobot::exitCodeFor(reply->status);
 }
 
@@ -327,7 +327,7 @@ int runCancel(const Common& c, cobot::TaskId id, const std::string& robot, const
   if (session.failed) return *session.failed;
   auto reply = session.client().cancel({.task_id = id, .robot = robot}, c.timeout());
   if (!reply) return noServer(c);
-  std::cout << cobot::ctl::formatCancelReply(*reply, c.json);
+  std::cout << cobot::cobotctl::formatCancelReply(*reply, c.json);
   return cobot::exitCodeFor(reply->status);
 }
 
@@ -342,8 +342,8 @@ int runQuery(const Common& c, cobot::QueryKind kind, const std::string& robot, c
     std::cerr << "cobotctl: " << reply->reason << "\n";
     return cobot::exitCodeFor(reply->status);
   }
-  std::cout << (kind == cobot::QueryKind::Users ? cobot::ctl::formatUsers(reply->users, c.json)
-                                                : cobot::ctl::formatTasks(reply->tasks, c.json));
+  std::cout << (kind == cobot::QueryKind::Users ? cobot::cobotctl::formatUsers(reply->users, c.json)
+                                                : cobot::cobotctl::formatTasks(reply->tasks, c.json));
   return cobot::kExitSuccess;
 }
 
@@ -400,7 +400,7 @@ int runSchedule(const Common& c, const std::string& robot, const std::string& sv
   }
   std::vector<cobot::RobotSchedule> list;
   for (auto& [id, s] : schedules) list.push_back(s);
-  std::cout << cobot::ctl::formatSchedules(list, c.json);
+  std::cout << cobot::cobotctl::formatSchedules(list, c.json);
   if (!svg.empty()) {
     // Drawn from the newest revision's planning time: where the fleet stood when it was planned.
     cobot::TimeMs planned_at = 0;
@@ -424,7 +424,7 @@ int runStatus(const Common& c) {
   }
   std::vector<cobot::RobotStatus> list;
   for (auto& [id, s] : statuses) list.push_back(s);
-  std::cout << cobot::ctl::formatStatuses(list, c.json);
+  std::cout << cobot::cobotctl::formatStatuses(list, c.json);
   return cobot::kExitSuccess;
 }
 
@@ -579,7 +579,7 @@ int runPose(const Common& c, const PoseArgs& a) {
   }
   const auto reply = cobot::dds::fromWire<cobot::SetPoseReply>(*wire);
   (reply.status == cobot::ReplyStatus::Success ? std::cout : std::cerr)
-      << cobot::ctl::formatSetPoseReply(reply, told, c.json);
+      << cobot::cobotctl::formatSetPoseReply(reply, told, c.json);
   return cobot::exitCodeFor(reply.status);
 }
 
@@ -588,7 +588,7 @@ int runSolve(const Common& c, const std::string& file) {
   if (!in) return invalid("cannot open problem file '" + file + "'");
   std::stringstream text;
   text << in.rdbuf();
-  return cobot::ctl::solveProblemText(text.str(), std::cout, std::cerr, c.json);
+  return cobot::cobotctl::solveProblemText(text.str(), std::cout, std::cerr, c.json);
 }
 
 }  // namespace
@@ -740,7 +740,7 @@ int main(int argc, char** argv) {
     if (*interrupt) return runTalk(c, talk_robot, talk_as, "", false);
     if (*dialog) return runTalk(c, talk_robot, talk_as, "", true);
     if (*pose) return runPose(c, pose_args);
-  } catch (const cobot::ctl::CredentialError& e) {
+  } catch (const cobot::cobotctl::CredentialError& e) {
     std::cerr << "cobotctl: " << e.what() << "\n";
     return cobot::kExitInvalid;
   } catch (const std::exception& e) {

@@ -9,7 +9,7 @@
 #include <optional>
 #include <sstream>
 
-namespace cobot::ctl {
+namespace cobot::cobotctl {
 namespace {
 
 using nlohmann::json;
@@ -234,11 +234,11 @@ std::string formatStatuses(const std::vector<RobotStatus>& statuses, bool as_jso
   return out.str();
 }
 
-}  // namespace cobot::ctl
+}  // namespace cobot::cobotctl
 
 #include "server/scheduling/problem_json.h"
 
-namespace cobot::ctl {
+namespace cobot::cobotctl {
 
 int solveProblemText(const std::string& text, std::ostream& out, std::ostream& err, bool as_json) {
   const nlohmann::json result = scheduling::solveProblemFile(text);
@@ -255,4 +255,4 @@ int solveProblemText(const std::string& text, std::ostream& out, std::ostream& e
   return kExitInvalid;
 }
 
-}  // namespace cobot::ctl
+}  // namespace cobot::cobotctl

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace cobot::ctl {
+namespace cobot::cobotctl {
 
 std::string formatPlaces(const Map& map, bool json);
 std::string formatBookingReply(const BookingReply& reply, bool json);
@@ -31,4 +31,4 @@ std::string formatSetPoseReply(const SetPoseReply& reply, const Pose2& told, boo
 // problem on `err`).
 int solveProblemText(const std::string& text, std::ostream& out, std::ostream& err, bool json);
 
-}  // namespace cobot::ctl
+}  // namespace cobot::cobotctl

@@ -101,7 +101,7 @@ class ReplyWriters {
 }  // namespace
 
 struct ServerNode::Impl {
-  Impl(const dds::DdsOptions& options, RequestGate& gate, const Clock& clock)
+  Impl(const dds::DdsOptions& options, accounts::RequestGate& gate, const Clock& clock)
       : gate(gate), service(gate.booking()), clock(clock), node(options, "cobot-server"),
         booking_replies(node, dds::topics::kBooking), cancel_replies(node, dds::topics::kCancel),
         query_replies(node, dds::topics::kQuery), session_replies(node, dds::topics::kSession),
@@ -320,7 +320,7 @@ struct ServerNode::Impl {
     }
   }
 
-  RequestGate& gate;
+  accounts::RequestGate& gate;
   BookingService& service;
   const Clock& clock;
   dds::Node node;
@@ -349,7 +349,7 @@ struct ServerNode::Impl {
   std::vector<std::unique_ptr<dds::Reader<msg::TaskEvent>>> events;
 };
 
-ServerNode::ServerNode(const dds::DdsOptions& options, RequestGate& gate, const Clock& clock)
+ServerNode::ServerNode(const dds::DdsOptions& options, accounts::RequestGate& gate, const Clock& clock)
     : impl_(std::make_unique<Impl>(options, gate, clock)) {}
 
 ServerNode::~ServerNode() = default;

@@ -19,7 +19,7 @@ namespace cobot::server {
 class ServerNode {
  public:
   // `clock` is the fleet's clock (wall time, or the simulator's); it and `gate` must outlive the node.
-  ServerNode(const dds::DdsOptions& options, RequestGate& gate, const Clock& clock);
+  ServerNode(const dds::DdsOptions& options, accounts::RequestGate& gate, const Clock& clock);
   ~ServerNode();
 
   // Runs until `stop` becomes true: requests are answered as they come, schedules published

@@ -2,10 +2,10 @@
 
 #include "common/log.h"
 
-namespace cobot {
+namespace cobot::notify {
 
-NoticeDispatcher::NoticeDispatcher(TaskStore& store, MailTransport& transport, MailIdentity from,
-                                   Backoff backoff, std::size_t max_per_round)
+NoticeDispatcher::NoticeDispatcher(store::TaskStore& store, MailTransport& transport, MailIdentity from,
+                                   store::Backoff backoff, std::size_t max_per_round)
     : store_(store),
       transport_(transport),
       from_(std::move(from)),
@@ -19,7 +19,7 @@ DispatchSummary NoticeDispatcher::dispatchDue(TimeMs now) {
   DispatchSummary summary;
   const auto due = store_.dueNotices(now, max_per_round_);
   for (std::size_t i = 0; i < due.size(); ++i) {
-    const Notice& notice = due[i];
+    const store::Notice& notice = due[i];
     DeliveryResult result;
     if (!isDeliverableAddress(notice.to_address)) {
       result = {DeliveryStatus::Rejected, "not a deliverable address: '" + notice.to_address + "'"};
@@ -51,4 +51,4 @@ DispatchSummary NoticeDispatcher::dispatchDue(TimeMs now) {
   return summary;
 }
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <mutex>
 
-namespace cobot {
+namespace cobot::notify {
 
 struct DispatchSummary {
   std::size_t delivered = 0;
@@ -23,19 +23,19 @@ struct DispatchSummary {
 
 class NoticeDispatcher {
  public:
-  NoticeDispatcher(TaskStore& store, MailTransport& transport, MailIdentity from,
-                   Backoff backoff = {}, std::size_t max_per_round = 20);
+  NoticeDispatcher(store::TaskStore& store, MailTransport& transport, MailIdentity from,
+                   store::Backoff backoff = {}, std::size_t max_per_round = 20);
 
   // Safe from any thread; a call made while another is running returns at once, empty.
   DispatchSummary dispatchDue(TimeMs now);
 
  private:
-  TaskStore& store_;
+  store::TaskStore& store_;
   MailTransport& transport_;
   MailIdentity from_;
-  Backoff backoff_;
+  store::Backoff backoff_;
   std::size_t max_per_round_;
   std::mutex running_;
 };
 
-}  // namespace cobot
+}  // namespace cobot::notify

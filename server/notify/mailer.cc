@@ -4,9 +4,9 @@
 
 #include <thread>
 
-namespace cobot {
+namespace cobot::notify {
 
-Mailer::Mailer(NoticeDispatcher& dispatcher, TaskStore& store, MailerOptions options)
+Mailer::Mailer(NoticeDispatcher& dispatcher, store::TaskStore& store, MailerOptions options)
     : dispatcher_(dispatcher), store_(store), options_(options) {}
 
 bool Mailer::round(TimeMs now) {
@@ -40,4 +40,4 @@ void Mailer::run(const Clock& clock, const std::atomic<bool>& stop) {
   }
 }
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -14,11 +14,11 @@
 #include <atomic>
 #include <chrono>
 
-namespace cobot {
+namespace cobot::notify {
 
 struct MailerOptions {
   std::chrono::milliseconds period{1000};  // wall time between rounds that went well
-  Backoff backoff{1000, 2.0, 60'000};      // wall ms after the n-th failed round in a row
+  store::Backoff backoff{1000, 2.0, 60'000};      // wall ms after the n-th failed round in a row
   TimeMs forget_after = 24 * kHourMs;      // fleet time
   int forget_every = 600;                  // rounds
 };
@@ -26,7 +26,7 @@ struct MailerOptions {
 class Mailer {
  public:
   // `dispatcher` and `store` must outlive the mailer.
-  Mailer(NoticeDispatcher& dispatcher, TaskStore& store, MailerOptions options = {});
+  Mailer(NoticeDispatcher& dispatcher, store::TaskStore& store, MailerOptions options = {});
 
   // One round at fleet time `now`; false when it failed (its exception caught and logged).
   bool round(TimeMs now);
@@ -39,11 +39,11 @@ class Mailer {
 
  private:
   NoticeDispatcher& dispatcher_;
-  TaskStore& store_;
+  store::TaskStore& store_;
   MailerOptions options_;
   int rounds_ = 0;
   int failures_in_a_row_ = 0;
   log::Throttle throttle_;
 };
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -4,7 +4,7 @@
 #include <array>
 #include <ctime>
 
-namespace cobot {
+namespace cobot::notify {
 namespace {
 
 constexpr std::size_t kMaxLine = 76;             // RFC 2045 for quoted-printable lines
@@ -155,7 +155,7 @@ std::string formatRfc5322Date(TimeMs t) {
   return text;
 }
 
-std::string messageId(const Notice& notice, const MailIdentity& from) {
+std::string messageId(const store::Notice& notice, const MailIdentity& from) {
   return "<cobot-notice-" + std::to_string(notice.id) + "-" + std::to_string(notice.created) + "@" +
          std::string(domainOf(from.address)) + ">";
 }
@@ -172,7 +172,7 @@ bool isDeliverableAddress(std::string_view address) {
   });
 }
 
-std::string composeMessage(const Notice& notice, const MailIdentity& from) {
+std::string composeMessage(const store::Notice& notice, const MailIdentity& from) {
   std::string message;
   message += "From: " + mailbox(from.name, from.address, 6) + "\r\n";
   message += "To: " + mailbox(notice.to_name, notice.to_address, 4) + "\r\n";
@@ -188,4 +188,4 @@ std::string composeMessage(const Notice& notice, const MailIdentity& from) {
   return message;
 }
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-namespace cobot {
+namespace cobot::notify {
 
 // Who the notices come from.
 struct MailIdentity {
@@ -23,12 +23,12 @@ std::string formatRfc5322Date(TimeMs t);
 
 // "<cobot-notice-12-1800000000000@localhost>": from the notice's id, creation time, and the
 // domain of the sender's address.
-std::string messageId(const Notice& notice, const MailIdentity& from);
+std::string messageId(const store::Notice& notice, const MailIdentity& from);
 
 // A bare address fit for an SMTP envelope and a To header: one '@', no spaces, controls or <>.
 bool isDeliverableAddress(std::string_view address);
 
 // The full message; Date is the notice's creation time.
-std::string composeMessage(const Notice& notice, const MailIdentity& from);
+std::string composeMessage(const store::Notice& notice, const MailIdentity& from);
 
-}  // namespace cobot
+}  // namespace cobot::notify

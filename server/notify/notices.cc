@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cctype>
 
-namespace cobot {
+namespace cobot::notify {
 namespace {
 
 bool sameName(std::string_view a, std::string_view b) { return equalsIgnoringAsciiCase(a, b); }
@@ -13,7 +13,7 @@ bool sameName(std::string_view a, std::string_view b) { return equalsIgnoringAsc
 std::string inQuotes(std::string_view text) { return "'" + std::string(text) + "'"; }
 
 // The shared frame of every notice: greeting, what happened, the task's particulars, signature.
-std::optional<NewNotice> notice(const Task& task, std::string subject, const std::string& what,
+std::optional<store::NewNotice> notice(const Task& task, std::string subject, const std::string& what,
                                 const std::string& closing) {
   if (task.owner_email.empty()) return std::nullopt;
   std::string body = task.owner_name.empty() ? "Hello,\n\n" : "Hello " + task.owner_name + ",\n\n";
@@ -22,7 +22,7 @@ std::optional<NewNotice> notice(const Task& task, std::string subject, const std
   body += "  Window:  " + formatIso8601(task.window_start) + " to " + formatIso8601(task.window_end) + "\n";
   if (!task.robot.empty()) body += "  Robot:   " + task.robot + "\n";
   body += "\n" + closing + "\n\n-- \nCoBot fleet scheduling server\n";
-  return NewNotice{task.owner_name, task.owner_email, std::move(subject), std::move(body)};
+  return store::NewNotice{task.owner_name, task.owner_email, std::move(subject), std::move(body)};
 }
 
 std::string taskRef(const Task& task) { return "CoBot task #" + std::to_string(task.id); }
@@ -53,7 +53,7 @@ std::string describeTask(const Task& task) {
   return std::string(toString(task.type));
 }
 
-std::optional<NewNotice> cancelNotice(const Task& task, std::string_view cancelled_by, TimeMs when) {
+std::optional<store::NewNotice> cancelNotice(const Task& task, std::string_view cancelled_by, TimeMs when) {
   const std::string who = sameName(cancelled_by, task.owner_name) ? "you" : std::string(cancelled_by);
   return notice(task, taskRef(task) + " was cancelled",
                 "Your task #" + std::to_string(task.id) + " was cancelled by " + who + " at " +
@@ -61,14 +61,14 @@ std::optional<NewNotice> cancelNotice(const Task& task, std::string_view cancell
                 "Nothing more will be done for it. You can book it again at any time.");
 }
 
-std::optional<NewNotice> failedNotice(const Task& task, std::string_view reason, TimeMs when) {
+std::optional<store::NewNotice> failedNotice(const Task& task, std::string_view reason, TimeMs when) {
   return notice(task, taskRef(task) + " failed",
                 "Your task #" + std::to_string(task.id) + " failed at " + formatIso8601(when) +
                     ": " + std::string(reason) + ".",
                 "Please book it again if you still need it.");
 }
 
-std::optional<NewNotice> infeasibleNotice(const Task& task, std::string_view reason, TimeMs when,
+std::optional<store::NewNotice> infeasibleNotice(const Task& task, std::string_view reason, TimeMs when,
                                           std::optional<TimeMs> earliest) {
   std::string closing = "It is no longer scheduled.";
   if (earliest) closing += " It would fit from " + formatIso8601(*earliest) + " on;";
@@ -80,4 +80,4 @@ std::optional<NewNotice> infeasibleNotice(const Task& task, std::string_view rea
                 closing);
 }
 
-}  // namespace cobot
+}  // namespace cobot::notify

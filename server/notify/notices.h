@@ -12,15 +12,15 @@
 #include <string>
 #include <string_view>
 
-namespace cobot {
+namespace cobot::notify {
 
 // "deliver 'coffee' from 7401 to 7405", "go to 7405", ...
 std::string describeTask(const Task& task);
 
-std::optional<NewNotice> cancelNotice(const Task& task, std::string_view cancelled_by, TimeMs when);
-std::optional<NewNotice> failedNotice(const Task& task, std::string_view reason, TimeMs when);
+std::optional<store::NewNotice> cancelNotice(const Task& task, std::string_view cancelled_by, TimeMs when);
+std::optional<store::NewNotice> failedNotice(const Task& task, std::string_view reason, TimeMs when);
 // `earliest`: when the task would fit again, if the scheduler found such a time.
-std::optional<NewNotice> infeasibleNotice(const Task& task, std::string_view reason, TimeMs when,
+std::optional<store::NewNotice> infeasibleNotice(const Task& task, std::string_view reason, TimeMs when,
                                           std::optional<TimeMs> earliest = std::nullopt);
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -1,6 +1,6 @@
 #include "server/notify/transport.h"
 
-namespace cobot {
+namespace cobot::notify {
 namespace {
 
 TlsMode parseTls(const ConfigNode& node) {
@@ -55,4 +55,4 @@ std::unique_ptr<MailTransport> makeTransport(const NotifyOptions& options) {
   return std::make_unique<SpoolTransport>(options.spool_dir);
 }
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -7,7 +7,7 @@
 #include <memory>
 #include <mutex>
 
-namespace cobot {
+namespace cobot::notify {
 namespace {
 
 struct Upload {
@@ -84,4 +84,4 @@ DeliveryResult SmtpTransport::deliver(const OutgoingMail& mail) {
   return {serverUnreachable(code) ? DeliveryStatus::Unreachable : DeliveryStatus::Rejected, error};
 }
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -5,7 +5,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-namespace cobot {
+namespace cobot::notify {
 namespace {
 
 std::string failure(const std::string& what, const std::filesystem::path& path) {
@@ -62,4 +62,4 @@ DeliveryResult SpoolTransport::deliver(const OutgoingMail& mail) {
   return {};
 }
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-namespace cobot {
+namespace cobot::notify {
 
 struct OutgoingMail {
   std::string name;  // stable per notice ("notice-12-1800000000000"): the spool file's name
@@ -75,7 +75,7 @@ struct NotifyOptions {
   MailIdentity from;
   SmtpOptions smtp;
   std::filesystem::path spool_dir = "notices";  // relative to the working directory
-  Backoff retry;
+  store::Backoff retry;
   std::size_t max_per_round = 20;  // notices one dispatchDue() call attempts at most
 };
 
@@ -89,4 +89,4 @@ NotifyOptions readNotifyOptions(const ConfigNode& node);
 // SMTP when options.smtp.url is set, else the spool folder.
 std::unique_ptr<MailTransport> makeTransport(const NotifyOptions& options);
 
-}  // namespace cobot
+}  // namespace cobot::notify

@@ -2,7 +2,7 @@
 
 #include "server/store/sqlite_db.h"
 
-namespace cobot {
+namespace cobot::store {
 
 AccountStore::AccountStore(TaskStore& store) : store_(store) {}
 
@@ -160,4 +160,4 @@ std::vector<TimeMs> AccountStore::auditTimes(std::string_view kind, TimeMs since
   return times;
 }
 
-}  // namespace cobot
+}  // namespace cobot::store

@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-namespace cobot {
+namespace cobot::store {
 
 struct Account {
   User user;
@@ -80,4 +80,4 @@ class AccountStore {
   TaskStore& store_;
 };
 
-}  // namespace cobot
+}  // namespace cobot::store

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <unordered_map>
 
-namespace cobot {
+namespace cobot::store {
 
 // The open SQLite connection and the file it belongs to, for error messages.
 struct Database {
@@ -148,4 +148,4 @@ struct TaskStore::Impl : Database {
   int schema_version = 0;
 };
 
-}  // namespace cobot
+}  // namespace cobot::store

@@ -11,7 +11,7 @@
 #include <mutex>
 #include <unordered_map>
 
-namespace cobot {
+namespace cobot::store {
 namespace {
 
 // Migration i takes the schema from version i to i + 1. Never edit a released entry; append.
@@ -557,4 +557,4 @@ std::size_t TaskStore::forgetRepliesBefore(TimeMs before) {
   return static_cast<std::size_t>(sqlite3_changes(impl_->db));
 }
 
-}  // namespace cobot
+}  // namespace cobot::store

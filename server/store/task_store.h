@@ -24,7 +24,7 @@
 #include <string_view>
 #include <vector>
 
-namespace cobot {
+namespace cobot::store {
 
 class StoreError : public std::runtime_error {
  public:
@@ -178,4 +178,4 @@ class TaskStore {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace cobot
+}  // namespace cobot::store

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <set>
 
-namespace cobot {
+namespace cobot::store {
 namespace {
 
 std::string readPasswordFile(const ConfigNode& entry, const std::filesystem::path& users_file) {
@@ -83,4 +83,4 @@ std::size_t seedUsers(TaskStore& store, const std::filesystem::path& path, const
   return users.size();
 }
 
-}  // namespace cobot
+}  // namespace cobot::store

@@ -25,7 +25,7 @@
 #include <string_view>
 #include <vector>
 
-namespace cobot {
+namespace cobot::store {
 
 struct UserEntry {
   User user;
@@ -45,4 +45,4 @@ using PasswordHasher = std::function<std::string(std::string_view password)>;
 // password yet the file's (hashed by `hash`); returns how many users the file lists.
 std::size_t seedUsers(TaskStore& store, const std::filesystem::path& path, const PasswordHasher& hash);
 
-}  // namespace cobot
+}  // namespace cobot::store

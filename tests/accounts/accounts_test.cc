@@ -17,10 +17,16 @@
 #include <filesystem>
 #include <memory>
 
-namespace cobot::server {
+namespace cobot::accounts {
 namespace {
 
 namespace fs = std::filesystem;
+using server::BookingService;
+using server::RobotState;
+using store::AccountStore;
+using store::Attempts;
+using store::TaskStore;
+using store::UserRole;
 
 constexpr TimeMs kT0 = 1'800'000'000'000;
 
@@ -509,4 +515,4 @@ TEST_F(GateTest, AUserSeesOthersTasksButNotTheirAddressesOrMessages) {
 }
 
 }  // namespace
-}  // namespace cobot::server
+}  // namespace cobot::accounts

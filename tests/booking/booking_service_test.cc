@@ -1,4 +1,4 @@
-// BookingService and Planner on the real default map and travel oracle, with a real TaskStore in
+// BookingService and Planner on the real default map and travel oracle, with a real store::TaskStore in
 // a temporary file: the booking modes, preemption and carried objects, duplicate requests,
 // infeasible windows, batches of bookings with one commit (and a commit that fails),
 // authorized cancel with notices, robot events, lost robots, restore after reopening the
@@ -99,9 +99,9 @@ class BookingTest : public ::testing::Test {
               ("cobot_booking_test_" + std::to_string(::getpid()) + "_" +
                ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".sqlite")) {
     removeDatabase();
-    store_ = std::make_unique<TaskStore>(TaskStore::open(path_));
-    store_->upsertUser({"Root", "root@example.org", UserRole::Administrator});
-    store_->upsertUser({"Mallory", "mallory@example.org", UserRole::User});
+    store_ = std::make_unique<store::TaskStore>(store::TaskStore::open(path_));
+    store_->upsertUser({"Root", "root@example.org", store::UserRole::Administrator});
+    store_->upsertUser({"Mallory", "mallory@example.org", store::UserRole::User});
   }
   ~BookingTest() override {
     service_.reset();
@@ -121,7 +121,7 @@ class BookingTest : public ::testing::Test {
   BookingService& restart(TimeMs now) {
     service_.reset();
     store_.reset();
-    store_ = std::make_unique<TaskStore>(TaskStore::open(path_));
+    store_ = std::make_unique<store::TaskStore>(store::TaskStore::open(path_));
     service_ = std::make_unique<BookingService>(oracle(), *store_, robots_, options_);
     service_->restore(now);
     return *service_;
@@ -147,10 +147,10 @@ class BookingTest : public ::testing::Test {
     return false;
   }
 
-  std::vector<Notice> notices() const { return store_->dueNotices(kT0 + 365 * 24 * kHourMs); }
+  std::vector<store::Notice> notices() const { return store_->dueNotices(kT0 + 365 * 24 * kHourMs); }
 
   fs::path path_;
-  std::unique_ptr<TaskStore> store_;
+  std::unique_ptr<store::TaskStore> store_;
   ServiceOptions options_;
   std::vector<RobotState> robots_;
   std::unique_ptr<BookingService> service_;
@@ -344,7 +344,7 @@ TEST_F(BookingTest, ABatchDecidesAsOneAtATimeWouldAndIsCommittedWhenItAnswers) {
   const fs::path other = path_.string() + ".one-at-a-time";
   removeDatabaseFiles(other);
   {
-    auto other_store = TaskStore::open(other);
+    auto other_store = store::TaskStore::open(other);
     BookingService single(oracle(), other_store, robots_, options_);
     single.restore(kT0);
     ASSERT_EQ(replies.size(), requests.size());
@@ -369,7 +369,7 @@ TEST_F(BookingTest, ABatchDecidesAsOneAtATimeWouldAndIsCommittedWhenItAnswers) {
   EXPECT_EQ(replies[6], replies[0]);
   // What was answered is committed: another connection to the file sees every accepted task
   // and every remembered reply.
-  auto reader = TaskStore::open(path_);
+  auto reader = store::TaskStore::open(path_);
   std::size_t accepted = 0;
   for (std::size_t i = 0; i < replies.size(); ++i) {
     if (replies[i].status == ReplyStatus::Success) {

@@ -225,8 +225,8 @@ class Fleet {
   }
 
   // The event log of a task, read from the server's database.
-  std::vector<TaskLogEntry> storedEvents(TaskId id) {
-    auto store = TaskStore::open(data() / "tasks.sqlite");
+  std::vector<store::TaskLogEntry> storedEvents(TaskId id) {
+    auto store = store::TaskStore::open(data() / "tasks.sqlite");
     return store.events(id);
   }
 
@@ -366,7 +366,7 @@ class Fleet {
 };
 
 // The kinds of a task's stored events, in order ("booked", "started", ..., "completed").
-inline std::vector<std::string> kinds(const std::vector<TaskLogEntry>& log) {
+inline std::vector<std::string> kinds(const std::vector<store::TaskLogEntry>& log) {
   std::vector<std::string> out;
   for (const auto& e : log) out.push_back(e.kind);
   return out;

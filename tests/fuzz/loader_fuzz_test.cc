@@ -351,7 +351,7 @@ TEST_F(LoaderFuzz, UsersFile) {
   f.load = [](const fs::path& file) {
     Outcome o;
     try {
-      const auto users = loadUsers(file);
+      const auto users = store::loadUsers(file);
       o.loaded = true;
       // Names and addresses go into the database and out as JSON (cobotctl users --json).
       for (const auto& u : users)

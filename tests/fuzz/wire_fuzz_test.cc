@@ -99,7 +99,7 @@ TEST(WireFuzz, TheServerCoreTakesAnySampleAndStillBooks) {
   options.replan_budget = std::chrono::milliseconds(20);
   const std::vector<server::RobotState> robots{{.id = "cobot1", .pose = officeMap().findPlace("elevator")->pose},
                                               {.id = "cobot2", .pose = officeMap().findPlace("lobby")->pose}};
-  std::unique_ptr<TaskStore> store;
+  std::unique_ptr<store::TaskStore> store;
   std::unique_ptr<server::BookingService> service;
   SampleSource source(seed, {.now = kT0});
   Tally tally;
@@ -113,8 +113,8 @@ TEST(WireFuzz, TheServerCoreTakesAnySampleAndStillBooks) {
     service.reset();
     store.reset();
     removeDatabase(db);
-    store = std::make_unique<TaskStore>(TaskStore::open(db));
-    store->upsertUser({"Manuela Veloso", "mmv@example.org", UserRole::Administrator});
+    store = std::make_unique<store::TaskStore>(store::TaskStore::open(db));
+    store->upsertUser({"Manuela Veloso", "mmv@example.org", store::UserRole::Administrator});
     service = std::make_unique<server::BookingService>(oracle(), *store, robots, options);
     service->restore(now);
     booked.clear();

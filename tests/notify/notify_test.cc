@@ -24,11 +24,15 @@
 #include <thread>
 #include <unistd.h>
 
-namespace cobot {
+namespace cobot::notify {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using store::Backoff;
+using store::NewNotice;
+using store::Notice;
+using store::TaskStore;
 
 constexpr TimeMs kT0 = 1'800'000'000'000;  // 2027-01-15T08:00:00Z, a Friday
 
@@ -627,4 +631,4 @@ TEST_F(SmtpTest, RequiredTlsIsNeverDroppedSilently) {
 }
 
 }  // namespace
-}  // namespace cobot
+}  // namespace cobot::notify

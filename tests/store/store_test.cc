@@ -13,7 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-namespace cobot {
+namespace cobot::store {
 namespace {
 
 namespace fs = std::filesystem;
@@ -549,4 +549,4 @@ TEST_F(StoreTest, AttemptsAndTheAuditLogSurviveReopening) {
 }
 
 }  // namespace
-}  // namespace cobot
+}  // namespace cobot::store
