@@ -187,9 +187,7 @@ int main(int argc, char** argv) {
     const cobot::Clock* clock = &wall;
     if (sim_clock) {
       follower = std::make_unique<cobot::dds::ClockFollower>(node, sim);
-      cobot::log::info("waiting for the simulator's clock on domain {}", dds.domain);
-      while (!g_stop && !follower->waitForClock(std::chrono::seconds(1))) {
-      }
+      follower->waitForClockUnless(g_stop);
       clock = &sim;
     }
 

@@ -114,9 +114,7 @@ int main(int argc, char** argv) {
     if (config.sim_clock) {
       clock_node = std::make_unique<cobot::dds::Node>(dds, "cobot-server-clock");
       follower = std::make_unique<cobot::dds::ClockFollower>(*clock_node, sim);
-      cobot::log::info("waiting for the simulator's clock on domain {}", dds.domain);
-      while (!g_stop && !follower->waitForClock(std::chrono::seconds(1))) {
-      }
+      follower->waitForClockUnless(g_stop);
       clock = &sim;
     }
 

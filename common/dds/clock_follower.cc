@@ -33,4 +33,13 @@ bool ClockFollower::waitForClock(std::chrono::milliseconds timeout) const {
   return true;
 }
 
+bool ClockFollower::waitForClockUnless(const std::atomic<bool>& stop) const {
+  if (clock_.started()) return true;
+  log::info("waiting for the simulator's clock");
+  while (!stop) {
+    if (waitForClock(std::chrono::seconds(1))) return true;
+  }
+  return false;
+}
+
 }  // namespace cobot::dds

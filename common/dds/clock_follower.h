@@ -9,6 +9,7 @@
 #include "common/throttle.h"
 #include "common/time.h"
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 
@@ -20,6 +21,9 @@ class ClockFollower {
   ~ClockFollower();
   // True once the first clock sample arrived.
   bool waitForClock(std::chrono::milliseconds timeout) const;
+  // A process on the fleet clock starts on it: waits (saying so in the log) until the first
+  // sample arrived (true) or `stop` is set (false).
+  bool waitForClockUnless(const std::atomic<bool>& stop) const;
 
  private:
   SimClock& clock_;
