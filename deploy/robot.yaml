@@ -56,4 +56,3 @@ robot:
     speak_per_speaker_ms: 3000       # a Speak press taken from one person at most this often,
     speak_overall_ms: 1000           #   and from anybody at most this often
     task_window_ms: 1800000          # a task booked by dialog must be done this long after its start
-    guest_owner: guest               # owner of a task booked by someone who gave no name

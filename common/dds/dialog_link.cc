@@ -3,6 +3,7 @@
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
 
+#include <atomic>
 #include <map>
 
 namespace cobot::dds {
@@ -13,6 +14,11 @@ struct DialogLink::Impl {
     std::unique_ptr<Reader<msg::DialogOutput>> output;
   };
   std::string speaker;
+  // Utterance numbers rise from the wall clock in microseconds at the start, so that another
+  // process speaking as the same speaker later (a second `cobotctl say`) uses new ones.
+  std::atomic<std::int64_t> next_utterance{
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count()};
   std::function<void(const RobotWords&)> on_words;
   std::map<std::string, Robot> robots;  // last: their readers' callbacks use the members above
 };
@@ -29,7 +35,9 @@ DialogLink::DialogLink(Node& node, std::string speaker, const std::vector<std::s
                                                   [impl = impl_.get(), id](const msg::DialogOutput& o) {
                                                     // Its topic says whose words these are.
                                                     if (!impl->on_words || o.robot_id() != id) return;
-                                                    impl->on_words({id, o.stamp_ms(), o.text(), o.dialog_state(), o.end_of_dialog()});
+                                                    impl->on_words({id, o.stamp_ms(), o.text(), o.dialog_state(),
+                                                                    o.end_of_dialog(), o.speaker_id(), o.in_reply_to(),
+                                                                    o.reply_complete()});
                                                   });
   }
 }
@@ -48,22 +56,24 @@ bool DialogLink::waitForRobots(std::chrono::milliseconds timeout) const {
   return true;
 }
 
-bool DialogLink::pressSpeak(const std::string& robot, TimeMs stamp) { return send(robot, "", true, stamp); }
+std::int64_t DialogLink::pressSpeak(const std::string& robot, TimeMs stamp) { return send(robot, "", true, stamp); }
 
-bool DialogLink::say(const std::string& robot, const std::string& text, TimeMs stamp) {
+std::int64_t DialogLink::say(const std::string& robot, const std::string& text, TimeMs stamp) {
   return send(robot, text, false, stamp);
 }
 
-bool DialogLink::send(const std::string& robot, const std::string& text, bool speak_button, TimeMs stamp) {
+std::int64_t DialogLink::send(const std::string& robot, const std::string& text, bool speak_button, TimeMs stamp) {
   auto it = impl_->robots.find(robot);
-  if (it == impl_->robots.end()) return false;
+  if (it == impl_->robots.end()) return 0;
+  const std::int64_t utterance = impl_->next_utterance++;
   msg::DialogInput in;
   in.robot_id(robot);
   in.speaker_id(impl_->speaker);
   in.stamp_ms(stamp);
   in.speak_button(speak_button);
   in.text(text);
-  return it->second.input->write(in);
+  in.utterance_id(utterance);
+  return it->second.input->write(in) ? utterance : 0;
 }
 
 }  // namespace cobot::dds

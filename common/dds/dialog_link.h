@@ -8,6 +8,7 @@
 #include "common/time.h"
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -23,6 +24,9 @@ struct RobotWords {
   std::string state;       // the dialog state it rests in ("asking", "anything_else", ...), or
                            // "executing" for what its tasks make it say outside a dialog
   bool end_of_dialog = false;
+  std::string to;                // the speaker addressed; empty: nobody
+  std::int64_t in_reply_to = 0;  // the utterance (DialogLink's number) this line answers; 0: none
+  bool reply_complete = false;   // the last line of that reply
 };
 
 class DialogLink {
@@ -37,14 +41,17 @@ class DialogLink {
   // robot matched is lost.
   bool waitForRobots(std::chrono::milliseconds timeout) const;
 
-  // The robot's "Speak" button: it stops and greets. `stamp`: the sender's clock (0: none).
-  // False for a robot not given to the constructor, or when the write failed.
-  bool pressSpeak(const std::string& robot, TimeMs stamp = 0);
-  // One utterance to the robot (in a dialog, or the answer to the ask it is making).
-  bool say(const std::string& robot, const std::string& text, TimeMs stamp = 0);
+  // The robot's "Speak" button: it stops and greets (or says it is talking with someone else).
+  // `stamp`: the sender's clock (0: none). The utterance's number, which the robot's reply
+  // carries in RobotWords::in_reply_to; 0 for a robot not given to the constructor, or when the
+  // write failed.
+  std::int64_t pressSpeak(const std::string& robot, TimeMs stamp = 0);
+  // One utterance to the robot: it continues the speaker's conversation, starts one when the
+  // robot is free, or answers the ask it is making. Its number, as pressSpeak's.
+  std::int64_t say(const std::string& robot, const std::string& text, TimeMs stamp = 0);
 
  private:
-  bool send(const std::string& robot, const std::string& text, bool speak_button, TimeMs stamp);
+  std::int64_t send(const std::string& robot, const std::string& text, bool speak_button, TimeMs stamp);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -7,6 +7,7 @@
 #include "common/utf8.h"
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 namespace cobot::dds {
@@ -343,7 +344,8 @@ std::optional<WireError> validate(const msg::DialogInput& s) {
       .text("speaker_id", s.speaker_id(), kMaxSpeakerId)
       .time("stamp_ms", s.stamp_ms())
       .text("text", s.text(), kMaxSpeech, Check::Text::Free)
-      .count("alternatives", s.alternatives().size(), kMaxAlternatives);
+      .count("alternatives", s.alternatives().size(), kMaxAlternatives)
+      .integer("utterance_id", s.utterance_id(), 0, std::numeric_limits<std::int64_t>::max());
   for (std::size_t i = 0; i < s.alternatives().size() && !c.failed(); ++i)
     c.text(member(item("alternatives", i), "text"), s.alternatives()[i].text(), kMaxSpeech, Check::Text::Free)
         .real(member(item("alternatives", i), "confidence"), s.alternatives()[i].confidence(), 0.0, 1.0);
@@ -355,7 +357,9 @@ std::optional<WireError> validate(const msg::DialogOutput& s) {
   c.required("robot_id", keyOf(s.robot_id()), kMaxRobotId)
       .time("stamp_ms", s.stamp_ms())
       .text("text", s.text(), kMaxSpeech, Check::Text::Free)
-      .text("dialog_state", s.dialog_state(), kMaxShort);
+      .text("dialog_state", s.dialog_state(), kMaxShort)
+      .text("speaker_id", s.speaker_id(), kMaxSpeakerId)
+      .integer("in_reply_to", s.in_reply_to(), 0, std::numeric_limits<std::int64_t>::max());
   return c.result();
 }
 

@@ -85,8 +85,6 @@ void readDialog(const ConfigNode& n, RobotConfig& c) {
   c.speak.per_speaker = n.get<TimeMs>("speak_per_speaker_ms", c.speak.per_speaker);
   c.speak.overall = n.get<TimeMs>("speak_overall_ms", c.speak.overall);
   c.handler.window = n.atLeast<TimeMs>("task_window_ms", c.handler.window, 1);
-  c.handler.guest_owner = n.get("guest_owner", c.handler.guest_owner);
-  if (c.handler.guest_owner.empty()) throw ConfigError(n.where("guest_owner") + ": guest_owner must not be empty");
   check(n, [&] {
     d.validate();
     c.speak.validate();

@@ -192,7 +192,7 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
 
   Utterance said(std::string text, std::string state, bool end) const {
     if (!text.empty()) log::info("{} says: {}", config.id, text);
-    return {std::move(text), std::move(state), end};
+    return {.text = std::move(text), .state = std::move(state), .end_of_dialog = end};
   }
 
   // ---- dialog ----
@@ -200,32 +200,53 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
   std::vector<Utterance> dialogStep(TimeMs now, std::vector<Heard> heard) {
     std::vector<Utterance> out;
     for (const Heard& h : heard) {
-      if (!h.nbest.empty()) log::info("{} hears {}: {}", config.id, h.speaker, h.nbest.front().text);
-      if (!h.speak_button && !h.nbest.empty() && !manager.active() && answersAsk(h)) {
-        {
-          std::lock_guard lock(exchange_mutex);
-          ++exchange.responses;
-        }
-        out.push_back(said("Thank you.", "executing", false));
-        continue;
+      const std::size_t first = out.size();
+      hear(h, now, out);
+      if (!h.utterance) continue;
+      if (out.size() == first) out.push_back(said("", std::string(dialog::toString(manager.state())), false));
+      for (std::size_t i = first; i < out.size(); ++i) {
+        out[i].to = h.speaker;
+        out[i].in_reply_to = h.utterance;
       }
-      // A press, or words that would start a dialog, only as often as the speak policy allows.
-      if ((h.speak_button || (!manager.active() && !h.nbest.empty())) && !speak_gate.admit(h.speaker, now)) {
-        if (std::uint64_t held = 0; ignored_presses.admit("speak", held))
-          log::info("{}: Speak from '{}' ignored: too soon after the last one{}", config.id, h.speaker,
-                    log::heldBack(held));
-        continue;
-      }
-      if (h.speak_button) add(out, manager.start(now));
-      if (h.nbest.size() == 1) add(out, manager.hear(h.nbest.front().text, now));
-      if (h.nbest.size() > 1) add(out, manager.hear(h.nbest, now));
+      out.back().reply_complete = true;
     }
+    const std::size_t ticked = out.size();
     add(out, manager.tick(now));
+    for (std::size_t i = ticked; i < out.size(); ++i) out[i].to = conversation_with;
     const bool active = manager.active();
+    if (!active) conversation_with.clear();
     std::lock_guard lock(exchange_mutex);
     if (active != exchange.in_dialog) log::info("{}: {} dialog", config.id, active ? "in" : "out of");
     exchange.in_dialog = active;
     return out;
+  }
+
+  // One thing heard: its lines onto `out`.
+  void hear(const Heard& h, TimeMs now, std::vector<Utterance>& out) {
+    if (!h.nbest.empty()) log::info("{} hears {}: {}", config.id, h.speaker, h.nbest.front().text);
+    if (!h.speak_button && !h.nbest.empty() && !manager.active() && answersAsk(h)) {
+      {
+        std::lock_guard lock(exchange_mutex);
+        ++exchange.responses;
+      }
+      out.push_back(said("Thank you.", "executing", false));
+      return;
+    }
+    if (manager.active() && h.speaker != conversation_with) {
+      out.push_back(said("Sorry, I am talking with someone else right now. Please ask me again in a moment.",
+                         std::string(dialog::toString(manager.state())), false));
+      return;
+    }
+    // A press, or words that would start a dialog, only as often as the speak policy allows.
+    if ((h.speak_button || (!manager.active() && !h.nbest.empty())) && !speak_gate.admit(h.speaker, now)) {
+      if (std::uint64_t held = 0; ignored_presses.admit("speak", held))
+        log::info("{}: Speak from '{}' ignored: too soon after the last one{}", config.id, h.speaker, log::heldBack(held));
+      return;
+    }
+    if (h.speak_button) add(out, manager.start(now));
+    if (h.nbest.size() == 1) add(out, manager.hear(h.nbest.front().text, now));
+    if (h.nbest.size() > 1) add(out, manager.hear(h.nbest, now));
+    if (manager.active()) conversation_with = h.speaker;
   }
 
   // Outside a dialog, "yes", "done, thanks" or "I got it" answers the ask the robot is making.
@@ -298,6 +319,7 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
   dialog::DialogManager manager;
   dialog::SpeakGate speak_gate{config.speak};  // dialog
   log::Throttle ignored_presses;
+  std::string conversation_with;  // the speaker of the conversation going on (dialog)
 
   // Control <-> dialog.
   std::mutex exchange_mutex;

@@ -28,6 +28,11 @@
 // a dialog, only as often as RobotConfig::speak allows (SpeakGate). Outside a dialog, "yes",
 // "thanks" or "I got it" while the robot asks answers that ask (or ends a telepresence session).
 // The owner's "I got it" in a dialog hands the carried delivery over at the next control step.
+// A conversation belongs to the speaker who started it: their words (and their Speak, which
+// starts it over) go on with it; anybody else is told the robot is talking with someone else,
+// and is heard once the conversation ended or timed out. Every line answering an utterance
+// carries its speaker and number, the reply's last line says so, and an utterance with a number
+// that gets no words (a press ignored as too soon) gets an empty last line.
 #pragma once
 
 #include "common/fleet.h"
@@ -106,11 +111,15 @@ struct ControlInputs {
   std::vector<SetPoseRequest> set_pose;
 };
 
-// What the robot says: a line, the dialog state it was said in, and whether it ends the dialog.
+// What the robot says: a line, the dialog state it was said in, and whether it ends the dialog;
+// to whom, and in reply to which of their utterances.
 struct Utterance {
   std::string text;
   std::string state;
   bool end_of_dialog = false;
+  std::string to;                // the speaker addressed; empty: nobody (what its tasks make it say)
+  std::int64_t in_reply_to = 0;  // Heard::utterance this answers; 0: none (a timeout's words)
+  bool reply_complete = false;   // the last line of the reply to in_reply_to
   bool operator==(const Utterance&) const = default;
 };
 
@@ -127,6 +136,7 @@ struct Heard {
   bool speak_button = false;
   std::string speaker;
   std::vector<dialog::Hypothesis> nbest;  // best first; empty when nothing was said
+  std::int64_t utterance = 0;             // the speaker's number for it; 0: none
 };
 
 class RobotController {

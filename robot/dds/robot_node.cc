@@ -86,7 +86,7 @@ struct RobotNode::Impl final : RobotInputHandler {
     inbox.set_pose.push_back(std::move(request));
   }
   void onDialogInput(const msg::DialogInput& w) override {
-    Heard h{w.speak_button(), w.speaker_id(), nbestOf(w)};
+    Heard h{w.speak_button(), w.speaker_id(), nbestOf(w), w.utterance_id()};
     std::lock_guard lock(inbox_mutex);
     if (heard.size() >= kMaxHeard) heard.erase(heard.begin());  // a flood keeps only its newest
     heard.push_back(std::move(h));
@@ -136,6 +136,9 @@ struct RobotNode::Impl final : RobotInputHandler {
       w.text(line.text);
       w.dialog_state(line.state);
       w.end_of_dialog(line.end_of_dialog);
+      w.speaker_id(line.to);
+      w.in_reply_to(line.in_reply_to);
+      w.reply_complete(line.reply_complete);
       say_writer->write(w);
     }
   }

@@ -360,9 +360,11 @@ void DialogManager::advance(DialogStep& step) {
       return;  // a question is pending
     }
   }
-  const bool needs_name = pending.action == Intent::CancelTask ||
-                          (pending.action == Intent::ThanksGotIt && context_.carrying && context_.current);
-  if (needs_name && user_.empty() && context_.current) {
+  // A booking is owned by who asked (so that they may cancel it later); a cancel and a receipt
+  // say who asks.
+  const bool needs_name = booking || (context_.current && (pending.action == Intent::CancelTask ||
+                                                           (pending.action == Intent::ThanksGotIt && context_.carrying)));
+  if (needs_name && user_.empty()) {
     ask(DialogState::AskingSlot, asking(Slot::UserName), "May I have your name?", step);
     return;
   }
@@ -605,6 +607,8 @@ void DialogManager::act(DialogStep& step) {
     ask(DialogState::AskingSlot, asking(Slot::Pin), "Please tell me your PIN.", step);
     return;
   }
+  // A name (or PIN) a cancel was refused for is not tried again: the next cancel asks.
+  if (reply.identity_refused) user_.clear();
   if (g.action == Intent::NewTaskNow || g.action == Intent::NewTaskLater) last_request_ = pending;
   enter(DialogState::Replying, step);
   step.say.insert(step.say.end(), reply.say.begin(), reply.say.end());

@@ -83,8 +83,10 @@ Reply RequestHandler::handle(const GroundedRequest& request, const RobotContext&
   switch (request.action) {
     case Intent::NewTaskNow:
     case Intent::NewTaskLater: {
+      // The dialog asks the speaker's name first; a task nobody owns could not be cancelled.
+      if (request.user.empty()) return {{"I am sorry I cannot schedule this task."}};
       Task task = request.task;
-      task.owner_name = request.user.empty() ? options_.guest_owner : request.user;
+      task.owner_name = request.user;
       // An idle robot has no current task to wait for: "later" is now.
       const bool later = request.action == Intent::NewTaskLater && t0.current.has_value();
       task.window_start = later ? std::max(now, t0.current->planned_end) : now;
@@ -97,10 +99,11 @@ Reply RequestHandler::handle(const GroundedRequest& request, const RobotContext&
       switch (result.status) {
         case CancelStatus::Cancelled: return {{"Task has been cancelled. Anything else I can do for you?"}, true};
         case CancelStatus::NeedPin:
-          if (request.pin.empty()) return {{}, false, true};
-          return {{"Sorry, I cannot cancel the task for you."}};
+          if (request.pin.empty()) return {.needs_pin = true};
+          return {.say = {"Sorry, I cannot cancel the task for you."}, .identity_refused = true};
         case CancelStatus::NoTask: return {{"I am not doing any task right now."}};
         case CancelStatus::Unauthorized:
+          return {.say = {"Sorry, I cannot cancel the task for you."}, .identity_refused = true};
         case CancelStatus::Failed: return {{"Sorry, I cannot cancel the task for you."}};
       }
       return {{"Sorry, I cannot cancel the task for you."}};

@@ -2,7 +2,7 @@
 // Algorithm 2 (TrySchedule), with the paper's spoken replies, over a SchedulingAgent seam that
 // this core owns. The real agent talks to cobot-server over DDS; tests use an in-memory fake.
 //
-//   NEW_TASK_NOW    T.start = now;            TrySchedule(T, now)
+//   NEW_TASK_NOW    T.start = now;            TrySchedule(T, now)   (owned by the speaker; no name: refused)
 //   NEW_TASK_LATER  T.start = T0.planned_end; TrySchedule(T, after current)   (idle: as now)
 //   TrySchedule     success: TaskToSpeech(T) + "."  /  + " after I finish my current task."
 //                   failure: "I am sorry I cannot schedule this task."
@@ -81,13 +81,13 @@ struct GroundedRequest {
 
 struct HandlerOptions {
   TimeMs window = 30 * kMinuteMs;   // a dialog task must be done this long after its start
-  std::string guest_owner = "guest";  // owner of a task booked by someone who gave no name
 };
 
 struct Reply {
   std::vector<std::string> say;
   bool asked_anything_else = false;  // the reply already ends with "Anything else I can do for you?"
   bool needs_pin = false;            // CANCEL_TASK: ask the speaker for their PIN and try again
+  bool identity_refused = false;     // CANCEL_TASK: not for who the speaker said they are (or their PIN)
 };
 
 // The object of an escort (a DeliverObject whose object is the person walking along).

@@ -28,6 +28,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -428,53 +429,78 @@ int runStatus(const Common& c) {
   return cobot::kExitSuccess;
 }
 
-// Talking to a robot: DialogInput out (the Speak button, or words), the robot's DialogOutput
-// printed as it comes. The robot answers on the fleet's clock; `listen` is wall time.
+// Talking to a robot: DialogInput out (the Speak button, or words), each with its number; the
+// robot's reply to it (the DialogOutput lines addressed to this speaker in reply to that number,
+// up to the one that closes the reply) printed as it comes. The robot answers on the fleet's
+// clock; waits are wall time.
 class Conversation {
  public:
   Conversation(const Common& c, std::string robot, std::string speaker)
       : node_(c.dds, "cobotctl"),
         robot_(std::move(robot)),
-        link_(node_, std::move(speaker), {robot_}, [this](const cobot::dds::RobotWords& w) {
-          if (w.robot != robot_) return;
+        speaker_(std::move(speaker)),
+        link_(node_, speaker_, {robot_}, [this](const cobot::dds::RobotWords& w) {
+          if (w.robot != robot_ || w.to != speaker_ || !w.in_reply_to) return;
           std::lock_guard lock(mutex_);
-          heard_.push_back(w.text);
-          ended_ = ended_ || w.end_of_dialog;
+          auto& reply = replies_[w.in_reply_to];
+          if (!w.text.empty()) reply.lines.push_back(w.text);
+          reply.complete = reply.complete || w.reply_complete;
+          changed_.notify_all();
         }) {}
   bool connect(std::chrono::milliseconds timeout) { return link_.waitForRobots(timeout); }
-  void send(const std::string& text, bool press_speak) {
-    if (press_speak) link_.pressSpeak(robot_);
-    else link_.say(robot_, text);
+  // The Speak button or words; the utterance's number (0: not sent).
+  std::int64_t send(const std::string& text, bool press_speak) {
+    return press_speak ? link_.pressSpeak(robot_) : link_.say(robot_, text);
   }
-  // Prints what the robot says until it has been quiet for `quiet` (or the dialog ended).
-  std::vector<std::string> listen(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most) {
-    std::vector<std::string> said;
+  // Prints the robot's reply to `utterance` line by line until its last line came (true) or
+  // `at_most` passed (false).
+  bool printReply(std::int64_t utterance, std::chrono::milliseconds at_most) {
     const auto deadline = std::chrono::steady_clock::now() + at_most;
-    auto last = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() < deadline && std::chrono::steady_clock::now() - last < quiet) {
-      std::this_thread::sleep_for(50ms);
-      std::lock_guard lock(mutex_);
-      for (auto& line : heard_) {
-        std::cout << robot_ << ": " << line << "\n" << std::flush;
-        said.push_back(line);
-        last = std::chrono::steady_clock::now();
+    std::size_t printed = 0;
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      const Reply& reply = replies_[utterance];
+      for (; printed < reply.lines.size(); ++printed) std::cout << robot_ << ": " << reply.lines[printed] << "\n" << std::flush;
+      if (reply.complete) {
+        replies_.erase(utterance);
+        return true;
       }
-      heard_.clear();
-      if (ended_) break;
+      if (changed_.wait_until(lock, deadline) == std::cv_status::timeout && !replies_[utterance].complete &&
+          replies_[utterance].lines.size() == printed)
+        return false;
     }
-    return said;
   }
 
  private:
+  struct Reply {
+    std::vector<std::string> lines;
+    bool complete = false;
+  };
   cobot::dds::Node node_;
   std::string robot_;
+  std::string speaker_;
   std::mutex mutex_;
-  std::vector<std::string> heard_;
-  bool ended_ = false;
+  std::condition_variable changed_;
+  std::map<std::int64_t, Reply> replies_;
   cobot::dds::DialogLink link_;  // last: its callback uses the members above
 };
 
-int runTalk(const Common& c, const std::string& robot, const std::string& speaker, const std::string& text,
+// One utterance and the robot's whole reply to it; false (after saying so) when it did not come.
+bool exchange(Conversation& talk, const Common& c, const std::string& robot, const std::string& text, bool press) {
+  const std::int64_t utterance = talk.send(text, press);
+  if (!utterance) {
+    std::cerr << "cobotctl: could not send to " << robot << "\n";
+    return false;
+  }
+  if (talk.printReply(utterance, c.timeout())) return true;
+  std::cerr << "cobotctl: " << robot << " did not answer within " << c.timeout().count() / 1000.0 << " s\n";
+  return false;
+}
+
+// `say`: words to the robot, which continue the speaker's conversation or start one (`press`:
+// the Speak button first, starting over). `interrupt`: the button alone. `dialog`: the button,
+// then a line of input at a time, each answered before the next is read.
+int runTalk(const Common& c, const std::string& robot, const std::string& speaker, const std::string& text, bool press,
             bool interactive) {
   if (robot.empty()) return invalid("name the robot to talk to");
   Conversation talk(c, robot, speaker);
@@ -482,20 +508,15 @@ int runTalk(const Common& c, const std::string& robot, const std::string& speake
     std::cerr << "cobotctl: robot '" << robot << "' does not listen on DDS domain " << c.dds.domain << "\n";
     return cobot::kExitNoServer;
   }
-  talk.send("", true);  // the Speak button
-  talk.listen(1500ms, c.timeout());
+  if (press && !exchange(talk, c, robot, "", true)) return cobot::kExitNoServer;
   if (!interactive) {
-    if (!text.empty()) {
-      talk.send(text, false);
-      if (talk.listen(2000ms, c.timeout()).empty()) std::cerr << "cobotctl: " << robot << " said nothing\n";
-    }
+    if (!text.empty() && !exchange(talk, c, robot, text, false)) return cobot::kExitNoServer;
     return cobot::kExitSuccess;
   }
   std::string line;
   std::cout << "(talking to " << robot << "; an empty line or end of input stops)\n> " << std::flush;
   while (std::getline(std::cin, line) && !line.empty()) {
-    talk.send(line, false);
-    talk.listen(2000ms, c.timeout());
+    if (!exchange(talk, c, robot, line, false)) return cobot::kExitNoServer;
     std::cout << "> " << std::flush;
   }
   return cobot::kExitSuccess;
@@ -688,12 +709,18 @@ int main(int argc, char** argv) {
   solve->add_option("file", problem_file, "problem JSON (see server/scheduling/README.md)")->required();
 
   std::string talk_robot, talk_text, talk_as = "cobotctl";
-  auto* say = app.add_subcommand("say", "press a robot's Speak button, say one utterance, print its replies");
+  bool talk_new = false;
+  auto* say = app.add_subcommand("say",
+                                 "say one utterance to a robot and print its reply: it continues this speaker's "
+                                 "conversation, or starts one when the robot is free");
   say->add_option("robot", talk_robot, "robot id")->required();
   say->add_option("text", talk_text, "what to say")->required();
-  say->add_option("--as", talk_as, "speaker id")->capture_default_str();
+  say->add_option("--as", talk_as, "speaker id: the conversation's (another speaker's words wait their turn)")
+      ->capture_default_str();
+  say->add_flag("--new", talk_new, "press the Speak button first: a new conversation");
   auto* interrupt = app.add_subcommand("interrupt", "press a robot's Speak button and print what it says");
   interrupt->add_option("robot", talk_robot, "robot id")->required();
+  interrupt->add_option("--as", talk_as, "speaker id")->capture_default_str();
   auto* dialog = app.add_subcommand("dialog", "an interactive conversation with a robot in the terminal");
   dialog->add_option("robot", talk_robot, "robot id")->required();
   dialog->add_option("--as", talk_as, "speaker id")->capture_default_str();
@@ -736,9 +763,9 @@ int main(int argc, char** argv) {
     if (*schedule) return runSchedule(c, schedule_robot, schedule_svg);
     if (*status) return runStatus(c);
     if (*solve) return runSolve(c, problem_file);
-    if (*say) return runTalk(c, talk_robot, talk_as, talk_text, false);
-    if (*interrupt) return runTalk(c, talk_robot, talk_as, "", false);
-    if (*dialog) return runTalk(c, talk_robot, talk_as, "", true);
+    if (*say) return runTalk(c, talk_robot, talk_as, talk_text, talk_new, false);
+    if (*interrupt) return runTalk(c, talk_robot, talk_as, "", true, false);
+    if (*dialog) return runTalk(c, talk_robot, talk_as, "", true, true);
     if (*pose) return runPose(c, pose_args);
   } catch (const cobot::cobotctl::CredentialError& e) {
     std::cerr << "cobotctl: " << e.what() << "\n";

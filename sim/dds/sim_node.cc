@@ -60,7 +60,7 @@ struct SimNode::Impl {
       events.push_back(std::move(e));
     });
     r.replies = node.reader<msg::DialogOutput>(topic(topics::kDialogOutput), qos::kRequest, [this, id](const msg::DialogOutput& m) {
-      if (m.robot_id() != id) return;
+      if (m.robot_id() != id || m.text().empty()) return;  // an empty line only closes a reply
       std::lock_guard lock(mutex);
       replies.push_back({id, m.text(), m.stamp_ms()});
     });
@@ -84,6 +84,7 @@ struct SimNode::Impl {
   std::map<std::string, TimeMs> ticks;  // fleet time of each robot's newest command
   std::vector<TaskEvent> events;
   std::vector<RobotReply> replies;
+  std::int64_t utterances = 0;  // the passers-by's utterances sent: each one's number
   std::set<std::string> seen;
 
   // Last: the robots' readers' callbacks use the members above, so they go first on destruction.
@@ -225,6 +226,7 @@ void SimNode::say(const Utterance& utterance, TimeMs fleet_time) {
   in.stamp_ms(fleet_time);
   in.speak_button(utterance.speak_button);
   in.text(utterance.text);
+  in.utterance_id(++impl_->utterances);
   if (!utterance.text.empty()) {
     msg::SpeechHypothesis best;
     best.text(utterance.text);

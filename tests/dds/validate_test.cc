@@ -294,6 +294,17 @@ TEST(Validate, EnumsOutOfRangeIdsAndTimesAreRefused) {
   RobotSchedule schedule{"cobot1", 3, kT0, {fromWire<Task>(goodTask())}};
   schedule.tasks[0].id = 0;
   expectRefused(toWire<msg::RobotSchedule>(schedule), "tasks[0].id", "out of range");
+  // Utterance numbers are never negative; a reply's speaker is bounded as a speaker.
+  auto dialog = goodDialog();
+  dialog.utterance_id(-1);
+  expectRefused(dialog, "utterance_id", "out of range");
+  msg::DialogOutput said;
+  said.robot_id() = "cobot1";
+  said.in_reply_to(-3);
+  expectRefused(said, "in_reply_to", "out of range");
+  said.in_reply_to(3);
+  said.speaker_id(std::string(1000, 'x'));
+  expectRefused(said, "speaker_id", "");
 }
 
 TEST(Validate, ARefusalIsCountedAndTheSampleNamed) {

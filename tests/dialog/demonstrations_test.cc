@@ -34,9 +34,13 @@ TEST(Demonstration, Table1GoToTheMeetingRoomIsConfirmedThenBooked) {
   EXPECT_EQ(s.say, (Lines{"I am going to \u201Cthe meeting room\u201D, Room 7405, is that correct?"}));
   EXPECT_TRUE(w.agent.bookings.empty());
   s = w.dialog.hear("Yes.", kT0 + 2 * kSecondMs);
+  // Beyond the paper's Table 1 (its dialog could not yet ask a name): the booker owns the task.
+  EXPECT_EQ(s.say, (Lines{"May I have your name?"}));
+  s = w.dialog.hear("Ana Lima", kT0 + 3 * kSecondMs);
   ASSERT_FALSE(s.say.empty());
   EXPECT_EQ(s.say.front(), "Going to \u201Cthe meeting room\u201D, Room 7405.");
   ASSERT_EQ(w.agent.bookings.size(), 1u);
+  EXPECT_EQ(w.agent.bookings[0].task.owner_name, "Ana Lima");
   EXPECT_EQ(w.agent.bookings[0].task.type, TaskType::GoToLocation);
   EXPECT_EQ(w.agent.bookings[0].task.destination, "7405");
   EXPECT_EQ(w.agent.bookings[0].mode, BookingMode::Now);
@@ -92,6 +96,8 @@ TEST(Demonstration, Figure4InquiryThenNowRefusedThenAfterCurrentBooked) {
   DialogStep s = w.dialog.hear("What are you doing?", kT0 + kSecondMs);
   EXPECT_EQ(s.say, (Lines{"I am on my way to deliver the mail to Room 7412.", "Anything else I can do for you?"}));
   s = w.dialog.hear("Could you go to room 7401?", kT0 + 2 * kSecondMs);
+  EXPECT_EQ(s.say, (Lines{"May I have your name?"}));
+  s = w.dialog.hear("Adam", kT0 + 2 * kSecondMs + 500);
   EXPECT_EQ(s.say, (Lines{"I am sorry I cannot schedule this task.", "Anything else I can do for you?"}));
   EXPECT_TRUE(w.agent.bookings.empty());
   s = w.dialog.hear("OK, then do it after your current task", kT0 + 3 * kSecondMs);
@@ -108,6 +114,7 @@ TEST(Demonstration, Figure4SaidInFullAfterTheRefusal) {
   w.agent.robot.carrying = true;
   w.dialog.start(kT0);
   w.dialog.hear("go to room 7401", kT0 + kSecondMs);
+  w.dialog.hear("Adam", kT0 + kSecondMs + 500);
   const DialogStep s = w.dialog.hear("go to room 7401 once you are done", kT0 + 2 * kSecondMs);
   EXPECT_EQ(s.say.front(), "Going to Room 7401 after I finish my current task.");
   EXPECT_EQ(w.agent.bookings.at(0).mode, BookingMode::AfterCurrent);
@@ -156,6 +163,8 @@ TEST(Demonstration, Table1OnTheDefaultFloor) {
   DialogStep s = dialog.hear("Go to the meeting room.", kT0 + kSecondMs);
   EXPECT_EQ(s.say, (Lines{"I am going to \u201Cthe meeting room\u201D, Room 7405, is that correct?"}));
   s = dialog.hear("Yes.", kT0 + 2 * kSecondMs);
+  EXPECT_EQ(s.say, (Lines{"May I have your name?"}));
+  s = dialog.hear("Ana Lima", kT0 + 3 * kSecondMs);
   ASSERT_FALSE(s.say.empty());
   EXPECT_EQ(s.say.front(), "Going to \u201Cthe meeting room\u201D, Room 7405.");
   ASSERT_EQ(agent.bookings.size(), 1u);

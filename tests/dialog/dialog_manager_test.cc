@@ -155,7 +155,9 @@ TEST(DialogManager, EmptyHugeAndNonAsciiInputsInEveryState) {
 
 TEST(DialogManager, HearingWithoutStartStartsADialog) {
   World w;
-  const DialogStep s = w.dialog.hear("go to room 7412", kT0);
+  DialogStep s = w.dialog.hear("go to room 7412", kT0);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"May I have your name?"}));
+  s = w.dialog.hear("Alex", kT0 + 1);
   EXPECT_TRUE(says(s, "Going to Room 7412."));
   EXPECT_EQ(s.state, DialogState::AnythingElse);
   EXPECT_EQ(w.agent.bookings.size(), 1u);
@@ -163,7 +165,7 @@ TEST(DialogManager, HearingWithoutStartStartsADialog) {
 
 TEST(DialogManager, PathPassesThroughUnderstandingActingReplying) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   const DialogStep s = w.dialog.hear("go to 7412", kT0 + 1);
   EXPECT_EQ(s.path, (std::vector<DialogState>{DialogState::Understanding, DialogState::Acting, DialogState::Replying,
                                               DialogState::AnythingElse}));
@@ -172,7 +174,7 @@ TEST(DialogManager, PathPassesThroughUnderstandingActingReplying) {
 
 TEST(DialogManager, AsksForAMissingDestinationAndObject) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   DialogStep s = w.dialog.hear("go", kT0 + 1);
   EXPECT_EQ(s.state, DialogState::AskingSlot);
   EXPECT_EQ(w.dialog.question().slot, Slot::Destination);
@@ -192,7 +194,7 @@ TEST(DialogManager, AsksForAMissingDestinationAndObject) {
 
 TEST(DialogManager, MessageToAPersonGoesToTheirOffice) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   DialogStep s = w.dialog.hear("tell Manuela Veloso that the meeting moved", kT0 + 1);
   ASSERT_EQ(w.agent.bookings.size(), 1u);
   EXPECT_EQ(w.agent.bookings[0].task.type, TaskType::DeliverMessage);
@@ -210,7 +212,7 @@ TEST(DialogManager, MessageToAPersonGoesToTheirOffice) {
 
 TEST(DialogManager, EscortStartsWhereTheRobotIs) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   w.dialog.hear("take me to room 7401", kT0 + 1);
   ASSERT_EQ(w.agent.bookings.size(), 1u);
   const Task& t = w.agent.bookings[0].task;
@@ -223,7 +225,7 @@ TEST(DialogManager, EscortStartsWhereTheRobotIs) {
 
 TEST(DialogManager, MultiObjectDeliverBooksStops) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   const DialogStep s = w.dialog.hear("take the stapler to 7401 and the mug to 7402", kT0 + 1);
   ASSERT_EQ(w.agent.bookings.size(), 1u);
   const Task& t = w.agent.bookings[0].task;
@@ -237,7 +239,7 @@ TEST(DialogManager, MultiObjectDeliverBooksStops) {
 
 TEST(DialogManager, RejectedConfirmationOffersOtherCandidatesThenLearns) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   w.dialog.hear("go to the meeting room", kT0 + 1);
   ASSERT_EQ(w.dialog.state(), DialogState::Confirming);
   DialogStep s = w.dialog.hear("no", kT0 + 2);
@@ -250,7 +252,7 @@ TEST(DialogManager, RejectedConfirmationOffersOtherCandidatesThenLearns) {
 
 TEST(DialogManager, UnknownPlaceIsAskedForAndLearnedForNextTime) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   DialogStep s = w.dialog.hear("go to the lounge", kT0 + 1);
   ASSERT_EQ(w.dialog.question().slot, Slot::PlaceOf);
   EXPECT_TRUE(says(s, "I do not know where \u201Cthe lounge\u201D is."));
@@ -261,13 +263,15 @@ TEST(DialogManager, UnknownPlaceIsAskedForAndLearnedForNextTime) {
   // Learned: a new dialog books it without a question.
   w.dialog.hear("no", kT0 + 3);
   s = w.dialog.hear("go to the lounge", kT0 + 10 * kSecondMs);
-  EXPECT_EQ(w.agent.bookings.size(), 2u);
   EXPECT_EQ(s.path.front(), DialogState::Listening);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"May I have your name?"})) << "a new dialog: a new speaker";
+  w.dialog.hear("Alex", kT0 + 11 * kSecondMs);
+  EXPECT_EQ(w.agent.bookings.size(), 2u);
 }
 
 TEST(DialogManager, ConfirmedPhraseIsNotAskedAgain) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   EXPECT_EQ(w.dialog.hear("go to the meeting room", kT0 + 1).state, DialogState::Confirming);
   w.dialog.hear("yes", kT0 + 2);
   const DialogStep s = w.dialog.hear("go to the meeting room", kT0 + 3);
@@ -287,20 +291,22 @@ TEST(DialogManager, ANewRequestIsHeardWhateverIsPending) {
   w.dialog.hear("cancel your task", kT0 + 4);
   ASSERT_EQ(w.dialog.question().slot, Slot::UserName);
   s = w.dialog.hear("go to 7412", kT0 + 5);
+  EXPECT_EQ(w.dialog.question().slot, Slot::UserName) << "the booker's name, now";
+  s = w.dialog.hear("Adam Smith", kT0 + 6);
   EXPECT_EQ(w.agent.bookings.size(), 1u);
   EXPECT_TRUE(says(s, "Going to Room 7412."));
 }
 
 TEST(DialogManager, NBestInput) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   const DialogStep s = w.dialog.hear(std::vector<Hypothesis>{{"goat to 7412", 0.6}, {"go to 7412", 0.5}}, kT0 + 1);
   EXPECT_TRUE(says(s, "Going to Room 7412."));
 }
 
 TEST(DialogManager, EndsOnNoOrThanks) {
   World w;
-  w.dialog.start(kT0);
+  w.meet(kT0);
   w.dialog.hear("go to 7412", kT0 + 1);
   DialogStep s = w.dialog.hear("no thanks", kT0 + 2);
   EXPECT_TRUE(s.ended);
@@ -308,6 +314,39 @@ TEST(DialogManager, EndsOnNoOrThanks) {
   s = w.dialog.hear("thank you", kT0 + 4);
   EXPECT_TRUE(s.ended);
   EXPECT_TRUE(says(s, "You are welcome"));
+}
+
+TEST(DialogManager, ABookingIsOwnedByTheBookerWhoseNameTheRobotAsks) {
+  World w;
+  w.dialog.start(kT0);
+  DialogStep s = w.dialog.hear("go to room 7412", kT0 + 1);
+  EXPECT_EQ(s.state, DialogState::AskingSlot);
+  EXPECT_EQ(w.dialog.question().slot, Slot::UserName);
+  EXPECT_TRUE(w.agent.bookings.empty()) << "booked before the booker said who they are";
+  s = w.dialog.hear("Ana Lima", kT0 + 2);
+  ASSERT_EQ(w.agent.bookings.size(), 1u);
+  EXPECT_EQ(w.agent.bookings[0].task.owner_name, "Ana Lima");
+  // The name holds for the rest of the conversation.
+  w.dialog.hear("go to room 7401", kT0 + 3);
+  ASSERT_EQ(w.agent.bookings.size(), 2u);
+  EXPECT_EQ(w.agent.bookings[1].task.owner_name, "Ana Lima");
+}
+
+// The conversation: a cancel refused for one name, then the owner's name in the same
+// conversation cancels; the refused name is never tried again.
+TEST(DialogManager, ACancelRefusedForOneNameAsksAgainAndTheOwnerCancels) {
+  World w;
+  w.agent.robot.current = testing::goTo("7405", "Adam Smith", kT0 + kMinuteMs);
+  w.dialog.start(kT0);
+  w.dialog.hear("cancel your task", kT0 + 1);
+  DialogStep s = w.dialog.hear("Brian", kT0 + 2);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"Sorry, I cannot cancel the task for you.", "Anything else I can do for you?"}));
+  s = w.dialog.hear("cancel your task", kT0 + 3);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"May I have your name?"}));
+  s = w.dialog.hear("Adam Smith", kT0 + 4);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"Task has been cancelled. Anything else I can do for you?"}));
+  EXPECT_EQ(w.agent.cancel_requests, (std::vector<std::string>{"Brian", "Adam Smith"}));
+  EXPECT_FALSE(w.agent.robot.current);
 }
 
 TEST(DialogManager, TimeGoingBackwardsDoesNotBreakTimeouts) {
@@ -357,8 +396,11 @@ TEST(DialogManagerPin, AWrongPinIsRefusedAndNotAskedAgain) {
   const DialogStep s = w.dialog.hear("1 2 3 4", kT0 + 3);
   EXPECT_EQ(s.say, (std::vector<std::string>{"Sorry, I cannot cancel the task for you.", "Anything else I can do for you?"}));
   ASSERT_TRUE(w.agent.robot.current);
-  // A second cancel in the same dialog asks for the PIN afresh: the wrong one was not kept.
-  const DialogStep again = w.dialog.hear("cancel your task", kT0 + 4);
+  // A second cancel in the same dialog asks whose task it is and for the PIN afresh: neither
+  // the name nor the wrong PIN was kept.
+  DialogStep again = w.dialog.hear("cancel your task", kT0 + 4);
+  EXPECT_EQ(again.say, (std::vector<std::string>{"May I have your name?"}));
+  again = w.dialog.hear("Manuela Veloso", kT0 + 5);
   EXPECT_EQ(again.say, (std::vector<std::string>{"Please tell me your PIN."}));
   EXPECT_EQ(w.agent.cancel_pins, (std::vector<std::string>{"", "1234", ""}));
 }

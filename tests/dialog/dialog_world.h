@@ -104,6 +104,12 @@ struct World {
     return map;
   }
   const Map& map() const { return map_holder(); }
+  // Presses Speak and says who speaks, as a test whose bookings are not about names begins: the
+  // robot asks a booker's name when it does not know it.
+  void meet(TimeMs now, const std::string& name = "Alex") {
+    dialog.start(now);
+    dialog.hear("my name is " + name, now);
+  }
 
   FakeAgent agent;
   KnowledgeBase kb;

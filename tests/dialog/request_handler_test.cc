@@ -61,11 +61,11 @@ TEST_F(RequestHandlerTest, FailureIsThePapersSentence) {
   EXPECT_EQ(r.say, (std::vector<std::string>{"I am sorry I cannot schedule this task."}));
 }
 
-TEST_F(RequestHandlerTest, GuestOwnsATaskOfSomeoneWhoGaveNoName) {
+TEST_F(RequestHandlerTest, ATaskOfSomeoneWhoGaveNoNameIsNotBooked) {
   auto r = request(Intent::NewTaskNow, "7405");
   r.user.clear();
-  handler.handle(r, agent.robot, kNow);
-  EXPECT_EQ(agent.bookings.at(0).task.owner_name, "guest");
+  EXPECT_EQ(handler.handle(r, agent.robot, kNow).say, (std::vector<std::string>{"I am sorry I cannot schedule this task."}));
+  EXPECT_TRUE(agent.bookings.empty()) << "nobody could ever cancel a task without an owner";
 }
 
 TEST_F(RequestHandlerTest, InquiryDescribesTheCurrentTask) {

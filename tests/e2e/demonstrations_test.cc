@@ -55,8 +55,8 @@ TimeMs completedAt(Fleet& fleet, TaskId id) {
   return !log.empty() && log.back().kind == "completed" ? log.back().time : -1;
 }
 
-// Table 1: "Go to the meeting room." -> the robot confirms its grounding -> "Yes." -> a
-// GoToLocation to 7405 is booked for now, and the robot drives there.
+// Table 1: "Go to the meeting room." -> the robot confirms its grounding -> "Yes." -> (the
+// booker's name) -> a GoToLocation to 7405 is booked for now, and the robot drives there.
 TEST(Demonstration, Table1GoToTheMeetingRoom) {
   Fleet fleet({.robots = {{kRobot, "lobby"}}, .rate = 10});
   ASSERT_TRUE(fleet.ready()) << fleet.logs();
@@ -65,7 +65,10 @@ TEST(Demonstration, Table1GoToTheMeetingRoom) {
   EXPECT_EQ(fleet.talk(kRobot, "Go to the meeting room.").say,
             (Lines{"I am going to \u201Cthe meeting room\u201D, Room 7405, is that correct?"}));
   EXPECT_TRUE(fleet.tasks().empty()) << "nothing is booked before the user confirms";
-  EXPECT_EQ(fleet.talk(kRobot, "Yes.").say, (Lines{"Going to \u201Cthe meeting room\u201D, Room 7405.", kAnythingElse}))
+  // Beyond the paper's Table 1, whose dialog could not ask for a name yet: the booker owns the
+  // task, so that they can cancel it.
+  EXPECT_EQ(fleet.talk(kRobot, "Yes.").say, (Lines{"May I have your name?"})) << fleet.logs();
+  EXPECT_EQ(fleet.talk(kRobot, "Ana Lima").say, (Lines{"Going to \u201Cthe meeting room\u201D, Room 7405.", kAnythingElse}))
       << fleet.logs();
   const auto bye = fleet.talk(kRobot, "No, thank you.");
   EXPECT_TRUE(bye.ended) << ::testing::PrintToString(bye.say);
@@ -76,7 +79,7 @@ TEST(Demonstration, Table1GoToTheMeetingRoom) {
   EXPECT_EQ(go.type, TaskType::GoToLocation);
   EXPECT_EQ(go.destination, "7405");
   EXPECT_EQ(go.robot, kRobot);
-  EXPECT_EQ(go.owner_name, "guest") << "the user gave no name";
+  EXPECT_EQ(go.owner_name, "Ana Lima");
   EXPECT_EQ(fleet.finished(go.id, 6 * kMinuteMs), TaskStatus::Completed) << fleet.logs();
 
   // It is at the meeting room.
@@ -220,8 +223,8 @@ TEST(Demonstration, Figure4InquiryThenNowRefusedThenAfterCurrentBooked) {
   EXPECT_EQ(fleet.talk(kRobot, "What are you doing?").say,
             (Lines{"I am on my way to deliver the cups to Room 7446.", kAnythingElse}))
       << fleet.logs();
-  EXPECT_EQ(fleet.talk(kRobot, "Could you go to room 7450?").say,
-            (Lines{"I am sorry I cannot schedule this task.", kAnythingElse}))
+  EXPECT_EQ(fleet.talk(kRobot, "Could you go to room 7450?").say, (Lines{"May I have your name?"})) << fleet.logs();
+  EXPECT_EQ(fleet.talk(kRobot, "Adam").say, (Lines{"I am sorry I cannot schedule this task.", kAnythingElse}))
       << fleet.logs();
   EXPECT_TRUE(tasksOtherThan(fleet, delivery->task_id).empty()) << "nothing booked for now";
   EXPECT_EQ(fleet.talk(kRobot, "Go to room 7450 once you are done").say,
@@ -235,6 +238,7 @@ TEST(Demonstration, Figure4InquiryThenNowRefusedThenAfterCurrentBooked) {
   EXPECT_EQ(later.type, TaskType::GoToLocation);
   EXPECT_EQ(later.destination, "7450");
   EXPECT_EQ(later.robot, kRobot);
+  EXPECT_EQ(later.owner_name, "Adam");
 
   // At Lena's office she takes the cups.
   ASSERT_TRUE(fleet.hasSaid(kRobot, "I have brought the cups", 10 * kMinuteMs)) << fleet.logs();

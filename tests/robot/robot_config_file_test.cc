@@ -59,7 +59,6 @@ TEST(RobotConfigFile, TheExampleFileHoldsEveryDefault) {
   EXPECT_EQ(c.speak.per_speaker, d.speak.per_speaker);
   EXPECT_EQ(c.speak.overall, d.speak.overall);
   EXPECT_EQ(c.handler.window, d.handler.window);
-  EXPECT_EQ(c.handler.guest_owner, d.handler.guest_owner);
 }
 
 TEST(RobotConfigFile, AFileChangesOnlyWhatItSaysAndKeepsTheIdAndStart) {
@@ -70,7 +69,7 @@ TEST(RobotConfigFile, AFileChangesOnlyWhatItSaysAndKeepsTheIdAndStart) {
 robot:
   pose_source: odometry
   navigation: {max_speed: 0.4}
-  dialog: {speak_per_speaker_ms: 10000, guest_owner: visitor}
+  dialog: {speak_per_speaker_ms: 10000, task_window_ms: 600000}
   executive: {on_ask_timeout: fail}
 )"),
                                          base);
@@ -80,7 +79,7 @@ robot:
   EXPECT_EQ(c.navigator.follower.max_speed, 0.4);
   EXPECT_EQ(c.navigator.follower.max_accel, base.navigator.follower.max_accel);
   EXPECT_EQ(c.speak.per_speaker, 10000);
-  EXPECT_EQ(c.handler.guest_owner, "visitor");
+  EXPECT_EQ(c.handler.window, 600'000);
   EXPECT_EQ(c.executive.on_ask_timeout, executive::AskTimeout::Fail);
   EXPECT_EQ(c.localizer.window_size, base.localizer.window_size);
 }
@@ -103,8 +102,8 @@ TEST(RobotConfigFile, TyposAndValuesThatCannotWorkAreRefusedByName) {
   EXPECT_NE(e.find("window_size"), std::string::npos) << e;
   e = errorOf("robot:\n  dialog: {listen_timeout_ms: many}\n");
   EXPECT_NE(e.find("listen_timeout_ms"), std::string::npos) << e;
-  e = errorOf("robot:\n  dialog: {guest_owner: ''}\n");
-  EXPECT_NE(e.find("guest_owner"), std::string::npos) << e;
+  e = errorOf("robot:\n  dialog: {task_window_ms: 0}\n");
+  EXPECT_NE(e.find("task_window_ms"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -61,10 +61,17 @@ class RobotControllerTest : public ::testing::Test {
     in.odometry.push_back({odom_, now_});
     return controller_->step(now_, std::move(in));
   }
-  std::vector<Utterance> hear(const std::string& text, bool press = false, const std::string& who = "ann") {
-    Heard h{press, who, {}};
+  std::vector<Utterance> hear(const std::string& text, bool press = false, const std::string& who = "ann",
+                              std::int64_t utterance = 0) {
+    Heard h{press, who, {}, utterance};
     if (!text.empty()) h.nbest.push_back({text, 1.0});
     return controller_->dialogStep(now_, {h});
+  }
+  // The texts of `lines`.
+  static std::vector<std::string> texts(const std::vector<Utterance>& lines) {
+    std::vector<std::string> out;
+    for (const auto& u : lines) out.push_back(u.text);
+    return out;
   }
   // Steps until the status says `mode` (or gives up after `steps`).
   std::optional<RobotStatus> stepUntil(RobotMode mode, int steps = 200) {
@@ -215,6 +222,61 @@ TEST_F(RobotControllerTest, AYesOutsideADialogAnswersTheRobotsAskAndTheTaskCompl
   for (int i = 0; i < 5 && !completed; ++i)
     for (const auto& e : step().events) completed = completed || (e.task_id == 7 && e.kind == TaskEventKind::Completed);
   EXPECT_TRUE(completed);
+}
+
+TEST_F(RobotControllerTest, EachReplyNamesItsSpeakerAndUtteranceAndEndsOnAMarkedLine) {
+  make();
+  step();
+  auto said = hear("go to room 7412", false, "ann", 41);
+  ASSERT_EQ(texts(said), (std::vector<std::string>{"May I have your name?"}));
+  EXPECT_EQ(said[0].to, "ann");
+  EXPECT_EQ(said[0].in_reply_to, 41);
+  EXPECT_TRUE(said[0].reply_complete);
+  said = hear("Ann Owner", false, "ann", 42);
+  ASSERT_EQ(said.size(), 2u) << "the booking and 'anything else'";
+  EXPECT_EQ(said[0].in_reply_to, 42);
+  EXPECT_FALSE(said[0].reply_complete);
+  EXPECT_TRUE(said[1].reply_complete);
+  ASSERT_EQ(server_.booked.size(), 1u);
+  EXPECT_EQ(server_.booked[0].owner_name, "Ann Owner");
+  // A press the gate ignores still closes its reply, with an empty line.
+  hear("", true, "ann", 43);
+  said = hear("", true, "ann", 44);
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_EQ(said[0].text, "");
+  EXPECT_TRUE(said[0].reply_complete);
+  EXPECT_EQ(said[0].in_reply_to, 44);
+}
+
+TEST_F(RobotControllerTest, AConversationBelongsToItsSpeakerUntilItEnds) {
+  make();
+  step();
+  EXPECT_TRUE(says(hear("", true, "ann", 1), "Hello, what can I do for you?"));
+  // Bob's press and words do not take Ann's conversation over.
+  auto said = hear("", true, "bob", 1);
+  EXPECT_TRUE(says(said, "talking with someone else")) << (said.empty() ? "" : said.front().text);
+  EXPECT_EQ(said.front().to, "bob");
+  said = hear("cancel your task", false, "bob", 2);
+  EXPECT_TRUE(says(said, "talking with someone else"));
+  EXPECT_TRUE(server_.cancels.empty());
+  // Ann goes on where she was.
+  said = hear("what are you doing", false, "ann", 2);
+  EXPECT_TRUE(says(said, "I am free"));
+  EXPECT_EQ(said.front().to, "ann");
+  said = hear("no thanks", false, "ann", 3);
+  ASSERT_FALSE(said.empty());
+  EXPECT_TRUE(said.back().end_of_dialog);
+  // Her conversation over, Bob is heard (his own press, past the speak gate's overall pause).
+  now_ += 5 * kSecondMs;
+  said = hear("", true, "bob", 3);
+  EXPECT_TRUE(says(said, "Hello, what can I do for you?"));
+  // And a conversation that times out frees the robot too.
+  for (int i = 0; i < 10; ++i) {
+    now_ += 30 * kSecondMs;
+    controller_->dialogStep(now_, {});
+  }
+  now_ += 5 * kSecondMs;
+  EXPECT_TRUE(says(hear("", true, "ann", 4), "Hello, what can I do for you?"));
 }
 
 TEST(SelfMeasurement, TheLineReadsBackAndACutOffOneIsNone) {
