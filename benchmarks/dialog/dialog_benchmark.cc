@@ -133,7 +133,7 @@ int runAccuracy(const std::string& dir) {
   const auto examples = loadExamples(dir + "/heldout_phrasings.tsv");
   constexpr TimeMs kT0 = 1'800'000'000'000;
 
-  int intent_ok = 0, tasks = 0, type_ok = 0, grounded = 0, first_ok = 0, final_ok = 0, questions = 0, booked = 0;
+  int intent_ok = 0, tasks = 0, type_ok = 0, grounded = 0, first_ok = 0, final_ok = 0, questions = 0, names = 0, booked = 0;
   std::vector<std::string> misses;
   for (const auto& ex : examples) {
     KnowledgeBase kb(map);  // fresh: nothing learned from earlier examples
@@ -166,7 +166,8 @@ int runAccuracy(const std::string& dir) {
     for (int turn = 0; turn < 8 && dialog.active() && !agent.booked; ++turn) {
       const DialogState s = dialog.state();
       if (s != DialogState::Confirming && s != DialogState::Choosing && s != DialogState::AskingSlot) break;
-      ++questions;
+      // The booker's name is asked once per conversation, whatever the phrasing: counted apart.
+      ++(dialog.question().slot == Slot::UserName ? names : questions);
       dialog.hear(answer(dialog, ex, map), t += kSecondMs);
     }
     booked += agent.booked.has_value();
@@ -181,8 +182,8 @@ int runAccuracy(const std::string& dir) {
   std::printf("task type accuracy (task requests): %5.1f %% (%d/%d)\n", pct(type_ok, tasks), type_ok, tasks);
   std::printf("grounding, first guess:             %5.1f %% (%d/%d)\n", pct(first_ok, grounded), first_ok, grounded);
   std::printf("grounding, after the dialog:        %5.1f %% (%d/%d)\n", pct(final_ok, grounded), final_ok, grounded);
-  std::printf("questions asked per task:           %5.2f (%d questions, %d tasks booked)\n",
-              grounded ? static_cast<double>(questions) / grounded : 0.0, questions, booked);
+  std::printf("questions asked per task:           %5.2f (%d questions, %d tasks booked; and %d for the booker's name)\n",
+              grounded ? static_cast<double>(questions) / grounded : 0.0, questions, booked, names);
   std::printf("misses:\n");
   for (const auto& m : misses) std::printf("  %s\n", m.c_str());
   std::fflush(stdout);
