@@ -151,7 +151,9 @@ int runAccuracy(const std::string& dir) {
     ++grounded;
     const std::string phrase = p.task.type == TaskType::DeliverMessage ? p.task.recipient : p.task.destination;
     const Grounding g = kb.groundPlace(phrase);
-    first_ok += g.best() && g.best()->target == ex.destination;
+    const bool first_right = g.best() && g.best()->target == ex.destination;
+    first_ok += first_right;
+    if (!first_right) misses.push_back("first   " + ex.text + "  -> '" + phrase + "' " + (g.best() ? g.best()->target : "(none)"));
 
     RecordingAgent agent;
     RequestHandler handler(agent, map);

@@ -32,24 +32,6 @@ Question asking(Slot slot) {
 
 bool needsPlace(TaskType type) { return type != TaskType::MultiObjectDeliver; }
 
-// The digits of a spoken PIN: "1 2 3 4", "1234", "one two three four", "my PIN is oh seven ...".
-std::string spokenDigits(const std::string& text) {
-  static const std::vector<std::pair<std::string, char>> words = {
-      {"zero", '0'}, {"oh", '0'}, {"one", '1'}, {"two", '2'}, {"three", '3'}, {"four", '4'},
-      {"five", '5'}, {"six", '6'}, {"seven", '7'}, {"eight", '8'}, {"nine", '9'}};
-  std::string digits;
-  for (const auto& token : tokenize(text)) {
-    const std::string& word = token.text;
-    if (!word.empty() && std::all_of(word.begin(), word.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-      digits += word;
-      continue;
-    }
-    for (const auto& [name, digit] : words)
-      if (word == name) digits.push_back(digit);
-  }
-  return digits;
-}
-
 }  // namespace
 
 std::string_view toString(DialogState state) {

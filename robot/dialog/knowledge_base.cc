@@ -85,7 +85,7 @@ void KnowledgeOptions::validate() const {
 }
 
 std::string normalizePhrase(std::string_view phrase) {
-  const auto words = tokenize(phrase);
+  const auto words = readSpokenNumbers(tokenize(phrase));
   std::size_t b = 0;
   while (b < words.size() && (words[b].text == "the" || words[b].text == "a" || words[b].text == "an" ||
                               words[b].text == "my" || words[b].text == "our" || words[b].text == "your"))

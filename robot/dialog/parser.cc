@@ -374,7 +374,7 @@ std::optional<Intent> parseIntent(std::string_view text) {
 
 Parse parse(std::string_view input, const Lexicon& lexicon) {
   Parse out;
-  Words w = tokenize(input);
+  Words w = readSpokenNumbers(tokenize(input));  // before the fillers go: "seventy four oh five"
   std::erase_if(w, [](const Word& word) { return in(word.text, kFillers); });
   out.text = joinText(w, 0, w.size());
   out.raw = joinRaw(w, 0, w.size());

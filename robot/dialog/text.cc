@@ -3,6 +3,7 @@
 #include "common/text.h"
 
 #include <algorithm>
+#include <optional>
 #include <cctype>
 #include <array>
 #include <utility>
@@ -129,6 +130,88 @@ std::string joinRaw(const std::vector<Word>& words, std::size_t begin, std::size
 
 bool isNumber(std::string_view word) {
   return !word.empty() && std::all_of(word.begin(), word.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+namespace {
+
+constexpr std::array<std::string_view, 10> kDigitWords{"zero", "one", "two",   "three", "four",
+                                                       "five", "six", "seven", "eight", "nine"};
+constexpr std::array<std::string_view, 10> kTeenWords{"ten",     "eleven",  "twelve",    "thirteen", "fourteen",
+                                                      "fifteen", "sixteen", "seventeen", "eighteen", "nineteen"};
+constexpr std::array<std::string_view, 8> kTensWords{"twenty", "thirty", "forty", "fifty",
+                                                     "sixty",  "seventy", "eighty", "ninety"};
+
+template <std::size_t N>
+std::optional<std::size_t> indexIn(const std::array<std::string_view, N>& list, std::string_view word) {
+  const auto it = std::find(list.begin(), list.end(), word);
+  return it == list.end() ? std::nullopt : std::optional(static_cast<std::size_t>(it - list.begin()));
+}
+
+std::optional<char> digitOf(std::string_view word) {
+  if (word == "oh" || word == "o") return '0';
+  if (const auto i = indexIn(kDigitWords, word)) return static_cast<char>('0' + *i);
+  return std::nullopt;
+}
+
+// A number word's digits: "7", "12", "70"; "hundred" is not one (the caller reads it).
+std::optional<std::string> digitsOf(std::string_view word) {
+  if (isNumber(word) && word.size() <= 4) return std::string(word);
+  if (const auto d = digitOf(word)) return std::string(1, *d);
+  if (const auto i = indexIn(kTeenWords, word)) return "1" + std::string(1, static_cast<char>('0' + *i));
+  if (const auto i = indexIn(kTensWords, word)) return std::string(1, static_cast<char>('2' + *i)) + "0";
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<Word> readSpokenNumbers(std::vector<Word> words, std::size_t min_digits) {
+  std::vector<Word> out;
+  for (std::size_t i = 0; i < words.size();) {
+    // The run of number words from i, read into digits.
+    std::string digits;
+    std::size_t j = i;
+    for (; j < words.size(); ++j) {
+      const std::string& w = words[j].text;
+      if (w == "hundred" && !digits.empty()) {
+        digits += "00";
+        continue;
+      }
+      auto d = digitsOf(w);
+      if (!d) break;
+      const bool after_hundred = digits.size() >= 2 && digits.ends_with("00") && j > i && words[j - 1].text == "hundred";
+      // "seventy four": a tens word takes the unit after it; "seven hundred twelve" fills the hundred.
+      if (after_hundred && d->size() <= 2) {
+        digits.replace(digits.size() - d->size(), d->size(), *d);
+        if (d->size() == 2 && d->back() == '0' && j + 1 < words.size())
+          if (const auto unit = digitOf(words[j + 1].text); unit && *unit != '0') digits.back() = *unit, ++j;
+        continue;
+      }
+      if (d->size() == 2 && d->back() == '0' && d->front() >= '2' && j + 1 < words.size())
+        if (const auto unit = digitOf(words[j + 1].text); unit && *unit != '0' && words[j + 1].text != "oh" &&
+                                                          words[j + 1].text != "o") {
+          d->back() = *unit;
+          ++j;
+        }
+      digits += *d;
+    }
+    if (j > i && digits.size() >= min_digits) {
+      out.push_back({digits, digits});
+      i = j;
+    } else {
+      out.push_back(std::move(words[i]));
+      ++i;
+    }
+  }
+  return out;
+}
+
+std::string spokenDigits(std::string_view text) {
+  std::string digits;
+  for (const auto& token : tokenize(text)) {
+    if (isNumber(token.text)) digits += token.text;
+    else if (const auto d = digitOf(token.text); d && token.text != "o") digits.push_back(*d);
+  }
+  return digits;
 }
 
 std::size_t editDistance(std::string_view a, std::string_view b) {

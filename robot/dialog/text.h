@@ -31,6 +31,17 @@ std::string joinRaw(const std::vector<Word>& words, std::size_t begin, std::size
 
 bool isNumber(std::string_view word);
 
+// Room numbers said in words read as digits: each run of number words (and digits) that makes
+// at least `min_digits` digits becomes one word of them. Digits ("seven four one two"), pairs
+// ("seventy four twelve"), "oh" and "zero" ("seventy four oh five"), and "hundred" ("seventy
+// four hundred", "seven hundred twelve") are read; a shorter run ("two coffees", "oh, go") stays
+// as said.
+std::vector<Word> readSpokenNumbers(std::vector<Word> words, std::size_t min_digits = 3);
+
+// Every digit said, in order, words or figures: "1 2 3 4", "one two three four", "my PIN is oh
+// seven 1 1" -> "0711" (a PIN is digits, not a number: "twelve" is not two of them).
+std::string spokenDigits(std::string_view text);
+
 // Levenshtein distance of two byte strings.
 std::size_t editDistance(std::string_view a, std::string_view b);
 

@@ -27,6 +27,18 @@ TEST_F(KnowledgeBaseTest, RoomNumbersAreAcceptedWithoutAsking) {
   }
 }
 
+TEST_F(KnowledgeBaseTest, RoomNumbersSaidInWordsAreAcceptedWithoutAsking) {
+  for (const char* said : {"seventy four oh five", "seven four oh five", "room seventy four zero five",
+                           "the room seven four zero five", "74 05"}) {
+    const Grounding g = kb.groundPlace(said);
+    ASSERT_TRUE(g.best()) << said;
+    EXPECT_EQ(g.best()->target, "7405") << said;
+    EXPECT_EQ(g.decision, Decision::Accept) << said;
+  }
+  EXPECT_EQ(kb.groundPlace("seventy four twelve").best()->target, "7412");
+  EXPECT_EQ(kb.groundPlace("seventy four hundred and six").decision, Decision::Unknown) << "7406 is not on this floor";
+}
+
 TEST_F(KnowledgeBaseTest, AnUnknownNumberIsNotANeighbour) {
   const Grounding g = kb.groundPlace("room 7406");
   EXPECT_EQ(g.decision, Decision::Unknown);

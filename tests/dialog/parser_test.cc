@@ -152,6 +152,38 @@ TEST(Text, TokenizerNormalises) {
   EXPECT_EQ(w[3].raw, "Manuela");
 }
 
+TEST(Text, RoomNumbersSaidInWordsReadAsDigits) {
+  const auto read = [](std::string_view said) {
+    std::string out;
+    for (const auto& w : readSpokenNumbers(tokenize(said))) out += (out.empty() ? "" : " ") + w.text;
+    return out;
+  };
+  EXPECT_EQ(read("go to seventy four twelve"), "go to 7412");
+  EXPECT_EQ(read("seven four one two please"), "7412 please");
+  EXPECT_EQ(read("room seventy four oh five"), "room 7405");
+  EXPECT_EQ(read("seventy four zero five"), "7405");
+  EXPECT_EQ(read("seventy four hundred"), "7400");
+  EXPECT_EQ(read("seven hundred twelve"), "712");
+  EXPECT_EQ(read("seven hundred forty two"), "742");
+  EXPECT_EQ(read("74 12"), "7412");
+  // Short runs are words, not room numbers.
+  EXPECT_EQ(read("bring two coffees to seventy four twelve"), "bring two coffees to 7412");
+  EXPECT_EQ(read("oh go to the kitchen"), "oh go to the kitchen");
+  EXPECT_EQ(read("twenty one"), "twenty one");
+}
+
+TEST(Parser, ARoomNumberSaidInWordsIsTheDestination) {
+  EXPECT_EQ(parse("go to seventy four oh five").task.destination, "7405");
+  EXPECT_EQ(parse("uh take me to room seven four one two").task.destination, "room 7412");
+}
+
+TEST(Text, APinIsEveryDigitSaid) {
+  EXPECT_EQ(spokenDigits("1 2 3 4"), "1234");
+  EXPECT_EQ(spokenDigits("my PIN is oh seven 1 1"), "0711");
+  EXPECT_EQ(spokenDigits("four seven one 1"), "4711");
+  EXPECT_EQ(spokenDigits("hm"), "");
+}
+
 TEST(Text, CapNeverSplitsACharacter) {
   const std::string s = "ab\xc3\xa9";  // "abé"
   EXPECT_EQ(capUtf8(s, 3), "ab");
