@@ -36,6 +36,7 @@
 #include "robot/core/self_measurement.h"
 #include "sim/dds/convert.h"
 #include "tests/testing/accounts.h"
+#include "tests/testing/fleet_epoch.h"
 #include "tests/testing/process.h"
 
 #include <CLI/CLI.hpp>
@@ -66,8 +67,6 @@ using namespace std::chrono_literals;
 using Steady = std::chrono::steady_clock;
 using cobot::TimeMs;
 
-constexpr TimeMs kEpoch = 1'767'603'600'000;  // 2026-01-05T09:00:00Z, as in the end-to-end tests
-constexpr const char* kEpochText = "2026-01-05T09:00:00Z";
 constexpr double kScanHz = 10.0;        // the simulated laser's rate (sim/world/laser.h)
 constexpr TimeMs kScanOnTimeMs = 100;   // cobot-robot's RobotConfig::scan_late_after
 constexpr double kStatsEvery = 5.0;     // fleet seconds between the robots' self-measurement lines
@@ -483,8 +482,8 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
 
   std::vector<std::string> server_args{"--data-dir", (dir / "server").string(), "--sim-clock", "--log-level", "warn"};
   // Free-running: the question is whether the robots keep up with the clock, not the other way.
-  std::vector<std::string> sim_args{"--rate", std::to_string(rate), "--start-time", kEpochText, "--log-level", "warn",
-                                    "--free-running"};
+  std::vector<std::string> sim_args{"--rate", std::to_string(rate), "--start-time", cobot::testing::fleetEpochText(),
+                                    "--log-level", "warn", "--free-running"};
   for (int k = 0; k < n; ++k) {
     const std::string at = plan.ids[k] + "@" + loop[plan.start[k]];
     server_args.insert(server_args.end(), {"--robot", at});
@@ -766,7 +765,8 @@ void printResult(const RunResult& r) {
   if (r.worst.error > kErrorP95Limit)
     std::printf("     furthest off of the worst robot, %s: %.2f m at %.1f s of the run, estimate (%.2f, %.2f, %.0f deg) "
                 "confidence %.1f, truth (%.2f, %.2f)\n",
-                r.worst_robot.c_str(), r.worst.error, static_cast<double>(r.worst.stamp - kEpoch) / 1000.0,
+                r.worst_robot.c_str(), r.worst.error,
+                static_cast<double>(r.worst.stamp - cobot::testing::kFleetEpoch) / 1000.0,
                 r.worst.estimate.x, r.worst.estimate.y, r.worst.estimate.theta * 180.0 / std::numbers::pi,
                 r.worst.confidence, r.worst.truth.x(), r.worst.truth.y());
   std::printf("     tasks completed %d, failed %d, refused bookings %d, robots with no task completed %d; driven %.1f m per "

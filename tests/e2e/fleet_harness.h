@@ -18,6 +18,7 @@
 #include "server/store/task_store.h"
 #include "sim/dds/convert.h"
 #include "tests/testing/accounts.h"
+#include "tests/testing/fleet_epoch.h"
 #include "tests/testing/process.h"
 #include "tests/testing/shell.h"
 
@@ -33,9 +34,6 @@ namespace cobot::e2e {
 
 using namespace std::chrono_literals;
 
-constexpr TimeMs kEpoch = 1'767'603'600'000;  // 2026-01-05T09:00:00Z, a Monday morning
-inline const char* kEpochText = "2026-01-05T09:00:00Z";
-
 // `cobotctl ARGS` on the test's domain (COBOT_DOMAIN is in the environment): its exit code and output.
 inline testing::CommandResult cobotctl(const std::string& args) {
   return testing::runCommand((testing::binDir() / "cobotctl").string() + " --timeout 20 " + args);
@@ -48,8 +46,8 @@ inline Task windowTask(TaskType type, std::string destination, std::string owner
   t.destination = std::move(destination);
   t.owner_name = std::move(owner);
   t.owner_email = std::move(email);
-  t.window_start = kEpoch;
-  t.window_end = kEpoch + 20 * kMinuteMs;
+  t.window_start = testing::kFleetEpoch;
+  t.window_end = testing::kFleetEpoch + 20 * kMinuteMs;
   return t;
 }
 
@@ -121,9 +119,9 @@ class Fleet {
     const auto bin = testing::binDir();
     const std::string domain = std::to_string(testing::testDomain());
     std::vector<std::string> server_args{"--data-dir", data().string(), "--sim-clock", "--domain", domain};
-    std::vector<std::string> sim_args{"--rate", std::to_string(setup_.rate), "--start-time", kEpochText,
-                                      "--domain", domain, "--spawn-robots", (bin / "cobot-robot").string(),
-                                      "--picture", picture().string(), "--wait", "60",
+    std::vector<std::string> sim_args{"--rate", std::to_string(setup_.rate), "--start-time",
+                                      testing::fleetEpochText(), "--domain", domain, "--spawn-robots",
+                                      (bin / "cobot-robot").string(), "--picture", picture().string(), "--wait", "60",
                                       "--robot-arg=--ask-timeout=" + std::to_string(setup_.ask_timeout_s)};
     for (const auto& [id, place] : setup_.robots) {
       server_args.insert(server_args.end(), {"--robot", id + "@" + place});
@@ -162,7 +160,7 @@ class Fleet {
   const testing::TestAccounts& accounts() const { return accounts_; }
   const SimClock& clock() const { return clock_; }
   // Scenario time: fleet time since the epoch.
-  TimeMs simNow() const { return clock_.now() - kEpoch; }
+  TimeMs simNow() const { return clock_.now() - testing::kFleetEpoch; }
 
   std::string logs() { return "--- sim:\n" + sim_->output() + "\n--- server:\n" + server_->output(); }
 

@@ -34,7 +34,7 @@ expect:
   for (const auto& s : fleet.statuses()) {
     if (s.robot != "cobot1") continue;
     if (s.mode != mode)
-      trace += fmt::format("{:.1f}s {} ({:.2f}, {:.2f})\n", (s.stamp - kEpoch) / 1000.0, toString(s.mode),
+      trace += fmt::format("{:.1f}s {} ({:.2f}, {:.2f})\n", (s.stamp - testing::kFleetEpoch) / 1000.0, toString(s.mode),
                            s.pose.x, s.pose.y);
     mode = s.mode;
     if (s.mode == RobotMode::Blocked) {

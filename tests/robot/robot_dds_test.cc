@@ -11,6 +11,7 @@
 #include "common/dds/topics.h"
 #include "common/map.h"
 #include "tests/testing/accounts.h"
+#include "tests/testing/fleet_epoch.h"
 
 #include <gtest/gtest.h>
 
@@ -37,8 +38,6 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
-
-constexpr TimeMs kEpoch = 1'767'225'600'000;  // 2026-01-01T00:00:00Z: the sim's start
 
 std::string binDir() {
   const char* dir = std::getenv("COBOT_BIN_DIR");
@@ -188,7 +187,7 @@ class FakeBase {
   std::vector<Vec2> track_;  // positions, every step it moved
   Eigen::Vector3d command_ = Eigen::Vector3d::Zero();
   int commands_seen_ = 0;
-  std::atomic<TimeMs> now_{kEpoch};
+  std::atomic<TimeMs> now_{testing::kFleetEpoch};  // where cobot-sim starts the tests' fleets
   std::atomic<bool> stop_{false};
   std::atomic<bool> paused_{false};
   std::unique_ptr<dds::Writer<msg::SimClock>> clock_;

@@ -6,6 +6,7 @@
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
 #include "sim/dds/convert.h"
+#include "tests/testing/fleet_epoch.h"
 #include "tests/testing/process.h"
 
 #include <gtest/gtest.h>
@@ -18,15 +19,14 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::ChildProcess;
+using testing::kFleetEpoch;
 using testing::TempDir;
-
-constexpr TimeMs kEpoch = 1'767'603'600'000;  // 2026-01-05T09:00:00Z
-const char* kEpochText = "2026-01-05T09:00:00Z";
 
 std::filesystem::path simBinary() { return testing::binDir() / "cobot-sim"; }
 
 std::vector<std::string> simArgs(std::vector<std::string> extra) {
-  std::vector<std::string> args{"--domain", std::to_string(testing::testDomain()), "--start-time", kEpochText};
+  std::vector<std::string> args{"--domain", std::to_string(testing::testDomain()), "--start-time",
+                                testing::fleetEpochText()};
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
@@ -85,7 +85,7 @@ TEST(SimProcess, ClockOdometryScansAndVelocityCommands) {
   };
   ASSERT_TRUE(eventually([&] { return clockNow().has_value(); })) << sim.output();
   const auto first = *clockNow();
-  EXPECT_GE(first.sim_time_ms(), kEpoch);
+  EXPECT_GE(first.sim_time_ms(), kFleetEpoch);
   EXPECT_EQ(first.rate(), 5.0);
 
   // The clock runs at about the rate: never ahead of it (pacing), not far behind on a busy machine.
@@ -105,9 +105,9 @@ TEST(SimProcess, ClockOdometryScansAndVelocityCommands) {
   {
     std::lock_guard lock(latest.mutex);
     EXPECT_EQ(latest.odometry->robot_id, "r1");
-    EXPECT_GE(latest.odometry->stamp, kEpoch);
+    EXPECT_GE(latest.odometry->stamp, kFleetEpoch);
     EXPECT_EQ(latest.scan->robot_id, "r1");
-    EXPECT_GE(latest.scan->stamp, kEpoch);
+    EXPECT_GE(latest.scan->stamp, kFleetEpoch);
     EXPECT_EQ(latest.scan->ranges.size(), 361u);
     EXPECT_EQ(latest.odometry->twist, Twist{});
     start_truth = latest.truth->pose;
@@ -215,11 +215,11 @@ expect:
     return clock.has_value();
   })) << sim.output();
   EXPECT_TRUE(clock->paused());
-  EXPECT_EQ(clock->sim_time_ms(), kEpoch);
+  EXPECT_EQ(clock->sim_time_ms(), kFleetEpoch);
   ASSERT_TRUE(input_reader->waitForWriters(1, 20s));
   ASSERT_TRUE(replies->waitForReaders(1, 20s));
   ASSERT_TRUE(eventually([&] {
-    status->write(dds::toWire<msg::RobotStatus>(RobotStatus{.robot = "r1", .stamp = kEpoch}));
+    status->write(dds::toWire<msg::RobotStatus>(RobotStatus{.robot = "r1", .stamp = kFleetEpoch}));
     std::lock_guard lock(mutex);
     return !clock->paused();
   })) << sim.output();
@@ -233,14 +233,14 @@ expect:
     EXPECT_EQ(inputs[0].robot_id(), "r1");
     EXPECT_TRUE(inputs[0].speak_button());
     EXPECT_EQ(inputs[0].speaker_id(), "ana");
-    EXPECT_EQ(inputs[0].stamp_ms(), kEpoch + 1000);
+    EXPECT_EQ(inputs[0].stamp_ms(), kFleetEpoch + 1000);
     EXPECT_FALSE(inputs[1].speak_button());
     EXPECT_EQ(inputs[1].text(), "What are you doing?");
-    EXPECT_EQ(inputs[1].stamp_ms(), kEpoch + 2000);
+    EXPECT_EQ(inputs[1].stamp_ms(), kFleetEpoch + 2000);
   }
   msg::DialogOutput reply;
   reply.robot_id("r1");
-  reply.stamp_ms(kEpoch + 3000);
+  reply.stamp_ms(kFleetEpoch + 3000);
   reply.text("I am going to the lobby.");
   replies->write(reply);
   EXPECT_EQ(sim.waitExit(40s), 0) << sim.output();
