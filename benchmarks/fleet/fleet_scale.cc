@@ -37,6 +37,7 @@
 #include "sim/dds/convert.h"
 #include "tests/testing/accounts.h"
 #include "tests/testing/fleet_epoch.h"
+#include "tests/testing/fleet_launch.h"
 #include "tests/testing/process.h"
 
 #include <CLI/CLI.hpp>
@@ -472,29 +473,20 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     fs::create_directories(dir);
   }
   const FleetPlan plan = planFleet(loop.size(), n);
-  const std::string domain = std::to_string(setup.dds.domain);
-  const std::vector<std::string> dds_args{"--domain", domain, "--profile", setup.dds.profile};
-  auto withDds = [&](std::vector<std::string> args) {
-    args.insert(args.end(), dds_args.begin(), dds_args.end());
-    if (!setup.dds.profiles_file.empty()) args.insert(args.end(), {"--profiles", setup.dds.profiles_file});
-    return args;
-  };
+  cobot::testing::FleetLaunch launch{setup.dds, {}};
+  for (int k = 0; k < n; ++k) launch.robots.push_back({plan.ids[k], loop[plan.start[k]]});
 
-  std::vector<std::string> server_args{"--data-dir", (dir / "server").string(), "--sim-clock", "--log-level", "warn"};
+  std::vector<std::string> server_args = launch.serverArgs(dir / "server");
+  server_args.insert(server_args.end(), {"--log-level", "warn"});
   // Free-running: the question is whether the robots keep up with the clock, not the other way.
-  std::vector<std::string> sim_args{"--rate", std::to_string(rate), "--start-time", cobot::testing::fleetEpochText(),
-                                    "--log-level", "warn", "--free-running"};
-  for (int k = 0; k < n; ++k) {
-    const std::string at = plan.ids[k] + "@" + loop[plan.start[k]];
-    server_args.insert(server_args.end(), {"--robot", at});
-    sim_args.insert(sim_args.end(), {"--robot", at});
-  }
+  std::vector<std::string> sim_args = launch.simArgs(rate);
+  sim_args.insert(sim_args.end(), {"--log-level", "warn", "--free-running"});
   // The observer books as the test administrator (tests/testing/accounts.h).
   const cobot::testing::TestAccounts accounts(dir / "accounts");
   for (const auto& a : accounts.serverArgs()) server_args.push_back(a);
   result.load_before = loadAverage();
   Observer observer(setup.dds, plan);
-  cobot::testing::ChildProcess server(setup.bin / "cobot-server", withDds(server_args), dir / "server.log");
+  cobot::testing::ChildProcess server(setup.bin / "cobot-server", server_args, dir / "server.log");
 
   std::vector<std::unique_ptr<cobot::testing::ChildProcess>> robots;
   std::vector<fs::path> robot_logs;
@@ -504,16 +496,17 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
       ids.push_back(plan.ids[k]);
       starts.push_back(loop[plan.start[k]]);
     }
+    std::vector<std::string> robot_args{"--id", joined(ids, ","), "--start", joined(starts, ","), "--sim-clock",
+                                        "--pose-source", "localization", "--stats-every", std::to_string(kStatsEvery),
+                                        "--ask-timeout", std::to_string(kAskTimeout)};
+    const auto bus = launch.ddsArgs();
+    robot_args.insert(robot_args.end(), bus.begin(), bus.end());
     robot_logs.push_back(dir / ("robot-" + ids.front() + ".log"));
-    robots.push_back(std::make_unique<cobot::testing::ChildProcess>(
-        setup.bin / "cobot-robot",
-        withDds({"--id", joined(ids, ","), "--start", joined(starts, ","), "--sim-clock", "--pose-source",
-                 "localization", "--stats-every", std::to_string(kStatsEvery), "--ask-timeout",
-                 std::to_string(kAskTimeout)}),
-        robot_logs.back()));
+    robots.push_back(
+        std::make_unique<cobot::testing::ChildProcess>(setup.bin / "cobot-robot", robot_args, robot_logs.back()));
   }
   result.processes = static_cast<int>(robots.size());
-  cobot::testing::ChildProcess sim(setup.bin / "cobot-sim", withDds(sim_args), dir / "sim.log");
+  cobot::testing::ChildProcess sim(setup.bin / "cobot-sim", sim_args, dir / "sim.log");
 
   const auto began = Steady::now();
   const auto limit = began + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(setup.run_limit_s));

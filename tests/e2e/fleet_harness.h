@@ -1,10 +1,11 @@
 // An end-to-end fleet for tests: cobot-server (task database in a temporary folder) and
 // cobot-sim, which spawns one cobot-robot per robot, all real processes on the test's DDS
-// domain and on the sim clock; plus a DDS participant of the test's own that follows the
-// clock, books through FleetClient, watches robot status, task events and passers-by, and
-// talks to the robots over the dialog topics as a passer-by would (DialogLink). The server
-// knows the test accounts (tests/testing/accounts.h): the harness's client, the scenario and
-// cobotctl (once, with `cobotctl login`) sign in as the test administrator, who books for any owner.
+// domain and on the sim clock (tests/testing/fleet_launch.h); plus a DDS participant of the
+// test's own that follows the clock, books through FleetClient, watches robot status, task
+// events and passers-by, and talks to the robots over the dialog topics as a passer-by would
+// (DialogLink). The server knows the test accounts (tests/testing/accounts.h): the harness's
+// client, the scenario and cobotctl (once, with `cobotctl login`) sign in as the test
+// administrator, who books for any owner.
 // Every process is killed when the harness goes away, pass or fail.
 #pragma once
 
@@ -19,6 +20,7 @@
 #include "sim/dds/convert.h"
 #include "tests/testing/accounts.h"
 #include "tests/testing/fleet_epoch.h"
+#include "tests/testing/fleet_launch.h"
 #include "tests/testing/process.h"
 #include "tests/testing/shell.h"
 
@@ -59,7 +61,7 @@ struct DialogReply {
 };
 
 struct FleetSetup {
-  std::vector<std::pair<std::string, std::string>> robots;  // id, start place
+  std::vector<RobotAt> robots;  // id, start place
   double rate = 10.0;
   std::string scenario;  // YAML; empty: no scenario, the simulation runs until the test ends
   // Unanswered asks continue after this much sim time (the robots' default is 20 s).
@@ -82,7 +84,8 @@ class Fleet {
       : setup_(std::move(setup)),
         dir_("e2e"),
         accounts_(dir_.path() / "accounts", setup_.users),
-        node_(dds::defaultDdsOptions(), "e2e-test"),
+        launch_{dds::defaultDdsOptions(), setup_.robots},
+        node_(launch_.dds, "e2e-test"),
         client_(node_, "e2e"),
         follower_(node_, clock_),
         dialog_(node_, "e2e-passerby", robotIds(setup_), [this](const dds::RobotWords& w) {
@@ -117,16 +120,11 @@ class Fleet {
                                                        });
 
     const auto bin = testing::binDir();
-    const std::string domain = std::to_string(testing::testDomain());
-    std::vector<std::string> server_args{"--data-dir", data().string(), "--sim-clock", "--domain", domain};
-    std::vector<std::string> sim_args{"--rate", std::to_string(setup_.rate), "--start-time",
-                                      testing::fleetEpochText(), "--domain", domain, "--spawn-robots",
-                                      (bin / "cobot-robot").string(), "--picture", picture().string(), "--wait", "60",
-                                      "--robot-arg=--ask-timeout=" + std::to_string(setup_.ask_timeout_s)};
-    for (const auto& [id, place] : setup_.robots) {
-      server_args.insert(server_args.end(), {"--robot", id + "@" + place});
-      sim_args.insert(sim_args.end(), {"--robot", id + "@" + place});
-    }
+    std::vector<std::string> server_args = launch_.serverArgs(data());
+    std::vector<std::string> sim_args = launch_.simArgs(setup_.rate);
+    sim_args.insert(sim_args.end(), {"--spawn-robots", (bin / "cobot-robot").string(), "--picture", picture().string(),
+                                     "--wait", "60",
+                                     "--robot-arg=--ask-timeout=" + std::to_string(setup_.ask_timeout_s)});
     for (const auto& [id, place] : setup_.told_starts) sim_args.insert(sim_args.end(), {"--tell-start", id + "@" + place});
     server_args.insert(server_args.end(), setup_.server_args.begin(), setup_.server_args.end());
     for (const auto& a : accounts_.serverArgs()) server_args.push_back(a);
@@ -344,6 +342,7 @@ class Fleet {
   FleetSetup setup_;
   testing::TempDir dir_;
   testing::TestAccounts accounts_;
+  testing::FleetLaunch launch_;
   dds::Node node_;
   dds::FleetClient client_;
   SimClock clock_;
