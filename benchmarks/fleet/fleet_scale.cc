@@ -5,13 +5,13 @@
 // Every run starts the real processes on one DDS domain (loopback profile): cobot-server on the
 // sim clock, the robots (cobot-robot --pose-source localization, --per-process robots in each
 // process), then cobot-sim at the requested rate (0: as fast as it can). The benchmark's own
-// participant follows the clock, books GoToLocation tasks (mode now, for each robot, the next
-// place along a one-way loop through both corridors as soon as its last task ended) and watches
-// robot status, task events and the simulator's ground truth (for evaluation only). After a
-// warm-up it measures a window of sim time: achieved rate against the requested one, CPU per
-// process from /proc, each robot's control ticks and scan processing (its self-measurement log
-// lines, cobot-robot --stats-every), localization error (status pose against ground truth at
-// the status's stamp), confidence, tasks completed and distance driven.
+// participant (tests/testing/fleet_observer.h) follows the clock, books GoToLocation tasks (mode
+// now, for each robot, the next place along a one-way loop through both corridors as soon as its
+// last task ended) and watches robot status, task events and the simulator's ground truth (for
+// evaluation only). After a warm-up it measures a window of sim time: achieved rate against the
+// requested one, CPU per process from /proc, each robot's control ticks and scan processing (its
+// self-measurement log lines, cobot-robot --stats-every), localization error (status pose against
+// ground truth at the status's stamp), confidence, tasks completed and distance driven.
 //
 // "At real time" (printed with every run): the sim's achieved rate over the window is within 2 %
 // of the requested one, every robot processed >= 95 % of the scans the simulator sent it within
@@ -24,20 +24,14 @@
 // Bounded: each run stops after its window or --run-limit wall seconds, the sweep at the first
 // fleet size that clearly fails (achieved rate below 90 % of the requested one). Loopback only.
 #include "benchmarks/scheduling/svg_chart.h"
-#include "common/dds/clock_follower.h"
-#include "common/dds/convert.h"
-#include "common/dds/fleet_client.h"
-#include "common/dds/node.h"
 #include "common/dds/options.h"
-#include "common/dds/qos.h"
-#include "common/dds/topics.h"
 #include "common/map.h"
 #include "common/time.h"
 #include "robot/core/self_measurement.h"
-#include "sim/dds/convert.h"
 #include "tests/testing/accounts.h"
 #include "tests/testing/fleet_epoch.h"
 #include "tests/testing/fleet_launch.h"
+#include "tests/testing/fleet_observer.h"
 #include "tests/testing/process.h"
 
 #include <CLI/CLI.hpp>
@@ -199,28 +193,20 @@ struct RobotWatch {
 
 double angleDiff(double a, double b) { return std::remainder(a - b, 2.0 * std::numbers::pi); }
 
-class Observer {
+// The benchmark's measurements of the fleet, fed by the observer's callbacks (on the
+// middleware's threads, hence the mutex); the benchmark's threads read it and note their bookings in it.
+class FleetWatch {
  public:
-  Observer(const cobot::dds::DdsOptions& dds, const FleetPlan& plan)
-      : node_(dds, "fleet-scale"), client_(node_, "fleet-scale"), follower_(node_, clock_) {
+  explicit FleetWatch(const FleetPlan& plan) {
     for (const auto& id : plan.ids) robots_[id];
-    for (const auto& id : plan.ids) {
-      status_readers_.push_back(node_.reader<cobot::msg::RobotStatus>(
-          cobot::dds::topics::robot(id, cobot::dds::topics::kStatus), cobot::dds::qos::kStatus,
-          [this](const cobot::msg::RobotStatus& m) { onStatus(cobot::dds::fromWire<cobot::RobotStatus>(m)); }));
-      event_readers_.push_back(node_.reader<cobot::msg::TaskEvent>(
-          cobot::dds::topics::robot(id, cobot::dds::topics::kTaskEvent), cobot::dds::qos::kRequest,
-          [this](const cobot::msg::TaskEvent& m) { onEvent(cobot::dds::fromWire<cobot::TaskEvent>(m)); }));
-    }
-    truth_reader_ = node_.reader<cobot::msg::GroundTruthPose>(
-        cobot::dds::topics::kGroundTruth, cobot::dds::qos::kStream, [this](const cobot::msg::GroundTruthPose& m) {
-          onTruth(cobot::dds::fromWire<cobot::sim::GroundTruth>(m));
-        });
   }
 
-  cobot::dds::FleetClient& client() { return client_; }
-  const cobot::SimClock& clock() const { return clock_; }
-  bool waitForClock(std::chrono::milliseconds timeout) const { return follower_.waitForClock(timeout); }
+  // What the fleet observer (tests/testing/fleet_observer.h) hands this watch.
+  cobot::testing::FleetObserverCallbacks callbacks() {
+    return {.status = [this](const cobot::RobotStatus& s) { onStatus(s); },
+            .task_event = [this](const cobot::TaskEvent& e) { onEvent(e); },
+            .truth = [this](const cobot::sim::GroundTruth& g) { onTruth(g); }};
+  }
 
   // Measure statuses, truth and events stamped within [from, to) (fleet time).
   void setWindow(TimeMs from, TimeMs to) {
@@ -333,19 +319,12 @@ class Observer {
     changed_.notify_all();
   }
 
-  cobot::dds::Node node_;
-  cobot::dds::FleetClient client_;
-  cobot::SimClock clock_;
-  cobot::dds::ClockFollower follower_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, RobotWatch> robots_;
   std::set<std::string> reporting_;
   std::vector<std::string> finished_;
   TimeMs from_ = std::numeric_limits<TimeMs>::max(), to_ = std::numeric_limits<TimeMs>::max();
-  std::vector<std::unique_ptr<cobot::dds::Reader<cobot::msg::RobotStatus>>> status_readers_;
-  std::unique_ptr<cobot::dds::Reader<cobot::msg::GroundTruthPose>> truth_reader_;
-  std::vector<std::unique_ptr<cobot::dds::Reader<cobot::msg::TaskEvent>>> event_readers_;
 };
 
 // ---- the robots' self-measurement lines ----
@@ -485,7 +464,8 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   const cobot::testing::TestAccounts accounts(dir / "accounts");
   for (const auto& a : accounts.serverArgs()) server_args.push_back(a);
   result.load_before = loadAverage();
-  Observer observer(setup.dds, plan);
+  FleetWatch watch(plan);
+  cobot::testing::FleetObserver observer(setup.dds, "fleet-scale", plan.ids, watch.callbacks());
   cobot::testing::ChildProcess server(setup.bin / "cobot-server", server_args, dir / "server.log");
 
   std::vector<std::unique_ptr<cobot::testing::ChildProcess>> robots;
@@ -524,7 +504,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   // Up: the server answers and every robot reports on a running clock.
   if (!observer.client().waitForServer(60s) || !observer.waitForClock(60s)) return fail("no server or no clock");
   if (!accounts.signIn(observer.client())) return fail("the test administrator's sign-in failed");
-  while (observer.robotsReporting() < static_cast<std::size_t>(n)) {
+  while (watch.robotsReporting() < static_cast<std::size_t>(n)) {
     if (Steady::now() > limit || !alive()) return fail("not every robot reported");
     std::this_thread::sleep_for(100ms);
   }
@@ -536,7 +516,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   std::atomic<bool> stop_booking{false};
   auto book = [&](const std::string& id) {
     std::string to;
-    observer.withRobot(id, [&](RobotWatch& w) { to = loop[w.next_place]; });
+    watch.withRobot(id, [&](RobotWatch& w) { to = loop[w.next_place]; });
     cobot::BookingRequest request;
     request.mode = cobot::BookingMode::Now;
     request.robot = id;
@@ -546,7 +526,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     request.task.owner_email = "fleet-scale@example.org";
     const auto reply = observer.client().book(request, 10s);
     const bool ok = reply && reply->status == cobot::ReplyStatus::Success;
-    observer.withRobot(id, [&](RobotWatch& w) {
+    watch.withRobot(id, [&](RobotWatch& w) {
       if (ok) {
         ++w.booked;
         w.next_place = (w.next_place + plan.step) % loop.size();
@@ -556,11 +536,12 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     });
     return ok;
   };
-  for (int k = 0; k < n; ++k) observer.withRobot(plan.ids[k], [&](RobotWatch& w) { w.next_place = (plan.start[k] + plan.step) % loop.size(); });
+  for (int k = 0; k < n; ++k)
+    watch.withRobot(plan.ids[k], [&](RobotWatch& w) { w.next_place = (plan.start[k] + plan.step) % loop.size(); });
   std::thread booker([&] {
     std::deque<std::string> todo(plan.ids.begin(), plan.ids.end());
     while (!stop_booking) {
-      for (auto& id : observer.takeFinished(todo.empty() ? 200ms : 0ms)) todo.push_back(id);
+      for (auto& id : watch.takeFinished(todo.empty() ? 200ms : 0ms)) todo.push_back(id);
       if (todo.empty()) continue;
       const std::string id = todo.front();
       todo.pop_front();
@@ -589,7 +570,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   // The window.
   const TimeMs sim0 = simAt();
   const TimeMs sim_end = sim0 + static_cast<TimeMs>(setup.measure_s * 1000);
-  observer.setWindow(sim0, sim_end);
+  watch.setWindow(sim0, sim_end);
   auto cpuOf = [&] {
     std::vector<double> c{processCpuSeconds(::getpid()), processCpuSeconds(sim.pid()), processCpuSeconds(server.pid())};
     for (auto& r : robots) c.push_back(processCpuSeconds(r->pid()));
@@ -614,7 +595,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     if (Steady::now() >= next_progress) {
       next_progress += 5s;
       int done = 0;
-      for (const auto& [id, r] : observer.snapshot()) done += r.completed;
+      for (const auto& [id, r] : watch.snapshot()) done += r.completed;
       std::printf("    %s: wall %5.1f s, sim +%6.1f s (rate %.2f), %d tasks completed, load %.1f\n", tag.c_str(), w,
                   static_cast<double>(s - sim0) / 1000.0, static_cast<double>(s - sim0) / 1000.0 / w, done,
                   loadAverage1());
@@ -656,7 +637,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   server.waitExit(10s);
 
   const auto self = readSelfMeasurement(robot_logs);
-  const auto watched = observer.snapshot();
+  const auto watched = watch.snapshot();
   std::vector<double> all_errors;
   double scans_on = 0, scans_expected = 0, tick_hz = 0, scan_cpu = 0;
   long scans_done = 0, scans_dropped = 0;

@@ -1,26 +1,19 @@
 // An end-to-end fleet for tests: cobot-server (task database in a temporary folder) and
 // cobot-sim, which spawns one cobot-robot per robot, all real processes on the test's DDS
-// domain and on the sim clock (tests/testing/fleet_launch.h); plus a DDS participant of the
-// test's own that follows the clock, books through FleetClient, watches robot status, task
-// events and passers-by, and talks to the robots over the dialog topics as a passer-by would
-// (DialogLink). The server knows the test accounts (tests/testing/accounts.h): the harness's
-// client, the scenario and cobotctl (once, with `cobotctl login`) sign in as the test
-// administrator, who books for any owner.
+// domain and on the sim clock (tests/testing/fleet_launch.h); plus the test's own participant
+// (tests/testing/fleet_observer.h) that follows the clock, books through FleetClient, keeps the
+// robots' statuses, task events and words, the simulator's ground truth and its passers-by, and
+// talks to the robots over the dialog topics as a passer-by would. The server knows the test
+// accounts (tests/testing/accounts.h): the harness's client, the scenario and cobotctl (once,
+// with `cobotctl login`) sign in as the test administrator, who books for any owner.
 // Every process is killed when the harness goes away, pass or fail.
 #pragma once
 
-#include "common/dds/clock_follower.h"
-#include "common/dds/convert.h"
-#include "common/dds/dialog_link.h"
-#include "common/dds/fleet_client.h"
-#include "common/dds/node.h"
-#include "common/dds/qos.h"
-#include "common/dds/topics.h"
 #include "server/store/task_store.h"
-#include "sim/dds/convert.h"
 #include "tests/testing/accounts.h"
 #include "tests/testing/fleet_epoch.h"
 #include "tests/testing/fleet_launch.h"
+#include "tests/testing/fleet_observer.h"
 #include "tests/testing/process.h"
 #include "tests/testing/shell.h"
 
@@ -85,40 +78,7 @@ class Fleet {
         dir_("e2e"),
         accounts_(dir_.path() / "accounts", setup_.users),
         launch_{dds::defaultDdsOptions(), setup_.robots},
-        node_(launch_.dds, "e2e-test"),
-        client_(node_, "e2e"),
-        follower_(node_, clock_),
-        dialog_(node_, "e2e-passerby", robotIds(setup_), [this](const dds::RobotWords& w) {
-          std::lock_guard lock(mutex_);
-          words_.push_back(w);
-        }) {
-    for (const auto& [id, place] : setup_.robots) {
-      status_readers_.push_back(node_.reader<msg::RobotStatus>(dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus,
-                                                               [this](const msg::RobotStatus& m) {
-                                                                 auto s = dds::fromWire<RobotStatus>(m);
-                                                                 std::lock_guard lock(mutex_);
-                                                                 statuses_.push_back(s);
-                                                               }));
-      event_readers_.push_back(node_.reader<msg::TaskEvent>(dds::topics::robot(id, dds::topics::kTaskEvent), dds::qos::kRequest,
-                                                            [this](const msg::TaskEvent& m) {
-                                                              auto e = dds::fromWire<TaskEvent>(m);
-                                                              std::lock_guard lock(mutex_);
-                                                              events_.push_back(e);
-                                                            }));
-    }
-    people_reader_ = node_.reader<msg::PasserbyState>(dds::topics::kPasserby, dds::qos::kStream,
-                                                      [this](const msg::PasserbyState& m) {
-                                                        auto p = dds::fromWire<sim::PersonState>(m);
-                                                        std::lock_guard lock(mutex_);
-                                                        people_[p.id] = p;
-                                                      });
-    truth_reader_ = node_.reader<msg::GroundTruthPose>(dds::topics::kGroundTruth, dds::qos::kStream,
-                                                       [this](const msg::GroundTruthPose& m) {
-                                                         auto g = dds::fromWire<sim::GroundTruth>(m);
-                                                         std::lock_guard lock(mutex_);
-                                                         truth_[g.robot_id] = g;
-                                                       });
-
+        observer_(launch_.dds, "e2e", robotIds(setup_), keepHistories()) {
     const auto bin = testing::binDir();
     std::vector<std::string> server_args = launch_.serverArgs(data());
     std::vector<std::string> sim_args = launch_.simArgs(setup_.rate);
@@ -154,11 +114,11 @@ class Fleet {
   std::filesystem::path picture() const { return dir_.path() / "run.svg"; }
   testing::ChildProcess& sim() { return *sim_; }
   testing::ChildProcess& server() { return *server_; }
-  dds::FleetClient& client() { return client_; }
+  dds::FleetClient& client() { return observer_.client(); }
   const testing::TestAccounts& accounts() const { return accounts_; }
-  const SimClock& clock() const { return clock_; }
+  const SimClock& clock() const { return observer_.clock(); }
   // Scenario time: fleet time since the epoch.
-  TimeMs simNow() const { return clock_.now() - testing::kFleetEpoch; }
+  TimeMs simNow() const { return clock().now() - testing::kFleetEpoch; }
 
   std::string logs() { return "--- sim:\n" + sim_->output() + "\n--- server:\n" + server_->output(); }
 
@@ -177,8 +137,8 @@ class Fleet {
   // The fleet is up: the server answers, every robot reported on a running clock and hears
   // the dialog topic.
   bool ready() {
-    if (!client_.waitForServer(60s) || !follower_.waitForClock(60s) || !signIn()) return false;
-    if (!dialog_.waitForRobots(60s)) return false;
+    if (!client().waitForServer(60s) || !observer_.waitForClock(60s) || !signIn()) return false;
+    if (!observer_.dialog().waitForRobots(60s)) return false;
     return until([&] {
       for (const auto& [id, place] : setup_.robots)
         if (!latestStatus(id)) return false;
@@ -192,14 +152,14 @@ class Fleet {
     request.mode = mode;
     request.robot = std::move(robot);
     request.task = std::move(task);
-    return client_.book(request, 20s);
+    return client().book(request, 20s);
   }
 
   std::vector<Task> tasks() {
     signIn();
     QueryRequest q;
     q.kind = QueryKind::Tasks;
-    const auto reply = client_.query(q, 20s);
+    const auto reply = client().query(q, 20s);
     return reply ? reply->tasks : std::vector<Task>{};
   }
 
@@ -245,15 +205,15 @@ class Fleet {
 
   // Presses `robot`'s Speak button; its greeting.
   DialogReply pressSpeak(const std::string& robot) {
-    return exchange(robot, [&] { dialog_.pressSpeak(robot, clock_.now()); });
+    return exchange(robot, [&] { observer_.dialog().pressSpeak(robot, clock().now()); });
   }
   // Says `text` to `robot` in a dialog and waits, up to `sim_wait` of fleet time, for the
   // dialog step that answers it; its lines. No answer: an empty reply.
   DialogReply talk(const std::string& robot, const std::string& text, TimeMs sim_wait = 30 * kSecondMs) {
-    return exchange(robot, [&] { dialog_.say(robot, text, clock_.now()); }, sim_wait);
+    return exchange(robot, [&] { observer_.dialog().say(robot, text, clock().now()); }, sim_wait);
   }
   // Says `text` to `robot` without waiting for an answer (e.g. "done" to the ask it makes).
-  void tell(const std::string& robot, const std::string& text) { dialog_.say(robot, text, clock_.now()); }
+  void tell(const std::string& robot, const std::string& text) { observer_.dialog().say(robot, text, clock().now()); }
   // Waits (on the sim clock, up to `sim_deadline`) until `robot` has said a line containing `part`.
   bool hasSaid(const std::string& robot, const std::string& part, TimeMs sim_deadline) {
     return until([&] {
@@ -291,11 +251,33 @@ class Fleet {
   }
 
  private:
+  // The observer's callbacks: each keeps what it is handed, under the harness's mutex.
+  testing::FleetObserverCallbacks keepHistories() {
+    return {.status = [this](const RobotStatus& s) { keep(statuses_, s); },
+            .task_event = [this](const TaskEvent& e) { keep(events_, e); },
+            .truth =
+                [this](const sim::GroundTruth& g) {
+                  std::lock_guard lock(mutex_);
+                  truth_[g.robot_id] = g;
+                },
+            .passerby =
+                [this](const sim::PersonState& p) {
+                  std::lock_guard lock(mutex_);
+                  people_[p.id] = p;
+                },
+            .words = [this](const dds::RobotWords& w) { keep(words_, w); }};
+  }
+  template <typename T>
+  void keep(std::vector<T>& history, const T& sample) {
+    std::lock_guard lock(mutex_);
+    history.push_back(sample);
+  }
+
   // The harness's client, and cobotctl (`cobotctl login`), sign in as the test administrator
   // the first time they need to (tests that only run a scenario never call ready()).
   bool signIn() {
-    if (!client_.token().empty()) return true;
-    if (!accounts_.signIn(client_)) return false;
+    if (!client().token().empty()) return true;
+    if (!accounts_.signIn(client())) return false;
     const auto login = cobotctl("login '" + testing::kTestAdmin.name + "' --password-file '" +
                                 accounts_.passwordFile().string() + "'");
     if (login.code != 0) ADD_FAILURE() << "cobotctl login: " << login.out;
@@ -343,21 +325,13 @@ class Fleet {
   testing::TempDir dir_;
   testing::TestAccounts accounts_;
   testing::FleetLaunch launch_;
-  dds::Node node_;
-  dds::FleetClient client_;
-  SimClock clock_;
-  dds::ClockFollower follower_;
   std::mutex mutex_;
   std::vector<RobotStatus> statuses_;
   std::vector<TaskEvent> events_;
   std::map<std::string, sim::PersonState> people_;
   std::map<std::string, sim::GroundTruth> truth_;
   std::vector<dds::RobotWords> words_;
-  dds::DialogLink dialog_;  // after what its callback uses
-  std::vector<std::unique_ptr<dds::Reader<msg::RobotStatus>>> status_readers_;
-  std::vector<std::unique_ptr<dds::Reader<msg::TaskEvent>>> event_readers_;
-  std::unique_ptr<dds::Reader<msg::PasserbyState>> people_reader_;
-  std::unique_ptr<dds::Reader<msg::GroundTruthPose>> truth_reader_;
+  testing::FleetObserver observer_;  // after what its callbacks touch
   std::unique_ptr<testing::ChildProcess> server_;
   std::unique_ptr<testing::ChildProcess> sim_;
 };
