@@ -15,9 +15,9 @@
 //
 // "At real time" (printed with every run): the sim's achieved rate over the window is within 2 %
 // of the requested one, every robot processed >= 95 % of the scans the simulator sent it within
-// 100 ms of fleet time and started >= 95 % of its control ticks less than one tick period late,
-// and every robot stayed localized (95th percentile position error <= 0.15 m, none above 0.5 m,
-// never in mode lost).
+// 100 ms of fleet time (cobot-robot's RobotConfig::scan_late_after) and started >= 95 % of its
+// control ticks less than one tick period late, and every robot stayed localized (95th
+// percentile position error <= 0.15 m, none above 0.5 m, never in mode lost).
 //
 //   COBOT_DOMAIN=93 build/benchmarks/fleet_scale --robots 1,2,5,10,20,30,50 --speedup 1,10,30 --out DIR
 //
@@ -27,7 +27,9 @@
 #include "common/dds/options.h"
 #include "common/map.h"
 #include "common/time.h"
+#include "robot/core/robot_controller.h"
 #include "robot/core/self_measurement.h"
+#include "sim/world/world.h"
 #include "tests/testing/accounts.h"
 #include "tests/testing/fleet_epoch.h"
 #include "tests/testing/fleet_launch.h"
@@ -62,8 +64,10 @@ using namespace std::chrono_literals;
 using Steady = std::chrono::steady_clock;
 using cobot::TimeMs;
 
-constexpr double kScanHz = 10.0;        // the simulated laser's rate (sim/world/laser.h)
-constexpr TimeMs kScanOnTimeMs = 100;   // cobot-robot's RobotConfig::scan_late_after
+// Scans per fleet second: the laser cobot-sim gives every robot.
+const double kScanHz = cobot::sim::RobotConfig{}.laser.rate_hz;
+// A scan is on time when the robot localized it at most this long (fleet ms) after its stamp.
+const TimeMs kScanOnTimeMs = cobot::robot::RobotConfig{}.scan_late_after;
 constexpr double kStatsEvery = 5.0;     // fleet seconds between the robots' self-measurement lines
 constexpr double kAskTimeout = 1.0;     // nobody answers "is this where you wanted me?": go on after 1 s
 constexpr double kErrorP95Limit = 0.15; // m: every robot's 95th-percentile position error at most this
@@ -724,11 +728,13 @@ void printResult(const RunResult& r) {
               r.robots, rateText(r.requested).c_str(), r.achieved, r.worst_5s, r.wall_s,
               r.complete ? "" : " (INCOMPLETE)", r.cpu_sim, r.cpu_server, r.cpu_robots, r.cpu_robot_proc_max,
               r.cpu_self, r.machine_busy, std::thread::hardware_concurrency(), r.load_before.c_str(), r.load_after.c_str());
-  std::printf("     scans on time: worst robot %.1f %%, mean %.1f %%, oldest %ld ms; ticks on time: worst robot %.1f %% "
-              "(%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans sent, dropped %.1f %% "
-              "(stale, a newer one had come); localization CPU per scan mean %.2f ms, max %.1f ms%s\n",
-              100 * r.scans_on_time_min, 100 * r.scans_on_time_mean, r.age_max, 100 * r.ticks_on_time_min, r.tick_hz_mean,
-              r.tick_late_max, 100 * r.scans_processed, 100 * r.scans_dropped, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
+  std::printf("     scans on time (localized within %ld ms): worst robot %.1f %%, mean %.1f %%, oldest %ld ms; "
+              "ticks on time: worst robot %.1f %% (%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans "
+              "sent, dropped %.1f %% (stale, a newer one had come); localization CPU per scan mean %.2f ms, "
+              "max %.1f ms%s\n",
+              static_cast<long>(kScanOnTimeMs), 100 * r.scans_on_time_min, 100 * r.scans_on_time_mean, r.age_max,
+              100 * r.ticks_on_time_min, r.tick_hz_mean, r.tick_late_max, 100 * r.scans_processed,
+              100 * r.scans_dropped, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
               r.unmeasured ? (" (" + std::to_string(r.unmeasured) + " robots without measurement)").c_str() : "");
   std::printf("     position error p50 %.3f m, p95 %.3f m (worst robot %s m), max %s m; heading max %.1f deg; "
               "confident %.1f %%; robots ever lost %d; another robot within %.1f m at %.0f %% of the statuses and at "

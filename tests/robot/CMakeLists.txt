@@ -17,7 +17,7 @@ add_dependencies(robot_dds_test cobot-robot cobot-server)
 
 cobot_test(closed_loop_test
   SRCS closed_loop_test.cc
-  DEPS cobot_executive cobot_localization cobot_sim_world
+  DEPS cobot_executive cobot_localization cobot_robot_core cobot_sim_world
   TIMEOUT 300)
 
 cobot_test(robot_inputs_test

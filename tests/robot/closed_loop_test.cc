@@ -5,6 +5,7 @@
 // navigation arrives, the base never touches a wall, and the robot never stops for an obstacle:
 // walls and door jambs are the map, not obstacles. No DDS, no processes: deterministic.
 #include "common/travel_oracle.h"
+#include "robot/core/robot_runner.h"
 #include "robot/executive/navigator.h"
 #include "robot/localization/localizer.h"
 #include "sim/world/world.h"
@@ -18,7 +19,7 @@
 namespace cobot::executive {
 namespace {
 
-constexpr TimeMs kTickMs = 50;  // the robot process's control tick
+constexpr TimeMs kTickMs = robot::RunnerOptions{}.control_period;  // the robot process's control tick
 
 navigation::LaserScan toNav(const sim::LaserScan& s) { return {s.angle_min, s.angle_increment, s.range_min, s.range_max, s.ranges}; }
 localization::ScanData toData(const sim::LaserScan& s) {
