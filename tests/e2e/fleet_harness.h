@@ -244,10 +244,17 @@ class Fleet {
     auto it = people_.find(id);
     return it == people_.end() ? std::nullopt : std::optional(it->second);
   }
+  // The simulator's latest ground truth of `robot`.
   std::optional<sim::GroundTruth> truth(const std::string& robot) {
     std::lock_guard lock(mutex_);
-    auto it = truth_.find(robot);
-    return it == truth_.end() ? std::nullopt : std::optional(it->second);
+    for (auto it = truths_.rbegin(); it != truths_.rend(); ++it)
+      if (it->robot_id == robot) return *it;
+    return std::nullopt;
+  }
+  // Every robot's ground truth, in the order heard.
+  std::vector<sim::GroundTruth> truths() {
+    std::lock_guard lock(mutex_);
+    return truths_;
   }
 
  private:
@@ -255,11 +262,7 @@ class Fleet {
   testing::FleetObserverCallbacks keepHistories() {
     return {.status = [this](const RobotStatus& s) { keep(statuses_, s); },
             .task_event = [this](const TaskEvent& e) { keep(events_, e); },
-            .truth =
-                [this](const sim::GroundTruth& g) {
-                  std::lock_guard lock(mutex_);
-                  truth_[g.robot_id] = g;
-                },
+            .truth = [this](const sim::GroundTruth& g) { keep(truths_, g); },
             .passerby =
                 [this](const sim::PersonState& p) {
                   std::lock_guard lock(mutex_);
@@ -328,8 +331,8 @@ class Fleet {
   std::mutex mutex_;
   std::vector<RobotStatus> statuses_;
   std::vector<TaskEvent> events_;
+  std::vector<sim::GroundTruth> truths_;
   std::map<std::string, sim::PersonState> people_;
-  std::map<std::string, sim::GroundTruth> truth_;
   std::vector<dds::RobotWords> words_;
   testing::FleetObserver observer_;  // after what its callbacks touch
   std::unique_ptr<testing::ChildProcess> server_;
