@@ -5,37 +5,35 @@
 // Every run starts the real processes on one DDS domain (loopback profile): cobot-server on the
 // sim clock, the robots (cobot-robot --pose-source localization, --per-process robots in each
 // process), then cobot-sim at the requested rate (0: as fast as it can). The benchmark's own
-// participant follows the clock, books GoToLocation tasks (mode now, for each robot, the next
-// place along a one-way loop through both corridors as soon as its last task ended) and watches
-// robot status, task events and the simulator's ground truth (for evaluation only). After a
-// warm-up it measures a window of sim time: achieved rate against the requested one, CPU per
-// process from /proc, each robot's control ticks and scan processing (its self-measurement log
-// lines, cobot-robot --stats-every), localization error (status pose against ground truth at
-// the status's stamp), confidence, tasks completed and distance driven.
+// participant (tests/testing/fleet_observer.h) follows the clock, books GoToLocation tasks (mode
+// now, for each robot, the next place along a one-way loop through both corridors as soon as its
+// last task ended) and watches robot status, task events and the simulator's ground truth (for
+// evaluation only). After a warm-up it measures a window of sim time: achieved rate against the
+// requested one, CPU per process from /proc, each robot's control ticks and scan processing (its
+// self-measurement log lines, cobot-robot --stats-every), localization error (status pose against
+// ground truth at the status's stamp), confidence, tasks completed and distance driven.
 //
 // "At real time" (printed with every run): the sim's achieved rate over the window is within 2 %
 // of the requested one, every robot processed >= 95 % of the scans the simulator sent it within
-// 100 ms of fleet time and started >= 95 % of its control ticks less than one tick period late,
-// and every robot stayed localized (95th percentile position error <= 0.15 m, none above 0.5 m,
-// never in mode lost).
+// 100 ms of fleet time (cobot-robot's RobotConfig::scan_late_after) and started >= 95 % of its
+// control ticks less than one tick period late, and every robot stayed localized (95th
+// percentile position error <= 0.15 m, none above 0.5 m, never in mode lost).
 //
 //   COBOT_DOMAIN=93 build/benchmarks/fleet_scale --robots 1,2,5,10,20,30,50 --speedup 1,10,30 --out DIR
 //
 // Bounded: each run stops after its window or --run-limit wall seconds, the sweep at the first
 // fleet size that clearly fails (achieved rate below 90 % of the requested one). Loopback only.
 #include "benchmarks/scheduling/svg_chart.h"
-#include "common/dds/clock_follower.h"
-#include "common/dds/convert.h"
-#include "common/dds/fleet_client.h"
-#include "common/dds/node.h"
 #include "common/dds/options.h"
-#include "common/dds/qos.h"
-#include "common/dds/topics.h"
 #include "common/map.h"
 #include "common/time.h"
+#include "robot/core/robot_controller.h"
 #include "robot/core/self_measurement.h"
-#include "sim/dds/convert.h"
+#include "sim/world/world.h"
 #include "tests/testing/accounts.h"
+#include "tests/testing/fleet_epoch.h"
+#include "tests/testing/fleet_launch.h"
+#include "tests/testing/fleet_observer.h"
 #include "tests/testing/process.h"
 
 #include <CLI/CLI.hpp>
@@ -66,10 +64,10 @@ using namespace std::chrono_literals;
 using Steady = std::chrono::steady_clock;
 using cobot::TimeMs;
 
-constexpr TimeMs kEpoch = 1'767'603'600'000;  // 2026-01-05T09:00:00Z, as in the end-to-end tests
-constexpr const char* kEpochText = "2026-01-05T09:00:00Z";
-constexpr double kScanHz = 10.0;        // the simulated laser's rate (sim/world/laser.h)
-constexpr TimeMs kScanOnTimeMs = 100;   // cobot-robot's RobotConfig::scan_late_after
+// Scans per fleet second: the laser cobot-sim gives every robot.
+const double kScanHz = cobot::sim::RobotConfig{}.laser.rate_hz;
+// A scan is on time when the robot localized it at most this long (fleet ms) after its stamp.
+const TimeMs kScanOnTimeMs = cobot::robot::RobotConfig{}.scan_late_after;
 constexpr double kStatsEvery = 5.0;     // fleet seconds between the robots' self-measurement lines
 constexpr double kAskTimeout = 1.0;     // nobody answers "is this where you wanted me?": go on after 1 s
 constexpr double kErrorP95Limit = 0.15; // m: every robot's 95th-percentile position error at most this
@@ -199,28 +197,20 @@ struct RobotWatch {
 
 double angleDiff(double a, double b) { return std::remainder(a - b, 2.0 * std::numbers::pi); }
 
-class Observer {
+// The benchmark's measurements of the fleet, fed by the observer's callbacks (on the
+// middleware's threads, hence the mutex); the benchmark's threads read it and note their bookings in it.
+class FleetWatch {
  public:
-  Observer(const cobot::dds::DdsOptions& dds, const FleetPlan& plan)
-      : node_(dds, "fleet-scale"), client_(node_, "fleet-scale"), follower_(node_, clock_) {
+  explicit FleetWatch(const FleetPlan& plan) {
     for (const auto& id : plan.ids) robots_[id];
-    for (const auto& id : plan.ids) {
-      status_readers_.push_back(node_.reader<cobot::msg::RobotStatus>(
-          cobot::dds::topics::robot(id, cobot::dds::topics::kStatus), cobot::dds::qos::kStatus,
-          [this](const cobot::msg::RobotStatus& m) { onStatus(cobot::dds::fromWire<cobot::RobotStatus>(m)); }));
-      event_readers_.push_back(node_.reader<cobot::msg::TaskEvent>(
-          cobot::dds::topics::robot(id, cobot::dds::topics::kTaskEvent), cobot::dds::qos::kRequest,
-          [this](const cobot::msg::TaskEvent& m) { onEvent(cobot::dds::fromWire<cobot::TaskEvent>(m)); }));
-    }
-    truth_reader_ = node_.reader<cobot::msg::GroundTruthPose>(
-        cobot::dds::topics::kGroundTruth, cobot::dds::qos::kStream, [this](const cobot::msg::GroundTruthPose& m) {
-          onTruth(cobot::dds::fromWire<cobot::sim::GroundTruth>(m));
-        });
   }
 
-  cobot::dds::FleetClient& client() { return client_; }
-  const cobot::SimClock& clock() const { return clock_; }
-  bool waitForClock(std::chrono::milliseconds timeout) const { return follower_.waitForClock(timeout); }
+  // What the fleet observer (tests/testing/fleet_observer.h) hands this watch.
+  cobot::testing::FleetObserverCallbacks callbacks() {
+    return {.status = [this](const cobot::RobotStatus& s) { onStatus(s); },
+            .task_event = [this](const cobot::TaskEvent& e) { onEvent(e); },
+            .truth = [this](const cobot::sim::GroundTruth& g) { onTruth(g); }};
+  }
 
   // Measure statuses, truth and events stamped within [from, to) (fleet time).
   void setWindow(TimeMs from, TimeMs to) {
@@ -333,19 +323,12 @@ class Observer {
     changed_.notify_all();
   }
 
-  cobot::dds::Node node_;
-  cobot::dds::FleetClient client_;
-  cobot::SimClock clock_;
-  cobot::dds::ClockFollower follower_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, RobotWatch> robots_;
   std::set<std::string> reporting_;
   std::vector<std::string> finished_;
   TimeMs from_ = std::numeric_limits<TimeMs>::max(), to_ = std::numeric_limits<TimeMs>::max();
-  std::vector<std::unique_ptr<cobot::dds::Reader<cobot::msg::RobotStatus>>> status_readers_;
-  std::unique_ptr<cobot::dds::Reader<cobot::msg::GroundTruthPose>> truth_reader_;
-  std::vector<std::unique_ptr<cobot::dds::Reader<cobot::msg::TaskEvent>>> event_readers_;
 };
 
 // ---- the robots' self-measurement lines ----
@@ -473,29 +456,21 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     fs::create_directories(dir);
   }
   const FleetPlan plan = planFleet(loop.size(), n);
-  const std::string domain = std::to_string(setup.dds.domain);
-  const std::vector<std::string> dds_args{"--domain", domain, "--profile", setup.dds.profile};
-  auto withDds = [&](std::vector<std::string> args) {
-    args.insert(args.end(), dds_args.begin(), dds_args.end());
-    if (!setup.dds.profiles_file.empty()) args.insert(args.end(), {"--profiles", setup.dds.profiles_file});
-    return args;
-  };
+  cobot::testing::FleetLaunch launch{setup.dds, {}};
+  for (int k = 0; k < n; ++k) launch.robots.push_back({plan.ids[k], loop[plan.start[k]]});
 
-  std::vector<std::string> server_args{"--data-dir", (dir / "server").string(), "--sim-clock", "--log-level", "warn"};
+  std::vector<std::string> server_args = launch.serverArgs(dir / "server");
+  server_args.insert(server_args.end(), {"--log-level", "warn"});
   // Free-running: the question is whether the robots keep up with the clock, not the other way.
-  std::vector<std::string> sim_args{"--rate", std::to_string(rate), "--start-time", kEpochText, "--log-level", "warn",
-                                    "--free-running"};
-  for (int k = 0; k < n; ++k) {
-    const std::string at = plan.ids[k] + "@" + loop[plan.start[k]];
-    server_args.insert(server_args.end(), {"--robot", at});
-    sim_args.insert(sim_args.end(), {"--robot", at});
-  }
+  std::vector<std::string> sim_args = launch.simArgs(rate);
+  sim_args.insert(sim_args.end(), {"--log-level", "warn", "--free-running"});
   // The observer books as the test administrator (tests/testing/accounts.h).
   const cobot::testing::TestAccounts accounts(dir / "accounts");
   for (const auto& a : accounts.serverArgs()) server_args.push_back(a);
   result.load_before = loadAverage();
-  Observer observer(setup.dds, plan);
-  cobot::testing::ChildProcess server(setup.bin / "cobot-server", withDds(server_args), dir / "server.log");
+  FleetWatch watch(plan);
+  cobot::testing::FleetObserver observer(setup.dds, "fleet-scale", plan.ids, watch.callbacks());
+  cobot::testing::ChildProcess server(setup.bin / "cobot-server", server_args, dir / "server.log");
 
   std::vector<std::unique_ptr<cobot::testing::ChildProcess>> robots;
   std::vector<fs::path> robot_logs;
@@ -505,16 +480,17 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
       ids.push_back(plan.ids[k]);
       starts.push_back(loop[plan.start[k]]);
     }
+    std::vector<std::string> robot_args{"--id", joined(ids, ","), "--start", joined(starts, ","), "--sim-clock",
+                                        "--pose-source", "localization", "--stats-every", std::to_string(kStatsEvery),
+                                        "--ask-timeout", std::to_string(kAskTimeout)};
+    const auto bus = launch.ddsArgs();
+    robot_args.insert(robot_args.end(), bus.begin(), bus.end());
     robot_logs.push_back(dir / ("robot-" + ids.front() + ".log"));
-    robots.push_back(std::make_unique<cobot::testing::ChildProcess>(
-        setup.bin / "cobot-robot",
-        withDds({"--id", joined(ids, ","), "--start", joined(starts, ","), "--sim-clock", "--pose-source",
-                 "localization", "--stats-every", std::to_string(kStatsEvery), "--ask-timeout",
-                 std::to_string(kAskTimeout)}),
-        robot_logs.back()));
+    robots.push_back(
+        std::make_unique<cobot::testing::ChildProcess>(setup.bin / "cobot-robot", robot_args, robot_logs.back()));
   }
   result.processes = static_cast<int>(robots.size());
-  cobot::testing::ChildProcess sim(setup.bin / "cobot-sim", withDds(sim_args), dir / "sim.log");
+  cobot::testing::ChildProcess sim(setup.bin / "cobot-sim", sim_args, dir / "sim.log");
 
   const auto began = Steady::now();
   const auto limit = began + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(setup.run_limit_s));
@@ -532,7 +508,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   // Up: the server answers and every robot reports on a running clock.
   if (!observer.client().waitForServer(60s) || !observer.waitForClock(60s)) return fail("no server or no clock");
   if (!accounts.signIn(observer.client())) return fail("the test administrator's sign-in failed");
-  while (observer.robotsReporting() < static_cast<std::size_t>(n)) {
+  while (watch.robotsReporting() < static_cast<std::size_t>(n)) {
     if (Steady::now() > limit || !alive()) return fail("not every robot reported");
     std::this_thread::sleep_for(100ms);
   }
@@ -544,7 +520,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   std::atomic<bool> stop_booking{false};
   auto book = [&](const std::string& id) {
     std::string to;
-    observer.withRobot(id, [&](RobotWatch& w) { to = loop[w.next_place]; });
+    watch.withRobot(id, [&](RobotWatch& w) { to = loop[w.next_place]; });
     cobot::BookingRequest request;
     request.mode = cobot::BookingMode::Now;
     request.robot = id;
@@ -554,7 +530,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     request.task.owner_email = "fleet-scale@example.org";
     const auto reply = observer.client().book(request, 10s);
     const bool ok = reply && reply->status == cobot::ReplyStatus::Success;
-    observer.withRobot(id, [&](RobotWatch& w) {
+    watch.withRobot(id, [&](RobotWatch& w) {
       if (ok) {
         ++w.booked;
         w.next_place = (w.next_place + plan.step) % loop.size();
@@ -564,11 +540,12 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     });
     return ok;
   };
-  for (int k = 0; k < n; ++k) observer.withRobot(plan.ids[k], [&](RobotWatch& w) { w.next_place = (plan.start[k] + plan.step) % loop.size(); });
+  for (int k = 0; k < n; ++k)
+    watch.withRobot(plan.ids[k], [&](RobotWatch& w) { w.next_place = (plan.start[k] + plan.step) % loop.size(); });
   std::thread booker([&] {
     std::deque<std::string> todo(plan.ids.begin(), plan.ids.end());
     while (!stop_booking) {
-      for (auto& id : observer.takeFinished(todo.empty() ? 200ms : 0ms)) todo.push_back(id);
+      for (auto& id : watch.takeFinished(todo.empty() ? 200ms : 0ms)) todo.push_back(id);
       if (todo.empty()) continue;
       const std::string id = todo.front();
       todo.pop_front();
@@ -597,7 +574,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   // The window.
   const TimeMs sim0 = simAt();
   const TimeMs sim_end = sim0 + static_cast<TimeMs>(setup.measure_s * 1000);
-  observer.setWindow(sim0, sim_end);
+  watch.setWindow(sim0, sim_end);
   auto cpuOf = [&] {
     std::vector<double> c{processCpuSeconds(::getpid()), processCpuSeconds(sim.pid()), processCpuSeconds(server.pid())};
     for (auto& r : robots) c.push_back(processCpuSeconds(r->pid()));
@@ -622,7 +599,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
     if (Steady::now() >= next_progress) {
       next_progress += 5s;
       int done = 0;
-      for (const auto& [id, r] : observer.snapshot()) done += r.completed;
+      for (const auto& [id, r] : watch.snapshot()) done += r.completed;
       std::printf("    %s: wall %5.1f s, sim +%6.1f s (rate %.2f), %d tasks completed, load %.1f\n", tag.c_str(), w,
                   static_cast<double>(s - sim0) / 1000.0, static_cast<double>(s - sim0) / 1000.0 / w, done,
                   loadAverage1());
@@ -664,7 +641,7 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   server.waitExit(10s);
 
   const auto self = readSelfMeasurement(robot_logs);
-  const auto watched = observer.snapshot();
+  const auto watched = watch.snapshot();
   std::vector<double> all_errors;
   double scans_on = 0, scans_expected = 0, tick_hz = 0, scan_cpu = 0;
   long scans_done = 0, scans_dropped = 0;
@@ -751,11 +728,13 @@ void printResult(const RunResult& r) {
               r.robots, rateText(r.requested).c_str(), r.achieved, r.worst_5s, r.wall_s,
               r.complete ? "" : " (INCOMPLETE)", r.cpu_sim, r.cpu_server, r.cpu_robots, r.cpu_robot_proc_max,
               r.cpu_self, r.machine_busy, std::thread::hardware_concurrency(), r.load_before.c_str(), r.load_after.c_str());
-  std::printf("     scans on time: worst robot %.1f %%, mean %.1f %%, oldest %ld ms; ticks on time: worst robot %.1f %% "
-              "(%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans sent, dropped %.1f %% "
-              "(stale, a newer one had come); localization CPU per scan mean %.2f ms, max %.1f ms%s\n",
-              100 * r.scans_on_time_min, 100 * r.scans_on_time_mean, r.age_max, 100 * r.ticks_on_time_min, r.tick_hz_mean,
-              r.tick_late_max, 100 * r.scans_processed, 100 * r.scans_dropped, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
+  std::printf("     scans on time (localized within %ld ms): worst robot %.1f %%, mean %.1f %%, oldest %ld ms; "
+              "ticks on time: worst robot %.1f %% (%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans "
+              "sent, dropped %.1f %% (stale, a newer one had come); localization CPU per scan mean %.2f ms, "
+              "max %.1f ms%s\n",
+              static_cast<long>(kScanOnTimeMs), 100 * r.scans_on_time_min, 100 * r.scans_on_time_mean, r.age_max,
+              100 * r.ticks_on_time_min, r.tick_hz_mean, r.tick_late_max, 100 * r.scans_processed,
+              100 * r.scans_dropped, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
               r.unmeasured ? (" (" + std::to_string(r.unmeasured) + " robots without measurement)").c_str() : "");
   std::printf("     position error p50 %.3f m, p95 %.3f m (worst robot %s m), max %s m; heading max %.1f deg; "
               "confident %.1f %%; robots ever lost %d; another robot within %.1f m at %.0f %% of the statuses and at "
@@ -766,7 +745,8 @@ void printResult(const RunResult& r) {
   if (r.worst.error > kErrorP95Limit)
     std::printf("     furthest off of the worst robot, %s: %.2f m at %.1f s of the run, estimate (%.2f, %.2f, %.0f deg) "
                 "confidence %.1f, truth (%.2f, %.2f)\n",
-                r.worst_robot.c_str(), r.worst.error, static_cast<double>(r.worst.stamp - kEpoch) / 1000.0,
+                r.worst_robot.c_str(), r.worst.error,
+                static_cast<double>(r.worst.stamp - cobot::testing::kFleetEpoch) / 1000.0,
                 r.worst.estimate.x, r.worst.estimate.y, r.worst.estimate.theta * 180.0 / std::numbers::pi,
                 r.worst.confidence, r.worst.truth.x(), r.worst.truth.y());
   std::printf("     tasks completed %d, failed %d, refused bookings %d, robots with no task completed %d; driven %.1f m per "
