@@ -205,12 +205,12 @@ class Fleet {
 
   // Presses `robot`'s Speak button; its greeting.
   DialogReply pressSpeak(const std::string& robot) {
-    return exchange(robot, [&] { observer_.dialog().pressSpeak(robot, clock().now()); });
+    return exchange(robot, [&] { return observer_.dialog().pressSpeak(robot, clock().now()); });
   }
   // Says `text` to `robot` in a dialog and waits, up to `sim_wait` of fleet time, for the
-  // dialog step that answers it; its lines. No answer: an empty reply.
+  // robot's whole reply to it (the lines in reply to its number); no answer: an empty reply.
   DialogReply talk(const std::string& robot, const std::string& text, TimeMs sim_wait = 30 * kSecondMs) {
-    return exchange(robot, [&] { observer_.dialog().say(robot, text, clock().now()); }, sim_wait);
+    return exchange(robot, [&] { return observer_.dialog().say(robot, text, clock().now()); }, sim_wait);
   }
   // Says `text` to `robot` without waiting for an answer (e.g. "done" to the ask it makes).
   void tell(const std::string& robot, const std::string& text) { observer_.dialog().say(robot, text, clock().now()); }
@@ -287,36 +287,21 @@ class Fleet {
     return login.code == 0;
   }
 
-  // A line of `robot`'s dialog (not what its tasks make it say).
-  static bool inDialog(const dds::RobotWords& w, const std::string& robot) {
-    return w.robot == robot && w.state != "executing";
-  }
-
   template <typename Send>
   DialogReply exchange(const std::string& robot, Send send, TimeMs sim_wait = 30 * kSecondMs) {
-    std::size_t from = 0;
-    {
-      std::lock_guard lock(mutex_);
-      from = words_.size();
-    }
-    send();
-    // The first dialog line after the sending; the step's other lines carry its stamp.
-    std::optional<TimeMs> step;
+    // The robot's reply to the utterance: its lines in reply to that number, up to the last.
+    const std::int64_t utterance = send();
+    DialogReply reply;
+    if (!utterance) return reply;
     until([&] {
       std::lock_guard lock(mutex_);
-      for (std::size_t i = from; i < words_.size() && !step; ++i)
-        if (inDialog(words_[i], robot)) step = words_[i].stamp;
-      return step.has_value();
+      return std::any_of(words_.begin(), words_.end(), [&](const dds::RobotWords& w) {
+        return w.robot == robot && w.in_reply_to == utterance && w.reply_complete;
+      });
     }, simNow() + sim_wait);
-    DialogReply reply;
-    if (!step) return reply;
-    // A step's lines leave together; a few dialog periods of fleet time later they are all here.
-    const TimeMs heard_at = simNow();
-    until([&] { return simNow() > heard_at + 500; }, heard_at + 10 * kSecondMs);
     std::lock_guard lock(mutex_);
-    for (std::size_t i = from; i < words_.size(); ++i) {
-      const auto& w = words_[i];
-      if (!inDialog(w, robot) || w.stamp != *step) continue;
+    for (const auto& w : words_) {
+      if (w.robot != robot || w.in_reply_to != utterance) continue;
       if (!w.text.empty()) reply.say.push_back(w.text);
       reply.state = w.state;
       reply.ended = reply.ended || w.end_of_dialog;
