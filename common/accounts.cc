@@ -25,8 +25,8 @@ std::optional<FieldError> checkPassword(std::string_view field, std::string_view
 std::optional<FieldError> checkPin(std::string_view field, std::string_view pin) {
   if (pin.size() < kMinPin || pin.size() > kMaxPin ||
       !std::all_of(pin.begin(), pin.end(), [](char c) { return c >= '0' && c <= '9'; }))
-    return FieldError{std::string(field), "a PIN is " + std::to_string(kMinPin) + " to " + std::to_string(kMaxPin) +
-                                              " digits"};
+    return FieldError{std::string(field),
+                      "a PIN is " + std::to_string(kMinPin) + " to " + std::to_string(kMaxPin) + " digits"};
   return std::nullopt;
 }
 

@@ -18,7 +18,7 @@ namespace cobot {
 inline constexpr std::size_t kMaxUserName = 64;    // bytes of UTF-8
 inline constexpr std::size_t kMaxPassword = 1024;  // bytes
 inline constexpr std::size_t kMinPassword = 8;
-inline constexpr std::size_t kMinPin = 4;          // digits
+inline constexpr std::size_t kMinPin = 4;  // digits
 inline constexpr std::size_t kMaxPin = 12;
 // "cbt1_" + 16 hex digits (the selector, the public half) + "_" + 64 hex digits (the secret).
 inline constexpr std::string_view kTokenPrefix = "cbt1_";
@@ -71,12 +71,12 @@ struct UserRequest {
   std::string request_id;
   std::string token;
   UserOp op = UserOp::Add;
-  std::string name;    // the account; empty for Password / Pin: the signed-in user's own
-  std::string email;   // Add
+  std::string name;            // the account; empty for Password / Pin: the signed-in user's own
+  std::string email;           // Add
   bool administrator = false;  // Add, Role
-  std::string secret;  // Add, Password: the password; Pin: the PIN (empty: remove it)
-  std::string identity;   // adapter only, as in SessionRequest
-  std::string via_robot;  // adapter only
+  std::string secret;          // Add, Password: the password; Pin: the PIN (empty: remove it)
+  std::string identity;        // adapter only, as in SessionRequest
+  std::string via_robot;       // adapter only
   bool operator==(const UserRequest&) const = default;
 };
 
@@ -106,7 +106,7 @@ struct AuditRequest {
   std::string client_id;
   std::string request_id;
   std::string token;
-  TimeMs since = 0;  // entries at or after this time
+  TimeMs since = 0;       // entries at or after this time
   std::string identity;   // adapter only
   std::string via_robot;  // adapter only
   bool operator==(const AuditRequest&) const = default;

@@ -46,8 +46,8 @@ struct BookingRequest {
   std::string request_id;
   std::string token;
   BookingMode mode = BookingMode::Window;
-  std::string robot;  // Now / AfterCurrent: the robot that was interrupted
-  Task task;  // owner: the signed-in user's name, or another's (administrators only)
+  std::string robot;      // Now / AfterCurrent: the robot that was interrupted
+  Task task;              // owner: the signed-in user's name, or another's (administrators only)
   std::string identity;   // adapter only
   std::string via_robot;  // adapter only
   bool operator==(const BookingRequest&) const = default;

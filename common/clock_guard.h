@@ -9,8 +9,8 @@
 // epoch) is taken, as the new anchor, once samples in a row have agreed with it the same way,
 // each ahead of the one before, for `confirm_for` of wall time and at least `confirmations`
 // samples (a clock that is really there keeps running; a burst of forged samples, even equal
-// ones, is cut off by the next sample of the real clock). Samples behind the clock are not taken (it never goes back). Pure: the caller gives
-// the wall time.
+// ones, is cut off by the next sample of the real clock). Samples behind the clock are not taken (it never goes back).
+// Pure: the caller gives the wall time.
 #pragma once
 
 #include "common/time.h"
@@ -24,10 +24,10 @@ class ClockGuard {
  public:
   using Wall = std::chrono::steady_clock::time_point;
   struct Options {
-    TimeMs slack = 5'000;            // fleet ms beyond what the clock could have run
-    int confirmations = 3;           // samples in a row that make a bigger jump real,
+    TimeMs slack = 5'000;                         // fleet ms beyond what the clock could have run
+    int confirmations = 3;                        // samples in a row that make a bigger jump real,
     std::chrono::milliseconds confirm_for{1000};  // over at least this much wall time
-    double unpaced_rate = 10'000.0;  // the rate taken for a clock that says 0 (as fast as it can)
+    double unpaced_rate = 10'000.0;               // the rate taken for a clock that says 0 (as fast as it can)
   };
   explicit ClockGuard(Options options) : options_(options) {}
   ClockGuard() : ClockGuard(Options{}) {}
@@ -46,9 +46,9 @@ class ClockGuard {
 
   Options options_;
   std::optional<Mark> anchor_;
-  TimeMs last_ = 0;             // the newest sample taken
-  std::optional<Mark> jump_;    // a bigger jump being confirmed: its newest sample
-  Wall jump_since_{};           // when its first sample came
+  TimeMs last_ = 0;           // the newest sample taken
+  std::optional<Mark> jump_;  // a bigger jump being confirmed: its newest sample
+  Wall jump_since_{};         // when its first sample came
   int jump_seen_ = 0;
 };
 

@@ -11,7 +11,10 @@ namespace {
 // reader knows and which yaml-cpp cannot convert to a string.
 std::string keyText(const YAML::Node& key, const std::string& where) {
   if (key.IsScalar()) return key.Scalar();
-  throw ConfigError(where + ": a key must be a text, not " + (key.IsSequence() ? "a list" : key.IsMap() ? "a map" : "empty"));
+  throw ConfigError(where + ": a key must be a text, not " +
+                    (key.IsSequence() ? "a list"
+                     : key.IsMap()    ? "a map"
+                                      : "empty"));
 }
 
 }  // namespace
@@ -28,7 +31,9 @@ ConfigNode ConfigNode::parse(const std::string& yaml, const std::string& source)
   try {
     YAML::Node node = YAML::Load(yaml);
     if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
-    if (!node.IsMap()) throw ConfigError(source + ":" + std::to_string(std::max(node.Mark().line, 0) + 1) + ": the top level must be a map of keys");
+    if (!node.IsMap())
+      throw ConfigError(source + ":" + std::to_string(std::max(node.Mark().line, 0) + 1) +
+                        ": the top level must be a map of keys");
     return ConfigNode(node, source, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(std::max(e.mark.line, 0) + 1) + ": " + e.msg);
@@ -81,8 +86,7 @@ std::vector<std::string> ConfigNode::keys() const {
 void ConfigNode::finish() const {
   for (const auto& kv : node_) {
     const auto key = keyText(kv.first, lineOf(kv.first));
-    if (!used_->count(key))
-      throw ConfigError(where(key) + ": unknown key '" + key + "'");
+    if (!used_->count(key)) throw ConfigError(where(key) + ": unknown key '" + key + "'");
   }
   for (const auto& c : *handed_out_) c.finish();
 }

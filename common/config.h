@@ -38,7 +38,7 @@ class ConfigNode {
   // positive", 0: "must be 0 or more").
   template <typename T>
   T atLeast(const std::string& key, const T& fallback, const T& least) const;
-  ConfigNode child(const std::string& key) const;       // empty map when absent
+  ConfigNode child(const std::string& key) const;                  // empty map when absent
   std::vector<ConfigNode> children(const std::string& key) const;  // a sequence of maps
   std::vector<std::string> keys() const;
 

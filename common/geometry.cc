@@ -31,9 +31,7 @@ Vec2 closestPointOnSegment(const Vec2& p, const Segment& s) {
   return s.a + t * d;
 }
 
-double distancePointToSegment(const Vec2& p, const Segment& s) {
-  return (p - closestPointOnSegment(p, s)).norm();
-}
+double distancePointToSegment(const Vec2& p, const Segment& s) { return (p - closestPointOnSegment(p, s)).norm(); }
 
 namespace {
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -45,8 +43,8 @@ int orientation(const Vec2& p, const Vec2& q, const Vec2& r) {
 }
 
 bool onSegment(const Vec2& p, const Vec2& q, const Vec2& r) {  // q on pr, given collinear
-  return q.x() <= std::max(p.x(), r.x()) && q.x() >= std::min(p.x(), r.x()) &&
-         q.y() <= std::max(p.y(), r.y()) && q.y() >= std::min(p.y(), r.y());
+  return q.x() <= std::max(p.x(), r.x()) && q.x() >= std::min(p.x(), r.x()) && q.y() <= std::max(p.y(), r.y()) &&
+         q.y() >= std::min(p.y(), r.y());
 }
 }  // namespace
 
@@ -63,8 +61,8 @@ bool segmentsIntersect(const Segment& s, const Segment& t) {
 
 double distanceSegmentToSegment(const Segment& s, const Segment& t) {
   if (segmentsIntersect(s, t)) return 0.0;
-  return std::min({distancePointToSegment(s.a, t), distancePointToSegment(s.b, t),
-                   distancePointToSegment(t.a, s), distancePointToSegment(t.b, s)});
+  return std::min({distancePointToSegment(s.a, t), distancePointToSegment(s.b, t), distancePointToSegment(t.a, s),
+                   distancePointToSegment(t.b, s)});
 }
 
 std::optional<double> rayIntersect(const Vec2& origin, const Vec2& dir, const Segment& s) {

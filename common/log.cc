@@ -6,8 +6,7 @@
 
 namespace cobot::log {
 
-void init(const std::string& process, const std::string& level,
-          const std::optional<std::filesystem::path>& file) {
+void init(const std::string& process, const std::string& level, const std::optional<std::filesystem::path>& file) {
   std::vector<spdlog::sink_ptr> sinks{std::make_shared<spdlog::sinks::stderr_color_sink_mt>()};
   if (file) {
     std::filesystem::create_directories(file->parent_path());

@@ -61,8 +61,7 @@ std::string describe(const YAML::Node& node) {
 }
 
 // Rejects keys not in `allowed` and keys given twice (yaml-cpp keeps both silently).
-void checkKeys(const YAML::Node& node, std::string_view what,
-               std::initializer_list<std::string_view> allowed) {
+void checkKeys(const YAML::Node& node, std::string_view what, std::initializer_list<std::string_view> allowed) {
   std::set<std::string> seen;
   for (const auto& kv : node) {
     const std::string key = kv.first.Scalar();
@@ -106,8 +105,8 @@ struct WallAt {
 };
 
 void addWall(std::vector<WallAt>& walls, const Vec2& a, const Vec2& b, const YAML::Node& where) {
-  if ((b - a).norm() < 1e-9) fail(where, "zero-length wall at (" + std::to_string(a.x()) + ", " +
-                                             std::to_string(a.y()) + ")");
+  if ((b - a).norm() < 1e-9)
+    fail(where, "zero-length wall at (" + std::to_string(a.x()) + ", " + std::to_string(a.y()) + ")");
   walls.push_back({{a, b}, lineOf(where)});
 }
 
@@ -115,20 +114,17 @@ void addWall(std::vector<WallAt>& walls, const Vec2& a, const Vec2& b, const YAM
 void parseWall(const YAML::Node& node, std::vector<WallAt>& walls) {
   if (node.IsSequence()) {
     if (node.size() != 4)
-      fail(node, "a wall segment must be [x1, y1, x2, y2], got " + std::to_string(node.size()) +
-                     " values");
+      fail(node, "a wall segment must be [x1, y1, x2, y2], got " + std::to_string(node.size()) + " values");
     const Vec2 a{number(node[0], "x1"), number(node[1], "y1")};
     const Vec2 b{number(node[2], "x2"), number(node[3], "y2")};
     addWall(walls, a, b, node);
     return;
   }
-  if (!node.IsMap())
-    fail(node, "a wall must be [x1, y1, x2, y2] or {chain: [[x, y], ...]}, got " + describe(node));
+  if (!node.IsMap()) fail(node, "a wall must be [x1, y1, x2, y2] or {chain: [[x, y], ...]}, got " + describe(node));
   checkKeys(node, "wall", {"chain", "closed"});
   const YAML::Node chain = node["chain"];
   if (!chain) fail(node, "wall has no 'chain'");
-  if (!chain.IsSequence() || chain.size() < 2)
-    fail(chain, "a wall chain needs a list of at least two points");
+  if (!chain.IsSequence() || chain.size() < 2) fail(chain, "a wall chain needs a list of at least two points");
   bool closed = false;
   if (const YAML::Node c = node["closed"]) {
     if (!c.IsScalar() || (c.Scalar() != "true" && c.Scalar() != "false"))
@@ -182,7 +178,8 @@ PlaceAt parsePlace(const YAML::Node& node) {
 
 Map parseMap(const YAML::Node& root) {
   // An empty file has no line of its own: the first.
-  if (!root.IsMap()) throw LoadFailure{std::max(1, lineOf(root)), "a map file must be a mapping with name, walls and places"};
+  if (!root.IsMap())
+    throw LoadFailure{std::max(1, lineOf(root)), "a map file must be a mapping with name, walls and places"};
   checkKeys(root, "map", {"name", "units", "clearance", "walls", "places"});
   if (!root["name"]) fail(root, "map has no 'name'");
   std::string name = text(root["name"], "map name");
@@ -213,10 +210,10 @@ Map parseMap(const YAML::Node& root) {
     PlaceAt at = parsePlace(node);
     const Place& p = at.place;
     if (!ids.insert(p.id).second) {
-      const auto first = std::find_if(places.begin(), places.end(),
-                                      [&](const PlaceAt& q) { return q.place.id == p.id; });
-      throw LoadFailure{at.line, "duplicate place id '" + p.id + "' (first defined at line " +
-                                     std::to_string(first->line) + ")"};
+      const auto first =
+          std::find_if(places.begin(), places.end(), [&](const PlaceAt& q) { return q.place.id == p.id; });
+      throw LoadFailure{
+          at.line, "duplicate place id '" + p.id + "' (first defined at line " + std::to_string(first->line) + ")"};
     }
     std::vector<std::pair<std::string, std::string>> names{{"id", p.id}, {"name", p.name}};
     for (const auto& a : p.aliases) names.emplace_back("alias", a);
@@ -226,9 +223,9 @@ Map parseMap(const YAML::Node& root) {
       if (key.empty()) throw LoadFailure{at.line, "place '" + p.id + "' has an empty " + what};
       const auto it = owner.find(key);
       if (it != owner.end())
-        throw LoadFailure{at.line, "the " + what + " '" + n + "' of place '" + p.id +
-                                       "' is already used by place '" + places[it->second].place.id +
-                                       "' (line " + std::to_string(places[it->second].line) + ")"};
+        throw LoadFailure{at.line, "the " + what + " '" + n + "' of place '" + p.id + "' is already used by place '" +
+                                       places[it->second].place.id + "' (line " +
+                                       std::to_string(places[it->second].line) + ")"};
       own.insert(key);
     }
     for (const auto& key : own) owner.emplace(key, places.size());
@@ -238,8 +235,7 @@ Map parseMap(const YAML::Node& root) {
         std::ostringstream reason;
         reason.precision(3);
         reason << "place '" << p.id << "' pose (" << p.pose.x << ", " << p.pose.y << ") is " << d
-               << " m from the wall of line " << w.line << ", inside the clearance of " << clearance
-               << " m";
+               << " m from the wall of line " << w.line << ", inside the clearance of " << clearance << " m";
         throw LoadFailure{at.poseLine, reason.str()};
       }
     }
@@ -280,9 +276,9 @@ std::string_view toString(PlaceKind kind) {
 }
 
 std::optional<PlaceKind> parsePlaceKind(std::string_view text) {
-  for (PlaceKind k : {PlaceKind::Office, PlaceKind::MeetingRoom, PlaceKind::Kitchen,
-                      PlaceKind::Elevator, PlaceKind::Lab, PlaceKind::PrinterRoom,
-                      PlaceKind::Restroom, PlaceKind::Lobby, PlaceKind::Storage, PlaceKind::Other})
+  for (PlaceKind k :
+       {PlaceKind::Office, PlaceKind::MeetingRoom, PlaceKind::Kitchen, PlaceKind::Elevator, PlaceKind::Lab,
+        PlaceKind::PrinterRoom, PlaceKind::Restroom, PlaceKind::Lobby, PlaceKind::Storage, PlaceKind::Other})
     if (text == toString(k)) return k;
   return std::nullopt;
 }
@@ -337,8 +333,7 @@ MapLoadResult loadMapFromString(std::string_view yaml, std::string_view source) 
   } catch (const LoadFailure& f) {
     return MapError{std::string(source), f.line, f.reason};
   } catch (const YAML::Exception& e) {
-    return MapError{std::string(source), e.mark.is_null() ? 0 : e.mark.line + 1,
-                    "YAML syntax error: " + e.msg};
+    return MapError{std::string(source), e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg};
   }
 }
 
@@ -374,8 +369,7 @@ MapLoadResult loadVectorMap(const std::filesystem::path& path) {
     }
     while (p < end && (*p == ' ' || *p == '\t')) ++p;
     if (got != 4 || p != end)
-      return MapError{path.string(), number,
-                      "expected four comma-separated numbers x1,y1,x2,y2, got '" + line + "'"};
+      return MapError{path.string(), number, "expected four comma-separated numbers x1,y1,x2,y2, got '" + line + "'"};
     const Segment s{{v[0], v[1]}, {v[2], v[3]}};
     if (s.length() < 1e-9) return MapError{path.string(), number, "zero-length wall '" + line + "'"};
     walls.push_back(s);

@@ -31,12 +31,12 @@ std::string_view toString(PlaceKind kind);
 std::optional<PlaceKind> parsePlaceKind(std::string_view text);
 
 struct Place {
-  std::string id;                     // canonical: the room number ("7405") or a unique name
-  std::string name;                   // display name ("Meeting room 7405")
-  std::vector<std::string> aliases;   // other ways people say it ("the meeting room")
+  std::string id;                    // canonical: the room number ("7405") or a unique name
+  std::string name;                  // display name ("Meeting room 7405")
+  std::vector<std::string> aliases;  // other ways people say it ("the meeting room")
   PlaceKind kind = PlaceKind::Other;
-  std::string occupant;               // for offices: who works there ("Manuela Veloso"), may be empty
-  Pose2 pose;                         // where the robot stops (default map: inside the door, facing in)
+  std::string occupant;  // for offices: who works there ("Manuela Veloso"), may be empty
+  Pose2 pose;            // where the robot stops (default map: inside the door, facing in)
 };
 
 struct MapBounds {
@@ -68,8 +68,8 @@ class Map {
 };
 
 struct MapError {
-  std::string source;   // file name or "<string>"
-  int line = 0;         // 1-based, 0 when not tied to a line
+  std::string source;  // file name or "<string>"
+  int line = 0;        // 1-based, 0 when not tied to a line
   std::string reason;
   std::string message() const;  // "office.yaml:12: place '7405' has no pose"
 };

@@ -24,7 +24,8 @@ SvgFrame svgFrame(const Map& map, const SvgLayers& layers) {
   const double titleSpace = layers.title.empty() ? 0.0 : 1.5;
   const double s = layers.pixelsPerMetre;
   return {b.min.x() - layers.margin, b.max.y() + layers.margin + titleSpace, s,
-          (b.max.x() - b.min.x() + 2 * layers.margin) * s, (b.max.y() - b.min.y() + 2 * layers.margin + titleSpace) * s};
+          (b.max.x() - b.min.x() + 2 * layers.margin) * s,
+          (b.max.y() - b.min.y() + 2 * layers.margin + titleSpace) * s};
 }
 
 std::string renderSvg(const Map& map, const SvgLayers& layers) {
@@ -45,8 +46,8 @@ std::string renderSvg(const Map& map, const SvgLayers& layers) {
 
   o << "<g stroke=\"#222\" stroke-width=\"" << 0.1 * s << "\" stroke-linecap=\"round\">\n";
   for (const auto& w : map.walls())
-    o << "<line x1=\"" << f.x(w.a.x()) << "\" y1=\"" << f.y(w.a.y()) << "\" x2=\"" << f.x(w.b.x())
-      << "\" y2=\"" << f.y(w.b.y()) << "\"/>\n";
+    o << "<line x1=\"" << f.x(w.a.x()) << "\" y1=\"" << f.y(w.a.y()) << "\" x2=\"" << f.x(w.b.x()) << "\" y2=\""
+      << f.y(w.b.y()) << "\"/>\n";
   o << "</g>\n";
 
   if (layers.placeMarkers || layers.placeLabels) {
@@ -59,47 +60,44 @@ std::string renderSvg(const Map& map, const SvgLayers& layers) {
         const Vec2 tip(px + 0.35 * s * c, py - 0.35 * s * sn);
         const Vec2 l(px - 0.2 * s * c - 0.18 * s * sn, py + 0.2 * s * sn - 0.18 * s * c);
         const Vec2 r(px - 0.2 * s * c + 0.18 * s * sn, py + 0.2 * s * sn + 0.18 * s * c);
-        o << "<polygon fill=\"#2ca02c\" points=\"" << tip.x() << ',' << tip.y() << ' ' << l.x()
-          << ',' << l.y() << ' ' << r.x() << ',' << r.y() << "\"/>\n";
+        o << "<polygon fill=\"#2ca02c\" points=\"" << tip.x() << ',' << tip.y() << ' ' << l.x() << ',' << l.y() << ' '
+          << r.x() << ',' << r.y() << "\"/>\n";
       }
       if (layers.placeLabels)
-        o << "<text x=\"" << px + 0.3 * s << "\" y=\"" << py + 0.15 * s << "\">" << svgEscape(p.id)
-          << "</text>\n";
+        o << "<text x=\"" << px + 0.3 * s << "\" y=\"" << py + 0.15 * s << "\">" << svgEscape(p.id) << "</text>\n";
     }
     o << "</g>\n";
   }
 
   for (const auto& line : layers.polylines) {
     if (line.points.empty()) continue;
-    o << "<polyline fill=\"none\" stroke=\"" << svgEscape(line.colour) << "\" stroke-width=\""
-      << line.width * s << "\" stroke-linejoin=\"round\""
-      << (line.dashed ? " stroke-dasharray=\"" + std::to_string(4 * line.width * s) + "\"" : "")
-      << " points=\"";
+    o << "<polyline fill=\"none\" stroke=\"" << svgEscape(line.colour) << "\" stroke-width=\"" << line.width * s
+      << "\" stroke-linejoin=\"round\""
+      << (line.dashed ? " stroke-dasharray=\"" + std::to_string(4 * line.width * s) + "\"" : "") << " points=\"";
     for (const auto& p : line.points) o << f.x(p.x()) << ',' << f.y(p.y()) << ' ';
     o << "\"/>\n";
     if (!line.label.empty())
-      o << "<text x=\"" << f.x(line.points.back().x()) + 0.3 * s << "\" y=\""
-        << f.y(line.points.back().y()) - 0.3 * s << "\" font-size=\"" << 0.45 * s << "\" fill=\""
-        << svgEscape(line.colour) << "\">" << svgEscape(line.label) << "</text>\n";
+      o << "<text x=\"" << f.x(line.points.back().x()) + 0.3 * s << "\" y=\"" << f.y(line.points.back().y()) - 0.3 * s
+        << "\" font-size=\"" << 0.45 * s << "\" fill=\"" << svgEscape(line.colour) << "\">" << svgEscape(line.label)
+        << "</text>\n";
   }
 
   for (const auto& c : layers.circles) {
     const double cx = f.x(c.centre.x()), cy = f.y(c.centre.y()), r = c.radius * s;
-    o << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << r << "\" stroke=\""
-      << svgEscape(c.colour) << "\" stroke-width=\"" << 0.05 * s << "\" fill=\""
-      << (c.filled ? svgEscape(c.colour) : std::string("none")) << "\" fill-opacity=\"0.6\"/>\n";
+    o << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << r << "\" stroke=\"" << svgEscape(c.colour)
+      << "\" stroke-width=\"" << 0.05 * s << "\" fill=\"" << (c.filled ? svgEscape(c.colour) : std::string("none"))
+      << "\" fill-opacity=\"0.6\"/>\n";
     if (c.heading)
-      o << "<line x1=\"" << cx << "\" y1=\"" << cy << "\" x2=\"" << cx + r * std::cos(*c.heading)
-        << "\" y2=\"" << cy - r * std::sin(*c.heading) << "\" stroke=\"black\" stroke-width=\""
-        << 0.05 * s << "\"/>\n";
+      o << "<line x1=\"" << cx << "\" y1=\"" << cy << "\" x2=\"" << cx + r * std::cos(*c.heading) << "\" y2=\""
+        << cy - r * std::sin(*c.heading) << "\" stroke=\"black\" stroke-width=\"" << 0.05 * s << "\"/>\n";
     if (!c.label.empty())
-      o << "<text x=\"" << cx + r + 0.1 * s << "\" y=\"" << cy - r << "\" font-size=\"" << 0.45 * s
-        << "\" fill=\"" << svgEscape(c.colour) << "\">" << svgEscape(c.label) << "</text>\n";
+      o << "<text x=\"" << cx + r + 0.1 * s << "\" y=\"" << cy - r << "\" font-size=\"" << 0.45 * s << "\" fill=\""
+        << svgEscape(c.colour) << "\">" << svgEscape(c.label) << "</text>\n";
   }
 
   for (const auto& t : layers.texts)
-    o << "<text x=\"" << f.x(t.at.x()) << "\" y=\"" << f.y(t.at.y()) << "\" font-size=\""
-      << t.size * s << "\" fill=\"" << svgEscape(t.colour) << "\">" << svgEscape(t.text) << "</text>\n";
+    o << "<text x=\"" << f.x(t.at.x()) << "\" y=\"" << f.y(t.at.y()) << "\" font-size=\"" << t.size * s << "\" fill=\""
+      << svgEscape(t.colour) << "\">" << svgEscape(t.text) << "</text>\n";
 
   o << "</svg>\n";
   return o.str();

@@ -16,18 +16,18 @@ namespace cobot {
 struct SvgPolyline {
   std::vector<Vec2> points;  // map coordinates, metres
   std::string colour = "#d62728";
-  double width = 0.08;       // metres
+  double width = 0.08;  // metres
   bool dashed = false;
-  std::string label;         // drawn at the last point when not empty
+  std::string label;  // drawn at the last point when not empty
 };
 
 struct SvgCircle {
   Vec2 centre{0, 0};
-  double radius = 0.25;             // metres
+  double radius = 0.25;  // metres
   std::string colour = "#1f77b4";
   bool filled = true;
-  std::optional<double> heading;    // radians; drawn as a line from the centre to the rim
-  std::string label;                // drawn beside the circle when not empty
+  std::optional<double> heading;  // radians; drawn as a line from the centre to the rim
+  std::string label;              // drawn beside the circle when not empty
 };
 
 struct SvgText {
@@ -38,11 +38,11 @@ struct SvgText {
 };
 
 struct SvgLayers {
-  std::string title;               // drawn above the map when not empty
+  std::string title;  // drawn above the map when not empty
   double pixelsPerMetre = 20.0;
-  double margin = 1.0;             // metres of white around the map
-  bool placeMarkers = true;        // a small arrow at each place's pose
-  bool placeLabels = true;         // each place's id beside its marker
+  double margin = 1.0;       // metres of white around the map
+  bool placeMarkers = true;  // a small arrow at each place's pose
+  bool placeLabels = true;   // each place's id beside its marker
   std::vector<SvgPolyline> polylines;
   std::vector<SvgCircle> circles;
   std::vector<SvgText> texts;

@@ -13,7 +13,7 @@ namespace {
 constexpr double kLabelColumn = 110.0;  // px for the robot ids
 constexpr double kRowHeight = 44.0;
 constexpr double kBarHeight = 18.0;
-constexpr double kTop = 56.0;           // title and legend
+constexpr double kTop = 56.0;  // title and legend
 constexpr double kAxisSpace = 34.0;
 constexpr double kMargin = 12.0;
 
@@ -97,15 +97,16 @@ std::string renderScheduleSvg(const std::vector<RobotSchedule>& schedules, const
       label = formatIso8601(t).substr(11, 5);
     }
     o << "<line x1=\"" << px << "\" y1=\"" << kTop << "\" x2=\"" << px << "\" y2=\"" << bottom
-      << "\" stroke=\"#ddd\"/><text x=\"" << px << "\" y=\"" << bottom + 16 << "\" text-anchor=\"middle\" fill=\"#444\">"
-      << label << "</text>\n";
+      << "\" stroke=\"#ddd\"/><text x=\"" << px << "\" y=\"" << bottom + 16
+      << "\" text-anchor=\"middle\" fill=\"#444\">" << label << "</text>\n";
   }
-  o << "<text x=\"" << kMargin + kLabelColumn + axis << "\" y=\"" << bottom + 30 << "\" text-anchor=\"end\" fill=\"#444\">"
-    << (chart.now ? "minutes from now" : "time (UTC)") << "</text>\n";
+  o << "<text x=\"" << kMargin + kLabelColumn + axis << "\" y=\"" << bottom + 30
+    << "\" text-anchor=\"end\" fill=\"#444\">" << (chart.now ? "minutes from now" : "time (UTC)") << "</text>\n";
 
   if (schedules.empty() ||
       std::all_of(schedules.begin(), schedules.end(), [](const RobotSchedule& s) { return s.tasks.empty(); }))
-    o << "<text x=\"" << kMargin + kLabelColumn + 10 << "\" y=\"" << kTop + 26 << "\" fill=\"#666\">no scheduled tasks</text>\n";
+    o << "<text x=\"" << kMargin + kLabelColumn + 10 << "\" y=\"" << kTop + 26
+      << "\" fill=\"#666\">no scheduled tasks</text>\n";
 
   for (std::size_t r = 0; r < schedules.size(); ++r) {
     const RobotSchedule& s = schedules[r];
@@ -122,8 +123,9 @@ std::string renderScheduleSvg(const std::vector<RobotSchedule>& schedules, const
         << colour << "\" fill-opacity=\"0.12\"/>\n";
       o << "<rect x=\"" << x(t.planned_start) << "\" y=\"" << bar << "\" width=\""
         << std::max(2.0, x(t.planned_end) - x(t.planned_start)) << "\" height=\"" << kBarHeight << "\" fill=\""
-        << colour << "\"><title>" << svgEscape(labelOf(t) + " (" + std::string(toString(t.type)) + "), planned " +
-                                                formatIso8601(t.planned_start) + " .. " + formatIso8601(t.planned_end))
+        << colour << "\"><title>"
+        << svgEscape(labelOf(t) + " (" + std::string(toString(t.type)) + "), planned " +
+                     formatIso8601(t.planned_start) + " .. " + formatIso8601(t.planned_end))
         << "</title></rect>\n";
       o << "<text x=\"" << x(t.planned_start) + 2 << "\" y=\"" << bar - 3 << "\" font-size=\"10\">"
         << svgEscape(labelOf(t)) << "</text>\n";

@@ -15,9 +15,9 @@
 namespace cobot {
 
 struct ScheduleChart {
-  std::string title;           // drawn above the chart when not empty
-  std::optional<TimeMs> now;   // a vertical line, and the axis's origin when given
-  double width = 1000.0;       // pixels of the time axis
+  std::string title;          // drawn above the chart when not empty
+  std::optional<TimeMs> now;  // a vertical line, and the axis's origin when given
+  double width = 1000.0;      // pixels of the time axis
 };
 
 // A complete SVG document of `schedules` (their robots in the given order).

@@ -28,8 +28,8 @@ bool hasControlChars(std::string_view s, bool allow_newlines) {
   });
 }
 
-std::optional<FieldError> checkPlace(std::string_view field, const std::string& place,
-                                     const Map& map, const TaskLimits& limits) {
+std::optional<FieldError> checkPlace(std::string_view field, const std::string& place, const Map& map,
+                                     const TaskLimits& limits) {
   if (place.empty()) return FieldError{std::string(field), "missing: this task type needs a place"};
   if (auto e = checkText(field, place, limits.max_name)) return e;
   if (!map.findPlace(place))
@@ -40,21 +40,19 @@ std::optional<FieldError> checkPlace(std::string_view field, const std::string& 
 bool plausibleEmail(std::string_view email) {
   const auto at = email.find('@');
   return at != std::string_view::npos && at > 0 && at + 1 < email.size() &&
-         email.find('@', at + 1) == std::string_view::npos &&
-         email.find(' ') == std::string_view::npos &&
+         email.find('@', at + 1) == std::string_view::npos && email.find(' ') == std::string_view::npos &&
          email.find('.', at) != std::string_view::npos;
 }
 
 }  // namespace
 
-std::optional<FieldError> checkText(std::string_view field, std::string_view value,
-                                    std::size_t max, bool allow_newlines) {
+std::optional<FieldError> checkText(std::string_view field, std::string_view value, std::size_t max,
+                                    bool allow_newlines) {
   if (value.size() > max)
-    return FieldError{std::string(field), "too long: " + std::to_string(value.size()) +
-                                              " bytes, at most " + std::to_string(max)};
+    return FieldError{std::string(field),
+                      "too long: " + std::to_string(value.size()) + " bytes, at most " + std::to_string(max)};
   if (auto bad = firstInvalidUtf8(value)) return FieldError{std::string(field), describeInvalidUtf8(value, *bad)};
-  if (hasControlChars(value, allow_newlines))
-    return FieldError{std::string(field), "contains control characters"};
+  if (hasControlChars(value, allow_newlines)) return FieldError{std::string(field), "contains control characters"};
   return std::nullopt;
 }
 
@@ -81,9 +79,7 @@ std::string_view toString(TaskStatus status) {
   return "?";
 }
 
-std::string_view toString(StopAction action) {
-  return action == StopAction::Pickup ? "pickup" : "dropoff";
-}
+std::string_view toString(StopAction action) { return action == StopAction::Pickup ? "pickup" : "dropoff"; }
 
 std::optional<TaskType> parseTaskType(std::string_view text) {
   const std::string n = normalized(text);
@@ -98,8 +94,8 @@ std::optional<TaskType> parseTaskType(std::string_view text) {
 
 std::optional<TaskStatus> parseTaskStatus(std::string_view text) {
   const std::string n = normalized(text);
-  for (TaskStatus s : {TaskStatus::Pending, TaskStatus::Scheduled, TaskStatus::Active,
-                       TaskStatus::Completed, TaskStatus::Cancelled, TaskStatus::Failed})
+  for (TaskStatus s : {TaskStatus::Pending, TaskStatus::Scheduled, TaskStatus::Active, TaskStatus::Completed,
+                       TaskStatus::Cancelled, TaskStatus::Failed})
     if (n == toString(s)) return s;
   return std::nullopt;
 }
@@ -112,8 +108,7 @@ std::optional<StopAction> parseStopAction(std::string_view text) {
 }
 
 bool isTerminal(TaskStatus status) {
-  return status == TaskStatus::Completed || status == TaskStatus::Cancelled ||
-         status == TaskStatus::Failed;
+  return status == TaskStatus::Completed || status == TaskStatus::Cancelled || status == TaskStatus::Failed;
 }
 
 std::optional<FieldError> checkWindowTimes(const Task& task, bool allow_unset) {
@@ -138,8 +133,7 @@ std::vector<std::string> placesOf(const Task& task) {
   return out;
 }
 
-std::optional<FieldError> validateTask(const Task& task, const Map& map, TimeMs now,
-                                       const TaskLimits& limits) {
+std::optional<FieldError> validateTask(const Task& task, const Map& map, TimeMs now, const TaskLimits& limits) {
   const auto type_value = static_cast<int>(task.type);
   if (type_value < 0 || type_value > static_cast<int>(TaskType::MultiObjectDeliver))
     return FieldError{"task_type", "unknown task type " + std::to_string(type_value)};
@@ -159,23 +153,20 @@ std::optional<FieldError> validateTask(const Task& task, const Map& map, TimeMs 
 
   if (auto e = checkWindowTimes(task)) return e;
   if (task.window_end <= task.window_start)
-    return FieldError{"end_time", "window ends (" + formatIso8601(task.window_end) +
-                                      ") before it starts (" + formatIso8601(task.window_start) + ")"};
+    return FieldError{"end_time", "window ends (" + formatIso8601(task.window_end) + ") before it starts (" +
+                                      formatIso8601(task.window_start) + ")"};
   if (task.window_end <= now)
-    return FieldError{"end_time", "window is in the past: it ended " + formatIso8601(task.window_end) +
-                                      ", now is " + formatIso8601(now)};
+    return FieldError{"end_time", "window is in the past: it ended " + formatIso8601(task.window_end) + ", now is " +
+                                      formatIso8601(now)};
   if (task.window_end - task.window_start > limits.max_window)
-    return FieldError{"end_time", "window longer than " +
-                                      std::to_string(limits.max_window / kHourMs) + " hours"};
+    return FieldError{"end_time", "window longer than " + std::to_string(limits.max_window / kHourMs) + " hours"};
   if (task.priority < limits.min_priority || task.priority > limits.max_priority)
-    return FieldError{"priority", "must be between " + std::to_string(limits.min_priority) +
-                                      " and " + std::to_string(limits.max_priority) + ", got " +
-                                      std::to_string(task.priority)};
+    return FieldError{"priority", "must be between " + std::to_string(limits.min_priority) + " and " +
+                                      std::to_string(limits.max_priority) + ", got " + std::to_string(task.priority)};
 
   switch (task.type) {
     case TaskType::GoToLocation:
-    case TaskType::Telepresence:
-      return checkPlace("destination", task.destination, map, limits);
+    case TaskType::Telepresence: return checkPlace("destination", task.destination, map, limits);
     case TaskType::DeliverMessage:
       if (auto e = checkPlace("destination", task.destination, map, limits)) return e;
       if (task.message.empty()) return FieldError{"message", "missing: DeliverMessage needs a message"};

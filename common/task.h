@@ -20,9 +20,8 @@ enum class TaskType { GoToLocation, DeliverObject, DeliverMessage, Telepresence,
 enum class TaskStatus { Pending, Scheduled, Active, Completed, Cancelled, Failed };
 enum class StopAction { Pickup, Dropoff };
 
-inline constexpr TaskType kAllTaskTypes[] = {TaskType::GoToLocation, TaskType::DeliverObject,
-                                             TaskType::DeliverMessage, TaskType::Telepresence,
-                                             TaskType::MultiObjectDeliver};
+inline constexpr TaskType kAllTaskTypes[] = {TaskType::GoToLocation, TaskType::DeliverObject, TaskType::DeliverMessage,
+                                             TaskType::Telepresence, TaskType::MultiObjectDeliver};
 
 std::string_view toString(TaskType type);      // "GoToLocation"
 std::string_view toString(TaskStatus status);  // "pending"
@@ -53,9 +52,9 @@ struct Task {
   std::string object;
   std::string owner_name;
   std::string owner_email;
-  std::string message;            // DeliverMessage
-  std::vector<TaskStop> stops;    // MultiObjectDeliver
-  int priority = 1;               // 1..10
+  std::string message;          // DeliverMessage
+  std::vector<TaskStop> stops;  // MultiObjectDeliver
+  int priority = 1;             // 1..10
   TaskStatus status = TaskStatus::Pending;
   std::string robot;
   TimeMs planned_start = 0;
@@ -75,8 +74,8 @@ struct FieldError {
 };
 
 struct TaskLimits {
-  std::size_t max_name = 128;         // place names, owner, object, email
-  std::size_t max_message = 1000;     // DeliverMessage text
+  std::size_t max_name = 128;      // place names, owner, object, email
+  std::size_t max_message = 1000;  // DeliverMessage text
   std::size_t max_stops = 12;
   int min_priority = 1;
   int max_priority = 10;
@@ -97,8 +96,7 @@ std::optional<FieldError> checkText(std::string_view field, std::string_view val
 // stops for MultiObjectDeliver), every place known to the map, a window within the sane time
 // range that ends after it starts and after `now`, sizes within limits, every text strict UTF-8
 // (common/utf8.h) without control characters. Returns the first problem found.
-std::optional<FieldError> validateTask(const Task& task, const Map& map, TimeMs now,
-                                       const TaskLimits& limits = {});
+std::optional<FieldError> validateTask(const Task& task, const Map& map, TimeMs now, const TaskLimits& limits = {});
 
 // Replaces every place name of the task by its canonical id (aliases -> "7405"). Call after
 // validateTask succeeded.

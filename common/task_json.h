@@ -11,12 +11,15 @@
 namespace cobot {
 
 // A fleet time as ISO 8601 text, null when it is 0 (not set).
-inline nlohmann::json isoOrNull(TimeMs t) { return t == 0 ? nlohmann::json(nullptr) : nlohmann::json(formatIso8601(t)); }
+inline nlohmann::json isoOrNull(TimeMs t) {
+  return t == 0 ? nlohmann::json(nullptr) : nlohmann::json(formatIso8601(t));
+}
 
 template <typename TimeField>
 nlohmann::json taskJson(const Task& t, TimeField&& time) {
   nlohmann::json stops = nlohmann::json::array();
-  for (const auto& s : t.stops) stops.push_back({{"place", s.place}, {"action", toString(s.action)}, {"object", s.object}});
+  for (const auto& s : t.stops)
+    stops.push_back({{"place", s.place}, {"action", toString(s.action)}, {"object", s.object}});
   return {{"id", t.id},
           {"type", toString(t.type)},
           {"status", toString(t.status)},

@@ -18,13 +18,13 @@ constexpr double kPi = std::numbers::pi;
 // Nodes sit this much beyond the clearance so that edges between them pass the >= test.
 constexpr double kNodeMargin = 1e-3;
 constexpr double kMaxCornerStep = kPi / 16;  // widest angle one polygon side of a corner covers
-constexpr double kMinConvexity = 1e-3;      // free sectors narrower than pi + this are not corners
-constexpr double kJoinTolerance = 1e-6;     // wall ends this close are the same point
-constexpr double kCellSize = 1.0;           // of the wall grid, metres
+constexpr double kMinConvexity = 1e-3;       // free sectors narrower than pi + this are not corners
+constexpr double kJoinTolerance = 1e-6;      // wall ends this close are the same point
+constexpr double kCellSize = 1.0;            // of the wall grid, metres
 
 struct Node {
   Vec2 at;
-  Vec2 normal{0, 0};  // away from the corner it rounds; zero for places (no tangency rule)
+  Vec2 normal{0, 0};     // away from the corner it rounds; zero for places (no tangency rule)
   double tangent = 1.0;  // |cos| allowed between an edge and the normal
 };
 
@@ -176,9 +176,9 @@ struct TravelOracle::Impl {
     path.push_back(a);
     std::reverse(path.begin(), path.end());
     // A place node can coincide with an end point.
-    path.erase(std::unique(path.begin(), path.end(),
-                           [](const Vec2& p, const Vec2& q) { return (p - q).norm() < 1e-12; }),
-               path.end());
+    path.erase(
+        std::unique(path.begin(), path.end(), [](const Vec2& p, const Vec2& q) { return (p - q).norm() < 1e-12; }),
+        path.end());
     if (path.size() == 1) path.push_back(b);
     return path;
   }

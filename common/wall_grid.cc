@@ -76,9 +76,7 @@ std::optional<WallGrid::Hit> WallGrid::castRayHit(const Vec2& origin, const Vec2
   const Vec2 start = origin + t_enter * dir;
   int ix = cellX(start.x()), iy = cellY(start.y());
   const int step_x = dir.x() > 0 ? 1 : -1, step_y = dir.y() > 0 ? 1 : -1;
-  const auto boundary = [&](int i, int step, int axis) {
-    return origin_[axis] + (i + (step > 0 ? 1 : 0)) * cell_;
-  };
+  const auto boundary = [&](int i, int step, int axis) { return origin_[axis] + (i + (step > 0 ? 1 : 0)) * cell_; };
   double t_max_x = std::abs(dir.x()) < 1e-15 ? kInf : (boundary(ix, step_x, 0) - origin.x()) / dir.x();
   double t_max_y = std::abs(dir.y()) < 1e-15 ? kInf : (boundary(iy, step_y, 1) - origin.y()) / dir.y();
   const double t_delta_x = std::abs(dir.x()) < 1e-15 ? kInf : cell_ / std::abs(dir.x());
@@ -135,9 +133,8 @@ std::optional<Vec2> WallGrid::nearestInSight(const Vec2& p, double reach,
 
 bool WallGrid::isMotionFree(const Vec2& a, const Vec2& b, double clearance) const {
   const Segment path{a, b};
-  return forWallsAlong(a, b, clearance, [&](std::uint32_t i) {
-    return distanceSegmentToSegment(path, walls_[i]) >= clearance;
-  });
+  return forWallsAlong(a, b, clearance,
+                       [&](std::uint32_t i) { return distanceSegmentToSegment(path, walls_[i]) >= clearance; });
 }
 
 }  // namespace cobot

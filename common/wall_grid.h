@@ -41,8 +41,7 @@ class WallGrid {
     std::size_t wall = 0;  // index into walls()
   };
   // The first wall hit along origin + t*dir (dir a unit vector) with min_range <= t <= max_range.
-  std::optional<Hit> castRayHit(const Vec2& origin, const Vec2& dir, double max_range,
-                                double min_range = 0.0) const;
+  std::optional<Hit> castRayHit(const Vec2& origin, const Vec2& dir, double max_range, double min_range = 0.0) const;
   // Its distance only.
   std::optional<double> castRay(const Vec2& origin, const Vec2& dir, double max_range) const {
     const auto hit = castRayHit(origin, dir, max_range);
@@ -122,7 +121,8 @@ bool WallGrid::forWallsAlong(const Vec2& a, const Vec2& b, double reach, F&& f) 
   const Vec2 d = b - a;
   const int slice_axis = std::abs(d.x()) >= std::abs(d.y()) ? 1 : 0, run_axis = 1 - slice_axis;
   int s0, s1;
-  if (!cellSpan(slice_axis, std::min(a[slice_axis], b[slice_axis]) - reach, std::max(a[slice_axis], b[slice_axis]) + reach, s0, s1))
+  if (!cellSpan(slice_axis, std::min(a[slice_axis], b[slice_axis]) - reach,
+                std::max(a[slice_axis], b[slice_axis]) + reach, s0, s1))
     return true;
   if (d[slice_axis] < 0) std::swap(s0, s1);
   for (int s = s0;; s += d[slice_axis] < 0 ? -1 : 1) {

@@ -12,7 +12,7 @@ PACKAGES=(
   libsqlite3-dev sqlite3 libsodium-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libcurl4-openssl-dev
   python3-aiosmtpd librsvg2-bin docker-compose openssl libcpp-httplib-dev
-  chromium chromium-driver python3-selenium
+  chromium chromium-driver python3-selenium clang-format
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -51,7 +51,7 @@ std::optional<cobot::Pose2> parsePose(const std::string& text) {
 // One start pose per robot: from --pose (x,y,theta;...) or the places of --start (a,b,...);
 // a single one is shared by all. A string says what is wrong.
 std::variant<std::vector<cobot::Pose2>, std::string> startPoses(const cobot::Map& map, std::size_t robots,
-                                                               const std::string& start, const std::string& pose) {
+                                                                const std::string& start, const std::string& pose) {
   std::vector<cobot::Pose2> poses;
   if (!start.empty() && !pose.empty()) return std::string("give --start or --pose, not both");
   if (start.empty() && pose.empty()) return std::string("give the robot's start: --start PLACE or --pose x,y,theta");
@@ -74,12 +74,13 @@ std::variant<std::vector<cobot::Pose2>, std::string> startPoses(const cobot::Map
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"cobot-robot: a CoBot that carries out its schedule from cobot-server as actions, navigates the "
-               "building, stops for people, and can be interrupted by dialog."};
+  CLI::App app{
+      "cobot-robot: a CoBot that carries out its schedule from cobot-server as actions, navigates the "
+      "building, stops for people, and can be interrupted by dialog."};
   cobot::dds::DdsOptions dds;
   cobot::dds::addDdsOptions(app, dds);
   std::string ids, map_file, config_file, start, pose, data_dir, pose_source = "localization",
-                                                                  on_ask_timeout = "continue", log_level = "info";
+                                                                 on_ask_timeout = "continue", log_level = "info";
   bool sim_clock = false;
   double ask_timeout_s = 20.0, stats_every_s = 0.0;
   unsigned seed = 1;
@@ -95,7 +96,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"odometry", "localization"}))
       ->capture_default_str();
   app.add_flag("--sim-clock", sim_clock, "follow the simulator's clock topic instead of wall time");
-  app.add_option("--data-dir", data_dir, "folder for the dialog's knowledge base and logs (default: in memory, no log file)");
+  app.add_option("--data-dir", data_dir,
+                 "folder for the dialog's knowledge base and logs (default: in memory, no log file)");
   app.add_option("--ask-timeout", ask_timeout_s, "seconds of fleet time an unanswered ask waits")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -121,7 +123,8 @@ int main(int argc, char** argv) {
   if (dds.identity.empty() && robot_ids.size() == 1) dds.identity = robot_ids.front();
   for (const auto& id : robot_ids)
     if (!cobot::dds::topics::validTopicPart(id)) {
-      std::cerr << "cobot-robot: robot id '" << id << "' must be 1-64 letters, digits, '_', '.' or '-', starting with a letter or digit\n";
+      std::cerr << "cobot-robot: robot id '" << id
+                << "' must be 1-64 letters, digits, '_', '.' or '-', starting with a letter or digit\n";
       return 2;
     }
 
@@ -137,7 +140,8 @@ int main(int argc, char** argv) {
     }
   }
   if (app.count("--pose-source")) settings.pose_source = *cobot::robot::parsePoseSourceKind(pose_source);
-  if (app.count("--ask-timeout")) settings.executive.ask_timeout = static_cast<cobot::TimeMs>(ask_timeout_s * cobot::kSecondMs);
+  if (app.count("--ask-timeout"))
+    settings.executive.ask_timeout = static_cast<cobot::TimeMs>(ask_timeout_s * cobot::kSecondMs);
   if (app.count("--on-ask-timeout"))
     settings.executive.on_ask_timeout =
         on_ask_timeout == "fail" ? cobot::executive::AskTimeout::Fail : cobot::executive::AskTimeout::Continue;

@@ -61,7 +61,8 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
 
   const ConfigNode accounts = s.child("accounts");
   auto& a = config.accounts;
-  a.token_lifetime = static_cast<TimeMs>(accounts.get<double>("token_lifetime_h", static_cast<double>(a.token_lifetime) / kHourMs) * kHourMs);
+  a.token_lifetime = static_cast<TimeMs>(
+      accounts.get<double>("token_lifetime_h", static_cast<double>(a.token_lifetime) / kHourMs) * kHourMs);
   if (accounts.has("dialog_cancel")) {
     const auto text = accounts.get<std::string>("dialog_cancel", "");
     const auto policy = accounts::parseDialogCancelPolicy(text);
@@ -88,7 +89,8 @@ ServerConfig loadServerConfig(const std::optional<std::filesystem::path>& file) 
     if (r.has("pose")) {
       const auto pose = r.child("pose");
       robot.start_pose = Pose2{pose.require<double>("x"), pose.require<double>("y"), pose.get("theta", 0.0)};
-      if (!std::isfinite(robot.start_pose->x) || !std::isfinite(robot.start_pose->y) || !std::isfinite(robot.start_pose->theta))
+      if (!std::isfinite(robot.start_pose->x) || !std::isfinite(robot.start_pose->y) ||
+          !std::isfinite(robot.start_pose->theta))
         throw ConfigError(pose.where() + ": robot '" + robot.id + "' pose must be finite numbers");
     }
     if (robot.start_place.empty() && !robot.start_pose)
@@ -111,7 +113,8 @@ std::vector<RobotState> initialRobots(const ServerConfig& config, const Map& map
     } else {
       const Place* place = map.findPlace(r.start_place);
       if (!place)
-        throw ConfigError("robot '" + r.id + "': unknown start place '" + r.start_place + "' on map '" + map.name() + "'");
+        throw ConfigError("robot '" + r.id + "': unknown start place '" + r.start_place + "' on map '" + map.name() +
+                          "'");
       state.pose = place->pose;
     }
     robots.push_back(state);

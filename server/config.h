@@ -20,20 +20,20 @@ namespace cobot::server {
 
 struct RobotConfig {
   std::string id;
-  std::string start_place;         // a place of the map, or
-  std::optional<Pose2> start_pose; // an explicit pose
+  std::string start_place;          // a place of the map, or
+  std::optional<Pose2> start_pose;  // an explicit pose
 };
 
 struct ServerConfig {
-  std::filesystem::path data_dir;   // database, spool, logs
+  std::filesystem::path data_dir;  // database, spool, logs
   std::filesystem::path map_file;
-  std::filesystem::path users_file; // empty: none
+  std::filesystem::path users_file;  // empty: none
   TravelOptions travel;
   std::vector<RobotConfig> robots;
   ServiceOptions service;
   accounts::AccountOptions accounts;
   notify::NotifyOptions notify;
-  bool sim_clock = false;           // follow the simulator's clock topic
+  bool sim_clock = false;  // follow the simulator's clock topic
 };
 
 // $COBOT_DATA_DIR, else $XDG_DATA_HOME/cobot-fleet, else ~/.local/share/cobot-fleet.

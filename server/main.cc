@@ -34,16 +34,18 @@ void onSignal(int) { g_stop = true; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"cobot-server: books and schedules the fleet's tasks, pushes each robot its schedule, "
-               "authorizes cancels and sends notices."};
+  CLI::App app{
+      "cobot-server: books and schedules the fleet's tasks, pushes each robot its schedule, "
+      "authorizes cancels and sends notices."};
   cobot::dds::DdsOptions dds;
   cobot::dds::addDdsOptions(app, dds, "server");
   std::string config_file, data_dir, map_file, users_file, smtp_url, log_level = "info";
   std::vector<std::string> robots;
   bool sim_clock = false;
   app.add_option("--config", config_file, "server configuration (YAML, a `server:` section)")->check(CLI::ExistingFile);
-  app.add_option("--data-dir", data_dir, "folder for the task database, notice spool and logs (default: " +
-                                             cobot::server::defaultDataDir().string() + ")");
+  app.add_option("--data-dir", data_dir,
+                 "folder for the task database, notice spool and logs (default: " +
+                     cobot::server::defaultDataDir().string() + ")");
   app.add_option("--map", map_file, "building map (default: the shipped office floor)");
   app.add_option("--users", users_file, "users file (YAML) to seed the database with");
   app.add_option("--robot", robots, "a robot id and start place, ID@PLACE (repeat); adds to the config's robots");
@@ -65,14 +67,15 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    auto config = cobot::server::loadServerConfig(config_file.empty() ? std::nullopt
-                                                                       : std::optional<std::filesystem::path>(config_file));
+    auto config = cobot::server::loadServerConfig(
+        config_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(config_file));
     if (!data_dir.empty()) config.data_dir = data_dir;
     if (!map_file.empty()) config.map_file = map_file;
     if (!users_file.empty()) config.users_file = users_file;
     if (!smtp_url.empty()) config.notify.smtp.url = smtp_url;
     if (sim_clock) config.sim_clock = true;
-    if (!dialog_cancel.empty()) config.accounts.dialog_cancel = *cobot::accounts::parseDialogCancelPolicy(dialog_cancel);
+    if (!dialog_cancel.empty())
+      config.accounts.dialog_cancel = *cobot::accounts::parseDialogCancelPolicy(dialog_cancel);
     if (token_hours > 0) config.accounts.token_lifetime = static_cast<cobot::TimeMs>(token_hours * cobot::kHourMs);
     if (lost_grace_s >= 0) config.service.robot_lost_grace = static_cast<cobot::TimeMs>(lost_grace_s * 1000);
     if (config.notify.spool_dir.is_relative()) config.notify.spool_dir = config.data_dir / config.notify.spool_dir;
@@ -96,7 +99,8 @@ int main(int argc, char** argv) {
     cobot::TravelOracle oracle(map, config.travel);
     auto store = cobot::store::TaskStore::open(config.data_dir / "tasks.sqlite");
     if (!config.users_file.empty())
-      cobot::store::seedUsers(store, config.users_file, [](std::string_view p) { return cobot::accounts::hashSecret(p); });
+      cobot::store::seedUsers(store, config.users_file,
+                              [](std::string_view p) { return cobot::accounts::hashSecret(p); });
 
     cobot::server::BookingService service(oracle, store, cobot::server::initialRobots(config, map), config.service);
     cobot::store::AccountStore account_store(store);
@@ -104,7 +108,7 @@ int main(int argc, char** argv) {
     cobot::accounts::RequestGate gate(service, accounts);
     auto transport = cobot::notify::makeTransport(config.notify);
     cobot::notify::NoticeDispatcher dispatcher(store, *transport, config.notify.from, config.notify.retry,
-                                       config.notify.max_per_round);
+                                               config.notify.max_per_round);
 
     cobot::SystemClock wall;
     cobot::SimClock sim;
@@ -127,10 +131,11 @@ int main(int argc, char** argv) {
     // a fault there (a store error) is caught and retried later (server/notify/mailer.h).
     cobot::notify::Mailer mail_loop(dispatcher, store);
     std::thread mailer([&] { mail_loop.run(*clock, g_stop); });
-    cobot::log::info("cobot-server '{}' ready on domain {} (profile {}), map '{}' with {} places, {} robots, data in {}, "
-                     "cancel by dialog: {}",
-                     config.service.server_name, dds.domain, dds.profile, map.name(), map.places().size(),
-                     config.robots.size(), config.data_dir.string(), toString(config.accounts.dialog_cancel));
+    cobot::log::info(
+        "cobot-server '{}' ready on domain {} (profile {}), map '{}' with {} places, {} robots, data in {}, "
+        "cancel by dialog: {}",
+        config.service.server_name, dds.domain, dds.profile, map.name(), map.places().size(), config.robots.size(),
+        config.data_dir.string(), toString(config.accounts.dialog_cancel));
     node.run(g_stop);
     mailer.join();
     cobot::log::info("cobot-server stopped");

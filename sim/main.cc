@@ -6,10 +6,10 @@
 #include "common/log.h"
 #include "common/map.h"
 #include "common/travel_oracle.h"
-#include "sim/processes/robot_processes.h"
-#include "sim/scenario/executor.h"
 #include "sim/dds/sim_node.h"
 #include "sim/dds/simulation.h"
+#include "sim/processes/robot_processes.h"
+#include "sim/scenario/executor.h"
 #include "sim/scenario/scenario.h"
 #include "sim/world/world.h"
 
@@ -37,8 +37,9 @@ cobot::TimeMs seconds(double s) { return static_cast<cobot::TimeMs>(std::llround
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"cobot-sim: the fleet simulator. Publishes the fleet clock and, per robot, odometry and laser "
-               "scans; applies velocity commands; simulates passers-by; runs scenario files."};
+  CLI::App app{
+      "cobot-sim: the fleet simulator. Publishes the fleet clock and, per robot, odometry and laser "
+      "scans; applies velocity commands; simulates passers-by; runs scenario files."};
   cobot::dds::DdsOptions dds;
   cobot::dds::addDdsOptions(app, dds, "sim");
   std::string map_file, scenario_file, picture, start_time = "now", spawn, log_level = "info";
@@ -67,8 +68,9 @@ int main(int argc, char** argv) {
   app.add_option("--tell-start", told_starts,
                  "ID@PLACE: the spawned robot ID is told it starts at PLACE, not where it is (a wrong start in a "
                  "fleet file; repeat)");
-  app.add_option("--wait", wait_s, "with a scenario or spawned robots: wall seconds to wait for the server and "
-                                   "the robots before the clock starts")
+  app.add_option("--wait", wait_s,
+                 "with a scenario or spawned robots: wall seconds to wait for the server and "
+                 "the robots before the clock starts")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   bool free_running = false;
@@ -116,7 +118,8 @@ int main(int argc, char** argv) {
     const cobot::TravelOracle oracle(map, {.clearance = 0.3});
     cobot::sim::WorldOptions world_options;
     world_options.seed = seed.value_or(scenario && scenario->seed ? *scenario->seed : 1);
-    cobot::sim::World world(map, world_options, [&](const cobot::Vec2& a, const cobot::Vec2& b) { return oracle.path(a, b); });
+    cobot::sim::World world(map, world_options,
+                            [&](const cobot::Vec2& a, const cobot::Vec2& b) { return oracle.path(a, b); });
 
     std::vector<std::pair<std::string, std::string>> fleet;  // id, start place
     for (const auto& r : robots) {
@@ -177,8 +180,9 @@ int main(int argc, char** argv) {
     if (!spawn.empty()) {
       processes = std::make_unique<cobot::sim::RobotProcesses>(spawn);
       for (const auto& [id, place] : fleet) {
-        std::vector<std::string> args{"--id",      id,          "--sim-clock", "--domain", std::to_string(dds.domain),
-                                      "--profile", dds.profile, "--profiles",  dds.profiles_file};
+        std::vector<std::string> args{
+            "--id",      id,          "--sim-clock", "--domain",       std::to_string(dds.domain),
+            "--profile", dds.profile, "--profiles",  dds.profiles_file};
         // On a secure profile each robot runs as its own identity from the same keys folder.
         if (!dds.keys_dir.empty()) args.insert(args.end(), {"--keys", dds.keys_dir});
         if (!map_file.empty()) args.insert(args.end(), {"--map", map_file});

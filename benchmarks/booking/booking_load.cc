@@ -66,7 +66,9 @@ Stats stats(std::vector<double> ms) {
   s.n = ms.size();
   if (ms.empty()) return s;
   std::sort(ms.begin(), ms.end());
-  const auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))]; };
+  const auto at = [&](double q) {
+    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))];
+  };
   s.p50 = at(0.50);
   s.p99 = at(0.99);
   s.max = ms.back();
@@ -78,8 +80,9 @@ class Server {
  public:
   Server(const fs::path& binary, const fs::path& data_dir, const std::vector<std::string>& robots,
          const cobot::dds::DdsOptions& dds, const std::vector<std::string>& extra) {
-    std::vector<std::string> argv = {binary.string(), "--data-dir", data_dir.string(), "--log-level", "warn",
-                                     "--domain", std::to_string(dds.domain), "--profile", dds.profile};
+    std::vector<std::string> argv = {binary.string(), "--data-dir", data_dir.string(),          "--log-level",
+                                     "warn",          "--domain",   std::to_string(dds.domain), "--profile",
+                                     dds.profile};
     if (!dds.keys_dir.empty()) argv.insert(argv.end(), {"--keys", dds.keys_dir, "--identity", "server"});
     for (const auto& r : robots) argv.insert(argv.end(), {"--robot", r});
     argv.insert(argv.end(), extra.begin(), extra.end());
@@ -129,7 +132,7 @@ struct RunResult {
   double seconds = 0;
   std::size_t accepted = 0, refused = 0, unanswered = 0;
   std::size_t stored = 0, distinct = 0;  // tasks the server holds; distinct task ids in replies
-  std::size_t lost = 0, extra = 0;        // accepted but not stored; stored but never accepted
+  std::size_t lost = 0, extra = 0;       // accepted but not stored; stored but never accepted
   std::vector<Sample> samples;
 };
 
@@ -177,7 +180,8 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
     warm_up.task.window_end = pong->server_time + cobot::kHourMs;
     const auto refused = f->book(warm_up, 30s);
     if (!refused || refused->status != cobot::ReplyStatus::Invalid)
-      throw std::runtime_error("the warm-up booking was not refused as invalid; see " + (data_dir / "server.out").string());
+      throw std::runtime_error("the warm-up booking was not refused as invalid; see " +
+                               (data_dir / "server.out").string());
   }
 
   const char* places[] = {"7401", "7402", "7403", "7404", "7405", "7406", "7407", "7408", "7409", "7410",
@@ -220,7 +224,8 @@ RunResult runOnce(const cobot::dds::DdsOptions& dds, const fs::path& server_bin,
 
   std::set<cobot::TaskId> ids;
   for (const auto& s : result.samples) {
-    if (!s.replied) ++result.unanswered;
+    if (!s.replied)
+      ++result.unanswered;
     else if (s.status == cobot::ReplyStatus::Success) {
       ++result.accepted;
       ids.insert(s.task_id);
@@ -255,12 +260,13 @@ Stats latency(const RunResult& r, int from = 0, int to = std::numeric_limits<int
 
 void print(const RunResult& r, int band) {
   const Stats total = latency(r);
-  std::printf("%s tasks %4d, clients %2d: %4zu accepted, %zu refused, %zu unanswered in %.2f s = %7.1f bookings/s; "
-              "latency p50 %6.2f ms  p99 %6.2f ms  max %6.2f ms; stored %zu, lost %zu, extra %zu -> %s; "
-              "load average %.2f -> %.2f\n",
-              r.secure ? "secure  " : "loopback", r.tasks, r.clients, r.accepted, r.refused, r.unanswered, r.seconds, throughput(r), total.p50, total.p99,
-              total.max, r.stored, r.lost, r.extra, good(r) ? "nothing lost or duplicated" : "MISMATCH", r.load_before,
-              r.load_after);
+  std::printf(
+      "%s tasks %4d, clients %2d: %4zu accepted, %zu refused, %zu unanswered in %.2f s = %7.1f bookings/s; "
+      "latency p50 %6.2f ms  p99 %6.2f ms  max %6.2f ms; stored %zu, lost %zu, extra %zu -> %s; "
+      "load average %.2f -> %.2f\n",
+      r.secure ? "secure  " : "loopback", r.tasks, r.clients, r.accepted, r.refused, r.unanswered, r.seconds,
+      throughput(r), total.p50, total.p99, total.max, r.stored, r.lost, r.extra,
+      good(r) ? "nothing lost or duplicated" : "MISMATCH", r.load_before, r.load_after);
   for (int from = 0; from < r.tasks; from += band) {
     const Stats b = latency(r, from, from + band);
     std::printf("    open tasks %3d..%3d: p50 %6.2f ms  p99 %6.2f ms  max %6.2f ms  (%zu)\n", from, from + band - 1,
@@ -282,7 +288,8 @@ void writeFigures(const fs::path& dir, const std::vector<const RunResult*>& medi
   int largest = 0;
   for (const auto* r : medians) {
     largest = std::max(largest, r->tasks);
-    const std::string name = std::to_string(r->tasks) + " bookings (open tasks 0.." + std::to_string(r->tasks - 1) + ")";
+    const std::string name =
+        std::to_string(r->tasks) + " bookings (open tasks 0.." + std::to_string(r->tasks - 1) + ")";
     if (rates.empty() || rates.back().name != name) rates.push_back({name, {}, {}});
     rates.back().x.push_back(r->clients);
     rates.back().y.push_back(throughput(*r));
@@ -333,9 +340,13 @@ int main(int argc, char** argv) {
   fs::path server_bin = fs::canonical("/proc/self/exe").parent_path().parent_path() / "bin" / "cobot-server";
   fs::path work = fs::temp_directory_path() / ("cobot_booking_load_" + std::to_string(::getpid()));
   app.add_option("--clients", clients_text, "client counts to run, comma-separated")->capture_default_str();
-  app.add_option("--tasks", tasks_text, "bookings per run (the schedule grows from 0 to this), comma-separated for "
-                                        "several schedule sizes")->capture_default_str();
-  app.add_option("--runs", runs, "runs of each client count and schedule size")->capture_default_str()->check(CLI::Range(1, 20));
+  app.add_option("--tasks", tasks_text,
+                 "bookings per run (the schedule grows from 0 to this), comma-separated for "
+                 "several schedule sizes")
+      ->capture_default_str();
+  app.add_option("--runs", runs, "runs of each client count and schedule size")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 20));
   app.add_option("--svg", svg_dir, "write booking_throughput.svg and booking_latency.svg into this folder");
   app.add_option("--robots", robots, "robots of the fleet (1..20)")->capture_default_str()->check(CLI::Range(1, 20));
   app.add_option("--band", band, "report latency per this many open tasks")->capture_default_str();
@@ -360,8 +371,8 @@ int main(int argc, char** argv) {
     std::string identities = "--server server --client load0";
     for (int c = 1; c < 64; ++c) identities += ",load" + std::to_string(c);
     fs::create_directories(work);
-    const std::string command = std::string(COBOT_SOURCE_DIR) + "/deploy/cobot-keys " + keys.string() + " " + identities +
-                                " >" + (work / "keys.log").string() + " 2>&1";
+    const std::string command = std::string(COBOT_SOURCE_DIR) + "/deploy/cobot-keys " + keys.string() + " " +
+                                identities + " >" + (work / "keys.log").string() + " 2>&1";
     if (std::system(command.c_str()) != 0) {
       std::cerr << "booking_load: deploy/cobot-keys failed; see " << (work / "keys.log") << "\n";
       return 1;
@@ -372,7 +383,7 @@ int main(int argc, char** argv) {
   }
 
   const char* starts[] = {"elevator", "lobby", "7401", "7402", "7410", "7420", "7430", "7403", "7404", "7405",
-                          "7406", "7407", "7408", "7409", "7411", "7412", "7413", "7414", "7415", "7416"};
+                          "7406",     "7407",  "7408", "7409", "7411", "7412", "7413", "7414", "7415", "7416"};
   std::vector<std::string> fleet;
   for (int r = 0; r < robots; ++r) fleet.push_back("cobot" + std::to_string(r + 1) + "@" + starts[r]);
 
@@ -387,9 +398,10 @@ int main(int argc, char** argv) {
         if (clients > 64) throw std::runtime_error("at most 64 clients");
         for (const auto& bus : buses) {
           for (int run = 1; run <= runs; ++run) {
-            const std::string name = bus.profile + "_t" + std::to_string(tasks) + "_c" + std::to_string(clients) + "_r" +
-                                     std::to_string(run);
-            results.push_back(runOnce(bus, server_bin, work / name, fleet, clients, tasks, std::chrono::seconds(limit_s)));
+            const std::string name = bus.profile + "_t" + std::to_string(tasks) + "_c" + std::to_string(clients) +
+                                     "_r" + std::to_string(run);
+            results.push_back(
+                runOnce(bus, server_bin, work / name, fleet, clients, tasks, std::chrono::seconds(limit_s)));
             print(results.back(), band);
             ok = ok && good(results.back());
           }
@@ -406,15 +418,18 @@ int main(int argc, char** argv) {
     for (int k = 0; k < runs; ++k) repeats.push_back(&results[i + static_cast<std::size_t>(k)]);
     medians.push_back(&median(repeats));
   }
-  std::printf("\nmedian of %d run(s) by bookings/s:\n"
-              "| bus | bookings | clients | bookings/s | p50 ms | p99 ms | max ms | p50 first / last %d open | lost / duplicated | load avg |\n"
-              "|-----|---------:|--------:|-----------:|-------:|-------:|-------:|--------------------:|------------------:|---------:|\n",
-              runs, band);
+  std::printf(
+      "\nmedian of %d run(s) by bookings/s:\n"
+      "| bus | bookings | clients | bookings/s | p50 ms | p99 ms | max ms | p50 first / last %d open | lost / "
+      "duplicated | load avg |\n"
+      "|-----|---------:|--------:|-----------:|-------:|-------:|-------:|--------------------:|------------------:|--"
+      "-------:|\n",
+      runs, band);
   for (const auto* r : medians) {
     const Stats all = latency(*r), first = latency(*r, 0, band), last = latency(*r, r->tasks - band, r->tasks);
-    std::printf("| %s | %8d | %7d | %10.0f | %6.1f | %6.1f | %6.1f | %8.1f / %-8.1f | %8zu / %-6zu | %4.1f-%-4.1f |\n", r->secure ? "secure" : "loopback", r->tasks,
-                r->clients, throughput(*r), all.p50, all.p99, all.max, first.p50, last.p50, r->lost,
-                r->extra + (r->accepted - r->distinct), r->load_before, r->load_after);
+    std::printf("| %s | %8d | %7d | %10.0f | %6.1f | %6.1f | %6.1f | %8.1f / %-8.1f | %8zu / %-6zu | %4.1f-%-4.1f |\n",
+                r->secure ? "secure" : "loopback", r->tasks, r->clients, throughput(*r), all.p50, all.p99, all.max,
+                first.p50, last.p50, r->lost, r->extra + (r->accepted - r->distinct), r->load_before, r->load_after);
   }
   if (!svg_dir.empty()) {
     // The figures are of one bus: the unsecured one when it ran (the table compares them).

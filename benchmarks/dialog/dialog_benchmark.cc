@@ -36,7 +36,8 @@ std::vector<std::vector<std::string>> readRows(const std::string& path, std::siz
     if (line.empty() || line[0] == '#') continue;
     auto row = splitTabs(line);
     while (row.size() < columns) row.emplace_back();
-    if (row.size() != columns) throw std::runtime_error(path + ":" + std::to_string(n) + ": expected " + std::to_string(columns) + " columns");
+    if (row.size() != columns)
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected " + std::to_string(columns) + " columns");
     rows.push_back(std::move(row));
   }
   return rows;
@@ -71,7 +72,8 @@ std::vector<Example> loadExamples(const std::string& path) {
   for (const auto& row : readRows(path, 8)) {
     const auto intent = parseIntent(row[1]);
     if (!intent) throw std::runtime_error(path + ": unknown intent " + row[1]);
-    out.push_back({row[0], *intent, field(row[2]), field(row[3]), field(row[4]), field(row[5]), field(row[6]), field(row[7])});
+    out.push_back(
+        {row[0], *intent, field(row[2]), field(row[3]), field(row[4]), field(row[5]), field(row[6]), field(row[7])});
   }
   return out;
 }
@@ -106,7 +108,8 @@ std::string answer(const DialogManager& dialog, const Example& ex, const Map& ma
   switch (dialog.state()) {
     case DialogState::Confirming: return expected.empty() || q.options.front() == expected ? "yes" : "no";
     case DialogState::Choosing: {
-      static const char* kOrdinal[] = {"the first one", "the second one", "the third one", "the fourth one", "the fifth one"};
+      static const char* kOrdinal[] = {"the first one", "the second one", "the third one", "the fourth one",
+                                       "the fifth one"};
       for (std::size_t i = 0; i < q.options.size() && i < 5; ++i)
         if (q.options[i] == expected) return kOrdinal[i];
       return "none of them";
@@ -133,7 +136,8 @@ int runAccuracy(const std::string& dir) {
   const auto examples = loadExamples(dir + "/heldout_phrasings.tsv");
   constexpr TimeMs kT0 = 1'800'000'000'000;
 
-  int intent_ok = 0, tasks = 0, type_ok = 0, grounded = 0, first_ok = 0, final_ok = 0, questions = 0, names = 0, booked = 0;
+  int intent_ok = 0, tasks = 0, type_ok = 0, grounded = 0, first_ok = 0, final_ok = 0, questions = 0, names = 0,
+      booked = 0;
   std::vector<std::string> misses;
   for (const auto& ex : examples) {
     KnowledgeBase kb(map);  // fresh: nothing learned from earlier examples
@@ -153,7 +157,8 @@ int runAccuracy(const std::string& dir) {
     const Grounding g = kb.groundPlace(phrase);
     const bool first_right = g.best() && g.best()->target == ex.destination;
     first_ok += first_right;
-    if (!first_right) misses.push_back("first   " + ex.text + "  -> '" + phrase + "' " + (g.best() ? g.best()->target : "(none)"));
+    if (!first_right)
+      misses.push_back("first   " + ex.text + "  -> '" + phrase + "' " + (g.best() ? g.best()->target : "(none)"));
 
     RecordingAgent agent;
     RequestHandler handler(agent, map);
@@ -176,16 +181,20 @@ int runAccuracy(const std::string& dir) {
     const bool right = agent.booked && agent.booked->destination == ex.destination &&
                        (ex.start.empty() || agent.booked->start_location == ex.start);
     final_ok += right;
-    if (!right) misses.push_back("ground  " + ex.text + "  -> " + (agent.booked ? agent.booked->destination : "(not booked)"));
+    if (!right)
+      misses.push_back("ground  " + ex.text + "  -> " + (agent.booked ? agent.booked->destination : "(not booked)"));
   }
   const auto pct = [](int a, int b) { return b ? 100.0 * a / b : 0.0; };
-  std::printf("held-out phrasings: %zu (%d task requests, %d with a destination to ground)\n", examples.size(), tasks, grounded);
-  std::printf("intent accuracy:                    %5.1f %% (%d/%zu)\n", pct(intent_ok, static_cast<int>(examples.size())), intent_ok, examples.size());
+  std::printf("held-out phrasings: %zu (%d task requests, %d with a destination to ground)\n", examples.size(), tasks,
+              grounded);
+  std::printf("intent accuracy:                    %5.1f %% (%d/%zu)\n",
+              pct(intent_ok, static_cast<int>(examples.size())), intent_ok, examples.size());
   std::printf("task type accuracy (task requests): %5.1f %% (%d/%d)\n", pct(type_ok, tasks), type_ok, tasks);
   std::printf("grounding, first guess:             %5.1f %% (%d/%d)\n", pct(first_ok, grounded), first_ok, grounded);
   std::printf("grounding, after the dialog:        %5.1f %% (%d/%d)\n", pct(final_ok, grounded), final_ok, grounded);
-  std::printf("questions asked per task:           %5.2f (%d questions, %d tasks booked; and %d for the booker's name)\n",
-              grounded ? static_cast<double>(questions) / grounded : 0.0, questions, booked, names);
+  std::printf(
+      "questions asked per task:           %5.2f (%d questions, %d tasks booked; and %d for the booker's name)\n",
+      grounded ? static_cast<double>(questions) / grounded : 0.0, questions, booked, names);
   std::printf("misses:\n");
   for (const auto& m : misses) std::printf("  %s\n", m.c_str());
   std::fflush(stdout);

@@ -68,11 +68,11 @@ using cobot::TimeMs;
 const double kScanHz = cobot::sim::RobotConfig{}.laser.rate_hz;
 // A scan is on time when the robot localized it at most this long (fleet ms) after its stamp.
 const TimeMs kScanOnTimeMs = cobot::robot::RobotConfig{}.scan_late_after;
-constexpr double kStatsEvery = 5.0;     // fleet seconds between the robots' self-measurement lines
-constexpr double kAskTimeout = 1.0;     // nobody answers "is this where you wanted me?": go on after 1 s
-constexpr double kErrorP95Limit = 0.15; // m: every robot's 95th-percentile position error at most this
-constexpr double kErrorMaxLimit = 0.5;  // m: and no status further off
-constexpr double kNearRobot = 1.5;      // m between robot centres: another robot in the laser's near view
+constexpr double kStatsEvery = 5.0;      // fleet seconds between the robots' self-measurement lines
+constexpr double kAskTimeout = 1.0;      // nobody answers "is this where you wanted me?": go on after 1 s
+constexpr double kErrorP95Limit = 0.15;  // m: every robot's 95th-percentile position error at most this
+constexpr double kErrorMaxLimit = 0.5;   // m: and no status further off
+constexpr double kNearRobot = 1.5;       // m between robot centres: another robot in the laser's near view
 
 struct Setup {
   cobot::dds::DdsOptions dds;
@@ -173,10 +173,10 @@ FleetPlan planFleet(std::size_t loop_size, int robots) {
 // ---- what the benchmark watches ----
 
 struct RobotWatch {
-  std::deque<cobot::sim::GroundTruth> truth;   // recent, oldest first
-  std::deque<cobot::RobotStatus> pending;      // statuses newer than the latest truth
-  std::vector<double> errors;                  // position error of statuses in the window, m
-  double heading_error_max = 0;                // rad
+  std::deque<cobot::sim::GroundTruth> truth;  // recent, oldest first
+  std::deque<cobot::RobotStatus> pending;     // statuses newer than the latest truth
+  std::vector<double> errors;                 // position error of statuses in the window, m
+  double heading_error_max = 0;               // rad
   // Whether another robot was near (kNearRobot, by ground truth) when a status was judged: of
   // all of them, and of those off by more than kErrorP95Limit.
   int judged = 0, judged_near = 0, off = 0, off_near = 0;
@@ -187,11 +187,11 @@ struct RobotWatch {
     cobot::Vec2 truth = cobot::Vec2::Zero();
     double confidence = 0;
   } worst;
-  int statuses = 0, confident = 0, lost = 0;   // in the window
-  double driven = 0;                           // m, in the window
-  int truths = 0, moving = 0;                  // ground-truth samples in the window; of them moving
-  int completed = 0, failed = 0;               // terminal task events in the window
-  std::size_t next_place = 0;                  // loop index of the robot's next destination
+  int statuses = 0, confident = 0, lost = 0;  // in the window
+  double driven = 0;                          // m, in the window
+  int truths = 0, moving = 0;                 // ground-truth samples in the window; of them moving
+  int completed = 0, failed = 0;              // terminal task events in the window
+  std::size_t next_place = 0;                 // loop index of the robot's next destination
   int booked = 0, refused = 0;
 };
 
@@ -278,11 +278,13 @@ class FleetWatch {
     while (!w.pending.empty() && !w.truth.empty() && w.pending.front().stamp <= w.truth.back().stamp) {
       const cobot::RobotStatus s = w.pending.front();
       w.pending.pop_front();
-      const auto after = std::find_if(w.truth.begin(), w.truth.end(), [&](const auto& g) { return g.stamp >= s.stamp; });
+      const auto after =
+          std::find_if(w.truth.begin(), w.truth.end(), [&](const auto& g) { return g.stamp >= s.stamp; });
       if (after == w.truth.begin()) continue;  // older than what we kept
       const auto& b = *after;
       const auto& a = *std::prev(after);
-      const double f = b.stamp == a.stamp ? 1.0 : static_cast<double>(s.stamp - a.stamp) / static_cast<double>(b.stamp - a.stamp);
+      const double f =
+          b.stamp == a.stamp ? 1.0 : static_cast<double>(s.stamp - a.stamp) / static_cast<double>(b.stamp - a.stamp);
       const cobot::Vec2 truth = a.pose.position() + f * (b.pose.position() - a.pose.position());
       const double theta = a.pose.theta + f * angleDiff(b.pose.theta, a.pose.theta);
       const double error = (s.pose.position() - truth).norm();
@@ -316,8 +318,10 @@ class FleetWatch {
     auto it = robots_.find(e.robot);
     if (it == robots_.end()) return;
     if (inWindow(e.stamp)) {
-      if (e.kind == cobot::TaskEventKind::Completed) ++it->second.completed;
-      else ++it->second.failed;
+      if (e.kind == cobot::TaskEventKind::Completed)
+        ++it->second.completed;
+      else
+        ++it->second.failed;
     }
     finished_.push_back(e.robot);
     changed_.notify_all();
@@ -391,26 +395,25 @@ std::string rateText(double rate) {
   return text;
 }
 
-
 struct RunResult {
   int robots = 0;
   double requested = 0;
-  bool complete = false;        // the window was measured to its end
-  double achieved = 0;          // sim s per wall s over the window
-  double worst_5s = 0;          // lowest over any 5 wall seconds of the window
+  bool complete = false;  // the window was measured to its end
+  double achieved = 0;    // sim s per wall s over the window
+  double worst_5s = 0;    // lowest over any 5 wall seconds of the window
   double wall_s = 0, sim_s = 0;
   double cpu_sim = 0, cpu_server = 0, cpu_robots = 0, cpu_robot_proc_max = 0, cpu_self = 0;  // cores
-  double machine_busy = 0;      // cores busy on the whole machine (other work included)
+  double machine_busy = 0;  // cores busy on the whole machine (other work included)
   std::string load_before, load_after;
-  std::string worst_robot;    // the robot of err_p95_worst_robot, and its status furthest off
+  std::string worst_robot;  // the robot of err_p95_worst_robot, and its status furthest off
   RobotWatch::Worst worst;
   double load_peak = 0;
   int processes = 0;
   // Robots, worst over the fleet.
   double scans_on_time_min = 0, ticks_on_time_min = 0;
   double scans_on_time_mean = 0, tick_hz_mean = 0;
-  double scans_processed = 0;   // scans localized / scans the simulator sent, whole fleet
-  double scans_dropped = 0;     // scans stale by the robot's step with a newer one there / sent, whole fleet
+  double scans_processed = 0;  // scans localized / scans the simulator sent, whole fleet
+  double scans_dropped = 0;    // scans stale by the robot's step with a newer one there / sent, whole fleet
   long age_max = 0, tick_late_max = 0;
   double scan_cpu_mean_ms = 0, scan_cpu_max_ms = 0;
   int unmeasured = 0;
@@ -480,9 +483,17 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
       ids.push_back(plan.ids[k]);
       starts.push_back(loop[plan.start[k]]);
     }
-    std::vector<std::string> robot_args{"--id", joined(ids, ","), "--start", joined(starts, ","), "--sim-clock",
-                                        "--pose-source", "localization", "--stats-every", std::to_string(kStatsEvery),
-                                        "--ask-timeout", std::to_string(kAskTimeout)};
+    std::vector<std::string> robot_args{"--id",
+                                        joined(ids, ","),
+                                        "--start",
+                                        joined(starts, ","),
+                                        "--sim-clock",
+                                        "--pose-source",
+                                        "localization",
+                                        "--stats-every",
+                                        std::to_string(kStatsEvery),
+                                        "--ask-timeout",
+                                        std::to_string(kAskTimeout)};
     const auto bus = launch.ddsArgs();
     robot_args.insert(robot_args.end(), bus.begin(), bus.end());
     robot_logs.push_back(dir / ("robot-" + ids.front() + ".log"));
@@ -493,7 +504,8 @@ RunResult runOnce(const Setup& setup, const cobot::Map& map, const std::vector<s
   cobot::testing::ChildProcess sim(setup.bin / "cobot-sim", sim_args, dir / "sim.log");
 
   const auto began = Steady::now();
-  const auto limit = began + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(setup.run_limit_s));
+  const auto limit =
+      began + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(setup.run_limit_s));
   auto alive = [&] {
     if (!server.running() || !sim.running()) return false;
     for (auto& r : robots)
@@ -723,50 +735,57 @@ std::string metres(double v) {
 }
 
 void printResult(const RunResult& r) {
-  std::printf("  => %d robots, rate %s: achieved %.3f (worst 5 s %.3f) over %.1f wall s%s; CPU cores: sim %.2f, "
-              "server %.2f, robots %.2f (busiest process %.2f), benchmark %.2f; machine busy %.2f of %u; load %s -> %s\n",
-              r.robots, rateText(r.requested).c_str(), r.achieved, r.worst_5s, r.wall_s,
-              r.complete ? "" : " (INCOMPLETE)", r.cpu_sim, r.cpu_server, r.cpu_robots, r.cpu_robot_proc_max,
-              r.cpu_self, r.machine_busy, std::thread::hardware_concurrency(), r.load_before.c_str(), r.load_after.c_str());
-  std::printf("     scans on time (localized within %ld ms): worst robot %.1f %%, mean %.1f %%, oldest %ld ms; "
-              "ticks on time: worst robot %.1f %% (%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans "
-              "sent, dropped %.1f %% (stale, a newer one had come); localization CPU per scan mean %.2f ms, "
-              "max %.1f ms%s\n",
-              static_cast<long>(kScanOnTimeMs), 100 * r.scans_on_time_min, 100 * r.scans_on_time_mean, r.age_max,
-              100 * r.ticks_on_time_min, r.tick_hz_mean, r.tick_late_max, 100 * r.scans_processed,
-              100 * r.scans_dropped, r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
-              r.unmeasured ? (" (" + std::to_string(r.unmeasured) + " robots without measurement)").c_str() : "");
-  std::printf("     position error p50 %.3f m, p95 %.3f m (worst robot %s m), max %s m; heading max %.1f deg; "
-              "confident %.1f %%; robots ever lost %d; another robot within %.1f m at %.0f %% of the statuses and at "
-              "%.0f %% of the %d off by more than %.2f m\n",
-              r.err_p50, r.err_p95, metres(r.err_p95_worst_robot).c_str(), metres(r.err_max).c_str(), r.heading_max_deg,
-              100 * r.confident, r.lost_robots, kNearRobot, 100 * r.near_share, 100 * r.off_near_share, r.off,
-              kErrorP95Limit);
+  std::printf(
+      "  => %d robots, rate %s: achieved %.3f (worst 5 s %.3f) over %.1f wall s%s; CPU cores: sim %.2f, "
+      "server %.2f, robots %.2f (busiest process %.2f), benchmark %.2f; machine busy %.2f of %u; load %s -> %s\n",
+      r.robots, rateText(r.requested).c_str(), r.achieved, r.worst_5s, r.wall_s, r.complete ? "" : " (INCOMPLETE)",
+      r.cpu_sim, r.cpu_server, r.cpu_robots, r.cpu_robot_proc_max, r.cpu_self, r.machine_busy,
+      std::thread::hardware_concurrency(), r.load_before.c_str(), r.load_after.c_str());
+  std::printf(
+      "     scans on time (localized within %ld ms): worst robot %.1f %%, mean %.1f %%, oldest %ld ms; "
+      "ticks on time: worst robot %.1f %% (%.1f Hz mean, latest %ld ms late); localized %.1f %% of the scans "
+      "sent, dropped %.1f %% (stale, a newer one had come); localization CPU per scan mean %.2f ms, "
+      "max %.1f ms%s\n",
+      static_cast<long>(kScanOnTimeMs), 100 * r.scans_on_time_min, 100 * r.scans_on_time_mean, r.age_max,
+      100 * r.ticks_on_time_min, r.tick_hz_mean, r.tick_late_max, 100 * r.scans_processed, 100 * r.scans_dropped,
+      r.scan_cpu_mean_ms, r.scan_cpu_max_ms,
+      r.unmeasured ? (" (" + std::to_string(r.unmeasured) + " robots without measurement)").c_str() : "");
+  std::printf(
+      "     position error p50 %.3f m, p95 %.3f m (worst robot %s m), max %s m; heading max %.1f deg; "
+      "confident %.1f %%; robots ever lost %d; another robot within %.1f m at %.0f %% of the statuses and at "
+      "%.0f %% of the %d off by more than %.2f m\n",
+      r.err_p50, r.err_p95, metres(r.err_p95_worst_robot).c_str(), metres(r.err_max).c_str(), r.heading_max_deg,
+      100 * r.confident, r.lost_robots, kNearRobot, 100 * r.near_share, 100 * r.off_near_share, r.off, kErrorP95Limit);
   if (r.worst.error > kErrorP95Limit)
-    std::printf("     furthest off of the worst robot, %s: %.2f m at %.1f s of the run, estimate (%.2f, %.2f, %.0f deg) "
-                "confidence %.1f, truth (%.2f, %.2f)\n",
-                r.worst_robot.c_str(), r.worst.error,
-                static_cast<double>(r.worst.stamp - cobot::testing::kFleetEpoch) / 1000.0,
-                r.worst.estimate.x, r.worst.estimate.y, r.worst.estimate.theta * 180.0 / std::numbers::pi,
-                r.worst.confidence, r.worst.truth.x(), r.worst.truth.y());
-  std::printf("     tasks completed %d, failed %d, refused bookings %d, robots with no task completed %d; driven %.1f m per "
-              "robot per sim minute, moving %.0f %% of the time -> %s\n",
-              r.completed, r.failed, r.refused, r.idle_robots, r.driven_per_robot_min, 100 * r.moving,
-              r.realTime() ? "AT REAL TIME" : "not at real time");
+    std::printf(
+        "     furthest off of the worst robot, %s: %.2f m at %.1f s of the run, estimate (%.2f, %.2f, %.0f deg) "
+        "confidence %.1f, truth (%.2f, %.2f)\n",
+        r.worst_robot.c_str(), r.worst.error, static_cast<double>(r.worst.stamp - cobot::testing::kFleetEpoch) / 1000.0,
+        r.worst.estimate.x, r.worst.estimate.y, r.worst.estimate.theta * 180.0 / std::numbers::pi, r.worst.confidence,
+        r.worst.truth.x(), r.worst.truth.y());
+  std::printf(
+      "     tasks completed %d, failed %d, refused bookings %d, robots with no task completed %d; driven %.1f m per "
+      "robot per sim minute, moving %.0f %% of the time -> %s\n",
+      r.completed, r.failed, r.refused, r.idle_robots, r.driven_per_robot_min, 100 * r.moving,
+      r.realTime() ? "AT REAL TIME" : "not at real time");
   std::fflush(stdout);
 }
 
 void printTable(const std::vector<RunResult>& runs) {
-  std::printf("\n| robots | rate asked | achieved (worst 5 s) | CPU sim / server / robots / total | scans localized / dropped / on time (worst robot) | ticks on time (worst robot) | loc. CPU/scan mean | pos. error p95 / worst robot p95 / max | confident | tasks done / failed | m/robot/min | load avg | real time |\n");
+  std::printf(
+      "\n| robots | rate asked | achieved (worst 5 s) | CPU sim / server / robots / total | scans localized / dropped "
+      "/ on time (worst robot) | ticks on time (worst robot) | loc. CPU/scan mean | pos. error p95 / worst robot p95 / "
+      "max | confident | tasks done / failed | m/robot/min | load avg | real time |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n");
   for (const auto& r : runs)
-    std::printf("| %d | %s | %.3f (%.3f) | %.2f / %.2f / %.2f / %.2f | %.0f %% / %.1f %% / %.1f %% | %.1f %% | %.2f ms | %.3f / %s / %s m | %.1f %% | %d / %d | %.1f | %s | %s |\n",
-                r.robots, rateText(r.requested).c_str(), r.achieved,
-                r.worst_5s, r.cpu_sim, r.cpu_server, r.cpu_robots, r.cpu_sim + r.cpu_server + r.cpu_robots + r.cpu_self,
-                100 * r.scans_processed, 100 * r.scans_dropped, 100 * r.scans_on_time_min, 100 * r.ticks_on_time_min,
-                r.scan_cpu_mean_ms, r.err_p95, metres(r.err_p95_worst_robot).c_str(), metres(r.err_max).c_str(),
-                100 * r.confident, r.completed, r.failed, r.driven_per_robot_min, r.load_after.c_str(),
-                r.realTime() ? "yes" : "no");
+    std::printf(
+        "| %d | %s | %.3f (%.3f) | %.2f / %.2f / %.2f / %.2f | %.0f %% / %.1f %% / %.1f %% | %.1f %% | %.2f ms | %.3f "
+        "/ %s / %s m | %.1f %% | %d / %d | %.1f | %s | %s |\n",
+        r.robots, rateText(r.requested).c_str(), r.achieved, r.worst_5s, r.cpu_sim, r.cpu_server, r.cpu_robots,
+        r.cpu_sim + r.cpu_server + r.cpu_robots + r.cpu_self, 100 * r.scans_processed, 100 * r.scans_dropped,
+        100 * r.scans_on_time_min, 100 * r.ticks_on_time_min, r.scan_cpu_mean_ms, r.err_p95,
+        metres(r.err_p95_worst_robot).c_str(), metres(r.err_max).c_str(), 100 * r.confident, r.completed, r.failed,
+        r.driven_per_robot_min, r.load_after.c_str(), r.realTime() ? "yes" : "no");
   std::fflush(stdout);
 }
 
@@ -781,8 +800,9 @@ std::vector<int> parseList(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fleet_scale: robots with localization and navigation at real time on this machine, and the "
-               "simulator's speed-up against the fleet's size (real processes on loopback DDS)"};
+  CLI::App app{
+      "fleet_scale: robots with localization and navigation at real time on this machine, and the "
+      "simulator's speed-up against the fleet's size (real processes on loopback DDS)"};
   Setup setup;
   cobot::dds::addDdsOptions(app, setup.dds);
   std::string sizes_text = "1,2,5,10,20,30,50", speedup_text = "1,10,30";
@@ -790,15 +810,19 @@ int main(int argc, char** argv) {
   setup.bin = fs::canonical("/proc/self/exe").parent_path().parent_path() / "bin";
   app.add_option("--robots", sizes_text, "fleet sizes at --rate, comma-separated (empty: none)")->capture_default_str();
   app.add_option("--rate", rate, "requested sim rate of that sweep")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--speedup", speedup_text, "fleet sizes run at rate 0 (as fast as possible), comma-separated (empty: none)")
+  app.add_option("--speedup", speedup_text,
+                 "fleet sizes run at rate 0 (as fast as possible), comma-separated (empty: none)")
       ->capture_default_str();
   app.add_option("--per-process", setup.per_process, "robots per cobot-robot process")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   app.add_option("--warmup", setup.warmup_s, "sim seconds after start-up before measuring")->capture_default_str();
-  app.add_option("--measure", setup.measure_s, "sim seconds measured per run")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--measure", setup.measure_s, "sim seconds measured per run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--min-wall", setup.min_wall_s, "wall seconds measured per run at least")->capture_default_str();
-  app.add_option("--run-limit", setup.run_limit_s, "wall seconds per run at most, start-up included")->capture_default_str();
+  app.add_option("--run-limit", setup.run_limit_s, "wall seconds per run at most, start-up included")
+      ->capture_default_str();
   app.add_option("--bin", setup.bin, "folder of cobot-server, cobot-sim and cobot-robot")->capture_default_str();
   app.add_option("--out", setup.out, "write the plots and keep every run's logs here");
   bool keep_going = false;
@@ -825,10 +849,11 @@ int main(int argc, char** argv) {
     }
   if (!setup.out.empty()) fs::create_directories(setup.out);
 
-  std::printf("fleet_scale: domain %d (profile %s), map '%s' (%zu places on the loop), %d robots per process, "
-              "warm-up %.0f sim s, window %.0f sim s (>= %.0f wall s), %u cores, load average %s\n",
-              setup.dds.domain, setup.dds.profile.c_str(), map.name().c_str(), loop.size(), setup.per_process,
-              setup.warmup_s, setup.measure_s, setup.min_wall_s, std::thread::hardware_concurrency(), loadAverage().c_str());
+  std::printf(
+      "fleet_scale: domain %d (profile %s), map '%s' (%zu places on the loop), %d robots per process, "
+      "warm-up %.0f sim s, window %.0f sim s (>= %.0f wall s), %u cores, load average %s\n",
+      setup.dds.domain, setup.dds.profile.c_str(), map.name().c_str(), loop.size(), setup.per_process, setup.warmup_s,
+      setup.measure_s, setup.min_wall_s, std::thread::hardware_concurrency(), loadAverage().c_str());
   std::fflush(stdout);
 
   std::vector<RunResult> real_time, fast;
@@ -860,7 +885,8 @@ int main(int argc, char** argv) {
   if (!setup.out.empty()) {
     namespace sb = cobot::scheduling::bench;
     if (!real_time.empty()) {
-      sb::Series rtf{"achieved / requested rate"}, cores{"CPU cores used by the fleet (of 2)"}, scans{"scans on time, worst robot (share)"};
+      sb::Series rtf{"achieved / requested rate"}, cores{"CPU cores used by the fleet (of 2)"},
+          scans{"scans on time, worst robot (share)"};
       for (const auto& r : real_time) {
         rtf.x.push_back(r.robots);
         rtf.y.push_back(r.achieved / r.requested);
@@ -885,9 +911,10 @@ int main(int argc, char** argv) {
         ticks.x.push_back(r.robots);
         ticks.y.push_back(std::max(r.tick_hz_mean / 20.0, 0.01));
       }
-      sb::writeLineChart(setup.out / "fleet_speedup.svg",
-                         {"Simulator speed-up (rate 0) against robots", "robots", "sim s per wall s / cores / share", false, true},
-                         {speed, cores, ticks});
+      sb::writeLineChart(
+          setup.out / "fleet_speedup.svg",
+          {"Simulator speed-up (rate 0) against robots", "robots", "sim s per wall s / cores / share", false, true},
+          {speed, cores, ticks});
     }
     std::printf("plots in %s\n", setup.out.c_str());
   }

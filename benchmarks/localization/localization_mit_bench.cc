@@ -152,7 +152,8 @@ int main(int argc, char** argv) {
     double keyframe_distance;
   };
   std::vector<Pose2> best;
-  for (const Variant v : {Variant{"scan-to-scan (consecutive)", 0.0}, Variant{"scan-to-keyframe (0.3 m / 10 deg)", 0.3}}) {
+  for (const Variant v :
+       {Variant{"scan-to-scan (consecutive)", 0.0}, Variant{"scan-to-keyframe (0.3 m / 10 deg)", 0.3}}) {
     ScanOdometryOptions options;
     options.keyframe_distance = v.keyframe_distance;
     options.keyframe_angle = v.keyframe_distance > 0 ? 0.17 : 0.0;
@@ -195,8 +196,9 @@ int main(int argc, char** argv) {
     e_sm.points.emplace_back(t, 100.0 * std::hypot(a.x, a.y));
     e_odo.points.emplace_back(t, 100.0 * std::hypot(b.x, b.y));
   }
-  writeSvg(std::filesystem::path(out) / "localization_mit_csail.svg", "MIT CSAIL log: scan matching vs raw odometry",
-           {Panel{"trajectories (no ground truth trajectory)", "x (m)", "y (m)", {odo, sm}, {}, true},
-            Panel{"translational error per relation (t2 - t1 < 2 s)", "t1 (s)", "error (cm)", {e_odo, e_sm}, {}, false}});
+  writeSvg(
+      std::filesystem::path(out) / "localization_mit_csail.svg", "MIT CSAIL log: scan matching vs raw odometry",
+      {Panel{"trajectories (no ground truth trajectory)", "x (m)", "y (m)", {odo, sm}, {}, true},
+       Panel{"translational error per relation (t2 - t1 < 2 s)", "t1 (s)", "error (cm)", {e_odo, e_sm}, {}, false}});
   return 0;
 }

@@ -73,11 +73,11 @@ void summarize(const std::string& tag, const char* what, int recovered, int runs
                const std::vector<double>& recovery, const std::vector<double>& scan_ms) {
   double mean = 0.0;
   for (double t : recovery) mean += t;
-  std::printf("[%s] %s: recovered %d/%d (within 5 s: %d), accepted a wrong pose in %d, time to recover mean "
-              "%.2f s, median %.2f s, max %.2f s; time per scan meanwhile p95 %.1f ms, max %.1f ms\n",
-              tag.c_str(), what, recovered, runs, within5, wrong, recovery.empty() ? 0.0 : mean / recovery.size(),
-              percentile(recovery, 0.5), percentile(recovery, 1.0), percentile(scan_ms, 0.95),
-              percentile(scan_ms, 1.0));
+  std::printf(
+      "[%s] %s: recovered %d/%d (within 5 s: %d), accepted a wrong pose in %d, time to recover mean "
+      "%.2f s, median %.2f s, max %.2f s; time per scan meanwhile p95 %.1f ms, max %.1f ms\n",
+      tag.c_str(), what, recovered, runs, within5, wrong, recovery.empty() ? 0.0 : mean / recovery.size(),
+      percentile(recovery, 0.5), percentile(recovery, 1.0), percentile(scan_ms, 0.95), percentile(scan_ms, 1.0));
 }
 
 void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_runs, int global_runs, TimeMs duration,
@@ -111,13 +111,13 @@ void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_r
   }
   std::printf("[%s] path length per run: mean %.1f m; scans not in state ok: %zu\n", tag.c_str(), travelled / runs,
               not_ok);
-  std::printf("[%s] %d runs x %.0f s, %zu scans: RMSE %.2f cm, %.3f deg; worst %.2f cm; diverged %d/%d\n",
-              tag.c_str(), runs, static_cast<double>(duration) / 1000.0, n, 100.0 * std::sqrt(sq_pos / n),
+  std::printf("[%s] %d runs x %.0f s, %zu scans: RMSE %.2f cm, %.3f deg; worst %.2f cm; diverged %d/%d\n", tag.c_str(),
+              runs, static_cast<double>(duration) / 1000.0, n, 100.0 * std::sqrt(sq_pos / n),
               kRad2Deg * std::sqrt(sq_head / n), 100.0 * worst, diverged, runs);
   double mean = 0.0;
   for (double t : times) mean += t;
-  std::printf("[%s] time per scan: mean %.2f ms, median %.2f ms, p95 %.2f ms, p99 %.2f ms, max %.2f ms\n",
-              tag.c_str(), mean / static_cast<double>(times.size()), percentile(times, 0.5), percentile(times, 0.95),
+  std::printf("[%s] time per scan: mean %.2f ms, median %.2f ms, p95 %.2f ms, p99 %.2f ms, max %.2f ms\n", tag.c_str(),
+              mean / static_cast<double>(times.size()), percentile(times, 0.5), percentile(times, 0.95),
               percentile(times, 0.99), percentile(times, 1.0));
 
   int recovered = 0, within5 = 0, wrong = 0;
@@ -137,7 +137,9 @@ void benchmarkMap(const Map& map, const std::string& tag, int runs, int kidnap_r
     wrong += acceptedWrong(run) ? 1 : 0;
     for (const auto& s : run.samples)
       if (s.t > *run.kidnapped_at) kidnap_times.push_back(s.scan_ms);
-    if (r == 0) picture(map, run, out / ("localization_" + tag + "_kidnap.svg"), "Kidnap 1 m / 30 deg at t = 10 s on " + map.name());
+    if (r == 0)
+      picture(map, run, out / ("localization_" + tag + "_kidnap.svg"),
+              "Kidnap 1 m / 30 deg at t = 10 s on " + map.name());
   }
   summarize(tag, "kidnap 1 m / 30 deg", recovered, kidnap_runs, within5, wrong, recovery, kidnap_times);
 
@@ -176,13 +178,15 @@ int main(int argc, char** argv) {
   app.add_option("--global-runs", global_runs, "seeded runs per map without an initial pose");
   app.add_option("--seconds", seconds, "simulated seconds per run");
   app.add_option("--out", out, "folder for the pictures");
-  app.add_option("--maps", maps, "comma-separated: default (deploy/maps/office_floor.yaml), synthetic "
-                                 "(the tests' office floor), ghc4");
+  app.add_option("--maps", maps,
+                 "comma-separated: default (deploy/maps/office_floor.yaml), synthetic "
+                 "(the tests' office floor), ghc4");
   CLI11_PARSE(app, argc, argv);
   std::error_code made;
   std::filesystem::create_directories(out, made);
   if (made) {
-    std::fprintf(stderr, "localization_sim_bench: cannot create --out folder '%s': %s\n", out.c_str(), made.message().c_str());
+    std::fprintf(stderr, "localization_sim_bench: cannot create --out folder '%s': %s\n", out.c_str(),
+                 made.message().c_str());
     return 2;
   }
   const auto duration = static_cast<TimeMs>(seconds * 1000.0);
@@ -197,7 +201,9 @@ int main(int argc, char** argv) {
   run("default", loadMap(defaultMapPath()));
   run("synthetic", testkit::officeFloor());
   const std::filesystem::path ghc4 = "/work/shared/data/maps/ghc4/GHC4_vector.txt";
-  if (std::filesystem::exists(ghc4)) run("ghc4", loadVectorMap(ghc4));
-  else std::printf("[ghc4] skipped: %s not found\n", ghc4.c_str());
+  if (std::filesystem::exists(ghc4))
+    run("ghc4", loadVectorMap(ghc4));
+  else
+    std::printf("[ghc4] skipped: %s not found\n", ghc4.c_str());
   return 0;
 }

@@ -133,9 +133,11 @@ RunResult simulateRun(const Map& map, const RunConfig& config) {
   Localizer localizer(map, config.localizer);
   Wanderer wanderer(config.seed);
   RunResult result;
-  if (config.known_start) localizer.setPose(robot.start, 0);
-  else result.kidnapped_at = 0;
-  Pose2 odom_offset;       // keeps the odometry continuous across a kidnap
+  if (config.known_start)
+    localizer.setPose(robot.start, 0);
+  else
+    result.kidnapped_at = 0;
+  Pose2 odom_offset;  // keeps the odometry continuous across a kidnap
   Pose2 last_odom;
   std::string id = robot.id;
   int bodies = 0;
@@ -193,10 +195,13 @@ RunResult simulateRun(const Map& map, const RunConfig& config) {
                         std::abs(normalizeAngle(s.truth.theta - s.estimate.theta)) < kGoodHeading &&
                         s.state == LocalizationState::Ok;
       if (result.kidnapped_at && !result.recovered_after && s.t > *result.kidnapped_at) {
-        if (!good) good_since = -1;
-        else if (good_since < 0) good_since = s.t;
+        if (!good)
+          good_since = -1;
+        else if (good_since < 0)
+          good_since = s.t;
         // Recovered once good for a full second; the time counts to the start of that second.
-        if (good_since >= 0 && s.t - good_since >= kSecondMs) result.recovered_after = good_since - *result.kidnapped_at;
+        if (good_since >= 0 && s.t - good_since >= kSecondMs)
+          result.recovered_after = good_since - *result.kidnapped_at;
       }
     }
   }

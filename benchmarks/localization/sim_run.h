@@ -19,14 +19,14 @@ namespace cobot::localization::bench {
 struct RunConfig {
   std::uint64_t seed = 1;
   TimeMs duration = 30 * kSecondMs;
-  double range_noise = 0.02;          // metres
-  double translation_noise = 0.03;    // odometry, m per sqrt(m)
-  double rotation_noise = 0.03;       // rad per sqrt(rad)
+  double range_noise = 0.02;        // metres
+  double translation_noise = 0.03;  // odometry, m per sqrt(m)
+  double rotation_noise = 0.03;     // rad per sqrt(rad)
   int people = 3;
-  bool known_start = true;            // false: no initial pose, the localizer searches the floor
-  std::optional<TimeMs> kidnap_at;    // when the robot is carried off
-  double kidnap_distance = 1.0;       // metres
-  double kidnap_angle = 0.5236;       // radians (30 degrees)
+  bool known_start = true;          // false: no initial pose, the localizer searches the floor
+  std::optional<TimeMs> kidnap_at;  // when the robot is carried off
+  double kidnap_distance = 1.0;     // metres
+  double kidnap_angle = 0.5236;     // radians (30 degrees)
   LocalizerOptions localizer;
 };
 
@@ -39,7 +39,7 @@ struct Sample {
 };
 
 struct RunResult {
-  std::vector<Sample> samples;       // one per scan
+  std::vector<Sample> samples;            // one per scan
   std::optional<TimeMs> kidnapped_at;     // 0 for a run without a known start
   std::optional<TimeMs> recovered_after;  // ms from then to a good estimate that stays good
 };
@@ -48,7 +48,7 @@ struct RunResult {
 RunResult simulateRun(const Map& map, const RunConfig& config);
 
 // The estimate is good when within these of the truth.
-inline constexpr double kGoodPosition = 0.15;  // metres
-inline constexpr double kGoodHeading = 0.0524; // radians (3 degrees)
+inline constexpr double kGoodPosition = 0.15;   // metres
+inline constexpr double kGoodHeading = 0.0524;  // radians (3 degrees)
 
 }  // namespace cobot::localization::bench

@@ -20,9 +20,16 @@ struct Frame {
 
 Frame frameOf(const Panel& panel, double x0) {
   Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
-  auto grow = [&](const Vec2& p) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); };
-  for (const auto& s : panel.series) for (const auto& p : s.points) grow(p);
-  for (const auto& s : panel.background) { grow(s.a); grow(s.b); }
+  auto grow = [&](const Vec2& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  for (const auto& s : panel.series)
+    for (const auto& p : s.points) grow(p);
+  for (const auto& s : panel.background) {
+    grow(s.a);
+    grow(s.b);
+  }
   if (lo.x() > hi.x()) lo = hi = Vec2(0, 0);
   if (hi.x() - lo.x() < 1e-9) hi.x() += 1.0;
   if (hi.y() - lo.y() < 1e-9) hi.y() += 1.0;
@@ -41,10 +48,14 @@ std::string num(double v) {
 std::string text(const std::string& raw) {
   std::string out;
   for (char c : raw) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -67,10 +78,10 @@ void writeSvg(const std::filesystem::path& path, const std::string& title, const
         << "' fill='none' stroke='#888'/>\n"
         << "<text x='" << a.x() << "' y='" << a.y() + 16 << "'>" << num(f.lo.x()) << "</text>"
         << "<text x='" << b.x() << "' y='" << a.y() + 16 << "' text-anchor='end'>" << num(f.hi.x()) << "</text>"
-        << "<text x='" << (a.x() + b.x()) / 2 << "' y='" << a.y() + 32 << "' text-anchor='middle'>" << text(panel.x_label)
-        << "</text>\n<text x='" << a.x() - 4 << "' y='" << a.y() << "' text-anchor='end'>" << num(f.lo.y())
-        << "</text><text x='" << a.x() - 4 << "' y='" << b.y() + 10 << "' text-anchor='end'>" << num(f.hi.y())
-        << "</text><text transform='translate(" << x0 + 14 << "," << (a.y() + b.y()) / 2
+        << "<text x='" << (a.x() + b.x()) / 2 << "' y='" << a.y() + 32 << "' text-anchor='middle'>"
+        << text(panel.x_label) << "</text>\n<text x='" << a.x() - 4 << "' y='" << a.y() << "' text-anchor='end'>"
+        << num(f.lo.y()) << "</text><text x='" << a.x() - 4 << "' y='" << b.y() + 10 << "' text-anchor='end'>"
+        << num(f.hi.y()) << "</text><text transform='translate(" << x0 + 14 << "," << (a.y() + b.y()) / 2
         << ") rotate(-90)' text-anchor='middle'>" << text(panel.y_label) << "</text>\n";
     for (const auto& s : panel.background) {
       const Vec2 p = f.map(s.a), q = f.map(s.b);

@@ -65,15 +65,15 @@ void report(const std::string& name, const Map& map, std::vector<Query>& queries
   }
   const double min_clearance = clearances.empty() ? 0.0 : *std::min_element(clearances.begin(), clearances.end());
   std::printf("\n### %s\n\n", name.c_str());
-  std::printf("%zu walls; roadmap %zu milestones built in %.0f ms (once per map).\n\n", map.walls().size(),
-              milestones, build_ms);
+  std::printf("%zu walls; roadmap %zu milestones built in %.0f ms (once per map).\n\n", map.walls().size(), milestones,
+              build_ms);
   std::printf("| measure | value | goal |\n|---|---|---|\n");
   std::printf("| queries (optimum exists) | %zu (%zu) | |\n", queries.size(), reachable);
   std::printf("| success within 1 s | %.2f%% (%zu/%zu) | >= 99%% |\n",
               reachable ? 100.0 * within_1s / reachable : 100.0, within_1s, reachable);
   std::printf("| plans where the oracle has none | %zu | 0 |\n", false_paths);
-  std::printf("| plan time median / p99 / max | %.2f / %.2f / %.2f ms | median <= 50 ms |\n",
-              percentile(times, 0.5), percentile(times, 0.99), percentile(times, 1.0));
+  std::printf("| plan time median / p99 / max | %.2f / %.2f / %.2f ms | median <= 50 ms |\n", percentile(times, 0.5),
+              percentile(times, 0.99), percentile(times, 1.0));
   std::printf("| length / optimum median / p99 / worst | %.4f / %.4f / %.4f | <= 1.02 / - / <= 1.05 |\n",
               percentile(ratios, 0.5), percentile(ratios, 0.99), percentile(ratios, 1.0));
   std::printf("| minimum clearance | %.3f m | >= 0.350 m |\n", min_clearance);
@@ -137,18 +137,22 @@ int main(int argc, char** argv) {
   std::filesystem::path svg_dir;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--points") points = std::stoul(argv[i + 1]);
-    else if (flag == "--svg") svg_dir = argv[i + 1];
-    else if (flag == "--seed") seed = static_cast<std::uint32_t>(std::stoul(argv[i + 1]));
+    if (flag == "--points")
+      points = std::stoul(argv[i + 1]);
+    else if (flag == "--svg")
+      svg_dir = argv[i + 1];
+    else if (flag == "--seed")
+      seed = static_cast<std::uint32_t>(std::stoul(argv[i + 1]));
     else {
       std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
       return 2;
     }
   }
   navigation::seedPlanners(seed);
-  std::printf("## Navigation\n\nGlobal planner (OMPL PRM* roadmap + A* + smoothing, clearance 0.35 m) against the\n"
-              "visibility-graph optimum of common/travel_oracle. Command: `navigation_benchmark --points %zu --seed %u`.\n",
-              points, seed);
+  std::printf(
+      "## Navigation\n\nGlobal planner (OMPL PRM* roadmap + A* + smoothing, clearance 0.35 m) against the\n"
+      "visibility-graph optimum of common/travel_oracle. Command: `navigation_benchmark --points %zu --seed %u`.\n",
+      points, seed);
 
   auto loaded = loadMap(defaultMapPath());
   if (auto* map = std::get_if<Map>(&loaded)) {
@@ -192,8 +196,8 @@ int main(int argc, char** argv) {
         pairs.emplace_back(free[i], free[j]);
         optima.push_back(oracle.distance(free[i], free[j]));
       }
-    run("GHC4 (real CoBot floor), all pairs of " + std::to_string(free.size()) + " seeded free points", *map,
-        pairs, svg_dir, oracle, optima);
+    run("GHC4 (real CoBot floor), all pairs of " + std::to_string(free.size()) + " seeded free points", *map, pairs,
+        svg_dir, oracle, optima);
   } else {
     std::printf("\nGHC4 not loaded: %s\n", std::get<MapError>(ghc4).message().c_str());
   }

@@ -79,7 +79,8 @@ std::optional<Instance> loadSolomon(const std::filesystem::path& dir, const std:
   std::string line;
   std::getline(in, line);
   std::int64_t capacity = 0;
-  if (std::sscanf(line.c_str(), "# VEHICLE_CAPACITY %ld", &capacity) != 1) throw std::runtime_error(name + ": no capacity line");
+  if (std::sscanf(line.c_str(), "# VEHICLE_CAPACITY %ld", &capacity) != 1)
+    throw std::runtime_error(name + ": no capacity line");
   std::getline(in, line);  // column header
   std::vector<Node> nodes;
   for (double no, x, y, demand, ready, due, service; in >> no >> x >> y >> demand >> ready >> due >> service;) {
@@ -107,7 +108,8 @@ std::optional<Instance> loadLiLim(const std::filesystem::path& dir, const std::s
   if (!(in >> vehicles >> capacity >> speed)) throw std::runtime_error(name + ": no header line");
   std::vector<Node> nodes;
   Node node;
-  for (long index; in >> index >> node.x >> node.y >> node.demand >> node.ready >> node.due >> node.service >> node.pickup >> node.delivery;) {
+  for (long index; in >> index >> node.x >> node.y >> node.demand >> node.ready >> node.due >> node.service >>
+                   node.pickup >> node.delivery;) {
     if (index != static_cast<long>(nodes.size())) throw std::runtime_error(name + ": nodes out of order");
     nodes.push_back(node);
   }
@@ -137,7 +139,9 @@ std::optional<Instance> loadLiLim(const std::filesystem::path& dir, const std::s
 RouteTotals totals(const Instance& instance, const Schedule& schedule) {
   RouteTotals out;
   const auto& pts = instance.points;
-  auto dist = [&](std::size_t a, std::size_t b) { return std::hypot(pts[a].first - pts[b].first, pts[a].second - pts[b].second); };
+  auto dist = [&](std::size_t a, std::size_t b) {
+    return std::hypot(pts[a].first - pts[b].first, pts[a].second - pts[b].second);
+  };
   for (const RobotPlan& plan : schedule.robots) {
     if (plan.tasks.empty()) continue;
     ++out.vehicles;

@@ -48,9 +48,16 @@ void BM_Heuristic(benchmark::State& state) {
 }
 BENCHMARK(BM_Heuristic)
     ->ArgNames({"robots", "tasks", "iters"})
-    ->Args({1, 10, 1000})->Args({1, 20, 1000})->Args({2, 20, 1000})->Args({5, 50, 1000})
-    ->Args({10, 100, 1000})->Args({10, 200, 1000})->Args({20, 500, 500})->Args({50, 1000, 200})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
+    ->Args({1, 10, 1000})
+    ->Args({1, 20, 1000})
+    ->Args({2, 20, 1000})
+    ->Args({5, 50, 1000})
+    ->Args({10, 100, 1000})
+    ->Args({10, 200, 1000})
+    ->Args({20, 500, 500})
+    ->Args({50, 1000, 200})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // The automatic solver on sizes the MIP takes: time to a proven optimum and its objective
 // against the heuristic's (ratio 1 = the heuristic found the optimum).
@@ -60,7 +67,8 @@ constexpr int kInstances = 3;
 std::vector<Problem> scheduledInstances(std::size_t robots, std::size_t tasks) {
   std::vector<Problem> problems;
   for (int k = 0; k < kInstances; ++k) {
-    for (std::uint64_t seed = 1 + 100 * static_cast<std::uint64_t>(k); problems.size() < static_cast<std::size_t>(k + 1); ++seed) {
+    for (std::uint64_t seed = 1 + 100 * static_cast<std::uint64_t>(k);
+         problems.size() < static_cast<std::size_t>(k + 1); ++seed) {
       Problem p = randomProblem(sizedOfficeInstance(robots, tasks, seed));
       SolveOptions h;
       h.solver = SolverKind::Heuristic;
@@ -108,8 +116,14 @@ void BM_MipVsHeuristic(benchmark::State& state) {
 }
 BENCHMARK(BM_MipVsHeuristic)
     ->ArgNames({"robots", "tasks"})
-    ->Args({1, 10})->Args({1, 15})->Args({1, 20})->Args({2, 8})->Args({2, 10})->Args({3, 8})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
+    ->Args({1, 10})
+    ->Args({1, 15})
+    ->Args({1, 20})
+    ->Args({2, 8})
+    ->Args({2, 10})
+    ->Args({3, 8})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // The one-robot dynamic program (what Auto runs for one robot) on the same instances as
 // above: time to the proven optimum, and its objective against the MIP's where the MIP
@@ -148,8 +162,14 @@ void BM_OneRobotExact(benchmark::State& state) {
 }
 BENCHMARK(BM_OneRobotExact)
     ->ArgNames({"tasks"})
-    ->Args({10})->Args({15})->Args({20})->Args({22})->Args({24})->Args({26})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
+    ->Args({10})
+    ->Args({15})
+    ->Args({20})
+    ->Args({22})
+    ->Args({24})
+    ->Args({26})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // One booking into a solved schedule of 199 open tasks on 10 robots; each iteration inserts
 // a different candidate task. Reports the latency distribution over iterations.
@@ -181,13 +201,19 @@ void BM_InsertBooking(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
   std::sort(ms.begin(), ms.end());
-  auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))]; };
+  auto at = [&](double q) {
+    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))];
+  };
   state.counters["p50_ms"] = at(0.5);
   state.counters["p99_ms"] = at(0.99);
   state.counters["max_ms"] = ms.back();
   state.counters["inserted_share"] = static_cast<double>(inserted) / static_cast<double>(ms.size());
 }
-BENCHMARK(BM_InsertBooking)->ArgNames({"robots", "open"})->Args({10, 200})->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(BM_InsertBooking)
+    ->ArgNames({"robots", "open"})
+    ->Args({10, 200})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(200);
 
 }  // namespace
 }  // namespace cobot::scheduling

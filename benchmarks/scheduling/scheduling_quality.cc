@@ -88,8 +88,9 @@ std::vector<PublicRow> publicInstances(const Args& args) {
       const auto timed = timeRoutes(inst, inst.bks_routes);
       const auto violations = timed ? checkSchedule(inst.problem, *timed) : std::vector<std::string>{"cannot time"};
       const RouteTotals t = timed ? totals(inst, *timed) : RouteTotals{};
-      std::printf("%-8s best-known solution: %d routes, %.4f, %s\n", name, t.vehicles, t.distance,
-                  violations.empty() ? "passes our checker" : std::string("checker: ").append(violations.front()).c_str());
+      std::printf(
+          "%-8s best-known solution: %d routes, %.4f, %s\n", name, t.vehicles, t.distance,
+          violations.empty() ? "passes our checker" : std::string("checker: ").append(violations.front()).c_str());
     }
     const SolveResult result = solve(inst.problem, heuristic(args.budget_s));
     const Solution* s = solutionOf(result);
@@ -100,8 +101,9 @@ std::vector<PublicRow> publicInstances(const Args& args) {
     const auto violations = checkSchedule(inst.problem, s->schedule);
     const RouteTotals t = totals(inst, s->schedule);
     const double gap = 100.0 * (t.distance - inst.bks_distance) / inst.bks_distance;
-    std::printf("%-8s %-9s %6d %10.2f | %6d %10.2f | %+8.2f %7.1f %6s\n", name, inst.family.c_str(), t.vehicles, t.distance,
-                inst.bks_vehicles, inst.bks_distance, gap, s->elapsed_ms / 1000, violations.empty() ? "ok" : "FAIL");
+    std::printf("%-8s %-9s %6d %10.2f | %6d %10.2f | %+8.2f %7.1f %6s\n", name, inst.family.c_str(), t.vehicles,
+                t.distance, inst.bks_vehicles, inst.bks_distance, gap, s->elapsed_ms / 1000,
+                violations.empty() ? "ok" : "FAIL");
     std::fflush(stdout);
     rows.push_back({name, t.vehicles, inst.bks_vehicles, t.distance, inst.bks_distance, s->elapsed_ms / 1000});
   };
@@ -111,7 +113,8 @@ std::vector<PublicRow> publicInstances(const Args& args) {
 }
 
 void smallPublicInstances(const Args& args) {
-  std::printf("\n== first 8 tasks of each public instance, 3 vehicles: heuristic (1000 iterations) vs brute-force optimum\n");
+  std::printf(
+      "\n== first 8 tasks of each public instance, 3 vehicles: heuristic (1000 iterations) vs brute-force optimum\n");
   const auto dir = dataDir();
   int equal = 0, total = 0;
   auto run = [&](const std::optional<Instance>& loaded, const char* name) {
@@ -169,10 +172,13 @@ void officeInstances(const Args& args) {
       optimal += ratio <= 1 + 1e-9 ? 1 : 0;
       worst = std::max(worst, ratio);
       mip_max_s = std::max(mip_max_s, ms->elapsed_ms / 1000);
-      if (!checkSchedule(p, hs->schedule).empty() || !checkSchedule(p, ms->schedule).empty()) std::printf("CHECK FAILED\n");
+      if (!checkSchedule(p, hs->schedule).empty() || !checkSchedule(p, ms->schedule).empty())
+        std::printf("CHECK FAILED\n");
     }
-    std::printf("%zu robot(s) %2zu tasks: MIP proven %d/%d, slowest %.2f s; heuristic at the MIP's value on %d/%d, worst ratio %.5f\n",
-                size.robots, size.tasks, proven, n, mip_max_s, optimal, n, worst);
+    std::printf(
+        "%zu robot(s) %2zu tasks: MIP proven %d/%d, slowest %.2f s; heuristic at the MIP's value on %d/%d, worst ratio "
+        "%.5f\n",
+        size.robots, size.tasks, proven, n, mip_max_s, optimal, n, worst);
     std::fflush(stdout);
   }
 
@@ -182,7 +188,8 @@ void officeInstances(const Args& args) {
     const SolveResult fast = solve(p, heuristic(1)), slow = solve(p, heuristic(20));
     const Solution *f = solutionOf(fast), *s = solutionOf(slow);
     if (!f || !s) {
-      std::printf("%zu robots %zu tasks: %s / %s\n", size.robots, size.tasks, describe(fast).c_str(), describe(slow).c_str());
+      std::printf("%zu robots %zu tasks: %s / %s\n", size.robots, size.tasks, describe(fast).c_str(),
+                  describe(slow).c_str());
       continue;
     }
     std::printf("%zu robots %3zu tasks: objective 1 s %.0f, 20 s %.0f (1 s is %+.2f %%)\n", size.robots, size.tasks,
@@ -197,14 +204,15 @@ void plot(const Args& args, const std::vector<PublicRow>& rows) {
   std::vector<double> gaps, extra;
   for (const PublicRow& r : rows) {
     std::string label = r.name;
-    if (r.vehicles > r.bks_vehicles) label.append(" (+").append(std::to_string(r.vehicles - r.bks_vehicles)).append(" veh)");
+    if (r.vehicles > r.bks_vehicles)
+      label.append(" (+").append(std::to_string(r.vehicles - r.bks_vehicles)).append(" veh)");
     labels.push_back(std::move(label));
     gaps.push_back(100.0 * (r.distance - r.bks_distance) / r.bks_distance);
   }
   const double target = 1.0;
   const auto file = std::filesystem::path(args.out) / "gap_per_instance.svg";
-  writeBarChart(file, {"Distance gap to best-known (vehicles in brackets: over best-known)", "instance", "gap %"}, labels, gaps,
-                &target);
+  writeBarChart(file, {"Distance gap to best-known (vehicles in brackets: over best-known)", "instance", "gap %"},
+                labels, gaps, &target);
   std::printf("\nwrote %s\n", file.string().c_str());
 }
 

@@ -47,7 +47,8 @@ Timed timeSolve(const Problem& p, const SolveOptions& o) {
   return out;
 }
 
-Series sweep(const char* what, std::size_t iterations, const std::vector<std::pair<std::size_t, std::size_t>>& sizes, bool by_tasks) {
+Series sweep(const char* what, std::size_t iterations, const std::vector<std::pair<std::size_t, std::size_t>>& sizes,
+             bool by_tasks) {
   Series series{std::string(what), {}, {}};
   for (auto [robots, tasks] : sizes) {
     const Problem p = randomProblem(sizedOfficeInstance(robots, tasks, 1));
@@ -85,10 +86,13 @@ void insertion(std::size_t robots, std::size_t open, std::size_t bookings) {
     }
   }
   std::sort(ms.begin(), ms.end());
-  auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))]; };
-  std::printf("insertTask, %zu robots, %zu open tasks, %zu bookings: p50 %.3f ms, p99 %.3f ms, max %.3f ms; "
-              "%zu placed (%zu by plain insertion, the rest by a 20 ms re-solve), %zu failed the checker\n",
-              robots, open, bookings, at(0.5), at(0.99), ms.back(), inserted, by_insertion, invalid);
+  auto at = [&](double q) {
+    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))];
+  };
+  std::printf(
+      "insertTask, %zu robots, %zu open tasks, %zu bookings: p50 %.3f ms, p99 %.3f ms, max %.3f ms; "
+      "%zu placed (%zu by plain insertion, the rest by a 20 ms re-solve), %zu failed the checker\n",
+      robots, open, bookings, at(0.5), at(0.99), ms.back(), inserted, by_insertion, invalid);
 }
 
 }  // namespace
@@ -111,14 +115,17 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("== heuristic solve time, %zu ruin-and-recreate iterations, against tasks (10 robots)\n", iterations);
-  const Series by_tasks = sweep("10 robots", iterations, {{10, 10}, {10, 20}, {10, 50}, {10, 100}, {10, 200}, {10, 500}, {10, 1000}}, true);
+  const Series by_tasks =
+      sweep("10 robots", iterations, {{10, 10}, {10, 20}, {10, 50}, {10, 100}, {10, 200}, {10, 500}, {10, 1000}}, true);
   std::printf("== the same against robots (200 tasks)\n");
-  const Series by_robots = sweep("200 tasks (x = robots)", iterations, {{1, 200}, {2, 200}, {5, 200}, {10, 200}, {20, 200}, {50, 200}}, false);
+  const Series by_robots = sweep("200 tasks (x = robots)", iterations,
+                                 {{1, 200}, {2, 200}, {5, 200}, {10, 200}, {20, 200}, {50, 200}}, false);
   std::printf("== one booking into a solved schedule\n");
   insertion(10, 200, bookings);
   const auto file = std::filesystem::path(out) / "solve_time_vs_tasks.svg";
   writeLineChart(file,
-                 {"Heuristic solve time (" + std::to_string(iterations) + " LNS iterations)", "tasks (or robots)", "ms", true, true},
+                 {"Heuristic solve time (" + std::to_string(iterations) + " LNS iterations)", "tasks (or robots)", "ms",
+                  true, true},
                  {by_tasks, by_robots});
   std::printf("wrote %s\n", file.string().c_str());
   return 0;

@@ -66,7 +66,8 @@ void frame(std::ostringstream& svg, const Chart& chart, const Axis* x, const Axi
   const double bottom = kHeight - kBottom;
   for (double t : y.ticks()) {
     const double py = y.map(t, bottom, kTop);
-    svg << "<line x1='" << kLeft << "' x2='" << kWidth - kRight << "' y1='" << py << "' y2='" << py << "' stroke='#ddd'/>"
+    svg << "<line x1='" << kLeft << "' x2='" << kWidth - kRight << "' y1='" << py << "' y2='" << py
+        << "' stroke='#ddd'/>"
         << "<text x='" << kLeft - 6 << "' y='" << py + 4 << "' text-anchor='end'>" << number(t) << "</text>\n";
   }
   if (x) {
@@ -76,10 +77,12 @@ void frame(std::ostringstream& svg, const Chart& chart, const Axis* x, const Axi
           << "<text x='" << px << "' y='" << bottom + 16 << "' text-anchor='middle'>" << number(t) << "</text>\n";
     }
   }
-  svg << "<rect x='" << kLeft << "' y='" << kTop << "' width='" << kWidth - kLeft - kRight << "' height='" << bottom - kTop
-      << "' fill='none' stroke='black'/>\n";
-  svg << "<text x='" << kWidth / 2 << "' y='" << kHeight - 12 << "' text-anchor='middle'>" << chart.x_label << "</text>\n";
-  svg << "<text transform='translate(16," << (kTop + bottom) / 2 << ") rotate(-90)' text-anchor='middle'>" << chart.y_label << "</text>\n";
+  svg << "<rect x='" << kLeft << "' y='" << kTop << "' width='" << kWidth - kLeft - kRight << "' height='"
+      << bottom - kTop << "' fill='none' stroke='black'/>\n";
+  svg << "<text x='" << kWidth / 2 << "' y='" << kHeight - 12 << "' text-anchor='middle'>" << chart.x_label
+      << "</text>\n";
+  svg << "<text transform='translate(16," << (kTop + bottom) / 2 << ") rotate(-90)' text-anchor='middle'>"
+      << chart.y_label << "</text>\n";
 }
 
 void save(const std::filesystem::path& file, std::ostringstream& svg) {
@@ -97,23 +100,25 @@ void writeBarChart(const std::filesystem::path& file, const Chart& chart, const 
   const Axis y = axisOf(range, chart.log_y, true);
   std::ostringstream svg;
   frame(svg, chart, nullptr, y);
-  const double bottom = kHeight - kBottom, slot = (kWidth - kLeft - kRight) / static_cast<double>(std::max<std::size_t>(1, values.size()));
+  const double bottom = kHeight - kBottom,
+               slot = (kWidth - kLeft - kRight) / static_cast<double>(std::max<std::size_t>(1, values.size()));
   const double zero = y.map(std::max(y.lo, 0.0), bottom, kTop);
   for (std::size_t i = 0; i < values.size(); ++i) {
     const double px = kLeft + slot * static_cast<double>(i);
     if (std::isfinite(values[i])) {
       const double py = y.map(values[i], bottom, kTop);
-      svg << "<rect x='" << px + slot * 0.15 << "' y='" << std::min(py, zero) << "' width='" << slot * 0.7 << "' height='"
-          << std::abs(zero - py) << "' fill='" << kColors[0] << "'/>"
-          << "<text x='" << px + slot / 2 << "' y='" << std::min(py, zero) - 3 << "' text-anchor='middle' font-size='10'>"
-          << number(std::round(values[i] * 100) / 100) << "</text>\n";
+      svg << "<rect x='" << px + slot * 0.15 << "' y='" << std::min(py, zero) << "' width='" << slot * 0.7
+          << "' height='" << std::abs(zero - py) << "' fill='" << kColors[0] << "'/>"
+          << "<text x='" << px + slot / 2 << "' y='" << std::min(py, zero) - 3
+          << "' text-anchor='middle' font-size='10'>" << number(std::round(values[i] * 100) / 100) << "</text>\n";
     }
-    svg << "<text transform='translate(" << px + slot / 2 << "," << bottom + 12 << ") rotate(45)' font-size='11'>" << labels[i] << "</text>\n";
+    svg << "<text transform='translate(" << px + slot / 2 << "," << bottom + 12 << ") rotate(45)' font-size='11'>"
+        << labels[i] << "</text>\n";
   }
   if (target) {
     const double py = y.map(*target, bottom, kTop);
-    svg << "<line x1='" << kLeft << "' x2='" << kWidth - kRight << "' y1='" << py << "' y2='" << py
-        << "' stroke='" << kColors[1] << "' stroke-dasharray='6,4'/><text x='" << kWidth - kRight - 4 << "' y='" << py - 4
+    svg << "<line x1='" << kLeft << "' x2='" << kWidth - kRight << "' y1='" << py << "' y2='" << py << "' stroke='"
+        << kColors[1] << "' stroke-dasharray='6,4'/><text x='" << kWidth - kRight - 4 << "' y='" << py - 4
         << "' text-anchor='end' fill='" << kColors[1] << "'>target " << number(*target) << "</text>\n";
   }
   save(file, svg);
@@ -133,12 +138,15 @@ void writeLineChart(const std::filesystem::path& file, const Chart& chart, const
     const Series& s = series[k];
     const char* color = kColors[k % std::size(kColors)];
     svg << "<polyline fill='none' stroke='" << color << "' stroke-width='2' points='";
-    for (std::size_t i = 0; i < s.x.size(); ++i) svg << x.map(s.x[i], kLeft, kWidth - kRight) << "," << y.map(s.y[i], bottom, kTop) << " ";
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      svg << x.map(s.x[i], kLeft, kWidth - kRight) << "," << y.map(s.y[i], bottom, kTop) << " ";
     svg << "'/>\n";
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      svg << "<circle cx='" << x.map(s.x[i], kLeft, kWidth - kRight) << "' cy='" << y.map(s.y[i], bottom, kTop) << "' r='3' fill='" << color << "'/>\n";
+      svg << "<circle cx='" << x.map(s.x[i], kLeft, kWidth - kRight) << "' cy='" << y.map(s.y[i], bottom, kTop)
+          << "' r='3' fill='" << color << "'/>\n";
     }
-    svg << "<text x='" << kLeft + 10 << "' y='" << kTop + 16 + 16 * static_cast<double>(k) << "' fill='" << color << "'>" << s.name << "</text>\n";
+    svg << "<text x='" << kLeft + 10 << "' y='" << kTop + 16 + 16 * static_cast<double>(k) << "' fill='" << color
+        << "'>" << s.name << "</text>\n";
   }
   save(file, svg);
 }

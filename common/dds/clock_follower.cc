@@ -16,7 +16,8 @@ ClockFollower::ClockFollower(Node& node, SimClock& clock) : clock_(clock) {
       case ClockGuard::Verdict::TooFarAhead:
         if (std::uint64_t held = 0; refusals_.admit("ahead", held))
           log::warn("refused a sample on {}: {} is further ahead of the fleet clock ({}) than it could have run{}",
-                    topics::kSimClock, formatIso8601(c.sim_time_ms()), formatIso8601(clock_.now()), log::heldBack(held));
+                    topics::kSimClock, formatIso8601(c.sim_time_ms()), formatIso8601(clock_.now()),
+                    log::heldBack(held));
         break;
     }
   });

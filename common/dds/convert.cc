@@ -59,8 +59,8 @@ void convert(const msg::TaskDescriptor& in, Task& out) {
   out.message = in.message();
   out.stops.clear();
   for (const auto& s : in.stops())
-    out.stops.push_back({s.place(), enumFromWire(s.action(), StopAction::Dropoff, StopAction::Dropoff),
-                         s.object_name()});
+    out.stops.push_back(
+        {s.place(), enumFromWire(s.action(), StopAction::Dropoff, StopAction::Dropoff), s.object_name()});
   out.priority = in.priority();
   out.status = enumFromWire(in.status(), TaskStatus::Failed, TaskStatus::Pending);
   out.robot = in.robot_id();

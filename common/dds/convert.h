@@ -5,8 +5,8 @@
 
 #include "common/accounts.h"
 #include "common/booking.h"
-#include "common/fleet.h"
 #include "common/dds/types.h"
+#include "common/fleet.h"
 
 #include <string>
 

@@ -31,14 +31,13 @@ DialogLink::DialogLink(Node& node, std::string speaker, const std::vector<std::s
   for (const auto& id : robots) {
     auto& robot = impl_->robots[id];
     robot.input = node.writer<msg::DialogInput>(topics::robot(id, topics::kDialogInput), qos::kRequest);
-    robot.output = node.reader<msg::DialogOutput>(topics::robot(id, topics::kDialogOutput), qos::kRequest,
-                                                  [impl = impl_.get(), id](const msg::DialogOutput& o) {
-                                                    // Its topic says whose words these are.
-                                                    if (!impl->on_words || o.robot_id() != id) return;
-                                                    impl->on_words({id, o.stamp_ms(), o.text(), o.dialog_state(),
-                                                                    o.end_of_dialog(), o.speaker_id(), o.in_reply_to(),
-                                                                    o.reply_complete()});
-                                                  });
+    robot.output = node.reader<msg::DialogOutput>(
+        topics::robot(id, topics::kDialogOutput), qos::kRequest, [impl = impl_.get(), id](const msg::DialogOutput& o) {
+          // Its topic says whose words these are.
+          if (!impl->on_words || o.robot_id() != id) return;
+          impl->on_words({id, o.stamp_ms(), o.text(), o.dialog_state(), o.end_of_dialog(), o.speaker_id(),
+                          o.in_reply_to(), o.reply_complete()});
+        });
   }
 }
 

@@ -19,10 +19,10 @@ namespace cobot::dds {
 // One line a robot said (a DialogOutput).
 struct RobotWords {
   std::string robot;
-  TimeMs stamp = 0;        // the robot's clock when it said it
-  std::string text;        // may be empty on the line that only ends a dialog
-  std::string state;       // the dialog state it rests in ("asking", "anything_else", ...), or
-                           // "executing" for what its tasks make it say outside a dialog
+  TimeMs stamp = 0;   // the robot's clock when it said it
+  std::string text;   // may be empty on the line that only ends a dialog
+  std::string state;  // the dialog state it rests in ("asking", "anything_else", ...), or
+                      // "executing" for what its tasks make it say outside a dialog
   bool end_of_dialog = false;
   std::string to;                // the speaker addressed; empty: nobody
   std::int64_t in_reply_to = 0;  // the utterance (DialogLink's number) this line answers; 0: none

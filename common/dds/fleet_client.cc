@@ -58,8 +58,8 @@ const std::string& FleetClient::clientId() const { return impl_->booking.clientI
 bool FleetClient::waitForServer(std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   auto left = [&] {
-    return std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                      deadline - std::chrono::steady_clock::now()));
+    return std::max(std::chrono::milliseconds(0),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
   };
   return impl_->query.waitForServer(left()) && impl_->booking.waitForServer(left()) &&
          impl_->cancel.waitForServer(left()) && (!impl_->session || impl_->session->waitForServer(left()));

@@ -25,20 +25,20 @@ inline constexpr std::size_t kMaxPassword = 1024;  // a password or PIN in a sig
 inline constexpr std::size_t kMaxShort = 64;       // action names, dialog states, fields, filters, activities
 
 // Sequences, in elements.
-inline constexpr std::size_t kMaxStops = 12;              // of a MultiObjectDeliver
+inline constexpr std::size_t kMaxStops = 12;  // of a MultiObjectDeliver
 inline constexpr std::size_t kMaxObjectsCarried = 12;
 inline constexpr std::size_t kMaxScanBeams = 4096;        // ranges of one laser scan
 inline constexpr std::size_t kMaxTasksPerSchedule = 500;  // one robot's schedule
 inline constexpr std::size_t kMaxTasksPerReply = 10'000;  // a QUERY_TASKS reply (the server sends the newest)
 inline constexpr std::size_t kMaxUsersPerReply = 10'000;
 inline constexpr std::size_t kMaxAuditPerReply = 1'000;
-inline constexpr std::size_t kMaxAlternatives = 10;       // n-best speech hypotheses
+inline constexpr std::size_t kMaxAlternatives = 10;  // n-best speech hypotheses
 
 // Numbers. Every double must be finite besides; times are 0 (not given) or within the fleet's
 // sane range (common/time.h: years 2000 to 2200).
-inline constexpr double kMaxCoordinate = 1e5;   // metres from a frame's origin (poses, odometry)
-inline constexpr double kMaxAngle = 1e3;        // radians (angles are normalized after)
-inline constexpr double kMaxSpeed = 10.0;       // m/s and rad/s (odometry, velocity commands)
+inline constexpr double kMaxCoordinate = 1e5;     // metres from a frame's origin (poses, odometry)
+inline constexpr double kMaxAngle = 1e3;          // radians (angles are normalized after)
+inline constexpr double kMaxSpeed = 10.0;         // m/s and rad/s (odometry, velocity commands)
 inline constexpr double kMaxLaserRange = 1000.0;  // metres; a range beyond range_max (+inf too) is no return
 inline constexpr double kMaxPersonRadius = 10.0;  // metres
 inline constexpr double kMaxSimRate = 10'000.0;   // sim seconds per wall second

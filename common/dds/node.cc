@@ -55,9 +55,11 @@ bool hasProperty(const fdds::DomainParticipantQos& qos, const std::string& name)
 // (its identity's certificate, key and permissions), so they come from the options.
 void addSecurityFiles(fdds::DomainParticipantQos& qos, const DdsOptions& options) {
   if (options.keys_dir.empty())
-    throw DdsError("DDS profile '" + options.profile + "' is secure: give the fleet's keys folder (--keys DIR or $COBOT_KEYS; deploy/cobot-keys makes it)");
+    throw DdsError("DDS profile '" + options.profile +
+                   "' is secure: give the fleet's keys folder (--keys DIR or $COBOT_KEYS; deploy/cobot-keys makes it)");
   if (options.identity.empty())
-    throw DdsError("DDS profile '" + options.profile + "' is secure: give the identity to run as (--identity NAME or $COBOT_IDENTITY)");
+    throw DdsError("DDS profile '" + options.profile +
+                   "' is secure: give the identity to run as (--identity NAME or $COBOT_IDENTITY)");
   namespace fs = std::filesystem;
   const fs::path keys = fs::absolute(options.keys_dir);
   const fs::path mine = keys / "identities" / options.identity;
@@ -71,8 +73,8 @@ void addSecurityFiles(fdds::DomainParticipantQos& qos, const DdsOptions& options
   };
   for (const auto& [property, file] : files) {
     if (!fs::exists(file))
-      throw DdsError("identity '" + options.identity + "' in keys folder " + keys.string() + ": missing " + file.string() +
-                     " (make it with deploy/cobot-keys)");
+      throw DdsError("identity '" + options.identity + "' in keys folder " + keys.string() + ": missing " +
+                     file.string() + " (make it with deploy/cobot-keys)");
     qos.properties().properties().emplace_back(property, "file://" + file.string());
   }
 }
@@ -87,8 +89,8 @@ Node::Node(const DdsOptions& options, const std::string& name) : domain_(options
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
-    throw DdsError("no participant profile '" + options.profile + "' in " + file +
-                   " (known: " + shippedProfileList() + ")");
+    throw DdsError("no participant profile '" + options.profile + "' in " + file + " (known: " + shippedProfileList() +
+                   ")");
   if (!identity_.empty() && !topics::validTopicPart(identity_))
     throw DdsError("identity '" + identity_ + "' is not a valid name (1-64 letters, digits, '_', '.', '-')");
   if (hasProperty(qos, "dds.sec.auth.plugin")) addSecurityFiles(qos, options);
@@ -97,10 +99,12 @@ Node::Node(const DdsOptions& options, const std::string& name) : domain_(options
   // on_data_available (FASTDDS.md). No participant listener at all here.
   participant_ = factory->create_participant(options.domain, qos);
   if (!participant_)
-    throw DdsError("cannot create DDS participant '" + name + "' on domain " +
-                   std::to_string(options.domain) + " with profile '" + options.profile + "'" +
-                   (options.keys_dir.empty() ? std::string()
-                                             : " (identity '" + options.identity + "': are its certificate, key and permissions valid and signed by this fleet's CAs?)"));
+    throw DdsError("cannot create DDS participant '" + name + "' on domain " + std::to_string(options.domain) +
+                   " with profile '" + options.profile + "'" +
+                   (options.keys_dir.empty()
+                        ? std::string()
+                        : " (identity '" + options.identity +
+                              "': are its certificate, key and permissions valid and signed by this fleet's CAs?)"));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");

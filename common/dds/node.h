@@ -142,8 +142,7 @@ class ReaderBase {
 template <typename T>
 class Reader : public ReaderBase, private fdds::DataReaderListener {
  public:
-  Reader(Node& node, const std::string& topic, const std::string& qos_profile,
-         std::function<void(const T&)> on_sample)
+  Reader(Node& node, const std::string& topic, const std::string& qos_profile, std::function<void(const T&)> on_sample)
       : node_(node), topic_(topic), on_sample_(std::move(on_sample)) {
     auto* t = node.topic(topic, fdds::TypeSupport(new typename PubSubTypeOf<T>::type()));
     reader_ = node.subscriber().create_datareader_with_profile(t, qos_profile, this);
@@ -218,7 +217,7 @@ class Reader : public ReaderBase, private fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
   std::function<void(const T&)> on_sample_;
   std::mutex take_mutex_;
-  T sample_;  // under take_mutex_
+  T sample_;                                                    // under take_mutex_
   std::function<void(const T&, const WireError&)> on_refused_;  // under take_mutex_
   std::atomic<std::uint64_t> refused_{0};
   std::mutex mutex_;

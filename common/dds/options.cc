@@ -32,11 +32,14 @@ void addDdsOptions(CLI::App& app, DdsOptions& options, const std::string& defaul
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
   app.add_option("--profile", options.profile,
-                 "DDS participant profile: loopback (one host), loopback_udp (one host, no shared memory), udp (LAN/containers), "
+                 "DDS participant profile: loopback (one host), loopback_udp (one host, no shared memory), udp "
+                 "(LAN/containers), "
                  "discovery_client (via a discovery server); secure, secure_udp: the same with DDS Security")
       ->capture_default_str();
-  app.add_option("--keys", options.keys_dir, "secure profiles: the fleet's keys folder, made by deploy/cobot-keys (default: $COBOT_KEYS)");
-  app.add_option("--identity", options.identity, "secure profiles: the identity in the keys folder to run as (default: $COBOT_IDENTITY)")
+  app.add_option("--keys", options.keys_dir,
+                 "secure profiles: the fleet's keys folder, made by deploy/cobot-keys (default: $COBOT_KEYS)");
+  app.add_option("--identity", options.identity,
+                 "secure profiles: the identity in the keys folder to run as (default: $COBOT_IDENTITY)")
       ->capture_default_str();
   app.add_option("--profiles", options.profiles_file, "Fast DDS XML profiles file")
       ->check(CLI::ExistingFile)

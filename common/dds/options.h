@@ -17,8 +17,8 @@ namespace cobot::dds {
 
 // The participant profiles of deploy/dds/profiles.xml (header-only: the launcher's pure core
 // checks fleet files with it).
-inline constexpr std::array<std::string_view, 6> kShippedProfiles{"loopback", "loopback_udp", "udp",
-                                                                   "discovery_client", "secure", "secure_udp"};
+inline constexpr std::array<std::string_view, 6> kShippedProfiles{"loopback",         "loopback_udp", "udp",
+                                                                  "discovery_client", "secure",       "secure_udp"};
 inline bool isShippedProfile(std::string_view name) {
   return std::find(kShippedProfiles.begin(), kShippedProfiles.end(), name) != kShippedProfiles.end();
 }

@@ -3,8 +3,8 @@
 
 namespace cobot::dds::qos {
 
-inline constexpr const char* kRequest = "request";    // reliable keep-all: requests, dialog
-inline constexpr const char* kReply = "reply";        // reliable transient-local keep-last 64: one client's replies
+inline constexpr const char* kRequest = "request";  // reliable keep-all: requests, dialog
+inline constexpr const char* kReply = "reply";      // reliable transient-local keep-last 64: one client's replies
 // Task events: reliable, transient-local, keep-last 64 per writer: each robot's writer keeps its
 // recent events, so a server that (re)starts hears what happened while it was away.
 inline constexpr const char* kEvents = "events";

@@ -56,10 +56,11 @@ inline constexpr const char* kGroundTruth = "cobot/sim/ground_truth";
 // A robot id or client identity that may be part of a topic name (and of a permissions
 // grant): 1-64 of letters, digits, '_', '.', '-', starting with a letter or digit.
 inline bool validTopicPart(std::string_view part) {
-  if (part.empty() || part.size() > 64 || part.front() == '.' || part.front() == '-' || part.front() == '_') return false;
+  if (part.empty() || part.size() > 64 || part.front() == '.' || part.front() == '-' || part.front() == '_')
+    return false;
   for (char c : part) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '.' || c == '-';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
     if (!ok) return false;
   }
   return true;

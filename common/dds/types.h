@@ -13,9 +13,9 @@ namespace cobot::dds {
 template <typename T>
 struct PubSubTypeOf;
 
-#define COBOT_DDS_TYPE(T)                 \
-  template <>                             \
-  struct PubSubTypeOf<cobot::msg::T> {    \
+#define COBOT_DDS_TYPE(T)                   \
+  template <>                               \
+  struct PubSubTypeOf<cobot::msg::T> {      \
     using type = cobot::msg::T##PubSubType; \
   }
 

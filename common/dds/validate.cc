@@ -7,8 +7,8 @@
 #include "common/utf8.h"
 
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 
 namespace cobot::dds {
 namespace {
@@ -58,7 +58,8 @@ class Check {
   Check& real(const std::string& field, double v, double lo, double hi) {
     if (failed()) return *this;
     if (!std::isfinite(v)) return fail(field, "not a finite number: " + number(v));
-    if (v < lo || v > hi) return fail(field, "out of range: " + number(v) + " is not in [" + number(lo) + ", " + number(hi) + "]");
+    if (v < lo || v > hi)
+      return fail(field, "out of range: " + number(v) + " is not in [" + number(lo) + ", " + number(hi) + "]");
     return *this;
   }
   Check& integer(const std::string& field, std::int64_t v, std::int64_t lo, std::int64_t hi) {
@@ -78,7 +79,8 @@ class Check {
   Check& enumeration(const std::string& field, E value, E last) {
     const auto v = static_cast<std::int64_t>(value);
     if (!failed() && (v < 0 || v > static_cast<std::int64_t>(last)))
-      return fail(field, "unknown value " + std::to_string(v) + " (0.." + std::to_string(static_cast<std::int64_t>(last)) + ")");
+      return fail(field, "unknown value " + std::to_string(v) + " (0.." +
+                             std::to_string(static_cast<std::int64_t>(last)) + ")");
     return *this;
   }
   Check& pose(const std::string& field, const msg::Pose2D& p) {
@@ -180,7 +182,9 @@ std::optional<WireError> validate(const msg::CancelReply& s) {
   Check c;
   checkCorrelation(c, s.client_id(), s.request_id());
   checkReply(c, s.status(), s.reason());
-  c.text("field", s.field(), kMaxShort).integer("task_id", s.task_id(), 0, INT64_MAX).text("owner_name", s.owner_name(), kMaxName);
+  c.text("field", s.field(), kMaxShort)
+      .integer("task_id", s.task_id(), 0, INT64_MAX)
+      .text("owner_name", s.owner_name(), kMaxName);
   return c.result();
 }
 

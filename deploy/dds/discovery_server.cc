@@ -25,8 +25,9 @@ void onSignal(int) { g_stop = true; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"cobot-discovery: the fleet's Fast DDS discovery server (profile discovery_server; clients use "
-               "discovery_client)."};
+  CLI::App app{
+      "cobot-discovery: the fleet's Fast DDS discovery server (profile discovery_server; clients use "
+      "discovery_client)."};
   cobot::dds::DdsOptions dds;
   cobot::dds::addDdsOptions(app, dds);
   dds.profile = "discovery_server";

@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 
 // Names become process names, log file names and log prefixes: keep them to a safe alphabet.
 bool isName(const std::string& s) {
-  return !s.empty() && s.size() <= 64 &&
-         std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
+  return !s.empty() && s.size() <= 64 && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+  });
 }
 
 fs::path pathFrom(const ConfigNode& node, const std::string& key, const fs::path& base) {
@@ -47,7 +48,8 @@ FleetDds readDds(const ConfigNode& d, const fs::path& base, const FleetDefaults&
                       "; or give a `profiles` file)");
   dds.keys = pathFrom(d, "keys", base);
   if (dds.profile.starts_with("secure") && dds.keys.empty())
-    throw ConfigError(d.where("profile") + ": profile '" + dds.profile + "' needs `keys:` (a folder made by deploy/cobot-keys)");
+    throw ConfigError(d.where("profile") + ": profile '" + dds.profile +
+                      "' needs `keys:` (a folder made by deploy/cobot-keys)");
   // The shipped client profile needs a server; it is started here unless the file says where.
   if (d.has("discovery_server") || dds.profile == "discovery_client") {
     const ConfigNode s = d.child("discovery_server");
@@ -112,7 +114,8 @@ Fleet parseFleet(const std::string& yaml, const std::string& source, const fs::p
     const ConfigNode s = root.child("sim");
     FleetSim sim;
     sim.rate = s.get("rate", sim.rate);
-    if (!(sim.rate >= 0) || !std::isfinite(sim.rate)) throw ConfigError(s.where("rate") + ": rate must be 0 (as fast as possible) or more");
+    if (!(sim.rate >= 0) || !std::isfinite(sim.rate))
+      throw ConfigError(s.where("rate") + ": rate must be 0 (as fast as possible) or more");
     if (s.has("seed")) sim.seed = s.get<std::uint64_t>("seed", 0);
     sim.scenario = pathFrom(s, "scenario", base_dir);
     sim.picture = pathFrom(s, "picture", base_dir);
@@ -129,7 +132,8 @@ Fleet parseFleet(const std::string& yaml, const std::string& source, const fs::p
     FleetWeb web;
     web.listen = w.get("listen", web.listen);
     web.port = w.get("port", web.port);
-    if (web.port < 0 || web.port > 65535) throw ConfigError(w.where("port") + ": a TCP port is 0..65535 (0: any free one)");
+    if (web.port < 0 || web.port > 65535)
+      throw ConfigError(w.where("port") + ": a TCP port is 0..65535 (0: any free one)");
     web.cert = pathFrom(w, "cert", base_dir);
     web.key = pathFrom(w, "key", base_dir);
     if (web.cert.empty() != web.key.empty())
@@ -146,7 +150,8 @@ Fleet parseFleet(const std::string& yaml, const std::string& source, const fs::p
   for (const auto& r : root.children("robots")) {
     FleetRobot robot;
     robot.id = r.require<std::string>("id");
-    if (!isName(robot.id)) throw ConfigError(r.where("id") + ": robot id '" + robot.id + "' must be 1..64 of A-Z a-z 0-9 - _");
+    if (!isName(robot.id))
+      throw ConfigError(r.where("id") + ": robot id '" + robot.id + "' must be 1..64 of A-Z a-z 0-9 - _");
     if (!names.insert(robot.id).second)
       throw ConfigError(r.where("id") + ": robot id '" + robot.id + "' is used twice (or is a process name)");
     robot.start = r.require<std::string>("start");

@@ -27,11 +27,11 @@ struct FleetServer {
 };
 
 struct FleetSim {
-  double rate = 1.0;                 // sim seconds per wall second; 0: as fast as possible
+  double rate = 1.0;  // sim seconds per wall second; 0: as fast as possible
   std::optional<std::uint64_t> seed;
-  std::filesystem::path scenario;    // optional scenario file
-  std::filesystem::path picture;     // optional SVG picture of the world written by the sim
-  std::string user;                  // the account the scenario books as (with password_file)
+  std::filesystem::path scenario;  // optional scenario file
+  std::filesystem::path picture;   // optional SVG picture of the world written by the sim
+  std::string user;                // the account the scenario books as (with password_file)
   std::filesystem::path password_file;
 };
 
@@ -64,7 +64,7 @@ struct FleetDds {
 struct RestartOptions {
   enum class Policy { Never, OnFailure, Always };
   Policy policy = Policy::OnFailure;
-  TimeMs backoff_initial = 500;   // first restart delay, doubled after each further crash
+  TimeMs backoff_initial = 500;  // first restart delay, doubled after each further crash
   TimeMs backoff_max = 30'000;
   TimeMs stable_after = 10'000;   // a process up this long has its back-off reset
   TimeMs ready_timeout = 60'000;  // not ready by then: stopped and restarted
@@ -78,17 +78,17 @@ struct Fleet {
   std::filesystem::path data_dir;  // launcher state, logs, the server's and robots' data
   FleetDds dds;
   FleetServer server;
-  std::optional<FleetSim> sim;     // absent: no simulator, processes run on wall time
+  std::optional<FleetSim> sim;  // absent: no simulator, processes run on wall time
   std::vector<FleetRobot> robots;
-  std::optional<FleetWeb> web;     // absent: no website
+  std::optional<FleetWeb> web;  // absent: no website
   RestartOptions restart;
 };
 
 // What the fleet file may leave out and the launcher knows from its environment.
 struct FleetDefaults {
-  int domain = 0;                       // $COBOT_DOMAIN, else 0
-  std::filesystem::path data_root;      // data_dir defaults to data_root / "fleets" / name
-  std::filesystem::path map;            // the shipped office floor
+  int domain = 0;                   // $COBOT_DOMAIN, else 0
+  std::filesystem::path data_root;  // data_dir defaults to data_root / "fleets" / name
+  std::filesystem::path map;        // the shipped office floor
 };
 
 // Relative paths in the file are taken from the file's folder. Checks the robots' start places

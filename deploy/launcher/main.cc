@@ -13,11 +13,11 @@
 #include "deploy/launcher/supervisor.h"
 #include "server/config.h"
 
-#include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <cerrno>
@@ -153,8 +153,7 @@ void installSignals() {
 
 void drainWakePipe() {
   char buffer[64];
-  while (::read(g_wake_pipe[0], buffer, sizeof buffer) > 0) {
-  }
+  while (::read(g_wake_pipe[0], buffer, sizeof buffer) > 0) {}
 }
 
 void writeState(const FleetPaths& paths, const Fleet& fleet, const Supervisor& supervisor) {
@@ -303,7 +302,8 @@ int runStatus(const Args& args) {
 int runConfig(const Args& args) {
   const Fleet fleet = loadFleetArgs(args);
   std::cout << "# fleet '" << fleet.name << "', data in " << fleet.data_dir.string() << "\n";
-  for (const auto& [name, value] : fleetEnvironment(fleet)) std::cout << "# environment: " << name << "=" << value << "\n";
+  for (const auto& [name, value] : fleetEnvironment(fleet))
+    std::cout << "# environment: " << name << "=" << value << "\n";
   for (const auto& spec : planFleet(fleet, binaries(args))) {
     std::cout << spec.name << ":";
     if (!spec.after.empty()) {
@@ -319,23 +319,27 @@ int runConfig(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"cobot-launch: brings a CoBot fleet up from a fleet file (deploy/fleet/README.md), like "
-               "docker-compose: starts each process once the ones before it are ready, prefixes and collects "
-               "their logs, restarts crashed ones with back-off, and stops everything on Ctrl-C or `down`."};
+  CLI::App app{
+      "cobot-launch: brings a CoBot fleet up from a fleet file (deploy/fleet/README.md), like "
+      "docker-compose: starts each process once the ones before it are ready, prefixes and collects "
+      "their logs, restarts crashed ones with back-off, and stops everything on Ctrl-C or `down`."};
   app.require_subcommand(1);
   Args args;
   auto fleetOption = [&](CLI::App* sub, bool required) {
     auto* o = sub->add_option("fleet", args.fleet_file, "fleet file (YAML)");
-    if (required) o->required()->check(CLI::ExistingFile);
-    else o->check(CLI::ExistingFile);
+    if (required)
+      o->required()->check(CLI::ExistingFile);
+    else
+      o->check(CLI::ExistingFile);
     sub->add_option("--data-dir", args.data_dir, "the fleet's data dir (default: the fleet file's data_dir)");
   };
   auto* up = app.add_subcommand("up", "start the fleet and supervise it until Ctrl-C, SIGTERM or `down`");
   fleetOption(up, true);
   up->add_option("--domain", args.domain, "DDS domain id (default: the fleet file's, else $COBOT_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
-  up->add_option("--bin-dir", args.bin_dir, "folder of cobot-server, cobot-sim, cobot-robot (default: "
-                                            "$COBOT_BIN_DIR, else the launcher's own)");
+  up->add_option("--bin-dir", args.bin_dir,
+                 "folder of cobot-server, cobot-sim, cobot-robot (default: "
+                 "$COBOT_BIN_DIR, else the launcher's own)");
   auto* down = app.add_subcommand("down", "stop the fleet a launcher runs (SIGTERM, SIGKILL after the grace period)");
   fleetOption(down, false);
   down->add_option("--timeout", args.timeout_s, "seconds to wait before forcing it")->capture_default_str();

@@ -26,29 +26,35 @@ std::vector<ProcessSpec> planFleet(const Fleet& fleet, const Binaries& binaries)
   std::vector<std::string> before;  // what every later process waits for
 
   if (const auto& ds = fleet.dds.discovery_server) {
-    ProcessSpec discovery{.name = "discovery", .argv = {(binaries.dir / "cobot-discovery").string()},
-                          .readiness = Readiness::Started};
-    addDds(discovery.argv, {.domain = fleet.dds.domain, .profile = ds->profile, .profiles_file = fleet.dds.profiles_file});
+    ProcessSpec discovery{
+        .name = "discovery", .argv = {(binaries.dir / "cobot-discovery").string()}, .readiness = Readiness::Started};
+    addDds(discovery.argv,
+           {.domain = fleet.dds.domain, .profile = ds->profile, .profiles_file = fleet.dds.profiles_file});
     specs.push_back(std::move(discovery));
     before.push_back("discovery");
   }
 
   // The simulator comes first: its clock is the fleet's time, which the server waits for.
   if (const auto& sim = fleet.sim) {
-    ProcessSpec s{.name = "sim", .argv = {(binaries.dir / "cobot-sim").string(), "--map", fleet.map.string()},
-                  .after = before, .readiness = Readiness::SimClock};
+    ProcessSpec s{.name = "sim",
+                  .argv = {(binaries.dir / "cobot-sim").string(), "--map", fleet.map.string()},
+                  .after = before,
+                  .readiness = Readiness::SimClock};
     for (const auto& r : fleet.robots) s.argv.insert(s.argv.end(), {"--robot", r.id + "@" + r.start});
     s.argv.insert(s.argv.end(), {"--rate", formatRate(sim->rate)});
     if (sim->seed) s.argv.insert(s.argv.end(), {"--seed", std::to_string(*sim->seed)});
     if (!sim->scenario.empty()) s.argv.insert(s.argv.end(), {"--scenario", sim->scenario.string()});
     if (!sim->picture.empty()) s.argv.insert(s.argv.end(), {"--picture", sim->picture.string()});
-    if (!sim->user.empty()) s.argv.insert(s.argv.end(), {"--user", sim->user, "--password-file", sim->password_file.string()});
+    if (!sim->user.empty())
+      s.argv.insert(s.argv.end(), {"--user", sim->user, "--password-file", sim->password_file.string()});
     addDds(s.argv, fleet.dds);
     specs.push_back(std::move(s));
     before.push_back("sim");
   }
 
-  ProcessSpec server{.name = "server", .argv = {(binaries.dir / "cobot-server").string()}, .after = before,
+  ProcessSpec server{.name = "server",
+                     .argv = {(binaries.dir / "cobot-server").string()},
+                     .after = before,
                      .readiness = Readiness::ServerPing};
   auto& a = server.argv;
   a.insert(a.end(), {"--data-dir", paths.serverDir().string(), "--map", fleet.map.string()});
@@ -98,8 +104,9 @@ std::string commandLine(const std::vector<std::string>& argv) {
   std::string out;
   for (const auto& arg : argv) {
     if (!out.empty()) out += ' ';
-    const bool plain = !arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                             "0123456789-_./@:=+,") == std::string::npos;
+    const bool plain = !arg.empty() && arg.find_first_not_of(
+                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                           "0123456789-_./@:=+,") == std::string::npos;
     if (plain) {
       out += arg;
       continue;

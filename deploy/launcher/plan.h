@@ -20,11 +20,11 @@ enum class Readiness {
 };
 
 struct ProcessSpec {
-  std::string name;               // "discovery", "server", "sim", or a robot id
-  std::vector<std::string> argv;  // argv[0] is the executable
-  std::vector<std::string> after; // processes that must be ready before this one starts
+  std::string name;                // "discovery", "server", "sim", or a robot id
+  std::vector<std::string> argv;   // argv[0] is the executable
+  std::vector<std::string> after;  // processes that must be ready before this one starts
   Readiness readiness = Readiness::Started;
-  std::string robot_id;           // for Readiness::RobotStatus
+  std::string robot_id;  // for Readiness::RobotStatus
   std::filesystem::path log_file;
 };
 

@@ -48,8 +48,8 @@ class PosixProcesses final : public ProcessControl {
   std::FILE* out_;
   int width_ = 0;
   int dev_null_ = -1;
-  std::map<int, Stream> streams_;   // read end of each child's pipe
-  std::map<std::string, int> logs_; // per process, kept open across restarts
+  std::map<int, Stream> streams_;    // read end of each child's pipe
+  std::map<std::string, int> logs_;  // per process, kept open across restarts
 };
 
 }  // namespace cobot::deploy

@@ -32,10 +32,18 @@ std::vector<LauncherState::Process> snapshot(const std::vector<ProcessStatus>& s
 std::string toJson(const LauncherState& state) {
   json processes = json::array();
   for (const auto& p : state.processes)
-    processes.push_back({{"name", p.name}, {"pid", p.pid}, {"state", p.state}, {"restarts", p.restarts},
-                         {"started_at_ms", p.started_at}, {"last_exit", p.last_exit}});
-  return json{{"launcher_pid", state.launcher_pid}, {"fleet", state.fleet},          {"name", state.name},
-              {"domain", state.domain},             {"profile", state.profile},      {"updated_at_ms", state.updated_at},
+    processes.push_back({{"name", p.name},
+                         {"pid", p.pid},
+                         {"state", p.state},
+                         {"restarts", p.restarts},
+                         {"started_at_ms", p.started_at},
+                         {"last_exit", p.last_exit}});
+  return json{{"launcher_pid", state.launcher_pid},
+              {"fleet", state.fleet},
+              {"name", state.name},
+              {"domain", state.domain},
+              {"profile", state.profile},
+              {"updated_at_ms", state.updated_at},
               {"processes", processes}}
       .dump(2);
 }
@@ -82,15 +90,16 @@ std::string formatStatus(const LauncherState& state, TimeMs wall_now, bool launc
   std::size_t width = 7;
   for (const auto& p : state.processes) width = std::max(width, p.name.size());
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %7s  %-8s  %8s  %8s  %s\n", static_cast<int>(width), "PROCESS", "PID", "STATE",
-                "RESTARTS", "UPTIME", "LAST EXIT");
+  std::snprintf(line, sizeof line, "%-*s  %7s  %-8s  %8s  %8s  %s\n", static_cast<int>(width), "PROCESS", "PID",
+                "STATE", "RESTARTS", "UPTIME", "LAST EXIT");
   out += line;
   for (const auto& p : state.processes) {
     const bool up = launcher_alive && hasUptime(p.state);
     const std::string pid = p.pid ? std::to_string(p.pid) : "-";
     const std::string uptime = up ? formatUptime(wall_now - p.started_at) : "-";
     std::snprintf(line, sizeof line, "%-*s  %7s  %-8s  %8d  %8s  %s\n", static_cast<int>(width), p.name.c_str(),
-                  pid.c_str(), p.state.c_str(), p.restarts, uptime.c_str(), p.last_exit.empty() ? "-" : p.last_exit.c_str());
+                  pid.c_str(), p.state.c_str(), p.restarts, uptime.c_str(),
+                  p.last_exit.empty() ? "-" : p.last_exit.c_str());
     out += line;
   }
   return out;

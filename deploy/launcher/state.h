@@ -15,13 +15,13 @@ struct LauncherState {
   struct Process {
     std::string name;
     int pid = 0;
-    std::string state;      // toString(ProcessState)
+    std::string state;  // toString(ProcessState)
     int restarts = 0;
     TimeMs started_at = 0;  // wall time of the current run, 0 when not running
     std::string last_exit;  // describe(ExitStatus), empty if it never ended
   };
   int launcher_pid = 0;
-  std::string fleet;    // the fleet file
+  std::string fleet;  // the fleet file
   std::string name;
   int domain = 0;
   std::string profile;

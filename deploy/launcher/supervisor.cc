@@ -103,8 +103,8 @@ void Supervisor::exited(int pid, ExitStatus status, TimeMs now) {
   for (std::size_t i = 0; i < status_.size(); ++i) {
     auto& s = status_[i];
     auto& run = runs_[i];
-    const bool alive = s.state == ProcessState::Starting || s.state == ProcessState::Running ||
-                       s.state == ProcessState::Stopping;
+    const bool alive =
+        s.state == ProcessState::Starting || s.state == ProcessState::Running || s.state == ProcessState::Stopping;
     if (!alive || s.pid != pid || pid == 0) continue;
     s.pid = 0;
     s.last_exit = status;
@@ -125,8 +125,9 @@ void Supervisor::exited(int pid, ExitStatus status, TimeMs now) {
     ++run.failures;
     s.state = ProcessState::Backoff;
     s.restart_at = now + backoffDelay(run.failures, options_);
-    event(now, s.name, (run.restart_after ? "stopped (" : "exited (") + describe(status) + "); restart in " +
-                           seconds(s.restart_at - now));
+    event(now, s.name,
+          (run.restart_after ? "stopped (" : "exited (") + describe(status) + "); restart in " +
+              seconds(s.restart_at - now));
     return;
   }
 }
@@ -143,20 +144,15 @@ void Supervisor::stop(TimeMs now) {
     auto& s = status_[i];
     switch (s.state) {
       case ProcessState::Waiting:
-      case ProcessState::Backoff:
-        s.state = ProcessState::Stopped;
-        break;
+      case ProcessState::Backoff: s.state = ProcessState::Stopped; break;
       case ProcessState::Starting:
       case ProcessState::Running:
         terminate(i, now, false);
         event(now, s.name, "stopping (SIGTERM)");
         break;
-      case ProcessState::Stopping:
-        runs_[i].restart_after = false;
-        break;
+      case ProcessState::Stopping: runs_[i].restart_after = false; break;
       case ProcessState::Stopped:
-      case ProcessState::Exited:
-        break;
+      case ProcessState::Exited: break;
     }
   }
 }

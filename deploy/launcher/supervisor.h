@@ -49,11 +49,11 @@ const char* toString(ProcessState state);
 struct ProcessStatus {
   std::string name;
   ProcessState state = ProcessState::Waiting;
-  int pid = 0;              // 0 when not running
-  int restarts = 0;         // how often it was started again
-  TimeMs started_at = 0;    // of the current (or last) run
-  TimeMs restart_at = 0;    // Backoff
-  TimeMs kill_at = 0;       // Stopping
+  int pid = 0;            // 0 when not running
+  int restarts = 0;       // how often it was started again
+  TimeMs started_at = 0;  // of the current (or last) run
+  TimeMs restart_at = 0;  // Backoff
+  TimeMs kill_at = 0;     // Stopping
   std::optional<ExitStatus> last_exit;
 };
 
@@ -99,10 +99,10 @@ class Supervisor {
   void event(TimeMs at, const std::string& process, std::string text);
 
   struct Run {
-    int failures = 0;           // failed runs in a row, for the back-off
-    bool started_once = false;  // a later start is a restart
-    bool restart_after = false; // Stopping because it never became ready
-    bool killed = false;        // SIGKILL sent
+    int failures = 0;            // failed runs in a row, for the back-off
+    bool started_once = false;   // a later start is a restart
+    bool restart_after = false;  // Stopping because it never became ready
+    bool killed = false;         // SIGKILL sent
   };
 
   std::vector<ProcessSpec> specs_;

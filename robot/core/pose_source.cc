@@ -2,8 +2,8 @@
 
 #include "robot/localization/localizer.h"
 
-#include <cmath>
 #include <spdlog/fmt/fmt.h>
+#include <cmath>
 
 namespace cobot::robot {
 
@@ -18,8 +18,8 @@ std::optional<std::string> checkGivenPose(const Map& map, const Pose2& pose, dou
     return "the pose must be numbers, got (" + fmt::format("{}, {}, {}", pose.x, pose.y, pose.theta) + ")";
   const MapBounds b = map.bounds();
   if (pose.x < b.min.x() || pose.x > b.max.x() || pose.y < b.min.y() || pose.y > b.max.y())
-    return fmt::format("({:.2f}, {:.2f}) is off map '{}', which spans x {:.2f}..{:.2f} and y {:.2f}..{:.2f} m",
-                       pose.x, pose.y, map.name(), b.min.x(), b.max.x(), b.min.y(), b.max.y());
+    return fmt::format("({:.2f}, {:.2f}) is off map '{}', which spans x {:.2f}..{:.2f} and y {:.2f}..{:.2f} m", pose.x,
+                       pose.y, map.name(), b.min.x(), b.max.x(), b.min.y(), b.max.y());
   // A sigma wider than the building (or than a turn) says nothing; it would only widen the
   // localizer's search past any use.
   if (!(sigma_xy >= 0.0 && sigma_xy <= kMaxGivenSigmaXy))

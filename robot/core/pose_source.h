@@ -27,14 +27,14 @@ class PoseSource {
   // robot is, within sigma_xy metres and sigma_theta radians (0: the source's default). The
   // caller checks it first (checkGivenPose).
   virtual void setPose(const Pose2& pose, TimeMs now, double sigma_xy, double sigma_theta) = 0;
-  virtual Pose2 pose() const = 0;        // map frame
-  virtual double confidence() const = 0; // 0..1
+  virtual Pose2 pose() const = 0;         // map frame
+  virtual double confidence() const = 0;  // 0..1
   virtual bool lost() const = 0;
 };
 
 // Why a pose an operator gives for a robot on `map` cannot be taken (not a number, off the
 // map, a sigma that is negative, not a number or wider than the limits below), or nothing.
-inline constexpr double kMaxGivenSigmaXy = 50.0;                  // metres
+inline constexpr double kMaxGivenSigmaXy = 50.0;                           // metres
 inline constexpr double kMaxGivenSigmaTheta = 2 * 3.14159265358979323846;  // radians
 std::optional<std::string> checkGivenPose(const Map& map, const Pose2& pose, double sigma_xy, double sigma_theta);
 

@@ -98,7 +98,8 @@ RobotConfig applyRobotConfig(const ConfigNode& root, RobotConfig config) {
   if (r.has("pose_source")) {
     const auto text = r.get<std::string>("pose_source", "");
     const auto kind = parsePoseSourceKind(text);
-    if (!kind) throw ConfigError(r.where("pose_source") + ": pose_source is 'odometry' or 'localization', not '" + text + "'");
+    if (!kind)
+      throw ConfigError(r.where("pose_source") + ": pose_source is 'odometry' or 'localization', not '" + text + "'");
     config.pose_source = *kind;
   }
   config.status_period = r.atLeast<TimeMs>("status_period_ms", config.status_period, 1);

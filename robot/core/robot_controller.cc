@@ -46,10 +46,12 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
         planner(planner),
         executive(config.id, oracle, config.executive),
         navigator(std::in_place, planner, config.navigator),
-        pose(config.pose_source == PoseSourceKind::Localization ? makeLocalizerPose(map, config.start, now, config.localizer)
-                                                                : makeOdometryPose(config.start)),
+        pose(config.pose_source == PoseSourceKind::Localization
+                 ? makeLocalizerPose(map, config.start, now, config.localizer)
+                 : makeOdometryPose(config.start)),
         handler(*this, map, config.handler),
-        manager(kb, handler, [this] { return exchangeContext(); }, config.dialog) {
+        manager(
+            kb, handler, [this] { return exchangeContext(); }, config.dialog) {
     context.robot = config.id;
     context.here = nearestPlace(map, config.start.position());
   }
@@ -127,7 +129,9 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
   }
 
   SetPoseReply answerSetPose(const SetPoseRequest& r, TimeMs now) {
-    const auto same = [&](const auto& a) { return a.first.client_id == r.client_id && a.first.request_id == r.request_id; };
+    const auto same = [&](const auto& a) {
+      return a.first.client_id == r.client_id && a.first.request_id == r.request_id;
+    };
     SetPoseReply reply{r.client_id, r.request_id, config.id};
     if (auto it = std::find_if(pose_replies.begin(), pose_replies.end(), same); it != pose_replies.end()) {
       if (it->first == r) return it->second;
@@ -240,7 +244,8 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
     // A press, or words that would start a dialog, only as often as the speak policy allows.
     if ((h.speak_button || (!manager.active() && !h.nbest.empty())) && !speak_gate.admit(h.speaker, now)) {
       if (std::uint64_t held = 0; ignored_presses.admit("speak", held))
-        log::info("{}: Speak from '{}' ignored: too soon after the last one{}", config.id, h.speaker, log::heldBack(held));
+        log::info("{}: Speak from '{}' ignored: too soon after the last one{}", config.id, h.speaker,
+                  log::heldBack(held));
       return;
     }
     if (h.speak_button) add(out, manager.start(now));
@@ -340,8 +345,8 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
   RobotStatus last_status{.stamp = std::numeric_limits<TimeMs>::min() / 2};
 };
 
-RobotController::RobotController(const TravelOracle& oracle, navigation::GlobalPlanner& planner, dialog::KnowledgeBase& kb,
-                                 ServerLink& server, RobotConfig config, TimeMs now)
+RobotController::RobotController(const TravelOracle& oracle, navigation::GlobalPlanner& planner,
+                                 dialog::KnowledgeBase& kb, ServerLink& server, RobotConfig config, TimeMs now)
     : impl_(std::make_unique<Impl>(oracle, planner, kb, server, std::move(config), now)) {}
 
 RobotController::~RobotController() = default;

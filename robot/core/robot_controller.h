@@ -74,7 +74,7 @@ struct RobotConfig {
   // simulator's lockstep paces its clock by (sim/world/lockstep.h).
   TimeMs command_period = 0;
   std::chrono::milliseconds server_timeout{3000};  // wall time a booking or cancel may take
-  TimeMs scan_late_after = 100;  // a scan older than this (fleet ms) when localized counts as late
+  TimeMs scan_late_after = 100;                    // a scan older than this (fleet ms) when localized counts as late
 };
 
 // What the robot measures of its own scan processing, for benchmarks (cobot-robot
@@ -125,7 +125,7 @@ struct Utterance {
 
 struct ControlOutputs {
   std::optional<navigation::Twist> command;  // a velocity command to send now
-  std::optional<RobotStatus> status;  // a status to publish
+  std::optional<RobotStatus> status;         // a status to publish
   std::vector<TaskEvent> events;
   std::vector<Utterance> say;
   std::vector<SetPoseReply> set_pose_replies;

@@ -34,8 +34,8 @@ void RobotRunner::run(const std::atomic<bool>& stop) {
     if (options_.stats_every > 0 && now >= next_stats) {
       for (auto* r : robots_) {
         const ScanStats s = r->takeScanStats();
-        const SelfMeasurement m{r->id(), now,       ticks,     late_ticks,  tick_late_max, s.scans,
-                                s.late,  s.dropped, s.age_max, s.cpu_ms,    s.cpu_max_ms};
+        const SelfMeasurement m{r->id(), now,       ticks,     late_ticks, tick_late_max, s.scans,
+                                s.late,  s.dropped, s.age_max, s.cpu_ms,   s.cpu_max_ms};
         log::info("{}", m.format());
       }
       tick_late_max = 0;

@@ -23,9 +23,9 @@ struct SelfMeasurement {
   std::int64_t late_ticks = 0;  // of them, started a whole period or more after they were due
   TimeMs tick_late_max_ms = 0;  // since the previous line
   std::int64_t scans = 0, late_scans = 0, dropped_scans = 0;  // since the start (ScanStats)
-  TimeMs scan_age_max_ms = 0;   // since the previous line
-  double scan_cpu_ms = 0.0;     // since the start
-  double scan_cpu_max_ms = 0.0; // since the previous line
+  TimeMs scan_age_max_ms = 0;                                 // since the previous line
+  double scan_cpu_ms = 0.0;                                   // since the start
+  double scan_cpu_max_ms = 0.0;                               // since the previous line
 
   std::string format() const;  // the line, from "self-measurement " on
 };

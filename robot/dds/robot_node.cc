@@ -36,7 +36,8 @@ class FleetServerLink final : public ServerLink {
     switch (reply->status) {
       case ReplyStatus::Success: return {dialog::CancelStatus::Cancelled, ""};
       case ReplyStatus::Unauthorized:
-        return {reply->field == "pin" ? dialog::CancelStatus::NeedPin : dialog::CancelStatus::Unauthorized, reply->reason};
+        return {reply->field == "pin" ? dialog::CancelStatus::NeedPin : dialog::CancelStatus::Unauthorized,
+                reply->reason};
       case ReplyStatus::NotFound: return {dialog::CancelStatus::NoTask, reply->reason};
       default: return {dialog::CancelStatus::Failed, reply->reason};
     }

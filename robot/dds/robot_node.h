@@ -29,8 +29,8 @@ class RobotNode final : public RunnableRobot {
   // Everything passed by reference must outlive the node; `inputs`, `planner` and `kb` may be
   // shared by the robots of one process. The node adds itself to `inputs` (call inputs.listen()
   // once every robot of the process is made) and removes itself when destroyed.
-  RobotNode(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle,
-            navigation::GlobalPlanner& planner, dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now);
+  RobotNode(dds::Node& node, RobotInputs& inputs, const TravelOracle& oracle, navigation::GlobalPlanner& planner,
+            dialog::KnowledgeBase& kb, RobotConfig config, TimeMs now);
   ~RobotNode() override;
 
   const std::string& id() const override;

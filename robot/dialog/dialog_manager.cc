@@ -313,15 +313,17 @@ void DialogManager::advance(DialogStep& step) {
     }
     if (needsPlace(type) && r.destination.empty()) {
       const std::string q = type == TaskType::DeliverObject && !r.escort ? "Where should I bring it?"
-                            : type == TaskType::Telepresence          ? "Which room should I go to for telepresence?"
-                                                                      : "Where would you like me to go?";
+                            : type == TaskType::Telepresence             ? "Which room should I go to for telepresence?"
+                                                                         : "Where would you like me to go?";
       ask(DialogState::AskingSlot, asking(Slot::Destination), q, step);
       return;
     }
     if (!pending.places_listed) {
       pending.places_listed = true;
-      if (type == TaskType::DeliverMessage) pending.places.push_back(placeSlot(Slot::Recipient, r.recipient));
-      else if (needsPlace(type)) pending.places.push_back(placeSlot(Slot::Destination, r.destination));
+      if (type == TaskType::DeliverMessage)
+        pending.places.push_back(placeSlot(Slot::Recipient, r.recipient));
+      else if (needsPlace(type))
+        pending.places.push_back(placeSlot(Slot::Destination, r.destination));
       if (type == TaskType::DeliverObject || type == TaskType::MultiObjectDeliver)
         pending.places.push_back(placeSlot(Slot::Start, r.start.empty() ? std::string(kHere) : r.start));
       for (std::size_t i = 0; i < r.legs.size(); ++i)
@@ -344,8 +346,9 @@ void DialogManager::advance(DialogStep& step) {
   }
   // A booking is owned by who asked (so that they may cancel it later); a cancel and a receipt
   // say who asks.
-  const bool needs_name = booking || (context_.current && (pending.action == Intent::CancelTask ||
-                                                           (pending.action == Intent::ThanksGotIt && context_.carrying)));
+  const bool needs_name =
+      booking || (context_.current && (pending.action == Intent::CancelTask ||
+                                       (pending.action == Intent::ThanksGotIt && context_.carrying)));
   if (needs_name && user_.empty()) {
     ask(DialogState::AskingSlot, asking(Slot::UserName), "May I have your name?", step);
     return;
@@ -353,7 +356,8 @@ void DialogManager::advance(DialogStep& step) {
   act(step);
 }
 
-std::string DialogManager::confirmText(const PlaceSlot& slot, const std::string& id, const std::string& via_person) const {
+std::string DialogManager::confirmText(const PlaceSlot& slot, const std::string& id,
+                                       const std::string& via_person) const {
   const std::string place = handler_.spokenPlace(id, slot.phrase);
   if (slot.role == Slot::Recipient)
     return "The message is for " + (via_person.empty() ? inQuotes(slot.phrase) : via_person) + ", " +
@@ -520,7 +524,8 @@ void DialogManager::answerSlot(const Parse& p, DialogStep& step) {
     }
     case Slot::Destination:
     case Slot::Recipient: {
-      std::string phrase = question_.slot == Slot::Recipient && !p.task.recipient.empty() ? p.task.recipient : slotPhrase(p);
+      std::string phrase =
+          question_.slot == Slot::Recipient && !p.task.recipient.empty() ? p.task.recipient : slotPhrase(p);
       if (phrase.empty()) {
         misunderstood("", step);
         return;

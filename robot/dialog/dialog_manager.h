@@ -62,17 +62,17 @@ struct DialogOptions {
   TimeMs max_dialog = 5 * kMinuteMs;              // the whole dialog session
   TimeMs session_gap = 30 * kSecondMs;            // a dialog begun sooner after one ends continues its session
   TimeMs rest_after_cap = 5 * kMinuteMs;          // no dialog for this long after a session reached the cap
-  int reprompts = 1;          // times a silent user is asked again before the dialog ends
-  int max_misunderstood = 2;  // unusable answers in a row that are tolerated
+  int reprompts = 1;                              // times a silent user is asked again before the dialog ends
+  int max_misunderstood = 2;                      // unusable answers in a row that are tolerated
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
 
 struct DialogStep {
-  std::vector<std::string> say;      // what the robot says, in order
+  std::vector<std::string> say;           // what the robot says, in order
   DialogState state = DialogState::Idle;  // where the dialog rests after this step
-  bool ended = false;                // the dialog ended in this step: back to the schedule
-  std::vector<DialogState> path;     // states passed through in this step, in order
+  bool ended = false;                     // the dialog ended in this step: back to the schedule
+  std::vector<DialogState> path;          // states passed through in this step, in order
 };
 
 // What the robot waits for, for user interfaces and simulated users.
@@ -107,8 +107,8 @@ class DialogManager {
   struct PlaceSlot {
     Slot role = Slot::Destination;  // Destination, Start or Recipient (legs are Destination)
     std::string phrase;
-    std::string id;                 // grounded place id; empty while unresolved
-    std::size_t leg = 0;            // MultiObjectDeliver: the leg this is the place of
+    std::string id;       // grounded place id; empty while unresolved
+    std::size_t leg = 0;  // MultiObjectDeliver: the leg this is the place of
     bool is_leg = false;
     std::vector<std::string> rejected;
   };

@@ -48,7 +48,8 @@ std::string personPart(std::string_view normalized) {
   const auto words = tokenize(normalized);
   std::string out;
   for (const auto& w : words)
-    if (w.text != "office" && w.text != "of" && w.text != "desk" && w.text != "the") out += (out.empty() ? "" : " ") + w.text;
+    if (w.text != "office" && w.text != "of" && w.text != "desk" && w.text != "the")
+      out += (out.empty() ? "" : " ") + w.text;
   return out;
 }
 
@@ -79,8 +80,8 @@ void KnowledgeOptions::validate() const {
   require(min_similarity > 0 && min_similarity <= 1, "min_similarity", "must be in (0, 1]");
   require(confirm_boost > 0, "confirm_boost", "must be positive");
   require(reject_factor >= 0 && reject_factor < 1, "reject_factor", "must be in [0, 1)");
-  for (double w : {id_weight, name_weight, alias_weight, kind_weight, full_name_weight, first_name_weight,
-                   last_name_weight})
+  for (double w :
+       {id_weight, name_weight, alias_weight, kind_weight, full_name_weight, first_name_weight, last_name_weight})
     require(w > 0, "*_weight", "seed weights must be positive");
 }
 
@@ -218,10 +219,14 @@ struct KnowledgeBase::Impl {
     std::stable_sort(g.candidates.begin(), g.candidates.end(),
                      [](const Candidate& a, const Candidate& b) { return a.probability > b.probability; });
     if (g.candidates.size() > options.max_candidates) g.candidates.resize(options.max_candidates);
-    if (g.candidates.empty()) g.decision = Decision::Unknown;
-    else if (g.candidates.front().probability >= options.confirm_below) g.decision = Decision::Accept;
-    else if (g.candidates.front().probability >= options.offer_below) g.decision = Decision::Confirm;
-    else g.decision = Decision::Choose;
+    if (g.candidates.empty())
+      g.decision = Decision::Unknown;
+    else if (g.candidates.front().probability >= options.confirm_below)
+      g.decision = Decision::Accept;
+    else if (g.candidates.front().probability >= options.offer_below)
+      g.decision = Decision::Confirm;
+    else
+      g.decision = Decision::Choose;
     return g;
   }
 };
@@ -267,7 +272,8 @@ std::variant<KnowledgeBase, std::string> KnowledgeBase::open(const std::filesyst
   if (!st.ok()) return where + sqlite3_errmsg(impl->db);
   while (sqlite3_step(st.get()) == SQLITE_ROW) {
     const int kind = sqlite3_column_int(st.get(), 0);
-    if (kind != static_cast<int>(RelationKind::PlaceName) && kind != static_cast<int>(RelationKind::PersonName)) continue;
+    if (kind != static_cast<int>(RelationKind::PlaceName) && kind != static_cast<int>(RelationKind::PersonName))
+      continue;
     auto text = [&](int col) {
       const auto* p = sqlite3_column_text(st.get(), col);
       return p ? std::string(reinterpret_cast<const char*>(p)) : std::string();
@@ -304,7 +310,8 @@ Grounding KnowledgeBase::groundPlace(std::string_view phrase) const {
 
 Grounding KnowledgeBase::groundPerson(std::string_view phrase) const {
   const std::string query = normalizePhrase(phrase);
-  return impl_->decide(phrase, query.empty() ? std::map<std::string, double>{} : impl_->scores(RelationKind::PersonName, query), {});
+  return impl_->decide(
+      phrase, query.empty() ? std::map<std::string, double>{} : impl_->scores(RelationKind::PersonName, query), {});
 }
 
 std::optional<std::string> KnowledgeBase::officeOf(std::string_view person) const {
@@ -317,8 +324,10 @@ void KnowledgeBase::confirm(RelationKind kind, std::string_view phrase, std::str
   const std::string p = normalizePhrase(phrase);
   if (p.empty() || target.empty()) return;
   Relation* r = impl_->find(kind, p, target);
-  if (r) r->weight += impl_->options.confirm_boost;
-  else r = &impl_->relations.emplace_back(Relation{kind, p, std::string(target), impl_->options.confirm_boost});
+  if (r)
+    r->weight += impl_->options.confirm_boost;
+  else
+    r = &impl_->relations.emplace_back(Relation{kind, p, std::string(target), impl_->options.confirm_boost});
   impl_->persist(*r);
 }
 

@@ -31,9 +31,9 @@ namespace cobot::dialog {
 enum class RelationKind { PlaceName = 0, PersonName = 1 };
 
 struct KnowledgeOptions {
-  double confirm_below = 0.8;   // accept without asking at or above this probability
-  double offer_below = 0.4;     // below this, offer candidates instead of one confirmation
-  double min_offer = 0.05;      // candidates below this probability are not offered
+  double confirm_below = 0.8;  // accept without asking at or above this probability
+  double offer_below = 0.4;    // below this, offer candidates instead of one confirmation
+  double min_offer = 0.05;     // candidates below this probability are not offered
   std::size_t max_candidates = 3;
   double unknown_mass = 1.0;    // score of "a place I do not know"
   double min_similarity = 0.6;  // phrases less similar than this do not match at all
@@ -52,9 +52,9 @@ struct KnowledgeOptions {
 };
 
 struct Candidate {
-  std::string target;       // place id (PlaceName) or person's full name (PersonName)
+  std::string target;  // place id (PlaceName) or person's full name (PersonName)
   double probability = 0.0;
-  std::string via_person;   // set when a place was reached through a person ("manuela" -> her office)
+  std::string via_person;  // set when a place was reached through a person ("manuela" -> her office)
 };
 
 enum class Decision { Accept, Confirm, Choose, Unknown };

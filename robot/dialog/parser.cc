@@ -46,27 +46,28 @@ const List kDeliverVerbs = {"take", "bring", "deliver", "carry", "fetch", "get",
 const List kEscortVerbs = {"escort", "lead", "guide", "walk", "accompany", "show"};
 const List kMessageVerbs = {"tell", "remind", "inform", "notify", "message", "let", "give", "say"};
 // A "to" followed by one of these is an infinitive ("I need to get to ..."), not a destination.
-const List kInfinitives = {"get", "go", "be", "know", "join", "cancel", "see", "have", "attend", "take",
-                            "bring", "find", "visit", "meet", "ask", "do", "make", "start", "head"};
-const List kClauseEnd = {"and", "then", "because", "so", "but", "if", "can", "could", "would", "will",
-                          "thanks", "thank", "by", "via", "with", "using", "for", "or", "where", "when"};
-const List kDeterminers = {"the", "a", "an", "my", "this", "these", "that", "those", "some", "your",
-                            "our", "his", "her", "their", "its"};
+const List kInfinitives = {"get",   "go",   "be",    "know", "join", "cancel", "see",  "have",  "attend", "take",
+                           "bring", "find", "visit", "meet", "ask",  "do",     "make", "start", "head"};
+const List kClauseEnd = {"and",    "then",  "because", "so",  "but",  "if",    "can", "could", "would", "will",
+                         "thanks", "thank", "by",      "via", "with", "using", "for", "or",    "where", "when"};
+const List kDeterminers = {"the",  "a",    "an",  "my",  "this", "these", "that", "those",
+                           "some", "your", "our", "his", "her",  "their", "its"};
 const List kDeictic = {"this", "it", "that", "these", "them", "those", "him", "her", "stuff", "thing"};
 const List kNoWords = {"no", "none", "nope", "nah", "wrong", "incorrect", "negative", "nothing", "bye", "goodbye"};
-const List kYesWords = {"yes", "yeah", "yep", "yup", "ya", "yea", "sure", "correct", "right", "ok",
-                         "absolutely", "affirmative", "definitely", "exactly", "indeed", "perfect",
-                         "great", "fine", "alright", "true"};
+const List kYesWords = {"yes",     "yeah",    "yep",   "yup",        "ya",          "yea",        "sure",
+                        "correct", "right",   "ok",    "absolutely", "affirmative", "definitely", "exactly",
+                        "indeed",  "perfect", "great", "fine",       "alright",     "true"};
 // "I am X" is a name only when X is not one of these.
-const List kNotNames = {"a", "an", "the", "not", "here", "there", "done", "fine", "good", "ok", "sorry",
-                         "busy", "free", "ready", "lost", "new", "back", "just", "so", "very", "also",
-                         "in", "at", "from", "with", "on", "to", "afraid", "sure", "glad", "happy",
-                         "late", "hungry", "tired", "finished", "interested", "alright", "well",
-                         "right", "correct", "wrong", "it", "that", "this", "all", "yes", "no", "your",
-                         "you", "is", "am", "are", "looking", "going", "the", "still", "really", "is"};
-const List kNameEnd = {"and", "i", "can", "could", "would", "please", "thanks", "thank", "the", "to",
-                        "from", "is", "am", "are", "who", "what", "where", "cancel", "take", "go", "bring",
-                        "tell", "not", "here", "my", "your", "a", "an", "so", "but", "yes", "no"};
+const List kNotNames = {"a",       "an",    "the",    "not",     "here",  "there",  "done",  "fine",     "good",
+                        "ok",      "sorry", "busy",   "free",    "ready", "lost",   "new",   "back",     "just",
+                        "so",      "very",  "also",   "in",      "at",    "from",   "with",  "on",       "to",
+                        "afraid",  "sure",  "glad",   "happy",   "late",  "hungry", "tired", "finished", "interested",
+                        "alright", "well",  "right",  "correct", "wrong", "it",     "that",  "this",     "all",
+                        "yes",     "no",    "your",   "you",     "is",    "am",     "are",   "looking",  "going",
+                        "the",     "still", "really", "is"};
+const List kNameEnd = {"and", "i",    "can", "could", "would", "please", "thanks", "thank", "the", "to",    "from",
+                       "is",  "am",   "are", "who",   "what",  "where",  "cancel", "take",  "go",  "bring", "tell",
+                       "not", "here", "my",  "your",  "a",     "an",     "so",     "but",   "yes", "no"};
 
 bool isVerb(std::string_view w) {
   return in(w, kGotoVerbs) || in(w, kDeliverVerbs) || in(w, kEscortVerbs) || in(w, kMessageVerbs);
@@ -119,11 +120,12 @@ bool removeTimeClauses(Words& w) {
   bool later = false;
   for (std::size_t i = 0; i < w.size();) {
     const std::string& t = w[i].text;
-    const bool marker = in(t, {"later", "afterwards", "afterward"}) ||
-                        (t == "after" && at(w, i + 1, {"you", "your", "this", "that", "the", "finishing", "current", "i"})) ||
-                        (t == "once" && at(w, i + 1, {"you", "your", "this", "that"})) ||
-                        (t == "when" && at(w, i + 1, {"you", "your"}) &&
-                         (at(w, i + 2, {"are", "finish", "finished", "have", "get", "done", "free", "re", "is"})));
+    const bool marker =
+        in(t, {"later", "afterwards", "afterward"}) ||
+        (t == "after" && at(w, i + 1, {"you", "your", "this", "that", "the", "finishing", "current", "i"})) ||
+        (t == "once" && at(w, i + 1, {"you", "your", "this", "that"})) ||
+        (t == "when" && at(w, i + 1, {"you", "your"}) &&
+         (at(w, i + 2, {"are", "finish", "finished", "have", "get", "done", "free", "re", "is"})));
     if (marker) {
       later = true;
       std::size_t end = w.size();
@@ -141,8 +143,10 @@ bool removeTimeClauses(Words& w) {
       continue;
     }
     std::size_t n = 0;
-    if (in(t, {"now", "immediately", "asap"})) n = 1;
-    else if (seq(w, i, {{"right", "straight"}, {"away", "now"}}) || seq(w, i, {{"at"}, {"once"}})) n = 2;
+    if (in(t, {"now", "immediately", "asap"}))
+      n = 1;
+    else if (seq(w, i, {{"right", "straight"}, {"away", "now"}}) || seq(w, i, {{"at"}, {"once"}}))
+      n = 2;
     if (n > 0) {
       w.erase(w.begin() + static_cast<long>(i), w.begin() + static_cast<long>(i + n));
       continue;
@@ -167,12 +171,16 @@ std::string nameAt(const Words& w, std::size_t i) {
 std::string speakerName(const Words& w) {
   for (std::size_t i = 0; i < w.size(); ++i) {
     std::size_t start = 0;
-    if (seq(w, i, {{"name"}, {"is"}})) start = i + 2;
-    else if (seq(w, i, {{"call"}, {"me"}})) start = i + 2;
+    if (seq(w, i, {{"name"}, {"is"}}))
+      start = i + 2;
+    else if (seq(w, i, {{"call"}, {"me"}}))
+      start = i + 2;
     else if (seq(w, i, {{"i"}, {"am"}}) && i + 2 < w.size() && !at(w, i + 2, kNotNames) &&
              !w[i + 2].text.ends_with("ing"))
       start = i + 2;
-    else if (i == 0 && seq(w, i, {{"this", "it"}, {"is"}}) && !at(w, i + 2, kNotNames) && !at(w, i + 2, kYesWords) && !at(w, i + 2, kNoWords)) start = i + 2;
+    else if (i == 0 && seq(w, i, {{"this", "it"}, {"is"}}) && !at(w, i + 2, kNotNames) && !at(w, i + 2, kYesWords) &&
+             !at(w, i + 2, kNoWords))
+      start = i + 2;
     if (start > 0 && start < w.size()) {
       std::string name = nameAt(w, start);
       if (!name.empty()) return name;
@@ -246,15 +254,17 @@ std::optional<TaskRequest> readTask(const Words& w, const Lexicon& lex) {
   const List kPlaceStops = {"from"};
   if (const auto tp = find(w, {"telepresence"})) {
     task.type = TaskType::Telepresence;
-    if (auto s = phraseAfter(w, {"in", "at", "to", "into", "join", "attend"}, 0, {"from"})) task.destination = text(w, *s);
+    if (auto s = phraseAfter(w, {"in", "at", "to", "into", "join", "attend"}, 0, {"from"}))
+      task.destination = text(w, *s);
     return task;
   }
   // Escort: "take me to", "show me the way to", "guide me".
   for (std::size_t i = 0; i + 1 < w.size(); ++i) {
     if (!at(w, i + 1, {"me", "us"})) continue;
-    const bool escort = in(w[i].text, kEscortVerbs) ||
-                        (in(w[i].text, {"take", "bring"}) &&
-                         (i + 2 == w.size() || at(w, i + 2, {"to", "over", "back", "down", "up", "along", "around", "with", "into"})));
+    const bool escort =
+        in(w[i].text, kEscortVerbs) ||
+        (in(w[i].text, {"take", "bring"}) &&
+         (i + 2 == w.size() || at(w, i + 2, {"to", "over", "back", "down", "up", "along", "around", "with", "into"})));
     if (!escort) continue;
     task.type = TaskType::DeliverObject;
     task.escort = true;
@@ -294,10 +304,13 @@ std::optional<TaskRequest> readTask(const Words& w, const Lexicon& lex) {
         if (auto s = phraseAfter(w, {"from"}, v + 1, {"to"})) task.start = text(w, *s);
         return task;
       }
-      const std::size_t object_end = phraseEnd(w, b, {"to", "from", "at", "in", "into", "over", "back", "down", "up", "for"});
+      const std::size_t object_end =
+          phraseEnd(w, b, {"to", "from", "at", "in", "into", "over", "back", "down", "up", "for"});
       task.object = objectOf(w, {b, object_end});
-      if (auto s = phraseAfter(w, {"from"}, v + 1, {"to", "at"})) task.start = text(w, *s);
-      else task.start = std::string(kHere);
+      if (auto s = phraseAfter(w, {"from"}, v + 1, {"to", "at"}))
+        task.start = text(w, *s);
+      else
+        task.start = std::string(kHere);
       if (auto s = phraseAfter(w, {"to", "into", "at", "in"}, object_end, kPlaceStops)) task.destination = text(w, *s);
       return task;
     }
@@ -386,7 +399,8 @@ Parse parse(std::string_view input, const Lexicon& lexicon) {
     out.score = score;
     return out;
   };
-  if (has(w, {"cancel", "abort", "scrap"}) || seqAnywhere(w, {{"call"}, {"off"}})) return result(Intent::CancelTask, 1.0);
+  if (has(w, {"cancel", "abort", "scrap"}) || seqAnywhere(w, {{"call"}, {"off"}}))
+    return result(Intent::CancelTask, 1.0);
   if (isGotIt(w)) return result(Intent::ThanksGotIt, 1.0);
 
   Words rest = w;
@@ -399,7 +413,8 @@ Parse parse(std::string_view input, const Lexicon& lexicon) {
   if (later) {
     // "do it after your current task": the request made before, moved after the current task.
     std::erase_if(rest, [](const Word& word) {
-      return in(word.text, {"do", "it", "that", "then", "ok", "yes", "yeah", "fine", "instead", "so", "and", "the", "task", "same"});
+      return in(word.text, {"do", "it", "that", "then", "ok", "yes", "yeah", "fine", "instead", "so", "and", "the",
+                            "task", "same"});
     });
     if (rest.empty()) return result(Intent::NewTaskLater, 0.9);
   }
@@ -429,9 +444,11 @@ Parse parseBest(const std::vector<Hypothesis>& nbest, const Lexicon& lexicon) {
 }
 
 std::optional<std::size_t> parseChoice(std::string_view input, std::size_t count) {
-  static constexpr std::string_view kOrdinals[5][4] = {{"first", "one", "1", "1st"}, {"second", "two", "2", "2nd"},
-                                                      {"third", "three", "3", "3rd"}, {"fourth", "four", "4", "4th"},
-                                                      {"fifth", "five", "5", "5th"}};
+  static constexpr std::string_view kOrdinals[5][4] = {{"first", "one", "1", "1st"},
+                                                       {"second", "two", "2", "2nd"},
+                                                       {"third", "three", "3", "3rd"},
+                                                       {"fourth", "four", "4", "4th"},
+                                                       {"fifth", "five", "5", "5th"}};
   const Words w = tokenize(input);
   if (count > 0 && has(w, {"last"})) return count - 1;
   for (std::size_t k = 0; k < std::min<std::size_t>(count, 5); ++k)
@@ -443,8 +460,8 @@ std::optional<std::size_t> parseChoice(std::string_view input, std::size_t count
 std::string slotPhrase(const Parse& p) {
   if (!p.task.destination.empty() && p.task.destination != kHere) return p.task.destination;
   const Words w = tokenize(p.text);
-  const List kLead = {"to", "it", "is", "at", "in", "into", "i", "think", "mean", "meant", "maybe", "go", "you",
-                       "can", "could", "ok", "well", "its", "so", "please", "should", "want", "would", "like"};
+  const List kLead = {"to",  "it",  "is",    "at", "in",   "into", "i",  "think",  "mean",   "meant", "maybe", "go",
+                      "you", "can", "could", "ok", "well", "its",  "so", "please", "should", "want",  "would", "like"};
   Span s{0, w.size()};
   while (!s.empty() && in(w[s.begin].text, kLead)) ++s.begin;
   while (!s.empty() && in(w[s.end - 1].text, {"please", "thanks", "thank", "you"})) --s.end;

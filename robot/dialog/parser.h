@@ -63,10 +63,10 @@ struct Hypothesis {
 struct Parse {
   Intent intent = Intent::Unknown;
   TaskRequest task;
-  std::string name;         // the speaker's name when said ("my name is Adam", "I'm Adam")
-  std::string text;         // the normalised words
-  std::string raw;          // the words as written
-  double score = 0.0;       // recognizer confidence x how completely the text parsed
+  std::string name;    // the speaker's name when said ("my name is Adam", "I'm Adam")
+  std::string text;    // the normalised words
+  std::string raw;     // the words as written
+  double score = 0.0;  // recognizer confidence x how completely the text parsed
 };
 
 // Words the parser should read as people's names (first and last names from the map), so

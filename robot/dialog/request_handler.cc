@@ -45,10 +45,11 @@ std::string RequestHandler::taskToSpeech(const Task& task, const std::string& de
       if (task.object == kEscortObject) return "Taking you to " + to;
       if (task.object == kHandedObject) return "Bringing it to " + to;
       const bool here = start_phrase.empty() || start_phrase == kHere;
-      return "Bringing " + objectWords(task.object) + (here ? "" : " from " + spokenPlace(task.start_location, start_phrase)) +
-             " to " + to;
+      return "Bringing " + objectWords(task.object) +
+             (here ? "" : " from " + spokenPlace(task.start_location, start_phrase)) + " to " + to;
     }
-    case TaskType::MultiObjectDeliver: return "Delivering " + stopsToSpeech(task.stops, map_, StopAction::Dropoff, "to");
+    case TaskType::MultiObjectDeliver:
+      return "Delivering " + stopsToSpeech(task.stops, map_, StopAction::Dropoff, "to");
   }
   return "Working on your task";
 }
@@ -112,9 +113,9 @@ Reply RequestHandler::handle(const GroundedRequest& request, const RobotContext&
       if (!t0.current) return {{"I am free."}};
       return {{"I am on my way " + onMyWay(*t0.current, t0.carrying) + "."}};
     case Intent::ThanksGotIt: {
-      const bool delivering = t0.current && t0.carrying &&
-                              (t0.current->type == TaskType::DeliverObject ||
-                               t0.current->type == TaskType::MultiObjectDeliver);
+      const bool delivering =
+          t0.current && t0.carrying &&
+          (t0.current->type == TaskType::DeliverObject || t0.current->type == TaskType::MultiObjectDeliver);
       if (!delivering) return {{"You are welcome."}};
       const CompleteResult result = agent_.completeCarriedDelivery(t0.robot, request.user);
       switch (result.status) {

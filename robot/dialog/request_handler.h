@@ -72,15 +72,15 @@ struct RobotContext {
 // (so the robot can say "“the meeting room”, Room 7405").
 struct GroundedRequest {
   Intent action = Intent::Unknown;
-  Task task;                      // type, destination, start_location, object, message, stops
-  std::string destination_phrase; // as said; empty when the robot chose the place itself
+  Task task;                       // type, destination, start_location, object, message, stops
+  std::string destination_phrase;  // as said; empty when the robot chose the place itself
   std::string start_phrase;
-  std::string user;               // the speaker's name, empty when unknown
-  std::string pin;                // CANCEL_TASK: the PIN the speaker said, empty when none
+  std::string user;  // the speaker's name, empty when unknown
+  std::string pin;   // CANCEL_TASK: the PIN the speaker said, empty when none
 };
 
 struct HandlerOptions {
-  TimeMs window = 30 * kMinuteMs;   // a dialog task must be done this long after its start
+  TimeMs window = 30 * kMinuteMs;  // a dialog task must be done this long after its start
 };
 
 struct Reply {

@@ -3,9 +3,9 @@
 #include "common/text.h"
 
 #include <algorithm>
-#include <optional>
-#include <cctype>
 #include <array>
+#include <cctype>
+#include <optional>
 #include <utility>
 
 namespace cobot::dialog {
@@ -18,9 +18,18 @@ std::string lower(std::string_view s) { return asciiLower(s); }
 // Chat and recognizer spellings that stand for a plain word.
 std::string_view canonicalSpelling(std::string_view w) {
   static constexpr std::array<std::pair<std::string_view, std::string_view>, 12> kMap{{
-      {"u", "you"}, {"r", "are"}, {"ur", "your"}, {"pls", "please"}, {"plz", "please"},
-      {"thx", "thanks"}, {"ty", "thanks"}, {"okay", "ok"}, {"k", "ok"}, {"im", "i'm"},
-      {"wanna", "want"}, {"gonna", "going"},
+      {"u", "you"},
+      {"r", "are"},
+      {"ur", "your"},
+      {"pls", "please"},
+      {"plz", "please"},
+      {"thx", "thanks"},
+      {"ty", "thanks"},
+      {"okay", "ok"},
+      {"k", "ok"},
+      {"im", "i'm"},
+      {"wanna", "want"},
+      {"gonna", "going"},
   }};
   for (const auto& [from, to] : kMap)
     if (w == from) return to;
@@ -59,11 +68,13 @@ void expand(std::vector<Word>& out, const std::string& raw) {
       return;
     }
   if (tail == "s") {
-    static constexpr std::array<std::string_view, 11> kIsWords{
-        "it", "that", "what", "where", "who", "there", "here", "he", "she", "how", "name"};
+    static constexpr std::array<std::string_view, 11> kIsWords{"it",   "that", "what", "where", "who", "there",
+                                                               "here", "he",   "she",  "how",   "name"};
     push(out, base, raw_base);
-    if (base == "let") push(out, "us", "us");
-    else if (std::find(kIsWords.begin(), kIsWords.end(), base) != kIsWords.end()) push(out, "is", "is");
+    if (base == "let")
+      push(out, "us", "us");
+    else if (std::find(kIsWords.begin(), kIsWords.end(), base) != kIsWords.end())
+      push(out, "is", "is");
     // else a possessive: "manuela's office" -> "manuela office"
     return;
   }
@@ -138,7 +149,7 @@ constexpr std::array<std::string_view, 10> kDigitWords{"zero", "one", "two",   "
                                                        "five", "six", "seven", "eight", "nine"};
 constexpr std::array<std::string_view, 10> kTeenWords{"ten",     "eleven",  "twelve",    "thirteen", "fourteen",
                                                       "fifteen", "sixteen", "seventeen", "eighteen", "nineteen"};
-constexpr std::array<std::string_view, 8> kTensWords{"twenty", "thirty", "forty", "fifty",
+constexpr std::array<std::string_view, 8> kTensWords{"twenty", "thirty",  "forty",  "fifty",
                                                      "sixty",  "seventy", "eighty", "ninety"};
 
 template <std::size_t N>
@@ -178,7 +189,8 @@ std::vector<Word> readSpokenNumbers(std::vector<Word> words, std::size_t min_dig
       }
       auto d = digitsOf(w);
       if (!d) break;
-      const bool after_hundred = digits.size() >= 2 && digits.ends_with("00") && j > i && words[j - 1].text == "hundred";
+      const bool after_hundred =
+          digits.size() >= 2 && digits.ends_with("00") && j > i && words[j - 1].text == "hundred";
       // "seventy four": a tens word takes the unit after it; "seven hundred twelve" fills the hundred.
       if (after_hundred && d->size() <= 2) {
         digits.replace(digits.size() - d->size(), d->size(), *d);
@@ -187,8 +199,8 @@ std::vector<Word> readSpokenNumbers(std::vector<Word> words, std::size_t min_dig
         continue;
       }
       if (d->size() == 2 && d->back() == '0' && d->front() >= '2' && j + 1 < words.size())
-        if (const auto unit = digitOf(words[j + 1].text); unit && *unit != '0' && words[j + 1].text != "oh" &&
-                                                          words[j + 1].text != "o") {
+        if (const auto unit = digitOf(words[j + 1].text);
+            unit && *unit != '0' && words[j + 1].text != "oh" && words[j + 1].text != "o") {
           d->back() = *unit;
           ++j;
         }
@@ -208,8 +220,10 @@ std::vector<Word> readSpokenNumbers(std::vector<Word> words, std::size_t min_dig
 std::string spokenDigits(std::string_view text) {
   std::string digits;
   for (const auto& token : tokenize(text)) {
-    if (isNumber(token.text)) digits += token.text;
-    else if (const auto d = digitOf(token.text); d && token.text != "o") digits.push_back(*d);
+    if (isNumber(token.text))
+      digits += token.text;
+    else if (const auto d = digitOf(token.text); d && token.text != "o")
+      digits.push_back(*d);
   }
   return digits;
 }

@@ -35,7 +35,9 @@ class Builder {
   void ask(AskKind kind, const std::string& object, std::string question) {
     actions_.push_back({ActionKind::Ask, here_, kind, object, std::move(question)});
   }
-  void add(ActionKind kind, std::string text) { actions_.push_back({kind, here_, AskKind::Confirm, "", std::move(text)}); }
+  void add(ActionKind kind, std::string text) {
+    actions_.push_back({kind, here_, AskKind::Confirm, "", std::move(text)});
+  }
   std::vector<Action> take() { return std::move(actions_); }
 
  private:

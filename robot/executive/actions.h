@@ -27,7 +27,7 @@ std::string_view toString(AskKind kind);     // "confirm", "load", "unload", "ac
 
 struct Action {
   ActionKind kind = ActionKind::Navigate;
-  std::string place;   // where the action happens (Navigate: where to)
+  std::string place;  // where the action happens (Navigate: where to)
   AskKind ask = AskKind::Confirm;
   std::string object;  // Ask Load / Unload: the object put in or taken out
   std::string text;    // Speak, Display: the message; Ask: the question

@@ -106,9 +106,7 @@ Directive Executive::tick(TimeMs now, const Pose2& pose, const NavFeedback& nav)
           continue;
         }
         return {Directive::Kind::Hold};
-      case ActionKind::Display:
-        finishAction(now, "shown");
-        continue;
+      case ActionKind::Display: finishAction(now, "shown"); continue;
       case ActionKind::Telepresence:
         if (r.answered || now >= r.task.window_end) {
           finishAction(now, r.answered ? "session ended" : "window ended");

@@ -68,10 +68,10 @@ struct NavFeedback {
 struct ExecutionStatus {
   std::optional<Task> task;  // the current task
   int action_index = 0;
-  std::string action;        // "navigate", "ask", ... ; empty when idle
-  std::string destination;   // where the robot is heading (or is, while acting there)
+  std::string action;                // "navigate", "ask", ... ; empty when idle
+  std::string destination;           // where the robot is heading (or is, while acting there)
   std::vector<std::string> carried;  // objects on board
-  bool asking = false;       // an ask (or a telepresence session) waits for a person
+  bool asking = false;               // an ask (or a telepresence session) waits for a person
   std::int64_t schedule_revision = 0;
 };
 
@@ -105,7 +105,7 @@ class Executive {
   TimeMs eta(TimeMs now, const Pose2& pose) const;
 
   std::vector<TaskEvent> takeEvents();
-  std::vector<std::string> takeUtterances();  // what the robot says (asks, messages)
+  std::vector<std::string> takeUtterances();               // what the robot says (asks, messages)
   const std::string& display() const { return display_; }  // the message on the screen
 
  private:
@@ -113,7 +113,7 @@ class Executive {
     Task task;
     std::vector<Action> actions;
     std::size_t index = 0;
-    bool entered = false;   // the current action has begun
+    bool entered = false;  // the current action has begun
     TimeMs entered_at = 0;
     bool answered = false;
     std::uint64_t goal_id = 0;

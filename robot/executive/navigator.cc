@@ -70,7 +70,8 @@ NavigatorStep Navigator::update(const Directive& directive, const Pose2& pose, T
   const bool fresh = scan && now - scan_stamp <= options_.scan_max_age;
   const WallGrid& walls = planner_.clearanceMap().wallGrid();
   const navigation::KnownWalls known{walls, pose};
-  const navigation::AheadCheck ahead = fresh ? navigation::checkAhead(*scan, follow.command, options_.stop, &known) : navigation::AheadCheck{};
+  const navigation::AheadCheck ahead =
+      fresh ? navigation::checkAhead(*scan, follow.command, options_.stop, &known) : navigation::AheadCheck{};
   // Stopped for something: go on only once the way is clear by the resume distance.
   const bool blocked = ahead.blocked || (held_ && ahead.gap && *ahead.gap < options_.stop.resume_distance);
   held_ = blocked;

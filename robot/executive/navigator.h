@@ -22,8 +22,8 @@ namespace cobot::executive {
 struct NavigatorOptions {
   navigation::FollowerOptions follower;
   navigation::ObstacleStopOptions stop;
-  TimeMs max_step = 200;        // ms: a longer gap between updates is taken as this (a stalled clock)
-  TimeMs scan_max_age = 1000;   // ms: an older scan does not count for the obstacle stop
+  TimeMs max_step = 200;       // ms: a longer gap between updates is taken as this (a stalled clock)
+  TimeMs scan_max_age = 1000;  // ms: an older scan does not count for the obstacle stop
   // No progress (0.2 m less to go) for this long while not stopped for an obstacle: plan again
   // from where the robot is; after max_stall_replans such plans the navigation fails with a
   // reason instead of hanging (a robot wedged against a wall corner, a follower that circles).
@@ -32,14 +32,14 @@ struct NavigatorOptions {
   // Stopped for an obstacle this long without a way around it (someone standing in a door, a
   // corridor closed off): the navigation fails with a reason, so the schedule can move on.
   TimeMs give_up_blocked_after = 120 * kSecondMs;
-  void validate() const;        // throws std::invalid_argument naming the bad field
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 struct NavigatorStep {
   navigation::Twist command;
   NavFeedback feedback;
-  bool blocked = false;         // stopped by an obstacle ahead
-  double remaining = 0.0;       // m along the path
+  bool blocked = false;    // stopped by an obstacle ahead
+  double remaining = 0.0;  // m along the path
 };
 
 class Navigator {
@@ -64,9 +64,9 @@ class Navigator {
   // Fails a navigation held by an obstacle for give_up_blocked_after.
   void watchBlockage(TimeMs now, NavigatorStep& out);
 
-  bool held_ = false;  // stopped for an obstacle at the last update
+  bool held_ = false;                    // stopped for an obstacle at the last update
   std::optional<TimeMs> blocked_since_;  // stopped for an obstacle without a break since
-  double best_remaining_ = 0.0;  // least distance to go seen since the last progress
+  double best_remaining_ = 0.0;          // least distance to go seen since the last progress
   TimeMs progress_at_ = 0;
   int stall_replans_ = 0;
   std::uint64_t goal_id_ = 0;

@@ -8,9 +8,8 @@
 
 namespace cobot::localization {
 
-CorrelativeSearch::CorrelativeSearch(const DistanceField& field, std::vector<Vec2> points,
-                                     const SearchRegion& region, double sigma,
-                                     double min_clearance)
+CorrelativeSearch::CorrelativeSearch(const DistanceField& field, std::vector<Vec2> points, const SearchRegion& region,
+                                     double sigma, double min_clearance)
     : field_(field), points_(std::move(points)) {
   if (!(region.step > 0.0) || !(region.angle_step > 0.0) || !(sigma > 0.0))
     throw std::invalid_argument("CorrelativeSearch: steps and sigma must be > 0");
@@ -48,8 +47,7 @@ bool CorrelativeSearch::run(std::size_t budget) {
     const std::size_t end = std::min(positions_.size(), next_position_ + budget);
     for (std::size_t p = next_position_; p < end; ++p) {
       double sum = 0.0;
-      for (const Vec2& q : rotated_)
-        sum += likelihood_[static_cast<std::size_t>(field_.at(positions_[p] + q) * 100.0)];
+      for (const Vec2& q : rotated_) sum += likelihood_[static_cast<std::size_t>(field_.at(positions_[p] + q) * 100.0)];
       const float score = static_cast<float>(sum * inv_n);
       if (score > best_score_[p]) {
         best_score_[p] = score;
@@ -66,12 +64,10 @@ bool CorrelativeSearch::run(std::size_t budget) {
   return done();
 }
 
-std::vector<ScoredPose> CorrelativeSearch::best(std::size_t count, double separation,
-                                                double angle_separation) const {
+std::vector<ScoredPose> CorrelativeSearch::best(std::size_t count, double separation, double angle_separation) const {
   std::vector<std::size_t> order(positions_.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return best_score_[a] > best_score_[b]; });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return best_score_[a] > best_score_[b]; });
   std::vector<ScoredPose> out;
   for (std::size_t i : order) {
     if (out.size() >= count || best_score_[i] < 0.0f) break;

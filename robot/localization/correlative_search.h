@@ -30,8 +30,8 @@ class CorrelativeSearch {
  public:
   // `points` in the robot frame; `sigma` the likelihood's width in metres; positions closer
   // than `min_clearance` to a wall are skipped (the robot cannot stand there).
-  CorrelativeSearch(const DistanceField& field, std::vector<Vec2> points, const SearchRegion& region,
-                    double sigma, double min_clearance);
+  CorrelativeSearch(const DistanceField& field, std::vector<Vec2> points, const SearchRegion& region, double sigma,
+                    double min_clearance);
 
   // Scores up to `budget` more poses; true once the whole region has been scored.
   bool run(std::size_t budget);

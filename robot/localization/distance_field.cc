@@ -8,8 +8,7 @@
 
 namespace cobot::localization {
 
-DistanceField::DistanceField(const std::vector<Segment>& segments, double resolution,
-                             double max_distance)
+DistanceField::DistanceField(const std::vector<Segment>& segments, double resolution, double max_distance)
     : res_(resolution), inv_res_(1.0 / resolution), max_(max_distance) {
   if (!(resolution > 0.0) || !(max_distance > 0.0))
     throw std::invalid_argument("DistanceField: resolution and max_distance must be > 0");

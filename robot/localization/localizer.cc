@@ -40,14 +40,13 @@ std::optional<std::string> LocalizerOptions::validate() const {
   if (match.max_iterations < 1) return "match.max_iterations must be >= 1";
   if (!positive(node_distance) || !positive(node_angle)) return "node_distance and node_angle must be > 0";
   if (window_size < 1) return "window_size must be >= 1";
-  if (!positive(window_prior_xy) || !positive(window_prior_theta) || !positive(initial_xy) ||
-      !positive(initial_theta))
+  if (!positive(window_prior_xy) || !positive(window_prior_theta) || !positive(initial_xy) || !positive(initial_theta))
     return "window_prior_* and initial_* sigmas must be > 0";
   if (!positive(odom_xy_min) || !positive(odom_theta_min) || !nonnegative(odom_xy_per_m) ||
       !nonnegative(odom_theta_per_rad) || !nonnegative(odom_theta_per_m))
     return "odometry noise: minima must be > 0 and rates >= 0";
-  if (!fraction(ok_inlier_fraction) || !fraction(poor_inlier_fraction) ||
-      !fraction(recovered_inlier_fraction) || !fraction(max_beyond_fraction))
+  if (!fraction(ok_inlier_fraction) || !fraction(poor_inlier_fraction) || !fraction(recovered_inlier_fraction) ||
+      !fraction(max_beyond_fraction))
     return "inlier and beyond fractions must be in [0, 1]";
   if (poor_inlier_fraction > ok_inlier_fraction) return "poor_inlier_fraction must be <= ok_inlier_fraction";
   if (lost_after < 0) return "lost_after must be >= 0";
@@ -56,12 +55,13 @@ std::optional<std::string> LocalizerOptions::validate() const {
   if (search_points < 3) return "search_points must be at least 3";
   if (!nonnegative(min_clearance)) return "min_clearance must be >= 0";
   if (!nonnegative(local_radius) || !nonnegative(local_angle)) return "local_radius and local_angle must be >= 0";
-  if (!positive(local_step) || !positive(local_angle_step) || !positive(local_sigma) ||
-      !positive(global_step) || !positive(global_angle_step) || !positive(global_sigma))
+  if (!positive(local_step) || !positive(local_angle_step) || !positive(local_sigma) || !positive(global_step) ||
+      !positive(global_angle_step) || !positive(global_sigma))
     return "search steps and sigmas must be > 0";
   if (global_budget < 1) return "global_budget must be >= 1";
   if (refine_candidates < 1) return "refine_candidates must be >= 1";
-  if (!fraction(global_margin) || !fraction(hypothesis_margin)) return "global_margin and hypothesis_margin must be in [0, 1]";
+  if (!fraction(global_margin) || !fraction(hypothesis_margin))
+    return "global_margin and hypothesis_margin must be in [0, 1]";
   if (hypothesis_strikes < 1 || verify_scans < 1) return "hypothesis_strikes and verify_scans must be >= 1";
   if (!positive(verify_distance) || !positive(verify_angle)) return "verify_distance and verify_angle must be > 0";
   if (!fraction(verify_beyond)) return "verify_beyond must be in [0, 1]";
@@ -78,8 +78,8 @@ struct Node {
 };
 
 // Candidates closer than this would refine to the same pose; refining both wastes the budget.
-constexpr double kCandidateSeparation = 0.5;        // metres
-constexpr double kCandidateAngleSeparation = 0.3;   // radians
+constexpr double kCandidateSeparation = 0.5;       // metres
+constexpr double kCandidateAngleSeparation = 0.3;  // radians
 
 LocalizerOptions validated(LocalizerOptions options) {
   if (auto reason = options.validate()) throw std::invalid_argument("LocalizerOptions: " + *reason);
@@ -123,15 +123,15 @@ struct Localizer::Impl {
     Pose2 pose;  // at `odom`
     Pose2 odom;
     int strikes = 0;
-    int scans = 0;          // matched on since the search
-    double beyond = 0.0;    // sum over those scans of the fraction seen through walls
+    int scans = 0;        // matched on since the search
+    double beyond = 0.0;  // sum over those scans of the fraction seen through walls
   };
   std::vector<Hypothesis> hypotheses;
   std::vector<Hypothesis> carried;  // still undecided when the time was up: kept for the next search
-  bool unique_answer = false;  // the search's best beat every other answer by global_margin
-  bool contested = false;      // a hypothesis was dropped that fit about as well as those left
+  bool unique_answer = false;       // the search's best beat every other answer by global_margin
+  bool contested = false;           // a hypothesis was dropped that fit about as well as those left
   TimeMs verifying_since = 0;
-  Pose2 verify_odom;           // odometry at the latest verification
+  Pose2 verify_odom;  // odometry at the latest verification
   double verify_travelled = 0.0, verify_turned = 0.0;
 
   Eigen::Matrix3d initialCovariance() const {
@@ -141,8 +141,8 @@ struct Localizer::Impl {
   Eigen::Vector3d motionSigma(const Pose2& delta) const {
     const double d = std::hypot(delta.x, delta.y);
     const double xy = options.odom_xy_min + options.odom_xy_per_m * d;
-    const double th = options.odom_theta_min + options.odom_theta_per_rad * std::abs(delta.theta) +
-                      options.odom_theta_per_m * d;
+    const double th =
+        options.odom_theta_min + options.odom_theta_per_rad * std::abs(delta.theta) + options.odom_theta_per_m * d;
     return {xy, xy, th};
   }
 
@@ -150,11 +150,10 @@ struct Localizer::Impl {
     if (odometry.empty()) return {};
     if (t <= odometry.front().first) return odometry.front().second;
     if (t >= odometry.back().first) return odometry.back().second;
-    auto after = std::lower_bound(odometry.begin(), odometry.end(), t,
-                                  [](const auto& e, TimeMs v) { return e.first < v; });
+    auto after =
+        std::lower_bound(odometry.begin(), odometry.end(), t, [](const auto& e, TimeMs v) { return e.first < v; });
     const auto before = std::prev(after);
-    const double u = static_cast<double>(t - before->first) /
-                     static_cast<double>(after->first - before->first);
+    const double u = static_cast<double>(t - before->first) / static_cast<double>(after->first - before->first);
     const Pose2& a = before->second;
     const Pose2& b = after->second;
     return {a.x + u * (b.x - a.x), a.y + u * (b.y - a.y),
@@ -199,8 +198,7 @@ struct Localizer::Impl {
     const Pose2 predicted = compose(anchor, delta);
     Eigen::Vector3d sigma = motionSigma(delta);
     sigma += fresh ? Eigen::Vector3d(given.xy, given.xy, given.theta)
-                   : Eigen::Vector3d(options.window_prior_xy, options.window_prior_xy,
-                                     options.window_prior_theta);
+                   : Eigen::Vector3d(options.window_prior_xy, options.window_prior_xy, options.window_prior_theta);
     const auto match =
         matchScan(index, points, predicted, PosePrior{0, predicted, sigma}, options.sensor, options.match);
     quality = match.quality;
@@ -220,8 +218,7 @@ struct Localizer::Impl {
       return;  // poor matches must not enter the window
     }
     const Pose2 moved = fresh ? Pose2{} : between(window.back().odom, odom);
-    if (fresh || std::hypot(moved.x, moved.y) >= options.node_distance ||
-        std::abs(moved.theta) >= options.node_angle)
+    if (fresh || std::hypot(moved.x, moved.y) >= options.node_distance || std::abs(moved.theta) >= options.node_angle)
       addNode(Node{pose, odom, std::move(points)});
   }
 
@@ -239,8 +236,8 @@ struct Localizer::Impl {
       problem.odometry.push_back({i, i + 1, delta, motionSigma(delta)});
     }
     // The oldest node keeps what earlier windows made of it.
-    problem.priors.push_back({0, window.front().pose,
-                              {options.window_prior_xy, options.window_prior_xy, options.window_prior_theta}});
+    problem.priors.push_back(
+        {0, window.front().pose, {options.window_prior_xy, options.window_prior_xy, options.window_prior_theta}});
     const auto solved = solveWindow(index, problem, options.sensor, options.match);
     for (std::size_t i = 0; i < window.size(); ++i) window[i].pose = solved.poses[i];
     pose = window.back().pose;
@@ -271,7 +268,8 @@ struct Localizer::Impl {
     std::vector<ScanMatch> out;
     for (const auto& m : refined) {
       if (fit(m) < fit(refined.front()) - margin) break;
-      if (std::all_of(out.begin(), out.end(), [&](const auto& o) { return distinct(o.pose, m.pose); })) out.push_back(m);
+      if (std::all_of(out.begin(), out.end(), [&](const auto& o) { return distinct(o.pose, m.pose); }))
+        out.push_back(m);
     }
     return out;
   }
@@ -297,8 +295,9 @@ struct Localizer::Impl {
       // Held by odometry like a tracked pose, so that none slides along a corridor.
       const Pose2 delta = between(h.odom, odom);
       const Pose2 predicted = compose(h.pose, delta);
-      const Eigen::Vector3d sigma = motionSigma(delta) + Eigen::Vector3d(options.window_prior_xy, options.window_prior_xy,
-                                                                         options.window_prior_theta);
+      const Eigen::Vector3d sigma =
+          motionSigma(delta) +
+          Eigen::Vector3d(options.window_prior_xy, options.window_prior_xy, options.window_prior_theta);
       matched.push_back(
           matchScan(index, points, predicted, PosePrior{0, predicted, sigma}, options.sensor, options.match));
       best = std::max(best, fit(matched.back()));
@@ -333,8 +332,9 @@ struct Localizer::Impl {
     }
     hypotheses = std::move(kept);
     if (hypotheses.empty()) return;  // the next scan starts a new search
-    const auto lead = std::max_element(kept_matches.begin(), kept_matches.end(),
-                                       [](const auto& a, const auto& b) { return fit(a) < fit(b); })->quality;
+    const auto lead = std::max_element(kept_matches.begin(), kept_matches.end(), [](const auto& a, const auto& b) {
+                        return fit(a) < fit(b);
+                      })->quality;
     for (const auto& q : dropped)
       contested = contested || (q.inlier_fraction >= lead.inlier_fraction - options.global_margin &&
                                 q.beyond_fraction <= lead.beyond_fraction + options.max_beyond_fraction);
@@ -357,7 +357,6 @@ struct Localizer::Impl {
     // answers (the truth is often among them, and a search alone may not find it again).
     if (now - verifying_since >= options.verify_timeout) carried = std::exchange(hypotheses, {});
   }
-
 
   void accept(const ScanMatch& m, std::vector<Vec2> points, const Pose2& odom, TimeMs now) {
     reset(m.pose, odom, now);

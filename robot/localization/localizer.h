@@ -33,15 +33,15 @@ enum class LocalizationState {
 std::string_view toString(LocalizationState state);
 
 struct LocalizerOptions {
-  Pose2 sensor;                 // the laser's pose in the robot frame
-  std::size_t max_points = 120; // laser points used per scan, spread over the beams
-  double grid_cell = 0.5;       // metres, cells of the wall grid used for association
-  MatchOptions match;           // point-to-line matching (see scan_matcher.h)
+  Pose2 sensor;                  // the laser's pose in the robot frame
+  std::size_t max_points = 120;  // laser points used per scan, spread over the beams
+  double grid_cell = 0.5;        // metres, cells of the wall grid used for association
+  MatchOptions match;            // point-to-line matching (see scan_matcher.h)
 
   // Sliding window: a new node when odometry has moved this far since the newest one.
-  double node_distance = 0.3;   // metres
-  double node_angle = 0.26;     // radians (15 degrees)
-  std::size_t window_size = 6;  // nodes (>= 1); the oldest is held by a prior when it slides
+  double node_distance = 0.3;        // metres
+  double node_angle = 0.26;          // radians (15 degrees)
+  std::size_t window_size = 6;       // nodes (>= 1); the oldest is held by a prior when it slides
   double window_prior_xy = 0.02;     // metres, sigma of that prior and of a node's pose
   double window_prior_theta = 0.01;  // radians
   double initial_xy = 0.5;           // metres, sigma of a pose given by setPose() without one
@@ -63,23 +63,23 @@ struct LocalizerOptions {
   double ok_inlier_fraction = 0.5;
   double poor_inlier_fraction = 0.25;  // below this the match is ignored and odometry carries on
   double max_beyond_fraction = 0.05;
-  TimeMs lost_after = 1000;            // ms without an Ok match before Lost
+  TimeMs lost_after = 1000;  // ms without an Ok match before Lost
   // A recovery candidate must explain this fraction and see through walls no more than above.
   double recovered_inlier_fraction = 0.6;
 
   // Recovery: correlative search on a distance field, then the best candidates refined.
-  double field_resolution = 0.05;   // metres
-  double field_max_distance = 0.5;  // metres, distances are clamped here
-  std::size_t search_points = 40;   // laser points scored per candidate pose
-  double min_clearance = 0.15;      // metres; positions nearer a wall are not candidates
-  double local_radius = 1.5;        // metres around the last estimate
-  double local_angle = 0.8;         // radians either side of the last heading
-  double local_step = 0.1;          // metres
-  double local_angle_step = 0.035;  // radians
-  double local_sigma = 0.1;         // metres, likelihood width
-  double global_step = 0.4;         // metres
-  double global_angle_step = 0.087; // radians
-  double global_sigma = 0.35;       // metres, wider to match the coarser grid
+  double field_resolution = 0.05;      // metres
+  double field_max_distance = 0.5;     // metres, distances are clamped here
+  std::size_t search_points = 40;      // laser points scored per candidate pose
+  double min_clearance = 0.15;         // metres; positions nearer a wall are not candidates
+  double local_radius = 1.5;           // metres around the last estimate
+  double local_angle = 0.8;            // radians either side of the last heading
+  double local_step = 0.1;             // metres
+  double local_angle_step = 0.035;     // radians
+  double local_sigma = 0.1;            // metres, likelihood width
+  double global_step = 0.4;            // metres
+  double global_angle_step = 0.087;    // radians
+  double global_sigma = 0.35;          // metres, wider to match the coarser grid
   std::size_t global_budget = 60000;   // candidate poses scored per scan while recovering
   std::size_t refine_candidates = 20;  // best distinct candidates refined by the matcher
   // Offices repeat, and a look-alike room is worse than searching on. Every distinct answer of
@@ -115,11 +115,11 @@ struct PoseSigma {
 };
 
 struct Estimate {
-  Pose2 pose;                 // at the latest odometry time
-  Eigen::Matrix3d covariance; // of (x, y, theta)
-  MatchQuality quality;       // of the latest scan at its matched pose
+  Pose2 pose;                  // at the latest odometry time
+  Eigen::Matrix3d covariance;  // of (x, y, theta)
+  MatchQuality quality;        // of the latest scan at its matched pose
   LocalizationState state = LocalizationState::Lost;
-  TimeMs stamp = 0;           // of the latest odometry or scan
+  TimeMs stamp = 0;  // of the latest odometry or scan
 };
 
 class Localizer {

@@ -11,9 +11,9 @@ namespace cobot::localization {
 namespace {
 
 struct Association {
-  Vec2 point;    // robot frame
-  Vec2 normal;   // unit normal of the wall's line, world frame
-  double offset; // normal . (any point of the line)
+  Vec2 point;       // robot frame
+  Vec2 normal;      // unit normal of the wall's line, world frame
+  double offset;    // normal . (any point of the line)
   double distance;  // from the transformed point to the finite wall
 };
 
@@ -24,9 +24,8 @@ Vec2 transform(const Pose2& pose, const Vec2& p) {
 
 // Each point goes to the nearest wall within `gate` that the sensor can see and that the beam
 // does not graze; points with none are left out (they are unmapped things or far off).
-std::vector<Association> associate(const SegmentIndex& map, const std::vector<Vec2>& points,
-                                   const Pose2& pose, const Pose2& sensor, double gate,
-                                   double min_cos_incidence) {
+std::vector<Association> associate(const SegmentIndex& map, const std::vector<Vec2>& points, const Pose2& pose,
+                                   const Pose2& sensor, double gate, double min_cos_incidence) {
   std::vector<Association> out;
   std::vector<int> candidates;
   const Vec2 origin = transform(pose, sensor.position());
@@ -132,12 +131,11 @@ std::optional<Eigen::Matrix3d> newestCovariance(ceres::Problem& problem, std::ve
 
 }  // namespace
 
-MatchQuality evaluateScan(const SegmentIndex& map, const std::vector<Vec2>& points,
-                          const Pose2& pose, const Pose2& sensor, const MatchOptions& options) {
+MatchQuality evaluateScan(const SegmentIndex& map, const std::vector<Vec2>& points, const Pose2& pose,
+                          const Pose2& sensor, const MatchOptions& options) {
   MatchQuality q;
   q.points = static_cast<int>(points.size());
-  const auto assoc = associate(map, points, pose, sensor, options.inlier_distance,
-                               std::cos(options.max_incidence));
+  const auto assoc = associate(map, points, pose, sensor, options.inlier_distance, std::cos(options.max_incidence));
   q.inliers = static_cast<int>(assoc.size());
   double sum = 0.0;
   for (const auto& a : assoc) sum += a.distance;
@@ -154,8 +152,8 @@ MatchQuality evaluateScan(const SegmentIndex& map, const std::vector<Vec2>& poin
   return q;
 }
 
-WindowResult solveWindow(const SegmentIndex& map, const WindowProblem& problem,
-                         const Pose2& sensor, const MatchOptions& options) {
+WindowResult solveWindow(const SegmentIndex& map, const WindowProblem& problem, const Pose2& sensor,
+                         const MatchOptions& options) {
   const std::size_t n = problem.poses.size();
   std::vector<std::array<double, 3>> x(n);
   for (std::size_t i = 0; i < n; ++i) x[i] = {problem.poses[i].x, problem.poses[i].y, problem.poses[i].theta};
@@ -182,18 +180,15 @@ WindowResult solveWindow(const SegmentIndex& map, const WindowProblem& problem,
     for (std::size_t i = 0; i < n; ++i) {
       if (!problem.scans[i]) continue;
       for (const auto& a : associate(map, *problem.scans[i], pose(i), sensor, options.gates[round], min_cos))
-        ceres_problem.AddResidualBlock(
-            new PointToLine(a, inv_sigma), &loss,
-            x[i].data());
+        ceres_problem.AddResidualBlock(new PointToLine(a, inv_sigma), &loss, x[i].data());
     }
     for (const auto& f : problem.odometry)
       ceres_problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<Odometry, 3, 3, 3>(new Odometry{f.delta, inverted(f.sigma)}),
-          nullptr, x[f.from].data(), x[f.to].data());
+          new ceres::AutoDiffCostFunction<Odometry, 3, 3, 3>(new Odometry{f.delta, inverted(f.sigma)}), nullptr,
+          x[f.from].data(), x[f.to].data());
     for (const auto& p : problem.priors)
-      ceres_problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<Prior, 3, 3>(new Prior{p.mean, inverted(p.sigma)}), nullptr,
-          x[p.node].data());
+      ceres_problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Prior, 3, 3>(new Prior{p.mean, inverted(p.sigma)}),
+                                     nullptr, x[p.node].data());
     if (ceres_problem.NumResidualBlocks() == 0) break;
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &ceres_problem, &summary);
@@ -204,17 +199,15 @@ WindowResult solveWindow(const SegmentIndex& map, const WindowProblem& problem,
   WindowResult result;
   for (std::size_t i = 0; i < n; ++i) {
     result.poses.push_back(pose(i));
-    result.quality.push_back(problem.scans[i]
-                                 ? evaluateScan(map, *problem.scans[i], result.poses.back(), sensor, options)
-                                 : MatchQuality{});
+    result.quality.push_back(
+        problem.scans[i] ? evaluateScan(map, *problem.scans[i], result.poses.back(), sensor, options) : MatchQuality{});
   }
   result.covariance = covariance;
   return result;
 }
 
 ScanMatch matchScan(const SegmentIndex& map, const std::vector<Vec2>& points, const Pose2& initial,
-                    const std::optional<PosePrior>& prior, const Pose2& sensor,
-                    const MatchOptions& options) {
+                    const std::optional<PosePrior>& prior, const Pose2& sensor, const MatchOptions& options) {
   WindowProblem problem;
   problem.poses = {initial};
   problem.scans = {&points};

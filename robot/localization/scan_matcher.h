@@ -16,11 +16,11 @@
 namespace cobot::localization {
 
 struct MatchOptions {
-  double point_sigma = 0.05;   // metres: spread of a point's distance to its wall's line
-  double robust_scale = 0.1;   // metres: Cauchy loss scale; points farther count less and less
+  double point_sigma = 0.05;  // metres: spread of a point's distance to its wall's line
+  double robust_scale = 0.1;  // metres: Cauchy loss scale; points farther count less and less
   // Association radius in metres for each round of (associate, solve), coarse to fine.
   std::vector<double> gates = {0.6, 0.3, 0.15};
-  double max_incidence = 1.4;  // radians between beam and wall normal; more oblique is dropped
+  double max_incidence = 1.4;    // radians between beam and wall normal; more oblique is dropped
   double inlier_distance = 0.1;  // metres from a visible wall for a point to count as explained
   int max_iterations = 15;       // Ceres iterations per round
   bool covariance = true;        // compute the newest pose's covariance
@@ -54,21 +54,21 @@ struct OdometryFactor {
 };
 
 struct WindowProblem {
-  std::vector<Pose2> poses;                      // initial guesses, oldest first
-  std::vector<const std::vector<Vec2>*> scans;   // robot-frame points per node (may be empty)
+  std::vector<Pose2> poses;                     // initial guesses, oldest first
+  std::vector<const std::vector<Vec2>*> scans;  // robot-frame points per node (may be empty)
   std::vector<OdometryFactor> odometry;
   std::vector<PosePrior> priors;
 };
 
 struct WindowResult {
   std::vector<Pose2> poses;
-  std::vector<MatchQuality> quality;           // per node, at the solved poses
-  std::optional<Eigen::Matrix3d> covariance;   // of the newest pose, if asked and computable
+  std::vector<MatchQuality> quality;          // per node, at the solved poses
+  std::optional<Eigen::Matrix3d> covariance;  // of the newest pose, if asked and computable
 };
 
 // `sensor` is the laser's pose in the robot frame (beams start there, for visibility).
-WindowResult solveWindow(const SegmentIndex& map, const WindowProblem& problem,
-                         const Pose2& sensor, const MatchOptions& options);
+WindowResult solveWindow(const SegmentIndex& map, const WindowProblem& problem, const Pose2& sensor,
+                         const MatchOptions& options);
 
 struct ScanMatch {
   Pose2 pose;
@@ -78,11 +78,10 @@ struct ScanMatch {
 
 // One pose: a window of a single node, with an optional prior (its `node` is ignored).
 ScanMatch matchScan(const SegmentIndex& map, const std::vector<Vec2>& points, const Pose2& initial,
-                    const std::optional<PosePrior>& prior, const Pose2& sensor,
-                    const MatchOptions& options);
+                    const std::optional<PosePrior>& prior, const Pose2& sensor, const MatchOptions& options);
 
 // How well `points` fit the map at `pose`, without moving it.
-MatchQuality evaluateScan(const SegmentIndex& map, const std::vector<Vec2>& points,
-                          const Pose2& pose, const Pose2& sensor, const MatchOptions& options);
+MatchQuality evaluateScan(const SegmentIndex& map, const std::vector<Vec2>& points, const Pose2& pose,
+                          const Pose2& sensor, const MatchOptions& options);
 
 }  // namespace cobot::localization

@@ -41,8 +41,9 @@ std::vector<Segment> scanSegments(const std::vector<Vec2>& points, double max_ga
   std::vector<Segment> out;
   std::size_t start = 0;
   for (std::size_t i = 1; i <= points.size(); ++i) {
-    const bool gap = i == points.size() || (points[i] - points[i - 1]).norm() >
-                                               max_gap + max_gap_per_m * std::max(points[i - 1].norm(), points[i].norm());
+    const bool gap =
+        i == points.size() ||
+        (points[i] - points[i - 1]).norm() > max_gap + max_gap_per_m * std::max(points[i - 1].norm(), points[i].norm());
     if (!gap) continue;
     if (i - start >= 2) splitAndFit(points, start, i - 1, tolerance, min_points, out);
     start = i;
@@ -111,8 +112,8 @@ Pose2 ScanOdometry::add(const std::vector<Vec2>& points, const Pose2& odom) {
   const double d = std::hypot(guess.x, guess.y);
   const double xy = options_.odom_xy_min + options_.odom_xy_per_m * d;
   const double th = options_.odom_theta_min + options_.odom_theta_per_rad * (std::abs(guess.theta) + d);
-  const auto m = matchScan(*key_map_, matched_points, guess, PosePrior{0, odometry, {xy, xy, th}}, Pose2{},
-                           options_.match);
+  const auto m =
+      matchScan(*key_map_, matched_points, guess, PosePrior{0, odometry, {xy, xy, th}}, Pose2{}, options_.match);
   const bool good = m.quality.inlier_fraction >= options_.min_inlier_fraction;
   if (good) last_quality_ = m.quality;
   const Pose2 relative = good ? m.pose : odometry;

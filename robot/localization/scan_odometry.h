@@ -21,27 +21,27 @@ struct ScanOdometryOptions {
                      .inlier_distance = 0.05,
                      .max_iterations = 15,
                      .covariance = false};
-  std::size_t max_points = 180;   // points of the new scan matched
-  double max_gap = 0.25;          // metres: neighbouring returns farther apart are not joined ...
-  double max_gap_per_m = 0.03;    // ... plus this much per metre of range
-  double line_tolerance = 0.03;   // metres a piece may bend before it is split
+  std::size_t max_points = 180;  // points of the new scan matched
+  double max_gap = 0.25;         // metres: neighbouring returns farther apart are not joined ...
+  double max_gap_per_m = 0.03;   // ... plus this much per metre of range
+  double line_tolerance = 0.03;  // metres a piece may bend before it is split
   std::size_t line_min_points = 4;
-  double keyframe_distance = 0.3;  // metres moved since the keyframe before the scan becomes one
-  double keyframe_angle = 0.17;    // radians
+  double keyframe_distance = 0.3;    // metres moved since the keyframe before the scan becomes one
+  double keyframe_angle = 0.17;      // radians
   double min_inlier_fraction = 0.3;  // worse matches fall back to wheel odometry
   // Before matching, headings within this of the odometry's are tried in steps and the matcher
   // starts from the one that explains most points: wheels slip in turns by more than the
   // matcher's association gates can bridge.
-  double heading_search = 0.4;       // radians either side
-  double heading_step = 0.01;        // radians
+  double heading_search = 0.4;         // radians either side
+  double heading_step = 0.01;          // radians
   double heading_search_inlier = 0.1;  // metres, inlier distance when scoring headings
   // The prior from wheel odometry: it holds the scan where walls leave a direction open (along a
   // corridor); its heading is kept loose because wheels slip in turns (the MIT log's by up to
   // 10 degrees a scan).
-  double odom_xy_min = 0.01;          // metres
-  double odom_xy_per_m = 0.05;        // metres per metre travelled
-  double odom_theta_min = 0.05;       // radians
-  double odom_theta_per_rad = 0.3;    // radians per radian turned and per metre travelled
+  double odom_xy_min = 0.01;        // metres
+  double odom_xy_per_m = 0.05;      // metres per metre travelled
+  double odom_theta_min = 0.05;     // radians
+  double odom_theta_per_rad = 0.3;  // radians per radian turned and per metre travelled
 
   // Why these options cannot work, or nothing if they can.
   std::optional<std::string> validate() const;

@@ -24,9 +24,8 @@ double ClearanceMap::distance(const Vec2& p, double reach) const {
 
 bool ClearanceMap::isMotionFreeOfObstacles(const Vec2& a, const Vec2& b, double clearance) const {
   const Segment path{a, b};
-  return std::all_of(obstacles_.begin(), obstacles_.end(), [&](const Circle& o) {
-    return distancePointToSegment(o.center, path) >= clearance + o.radius;
-  });
+  return std::all_of(obstacles_.begin(), obstacles_.end(),
+                     [&](const Circle& o) { return distancePointToSegment(o.center, path) >= clearance + o.radius; });
 }
 
 bool ClearanceMap::isMotionFree(const Vec2& a, const Vec2& b, double clearance) const {

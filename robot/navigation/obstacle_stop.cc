@@ -10,9 +10,9 @@ namespace {
 constexpr double kStill = 1e-3;  // m/s below which the base is not translating
 
 struct Corridor {
-  Vec2 direction;   // unit, robot frame
+  Vec2 direction;  // unit, robot frame
   double half_width;
-  double front;     // the robot's front edge along `direction`
+  double front;  // the robot's front edge along `direction`
 };
 
 std::optional<Corridor> corridorOf(const Twist& motion, const ObstacleStopOptions& o) {

@@ -27,21 +27,21 @@ struct LaserScan {
 };
 
 struct ObstacleStopOptions {
-  double robot_radius = 0.25;      // m
-  double side_margin = 0.05;       // m: the corridor is 2 * (robot_radius + side_margin) wide
-  double min_stop_distance = 0.3;  // m kept free ahead of the robot's front even at low speed
-  double reaction_time = 0.2;      // s travelled at the commanded speed before braking
-  double max_decel = 0.5;          // m/s^2 braking
+  double robot_radius = 0.25;           // m
+  double side_margin = 0.05;            // m: the corridor is 2 * (robot_radius + side_margin) wide
+  double min_stop_distance = 0.3;       // m kept free ahead of the robot's front even at low speed
+  double reaction_time = 0.2;           // s travelled at the commanded speed before braking
+  double max_decel = 0.5;               // m/s^2 braking
   TimeMs replan_after = 5 * kSecondMs;  // a blockage lasting this long is planned around
-  double obstacle_radius = 0.15;   // m: each blocking laser point becomes a circle this big
-  double blockage_range = 2.0;     // m ahead of the front: points up to here count as the blockage
+  double obstacle_radius = 0.15;        // m: each blocking laser point becomes a circle this big
+  double blockage_range = 2.0;          // m ahead of the front: points up to here count as the blockage
   // Once stopped, the robot goes on only when the way is this clear ahead of its front: the
   // stopping distance at a standstill is short, and without this margin a robot that braked
   // for a person would creep up to them and past them.
-  double resume_distance = 1.0;    // m
+  double resume_distance = 1.0;  // m
   // A return this close to a mapped wall is that wall: it covers the range noise and the pose
   // estimate's error, and is well below a person's reach from a wall they stand at.
-  double map_tolerance = 0.15;     // m
+  double map_tolerance = 0.15;  // m
 
   // Free distance needed ahead of the front when moving at `speed` (m/s).
   double stopDistance(double speed) const;

@@ -15,9 +15,7 @@ Vec2 limitChange(const Vec2& last, const Vec2& want, double step) {
   return n <= step ? want : Vec2(last + d * (step / n));
 }
 
-double limitChange(double last, double want, double step) {
-  return std::clamp(want, last - step, last + step);
-}
+double limitChange(double last, double want, double step) { return std::clamp(want, last - step, last + step); }
 
 }  // namespace
 
@@ -118,8 +116,8 @@ FollowerOutput PathFollower::update(const Pose2& pose, double dt) {
         std::max(options_.min_lookahead, options_.lookahead * last_velocity_.norm() / options_.max_speed);
     const Vec2 carrot = out.remaining <= lookahead ? goal : pointAt(s + lookahead);
     const Vec2 dir = carrot - p;
-    const double speed = std::min({cornerSpeed(s), std::sqrt(2.0 * brakingDecel() * out.remaining),
-                                   options_.position_gain * out.remaining});
+    const double speed = std::min(
+        {cornerSpeed(s), std::sqrt(2.0 * brakingDecel() * out.remaining), options_.position_gain * out.remaining});
     if (dir.norm() > 1e-9) want = dir.normalized() * speed;
     // Pull back onto the path: the carrot alone corrects an overshoot only over a lookahead.
     want += options_.position_gain * (pointAt(s) - p);

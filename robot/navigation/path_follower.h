@@ -20,17 +20,17 @@ struct Twist {
 };
 
 struct FollowerOptions {
-  double max_speed = 0.75;        // m/s
-  double max_accel = 0.5;         // m/s^2, also the braking used to stop at the goal
-  double max_omega = 1.5;         // rad/s
-  double max_alpha = 3.0;         // rad/s^2
-  double lookahead = 0.4;         // m along the path ahead of the robot's projection, at full speed
-  double min_lookahead = 0.1;     // m, at rest (the lookahead scales with speed in between)
-  double corner_tolerance = 0.05;  // m the robot may drift off a corner: sets the corner speed
-  double goal_tolerance = 0.05;   // m
+  double max_speed = 0.75;          // m/s
+  double max_accel = 0.5;           // m/s^2, also the braking used to stop at the goal
+  double max_omega = 1.5;           // rad/s
+  double max_alpha = 3.0;           // rad/s^2
+  double lookahead = 0.4;           // m along the path ahead of the robot's projection, at full speed
+  double min_lookahead = 0.1;       // m, at rest (the lookahead scales with speed in between)
+  double corner_tolerance = 0.05;   // m the robot may drift off a corner: sets the corner speed
+  double goal_tolerance = 0.05;     // m
   double heading_tolerance = 0.05;  // rad
-  double heading_gain = 2.0;      // 1/s: omega per radian of heading error
-  double position_gain = 1.5;     // 1/s: speed per metre to the goal on the final approach
+  double heading_gain = 2.0;        // 1/s: omega per radian of heading error
+  double position_gain = 1.5;       // 1/s: speed per metre to the goal on the final approach
   // Face the direction of travel (the laser looks ahead) until this close to the goal, then
   // turn to the goal heading.
   double face_goal_within = 1.0;  // m
@@ -60,7 +60,7 @@ class PathFollower {
   double goalHeading() const { return goal_heading_; }
 
  private:
-  Vec2 pointAt(double s) const;  // the point at arc length s
+  Vec2 pointAt(double s) const;           // the point at arc length s
   double projectionAhead(const Vec2& p);  // arc length of p's projection, moves forward only
   double brakingDecel() const;
   double cornerSpeed(double s) const;  // speed limit from the corners ahead of arc length s
@@ -69,7 +69,7 @@ class PathFollower {
   std::vector<double> arc_;  // arc length at each vertex
   double goal_heading_;
   FollowerOptions options_;
-  double progress_ = 0.0;           // arc length of the last projection
+  double progress_ = 0.0;              // arc length of the last projection
   Vec2 last_velocity_ = Vec2::Zero();  // world frame
   double last_omega_ = 0.0;
 };

@@ -59,8 +59,7 @@ class ExactMotionValidator final : public ob::MotionValidator {
     return ok;
   }
 
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override {
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     if (checkMotion(s1, s2)) return true;
     // A free prefix stays free when shortened, so bisect on its length.
     const Vec2 a = toVec(s1), b = toVec(s2);
@@ -84,10 +83,7 @@ class ExactMotionValidator final : public ob::MotionValidator {
 class MilestoneSampler final : public ob::ValidStateSampler {
  public:
   MilestoneSampler(const ob::SpaceInformation* si, std::vector<Vec2> seeds, std::size_t* failures)
-      : ob::ValidStateSampler(si),
-        seeds_(std::move(seeds)),
-        failures_(failures),
-        uniform_(si->allocStateSampler()) {
+      : ob::ValidStateSampler(si), seeds_(std::move(seeds)), failures_(failures), uniform_(si->allocStateSampler()) {
     name_ = "cobot_milestones";
   }
 
@@ -211,9 +207,8 @@ struct GlobalPlanner::Impl {
     space->setBounds(bounds);
     si = std::make_shared<ob::SpaceInformation>(space);
     const double clearance = options.clearance();
-    si->setStateValidityChecker([this, clearance](const ob::State* s) {
-      return si->satisfiesBounds(s) && map.isFree(toVec(s), clearance);
-    });
+    si->setStateValidityChecker(
+        [this, clearance](const ob::State* s) { return si->satisfiesBounds(s) && map.isFree(toVec(s), clearance); });
     si->setMotionValidator(std::make_shared<ExactMotionValidator>(si.get(), map, clearance));
     std::size_t failures = 0;
     const std::vector<Vec2> corners = cornerMilestones(map, options);
@@ -237,8 +232,8 @@ struct GlobalPlanner::Impl {
     og::PRMstar prm(si);
     prm.setProblemDefinition(pdef);
     prm.setup();
-    prm.growRoadmap(ob::PlannerTerminationCondition(
-        [&] { return prm.milestoneCount() >= target || failures > max_failures; }));
+    prm.growRoadmap(
+        ob::PlannerTerminationCondition([&] { return prm.milestoneCount() >= target || failures > max_failures; }));
 
     const auto& g = prm.getRoadmap();
     const auto state = boost::get(og::PRM::vertex_state_t(), g);
@@ -255,19 +250,16 @@ struct GlobalPlanner::Impl {
     edges = boost::num_edges(g);
   }
 
-  bool inBounds(const Vec2& p) const {
-    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
-  }
+  bool inBounds(const Vec2& p) const { return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all(); }
 
   // Roadmap milestones p sees with a free straight motion, nearest first, at most k of them.
   std::vector<Link> connect(const Vec2& p, double clearance) const {
     std::vector<std::uint32_t> order(nodes.size());
     for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
     const std::size_t tries = std::min<std::size_t>(order.size(), 4 * options.connect_neighbors);
-    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(tries), order.end(),
-                      [&](std::uint32_t a, std::uint32_t b) {
-                        return (nodes[a] - p).squaredNorm() < (nodes[b] - p).squaredNorm();
-                      });
+    std::partial_sort(
+        order.begin(), order.begin() + static_cast<std::ptrdiff_t>(tries), order.end(),
+        [&](std::uint32_t a, std::uint32_t b) { return (nodes[a] - p).squaredNorm() < (nodes[b] - p).squaredNorm(); });
     std::vector<Link> out;
     for (std::size_t i = 0; i < tries && out.size() < static_cast<std::size_t>(options.connect_neighbors); ++i) {
       const std::uint32_t n = order[i];
@@ -278,8 +270,7 @@ struct GlobalPlanner::Impl {
 
   // A* over the roadmap with the start and goal joined to it. Extra obstacles are checked
   // lazily on the edges the search relaxes.
-  std::optional<std::vector<Vec2>> search(const Vec2& start, const Vec2& goal,
-                                          const std::vector<Link>& from_start,
+  std::optional<std::vector<Vec2>> search(const Vec2& start, const Vec2& goal, const std::vector<Link>& from_start,
                                           const std::vector<Link>& to_goal, bool direct) const {
     if (direct) return std::vector<Vec2>{start, goal};
     const auto n = static_cast<std::uint32_t>(nodes.size());
@@ -296,8 +287,7 @@ struct GlobalPlanner::Impl {
     auto relax = [&](std::uint32_t from, std::uint32_t to, double length) {
       const double c = cost[from] + length;
       if (c >= cost[to] || closed[to]) return;
-      if (obstacles && !map.isMotionFreeOfObstacles(position(from), position(to), options.clearance()))
-        return;
+      if (obstacles && !map.isMotionFreeOfObstacles(position(from), position(to), options.clearance())) return;
       cost[to] = c;
       parent[to] = from;
       open.push({c + (position(to) - goal).norm(), to});
@@ -354,20 +344,20 @@ struct GlobalPlanner::Impl {
   PlanResult plan(const Pose2& start_pose, const Pose2& goal_pose) const {
     const Vec2 start = start_pose.position(), goal = goal_pose.position();
     const double clearance = options.clearance();
-    if (!inBounds(start))
-      return PlanFailure{PlanError::StartInCollision, "the start is off the map"};
+    if (!inBounds(start)) return PlanFailure{PlanError::StartInCollision, "the start is off the map"};
     if (!inBounds(goal)) return PlanFailure{PlanError::GoalInCollision, "the goal is off the map"};
     // The robot may have been pushed closer than the clearance: it leaves with what it has.
     const double start_clearance = map.distance(start, clearance);
     if (start_clearance < options.robot_radius - options.start_tolerance)
-      return PlanFailure{PlanError::StartInCollision,
-                         "the start is " + metres(start_clearance) + " from a wall or obstacle, less than the robot's radius " +
-                             metres(options.robot_radius) + " less the tolerance " + metres(options.start_tolerance)};
+      return PlanFailure{PlanError::StartInCollision, "the start is " + metres(start_clearance) +
+                                                          " from a wall or obstacle, less than the robot's radius " +
+                                                          metres(options.robot_radius) + " less the tolerance " +
+                                                          metres(options.start_tolerance)};
     const double goal_clearance = map.distance(goal, clearance);
     if (goal_clearance < clearance)
-      return PlanFailure{PlanError::GoalInCollision,
-                         "the goal is " + metres(goal_clearance) + " from a wall or obstacle, less than the clearance " +
-                             metres(clearance)};
+      return PlanFailure{PlanError::GoalInCollision, "the goal is " + metres(goal_clearance) +
+                                                         " from a wall or obstacle, less than the clearance " +
+                                                         metres(clearance)};
     const bool direct = map.isMotionFree(start, goal, start_clearance);
     std::vector<Link> from_start, to_goal;
     if (!direct) {
@@ -390,8 +380,7 @@ struct GlobalPlanner::Impl {
   }
 };
 
-GlobalPlanner::GlobalPlanner(const Map& map, PlannerOptions options)
-    : impl_(std::make_unique<Impl>(map, options)) {}
+GlobalPlanner::GlobalPlanner(const Map& map, PlannerOptions options) : impl_(std::make_unique<Impl>(map, options)) {}
 GlobalPlanner::~GlobalPlanner() = default;
 GlobalPlanner::GlobalPlanner(GlobalPlanner&&) noexcept = default;
 GlobalPlanner& GlobalPlanner::operator=(GlobalPlanner&&) noexcept = default;

@@ -93,8 +93,8 @@ std::pair<TimeMs, std::string> AccountService::throttled(const std::string& key,
   if (wait <= 0) return {0, ""};
   return {wait, "too many failed tries for '" + name + "' (" + std::to_string(a.failures) + " in a row; after " +
                     std::to_string(options_.free_failures) + " each try waits twice as long as the one before, from " +
-                    seconds(options_.backoff_initial) + " up to " + seconds(options_.backoff_max) +
-                    "): try again in " + seconds(wait)};
+                    seconds(options_.backoff_initial) + " up to " + seconds(options_.backoff_max) + "): try again in " +
+                    seconds(wait)};
 }
 
 void AccountService::failed(const std::string& key, TimeMs now) {
@@ -106,8 +106,12 @@ void AccountService::failed(const std::string& key, TimeMs now) {
 
 SessionReply AccountService::session(const SessionRequest& request, TimeMs now) {
   if (!request.via_robot.empty()) {
-    record({.kind = "refused", .who = "", .identity = request.identity, .robot = request.via_robot,
-            .detail = "sign-in or sign-out through a robot"}, now);
+    record({.kind = "refused",
+            .who = "",
+            .identity = request.identity,
+            .robot = request.via_robot,
+            .detail = "sign-in or sign-out through a robot"},
+           now);
     return replyTo<SessionReply>(request, ReplyStatus::Unauthorized, "a robot's dialog cannot sign in or out");
   }
   return request.op == SessionOp::Login ? login(request, now) : logout(request, now);
@@ -117,7 +121,8 @@ SessionReply AccountService::login(const SessionRequest& request, TimeMs now) {
   const std::string key = request.client_id + "\n" + request.request_id;
   for (const auto& [k, reply] : recent_logins_)
     if (k == key) return reply;
-  if (auto e = checkUserName("user", request.user)) return replyTo<SessionReply>(request, ReplyStatus::Invalid, e->message(), e->field);
+  if (auto e = checkUserName("user", request.user))
+    return replyTo<SessionReply>(request, ReplyStatus::Invalid, e->message(), e->field);
   if (request.password.empty() || request.password.size() > kMaxPassword)
     return replyTo<SessionReply>(request, ReplyStatus::Invalid,
                                  "password: " + std::string(request.password.empty() ? "missing" : "too long") +
@@ -130,28 +135,39 @@ SessionReply AccountService::login(const SessionRequest& request, TimeMs now) {
   };
   const std::string user_key = loginKey(request.user);
   if (auto [wait, why] = throttled(user_key, request.user, now); wait > 0) {
-    record({.kind = "login-throttled", .who = request.user, .identity = request.identity, .robot = "", .detail = why}, now);
+    record({.kind = "login-throttled", .who = request.user, .identity = request.identity, .robot = "", .detail = why},
+           now);
     return remember(replyTo<SessionReply>(request, ReplyStatus::Unauthorized, why));
   }
   const auto account = store_.find(request.user);
-  const bool ok = account && !account->password_hash.empty() ? accounts::verifySecret(account->password_hash, request.password)
-                                                             : (accounts::spendVerifyTime(request.password), false);
+  const bool ok = account && !account->password_hash.empty()
+                      ? accounts::verifySecret(account->password_hash, request.password)
+                      : (accounts::spendVerifyTime(request.password), false);
   if (!ok) {
     failed(user_key, now);
     const int failures = store_.attempts(user_key).failures;
-    record({.kind = "login-failed", .who = request.user, .identity = request.identity, .robot = "",
-            .detail = account ? "wrong password" : "no such account, or it has no password"}, now);
+    record({.kind = "login-failed",
+            .who = request.user,
+            .identity = request.identity,
+            .robot = "",
+            .detail = account ? "wrong password" : "no such account, or it has no password"},
+           now);
     log::warn("failed sign-in as '{}' from {} ({} in a row)", request.user, request.identity, failures);
     std::string reason = "wrong user name or password";
-    if (failures >= options_.free_failures) reason += " (" + std::to_string(failures) + " failures in a row: further tries wait)";
+    if (failures >= options_.free_failures)
+      reason += " (" + std::to_string(failures) + " failures in a row: further tries wait)";
     return remember(replyTo<SessionReply>(request, ReplyStatus::Unauthorized, reason));
   }
   store_.clearAttempts(user_key);
   const auto token = accounts::newToken();
   store_.addSession({token.selector, token.secret_hash, account->user.name, now, now + options_.token_lifetime,
                      std::nullopt, request.identity});
-  record({.kind = "login", .who = account->user.name, .identity = request.identity, .robot = "",
-          .detail = "token " + token.selector + " until " + formatIso8601(now + options_.token_lifetime)}, now);
+  record({.kind = "login",
+          .who = account->user.name,
+          .identity = request.identity,
+          .robot = "",
+          .detail = "token " + token.selector + " until " + formatIso8601(now + options_.token_lifetime)},
+         now);
   SessionReply reply = replyTo<SessionReply>(request, ReplyStatus::Success);
   reply.token = token.token;
   reply.user = account->user.name;
@@ -166,8 +182,12 @@ SessionReply AccountService::logout(const SessionRequest& request, TimeMs now) {
     return replyTo<SessionReply>(request, refusal->status, refusal->reason, refusal->field);
   const Caller& caller = std::get<Caller>(who);
   store_.revoke(caller.selector, now);
-  record({.kind = "logout", .who = caller.name, .identity = request.identity, .robot = "",
-          .detail = "token " + caller.selector + " revoked"}, now);
+  record({.kind = "logout",
+          .who = caller.name,
+          .identity = request.identity,
+          .robot = "",
+          .detail = "token " + caller.selector + " revoked"},
+         now);
   SessionReply reply = replyTo<SessionReply>(request, ReplyStatus::Success);
   reply.user = caller.name;
   return reply;
@@ -188,30 +208,40 @@ std::variant<Caller, Refusal> AccountService::authenticate(std::string_view toke
                        " (signed out, or the password changed): sign in again",
                    "token"};
   if (session->expires <= now)
-    return Refusal{ReplyStatus::Unauthorized, "the token expired at " + formatIso8601(session->expires) + ": sign in again",
-                   "token"};
+    return Refusal{ReplyStatus::Unauthorized,
+                   "the token expired at " + formatIso8601(session->expires) + ": sign in again", "token"};
   const auto account = store_.find(session->user);
-  if (!account) return Refusal{ReplyStatus::Unauthorized, "the account '" + session->user + "' no longer exists", "token"};
+  if (!account)
+    return Refusal{ReplyStatus::Unauthorized, "the account '" + session->user + "' no longer exists", "token"};
   return Caller{account->user.name, account->user.role == store::UserRole::Administrator, session->selector, "", ""};
 }
 
 UserReply AccountService::manageUser(const UserRequest& request, TimeMs now) {
-  const std::string what = "users " + std::string(toString(request.op)) + (request.name.empty() ? "" : " '" + request.name + "'");
+  const std::string what =
+      "users " + std::string(toString(request.op)) + (request.name.empty() ? "" : " '" + request.name + "'");
   const auto refuse = [&](const Refusal& r, const std::string& who) {
     if (r.status == ReplyStatus::Unauthorized)
-      record({.kind = "refused", .who = who, .identity = request.identity, .robot = request.via_robot,
-              .detail = what + ": " + r.reason}, now);
+      record({.kind = "refused",
+              .who = who,
+              .identity = request.identity,
+              .robot = request.via_robot,
+              .detail = what + ": " + r.reason},
+             now);
     return replyTo<UserReply>(request, r.status, r.reason, r.field);
   };
-  if (!request.via_robot.empty()) return refuse({ReplyStatus::Unauthorized, "a robot's dialog cannot manage users", ""}, "");
+  if (!request.via_robot.empty())
+    return refuse({ReplyStatus::Unauthorized, "a robot's dialog cannot manage users", ""}, "");
   const auto who = authenticate(request.token, now);
   if (const auto* refusal = std::get_if<Refusal>(&who)) return refuse(*refusal, "");
   const Caller& caller = std::get<Caller>(who);
   if (auto refusal = changeUser(request, caller, now)) return refuse(*refusal, caller.name);
-  record({.kind = "user-" + std::string(toString(request.op)), .who = caller.name, .identity = request.identity,
-          .robot = "", .detail = what + (request.op == UserOp::Add || request.op == UserOp::Role
-                                             ? std::string(request.administrator ? " administrator" : " user")
-                                             : std::string())},
+  record({.kind = "user-" + std::string(toString(request.op)),
+          .who = caller.name,
+          .identity = request.identity,
+          .robot = "",
+          .detail = what + (request.op == UserOp::Add || request.op == UserOp::Role
+                                ? std::string(request.administrator ? " administrator" : " user")
+                                : std::string())},
          now);
   log::info("{} by {}", what, caller.name);
   return replyTo<UserReply>(request, ReplyStatus::Success);
@@ -224,9 +254,10 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
   const bool self = asciiLower(name) == asciiLower(caller.name);
   if (!caller.administrator && !(own && self))
     return Refusal{ReplyStatus::Unauthorized,
-                   own ? "only an administrator may change another user's " + std::string(request.op == UserOp::Pin ? "PIN" : "password")
-                       : "only an administrator may " + std::string(toString(request.op)) + " users; you are signed in as '" +
-                             caller.name + "', a user",
+                   own ? "only an administrator may change another user's " +
+                             std::string(request.op == UserOp::Pin ? "PIN" : "password")
+                       : "only an administrator may " + std::string(toString(request.op)) +
+                             " users; you are signed in as '" + caller.name + "', a user",
                    ""};
   const auto account = store_.find(name);
   if (request.op == UserOp::Add) {
@@ -234,10 +265,12 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
     if (auto e = checkText("email", request.email, 128)) return Refusal{ReplyStatus::Invalid, e->message(), e->field};
     if (!plausibleEmail(request.email))
       return Refusal{ReplyStatus::Invalid, "email: not an email address: '" + request.email + "'", "email"};
-    if (auto e = checkPassword("secret", request.secret)) return Refusal{ReplyStatus::Invalid, "password " + e->reason, "secret"};
+    if (auto e = checkPassword("secret", request.secret))
+      return Refusal{ReplyStatus::Invalid, "password " + e->reason, "secret"};
     const std::string hash = accounts::hashSecret(request.secret);
     store_.tasks().transaction([&] {
-      store_.tasks().upsertUser({name, request.email, request.administrator ? store::UserRole::Administrator : store::UserRole::User});
+      store_.tasks().upsertUser(
+          {name, request.email, request.administrator ? store::UserRole::Administrator : store::UserRole::User});
       store_.setPasswordHash(name, hash);
     });
     return std::nullopt;
@@ -247,7 +280,8 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
   switch (request.op) {
     case UserOp::Add: break;
     case UserOp::Remove:
-      if (last_admin) return Refusal{ReplyStatus::Invalid, "'" + account->user.name + "' is the last administrator", "name"};
+      if (last_admin)
+        return Refusal{ReplyStatus::Invalid, "'" + account->user.name + "' is the last administrator", "name"};
       store_.remove(account->user.name);
       break;
     case UserOp::Role: {
@@ -259,7 +293,8 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
       break;
     }
     case UserOp::Password: {
-      if (auto e = checkPassword("secret", request.secret)) return Refusal{ReplyStatus::Invalid, "password " + e->reason, "secret"};
+      if (auto e = checkPassword("secret", request.secret))
+        return Refusal{ReplyStatus::Invalid, "password " + e->reason, "secret"};
       const std::string hash = accounts::hashSecret(request.secret);
       store_.tasks().transaction([&] {
         store_.setPasswordHash(account->user.name, hash);
@@ -271,7 +306,8 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
     }
     case UserOp::Pin: {
       if (!request.secret.empty())
-        if (auto e = checkPin("secret", request.secret)) return Refusal{ReplyStatus::Invalid, "PIN: " + e->reason, "secret"};
+        if (auto e = checkPin("secret", request.secret))
+          return Refusal{ReplyStatus::Invalid, "PIN: " + e->reason, "secret"};
       const std::string hash = request.secret.empty() ? std::string() : accounts::hashSecret(request.secret);
       store_.tasks().transaction([&] {
         store_.setPinHash(account->user.name, hash);
@@ -286,11 +322,16 @@ std::optional<Refusal> AccountService::changeUser(const UserRequest& request, co
 AuditReply AccountService::audit(const AuditRequest& request, TimeMs now) {
   const auto refuse = [&](const Refusal& r, const std::string& who) {
     if (r.status == ReplyStatus::Unauthorized)
-      record({.kind = "refused", .who = who, .identity = request.identity, .robot = request.via_robot,
-              .detail = "audit: " + r.reason}, now);
+      record({.kind = "refused",
+              .who = who,
+              .identity = request.identity,
+              .robot = request.via_robot,
+              .detail = "audit: " + r.reason},
+             now);
     return replyTo<AuditReply>(request, r.status, r.reason);
   };
-  if (!request.via_robot.empty()) return refuse({ReplyStatus::Unauthorized, "a robot's dialog cannot read the audit log", ""}, "");
+  if (!request.via_robot.empty())
+    return refuse({ReplyStatus::Unauthorized, "a robot's dialog cannot read the audit log", ""}, "");
   const auto who = authenticate(request.token, now);
   if (const auto* refusal = std::get_if<Refusal>(&who)) return refuse(*refusal, "");
   const Caller& caller = std::get<Caller>(who);
@@ -303,19 +344,19 @@ AuditReply AccountService::audit(const AuditRequest& request, TimeMs now) {
   return reply;
 }
 
-server::CancelVerdict AccountService::mayCancel(const Caller& caller, const CancelRequest& request, const Task& task, TimeMs now) {
+server::CancelVerdict AccountService::mayCancel(const Caller& caller, const CancelRequest& request, const Task& task,
+                                                TimeMs now) {
   if (!caller.via_robot.empty()) return dialogCancel(caller, request, task, now);
   const bool owner = asciiLower(caller.name) == asciiLower(task.owner_name);
-  if (owner || caller.administrator)
-    return {true, caller.name + (owner ? "" : " (administrator)"), "", ""};
+  if (owner || caller.administrator) return {true, caller.name + (owner ? "" : " (administrator)"), "", ""};
   return {false, caller.name,
-          "only the task's owner (" + task.owner_name + ") or an administrator may cancel task " + std::to_string(task.id) +
-              "; you are signed in as '" + caller.name + "'",
+          "only the task's owner (" + task.owner_name + ") or an administrator may cancel task " +
+              std::to_string(task.id) + "; you are signed in as '" + caller.name + "'",
           ""};
 }
 
 server::CancelVerdict AccountService::dialogCancel(const Caller& caller, const CancelRequest& request, const Task& task,
-                                           TimeMs now) {
+                                                   TimeMs now) {
   const std::string said = request.requester.empty() ? "someone who gave no name" : "'" + request.requester + "'";
   const std::string by = said + " at " + caller.via_robot + "'s dialog";
   switch (options_.dialog_cancel) {
@@ -328,7 +369,8 @@ server::CancelVerdict AccountService::dialogCancel(const Caller& caller, const C
       const bool admin = account && account->user.role == store::UserRole::Administrator;
       if (owner || admin) return {true, by + (owner ? "" : " (administrator)"), "", ""};
       return {false, by,
-              "only the task's owner (" + task.owner_name + ") or an administrator may cancel task " + std::to_string(task.id),
+              "only the task's owner (" + task.owner_name + ") or an administrator may cancel task " +
+                  std::to_string(task.id),
               ""};
     }
     case DialogCancelPolicy::Pin: {
@@ -336,8 +378,8 @@ server::CancelVerdict AccountService::dialogCancel(const Caller& caller, const C
       // The owner's PIN, or the PIN of the administrator the passer-by named.
       std::vector<store::Account> candidates;
       if (auto owner = store_.find(task.owner_name)) candidates.push_back(*owner);
-      if (auto named = store_.find(request.requester);
-          named && named->user.role == store::UserRole::Administrator && asciiLower(named->user.name) != asciiLower(task.owner_name))
+      if (auto named = store_.find(request.requester); named && named->user.role == store::UserRole::Administrator &&
+                                                       asciiLower(named->user.name) != asciiLower(task.owner_name))
         candidates.push_back(*named);
       bool any_pin = false;
       for (const store::Account& a : candidates) {
@@ -348,13 +390,15 @@ server::CancelVerdict AccountService::dialogCancel(const Caller& caller, const C
         if (accounts::verifySecret(a.pin_hash, request.pin)) {
           store_.clearAttempts(key);
           const bool owner = asciiLower(a.user.name) == asciiLower(task.owner_name);
-          return {true, a.user.name + (owner ? "" : " (administrator)") + " with a PIN at " + caller.via_robot + "'s dialog",
+          return {true,
+                  a.user.name + (owner ? "" : " (administrator)") + " with a PIN at " + caller.via_robot + "'s dialog",
                   "", ""};
         }
         failed(key, now);
       }
       if (!any_pin)
-        return {false, by, "the owner (" + task.owner_name + ") has set no PIN for cancels by dialog (cobotctl users pin)", ""};
+        return {false, by,
+                "the owner (" + task.owner_name + ") has set no PIN for cancels by dialog (cobotctl users pin)", ""};
       return {false, by, "wrong PIN", ""};
     }
   }

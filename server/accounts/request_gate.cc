@@ -24,10 +24,10 @@ Reply refusedReply(const Request& request, const Refusal& refusal) {
 
 }  // namespace
 
-RequestGate::RequestGate(server::BookingService& booking, AccountService& accounts) : booking_(booking), accounts_(accounts) {
-  booking_.onForgery([this](const std::string& identity, const std::string& what, const std::string& detail, TimeMs now) {
-    accounts_.recordForgery(identity, what, detail, now);
-  });
+RequestGate::RequestGate(server::BookingService& booking, AccountService& accounts)
+    : booking_(booking), accounts_(accounts) {
+  booking_.onForgery([this](const std::string& identity, const std::string& what, const std::string& detail,
+                            TimeMs now) { accounts_.recordForgery(identity, what, detail, now); });
 }
 
 template <typename Request>
@@ -46,8 +46,9 @@ void RequestGate::refused(const std::string& who, const std::string& identity, c
                           const std::string& what, const Refusal& refusal, TimeMs now) {
   if (refusal.status != ReplyStatus::Unauthorized) return;  // invalid input is no refusal of rights
   log::warn("refused {} from {}{}: {}", what, identity, who.empty() ? "" : " (" + who + ")", refusal.reason);
-  accounts_.record({.kind = "refused", .who = who, .identity = identity, .robot = robot,
-                    .detail = what + ": " + refusal.reason}, now);
+  accounts_.record(
+      {.kind = "refused", .who = who, .identity = identity, .robot = robot, .detail = what + ": " + refusal.reason},
+      now);
 }
 
 std::variant<BookingRequest, Refusal> RequestGate::admit(const BookingRequest& request, TimeMs now) {
@@ -59,9 +60,9 @@ std::variant<BookingRequest, Refusal> RequestGate::admit(const BookingRequest& r
     // A robot's dialog books on that robot, now or after its current task, for the passer-by
     // (the name they gave, or the dialog's guest name).
     if (request.mode == BookingMode::Window || request.robot != caller.via_robot)
-      return Refusal{ReplyStatus::Unauthorized,
-                     "a robot's dialog books only on its own robot (" + caller.via_robot + "), now or after its current task",
-                     ""};
+      return Refusal{
+          ReplyStatus::Unauthorized,
+          "a robot's dialog books only on its own robot (" + caller.via_robot + "), now or after its current task", ""};
     return admitted;
   }
   Task& t = admitted.task;
@@ -127,11 +128,19 @@ CancelReply RequestGate::cancel(const CancelRequest& request, TimeMs now) {
     const std::string who_name = caller.via_robot.empty() ? caller.name : request.requester;
     const std::string task = "task " + std::to_string(reply.task_id) + " of '" + reply.owner_name + "'";
     if (verdict->allowed && reply.status == ReplyStatus::Success)
-      accounts_.record({.kind = "cancel", .who = who_name, .identity = request.identity, .robot = caller.via_robot,
-                        .detail = task + " cancelled by " + verdict->by}, now);
+      accounts_.record({.kind = "cancel",
+                        .who = who_name,
+                        .identity = request.identity,
+                        .robot = caller.via_robot,
+                        .detail = task + " cancelled by " + verdict->by},
+                       now);
     else if (!verdict->allowed)
-      accounts_.record({.kind = "cancel-refused", .who = who_name, .identity = request.identity,
-                        .robot = caller.via_robot, .detail = task + ": " + verdict->reason}, now);
+      accounts_.record({.kind = "cancel-refused",
+                        .who = who_name,
+                        .identity = request.identity,
+                        .robot = caller.via_robot,
+                        .detail = task + ": " + verdict->reason},
+                       now);
   }
   return reply;
 }

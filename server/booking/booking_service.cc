@@ -65,9 +65,15 @@ std::string dumped(const json& j) { return j.dump(-1, ' ', false, json::error_ha
 constexpr const char* kReusedRequestId = "request id reused with different content";
 
 json toJson(const BookingReply& r) {
-  return {{"status", static_cast<int>(r.status)}, {"reason", r.reason}, {"field", r.field},
-          {"task_id", r.task_id}, {"robot", r.robot}, {"planned_start", r.planned_start},
-          {"planned_end", r.planned_end}, {"earliest_fit", r.earliest_fit}, {"earliest_fit_proven", r.earliest_fit_proven},
+  return {{"status", static_cast<int>(r.status)},
+          {"reason", r.reason},
+          {"field", r.field},
+          {"task_id", r.task_id},
+          {"robot", r.robot},
+          {"planned_start", r.planned_start},
+          {"planned_end", r.planned_end},
+          {"earliest_fit", r.earliest_fit},
+          {"earliest_fit_proven", r.earliest_fit_proven},
           {"no_fit_reason", r.no_fit_reason}};
 }
 
@@ -89,8 +95,11 @@ BookingReply fromJson(const json& j, const BookingRequest& request) {
 }
 
 json toJson(const CancelReply& r) {
-  return {{"status", static_cast<int>(r.status)}, {"reason", r.reason}, {"field", r.field},
-          {"task_id", r.task_id}, {"owner", r.owner_name}};
+  return {{"status", static_cast<int>(r.status)},
+          {"reason", r.reason},
+          {"field", r.field},
+          {"task_id", r.task_id},
+          {"owner", r.owner_name}};
 }
 
 CancelReply fromJson(const json& j, const CancelRequest& request) {
@@ -116,8 +125,7 @@ Reply replyTo(const Request& request, ReplyStatus status, std::string reason, st
   return r;
 }
 
-BookingReply makeReply(const BookingRequest& request, ReplyStatus status, std::string reason,
-                       std::string field = {}) {
+BookingReply makeReply(const BookingRequest& request, ReplyStatus status, std::string reason, std::string field = {}) {
   return replyTo<BookingReply>(request, status, std::move(reason), std::move(field));
 }
 
@@ -305,13 +313,17 @@ BookingReply BookingService::decide(const BookingRequest& request, TimeMs now) {
   if (request.mode != BookingMode::Window) {
     const RobotState* robot = fleet_.find(request.robot);
     if (request.robot.empty() || !robot)
-      return finish(request, makeReply(request, ReplyStatus::Invalid,
-                                       "unknown robot '" + request.robot + "': a '" +
-                                           std::string(toString(request.mode)) + "' booking names the robot it is for",
-                                       "robot_id"), now);
+      return finish(request,
+                    makeReply(request, ReplyStatus::Invalid,
+                              "unknown robot '" + request.robot + "': a '" + std::string(toString(request.mode)) +
+                                  "' booking names the robot it is for",
+                              "robot_id"),
+                    now);
     if (!robot->alive)
-      return finish(request, makeReply(request, ReplyStatus::Infeasible, "robot '" + request.robot + "' is not available"), now);
-    const TimeMs length = task.window_end > task.window_start ? task.window_end - task.window_start : options_.default_window;
+      return finish(request,
+                    makeReply(request, ReplyStatus::Infeasible, "robot '" + request.robot + "' is not available"), now);
+    const TimeMs length =
+        task.window_end > task.window_start ? task.window_end - task.window_start : options_.default_window;
     if (request.mode == BookingMode::Now) {
       task.window_start = now;  // Algorithm 1: T_new.start_time <- now
     } else {
@@ -339,11 +351,11 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
       if (!robot.carrying.empty()) {
         std::string objects;
         for (const auto& o : robot.carrying) objects += (objects.empty() ? "'" : ", '") + o + "'";
-        BookingReply reply = makeReply(request, ReplyStatus::Infeasible,
-                                       "robot '" + request.robot + "' is carrying " + objects + " for task " +
-                                           std::to_string(*current) +
-                                           " and cannot be interrupted before that delivery is done; "
-                                           "book it after the current task instead");
+        BookingReply reply =
+            makeReply(request, ReplyStatus::Infeasible,
+                      "robot '" + request.robot + "' is carrying " + objects + " for task " + std::to_string(*current) +
+                          " and cannot be interrupted before that delivery is done; "
+                          "book it after the current task instead");
         offerAfterCurrent(request, task, now, reply);
         return finish(request, std::move(reply), now);
       }
@@ -373,7 +385,8 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
   };
   const auto refuse = [&](BookingReply reply) {
     rollback();
-    if (request.mode == BookingMode::Now && reply.status == ReplyStatus::Infeasible) offerAfterCurrent(request, task, now, reply);
+    if (request.mode == BookingMode::Now && reply.status == ReplyStatus::Infeasible)
+      offerAfterCurrent(request, task, now, reply);
     return finish(request, std::move(reply), now);
   };
 
@@ -437,8 +450,9 @@ BookingReply BookingService::bookValidated(const BookingRequest& request, Task t
     for (auto& pt : plan.tasks)
       if (pt.id == kTrialId) pt.id = id;
   const OpenTask& booked = open_.at(id);
-  store_.appendEvent(id, now, "booked", "", pinDetail(booked.pin, booked.pin_robot) + " mode=" +
-                                                 std::string(toString(request.mode)) + " by=" + task.owner_name);
+  store_.appendEvent(id, now, "booked", "",
+                     pinDetail(booked.pin, booked.pin_robot) + " mode=" + std::string(toString(request.mode)) +
+                         " by=" + task.owner_name);
   if (preempted) {
     store_.setPin(*preempted, pinText(Pin::Robot), request.robot, now);
     store_.appendEvent(*preempted, now, "preempted", request.robot, pinDetail(Pin::Robot, request.robot));
@@ -460,7 +474,8 @@ scheduling::SolveOptions BookingService::bookingSolveOptions() const {
   return o;
 }
 
-void BookingService::offerAfterCurrent(const BookingRequest& request, const Task& task, TimeMs now, BookingReply& reply) {
+void BookingService::offerAfterCurrent(const BookingRequest& request, const Task& task, TimeMs now,
+                                       BookingReply& reply) {
   // As decide() books an after-current booking: pinned to the robot, from the end of its
   // current task, with the window's length.
   OpenTask trial{task, Pin::Robot, request.robot};
@@ -483,8 +498,9 @@ void BookingService::offerAfterCurrent(const BookingRequest& request, const Task
     reply.no_fit_reason = infeasible->no_offer;
   }
   if (reply.earliest_fit) {
-    reply.reason += "; " + request.robot + " could start it " + (reply.earliest_fit_proven ? "" : "(the earliest found) ") +
-                    "from " + formatIso8601(reply.earliest_fit) + " without interrupting anything: book it after its current task";
+    reply.reason +=
+        "; " + request.robot + " could start it " + (reply.earliest_fit_proven ? "" : "(the earliest found) ") +
+        "from " + formatIso8601(reply.earliest_fit) + " without interrupting anything: book it after its current task";
   }
 }
 
@@ -578,8 +594,8 @@ void BookingService::failTask(TaskId id, const std::string& reason, TimeMs now, 
   log::warn("task {} failed: {}", id, reason);
 }
 
-void BookingService::endTask(store::StoredTask& stored, TaskStatus status, TimeMs at, TimeMs now, const std::string& event,
-                             const std::string& robot, const std::string& detail,
+void BookingService::endTask(store::StoredTask& stored, TaskStatus status, TimeMs at, TimeMs now,
+                             const std::string& event, const std::string& robot, const std::string& detail,
                              const std::function<std::optional<store::NewNotice>(const Task&)>& notice,
                              const std::function<void()>& also) {
   store_.transaction([&] {
@@ -625,11 +641,12 @@ CancelReply BookingService::cancel(const CancelRequest& request, TimeMs now, con
   reply.task_id = id;
   reply.owner_name = stored->task.owner_name;
   if (isTerminal(stored->task.status))
-    return done(ReplyStatus::Invalid, "task " + std::to_string(id) + " is already " +
-                                          std::string(toString(stored->task.status)));
+    return done(ReplyStatus::Invalid,
+                "task " + std::to_string(id) + " is already " + std::string(toString(stored->task.status)));
   const CancelVerdict verdict = authorize(stored->task);
   if (!verdict.allowed) {
-    log::warn("refused: {} asked to cancel task {} of '{}': {}", verdict.by, id, stored->task.owner_name, verdict.reason);
+    log::warn("refused: {} asked to cancel task {} of '{}': {}", verdict.by, id, stored->task.owner_name,
+              verdict.reason);
     store_.appendEvent(id, now, "cancel-refused", stored->task.robot, "asked by " + verdict.by);
     reply.field = verdict.field;
     return done(ReplyStatus::Unauthorized, verdict.reason);
@@ -670,7 +687,8 @@ QueryReply BookingService::query(const QueryRequest& request, TimeMs now) const 
     const std::size_t first = tasks.size() > options_.max_query_tasks ? tasks.size() - options_.max_query_tasks : 0;
     for (std::size_t i = first; i < tasks.size(); ++i) reply.tasks.push_back(tasks[i].task);
     if (first > 0)
-      reply.reason = "the newest " + std::to_string(reply.tasks.size()) + " of " + std::to_string(tasks.size()) + " tasks";
+      reply.reason =
+          "the newest " + std::to_string(reply.tasks.size()) + " of " + std::to_string(tasks.size()) + " tasks";
   } else if (request.kind == QueryKind::Users) {
     for (const auto& u : store_.listUsers())
       reply.users.push_back({u.name, u.email, u.role == store::UserRole::Administrator});
@@ -691,7 +709,8 @@ void BookingService::onStatus(const RobotStatus& status, TimeMs now) {
   if (up_to_date && status.current_task && open_.count(status.current_task) &&
       open_.at(status.current_task).task.status != TaskStatus::Active &&
       open_.at(status.current_task).task.robot == status.robot) {
-    onEvent({status.robot, status.current_task, TaskEventKind::Started, 0, status.current_action, "from status", now}, now);
+    onEvent({status.robot, status.current_task, TaskEventKind::Started, 0, status.current_action, "from status", now},
+            now);
   }
   // Running late against the plan: re-plan (at most every late_threshold).
   if (status.current_task && open_.count(status.current_task) && status.eta > 0) {
@@ -731,8 +750,9 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
   if (event.robot.empty() || event.robot != assigned) {
     ++refused_events_;
     if (refusals_.admit("event-not-assigned", held)) {
-      const std::string detail = std::string(toString(event.kind)) + " of task " + std::to_string(t.id) + " claimed by '" +
-                                 event.robot + "', which is assigned to '" + assigned + "'" + log::heldBack(held);
+      const std::string detail = std::string(toString(event.kind)) + " of task " + std::to_string(t.id) +
+                                 " claimed by '" + event.robot + "', which is assigned to '" + assigned + "'" +
+                                 log::heldBack(held);
       if (forgery_report_)
         forgery_report_(event.robot, "task event", detail, now);
       else
@@ -740,7 +760,8 @@ void BookingService::onEvent(const TaskEvent& event, TimeMs now) {
     }
     return;
   }
-  const std::string detail = event.action.empty() ? event.detail : event.action + (event.detail.empty() ? "" : ": " + event.detail);
+  const std::string detail =
+      event.action.empty() ? event.detail : event.action + (event.detail.empty() ? "" : ": " + event.detail);
   // A robot's event is logged at the robot's time: the same event heard again is found by it.
   const TimeMs at = isSaneTime(event.stamp) ? event.stamp : now;
   const auto repeated = [&](std::string_view kind, const std::string& logged_detail) {
@@ -840,8 +861,7 @@ bool BookingService::improve(TimeMs now, const std::atomic<bool>* stop) {
   if (!solution) return false;
   // Keep the current plan unless the new one is strictly better.
   const auto current_violations = scheduling::checkSchedule(built.problem, schedule_);
-  if (current_violations.empty() &&
-      scheduling::objectiveOf(built.problem, schedule_) <= solution->objective + 1e-6) {
+  if (current_violations.empty() && scheduling::objectiveOf(built.problem, schedule_) <= solution->objective + 1e-6) {
     dirty_since_improve_ = false;
     return false;
   }

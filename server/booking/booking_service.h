@@ -13,8 +13,8 @@
 
 #include "common/booking.h"
 #include "common/fleet.h"
-#include "common/throttle.h"
 #include "common/map.h"
+#include "common/throttle.h"
 #include "common/travel_oracle.h"
 #include "server/booking/authorization.h"
 #include "server/booking/fleet_state.h"
@@ -104,8 +104,8 @@ class BookingService {
   // Who hears of a refused forgery (an event for a task not assigned to the robot that sent
   // it): the identity it came from, what it was and the details, at most a few a minute per
   // kind (the rest are counted in the next one): the server's audit log (RequestGate sets it).
-  using ForgeryReport = std::function<void(const std::string& identity, const std::string& what,
-                                           const std::string& detail, TimeMs now)>;
+  using ForgeryReport =
+      std::function<void(const std::string& identity, const std::string& what, const std::string& detail, TimeMs now)>;
   void onForgery(ForgeryReport report) { forgery_report_ = std::move(report); }
   // Starts the grace period of a robot that went silent; tick() ends it.
   void onRobotLost(const std::string& robot, TimeMs now);

@@ -45,8 +45,7 @@ PlanningProblem Planner::build(TimeMs now, const std::vector<RobotState>& robots
   const std::size_t n = places + alive.size();
   p.travel.ms.assign(n, std::vector<TimeMs>(n, kNoPath));
   for (std::size_t i = 0; i < places; ++i)
-    for (std::size_t j = 0; j < places; ++j)
-      p.travel.ms[i][j] = oracle_.placeTravelTime(i, j).value_or(kNoPath);
+    for (std::size_t j = 0; j < places; ++j) p.travel.ms[i][j] = oracle_.placeTravelTime(i, j).value_or(kNoPath);
   for (std::size_t r = 0; r < alive.size(); ++r) {
     const Location from = places + r;
     p.travel.ms[from][from] = 0;

@@ -58,16 +58,20 @@ void saveToken(const std::filesystem::path& file, const StoredToken& token) {
   std::error_code ec;
   std::filesystem::create_directories(file.parent_path(), ec);
   ::chmod(file.parent_path().c_str(), 0700);
-  const std::string text = nlohmann::json{{"token", token.token}, {"user", token.user},
-                                          {"administrator", token.administrator}, {"expires", token.expires},
+  const std::string text = nlohmann::json{{"token", token.token},
+                                          {"user", token.user},
+                                          {"administrator", token.administrator},
+                                          {"expires", token.expires},
                                           {"domain", token.domain}}
-                               .dump() + "\n";
+                               .dump() +
+                           "\n";
   // A new file, 0600 from the start, renamed over the old one: never readable by others.
   const std::filesystem::path temporary = file.string() + ".new";
   ::unlink(temporary.c_str());
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_TRUNC, 0600);
   if (fd < 0) throw CredentialError("cannot write the token file " + temporary.string());
-  const bool written = ::fchmod(fd, 0600) == 0 && ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  const bool written =
+      ::fchmod(fd, 0600) == 0 && ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
   ::close(fd);
   if (!written || std::rename(temporary.c_str(), file.c_str()) != 0) {
     ::unlink(temporary.c_str());

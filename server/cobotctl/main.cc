@@ -32,9 +32,9 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <set>
 #include <mutex>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -68,8 +68,8 @@ void printOrJson(const Common& c, const json& j, const std::string& text) {
 }
 
 int noServer(const Common& c) {
-  std::cerr << "cobotctl: no cobot-server answered on DDS domain " << c.dds.domain << " (profile '"
-            << c.dds.profile << "') within " << c.timeout_s << " s\n";
+  std::cerr << "cobotctl: no cobot-server answered on DDS domain " << c.dds.domain << " (profile '" << c.dds.profile
+            << "') within " << c.timeout_s << " s\n";
   return cobot::kExitNoServer;
 }
 
@@ -86,7 +86,8 @@ int invalid(const std::string& what) {
 std::optional<cobot::QueryReply> connect(cobot::dds::FleetClient& client, const Common& c) {
   const auto deadline = std::chrono::steady_clock::now() + c.timeout();
   const auto left = [&] {
-    return std::max(0ms, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+    return std::max(0ms,
+                    std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
   };
   if (!client.waitForServer(left())) return std::nullopt;
   do {
@@ -164,8 +165,11 @@ int runLogin(const Common& c, const std::string& name) {
   }
   const auto file = cobot::cobotctl::tokenFile(c.dds.domain);
   cobot::cobotctl::saveToken(file, {reply->token, reply->user, reply->administrator, reply->expires, c.dds.domain});
-  printOrJson(c, {{"user", reply->user}, {"administrator", reply->administrator},
-                  {"expires", cobot::formatIso8601(reply->expires)}, {"token_file", file.string()}},
+  printOrJson(c,
+              {{"user", reply->user},
+               {"administrator", reply->administrator},
+               {"expires", cobot::formatIso8601(reply->expires)},
+               {"token_file", file.string()}},
               "signed in as " + reply->user + (reply->administrator ? " (administrator)" : "") + " until " +
                   cobot::formatIso8601(reply->expires) + " (fleet time); token in " + file.string() + "\n");
   return cobot::kExitSuccess;
@@ -205,8 +209,9 @@ int runUserChange(const Common& c, cobot::UserOp op, const UserArgs& a) {
   const std::string whose = a.name.empty() ? "your" : a.name + "'s";
   if (op == cobot::UserOp::Add || op == cobot::UserOp::Password)
     request.secret = cobot::cobotctl::readSecret("new password for " + (a.name.empty() ? std::string("you") : a.name),
-                                            a.secret_file, true);
-  if (op == cobot::UserOp::Pin && !a.clear) request.secret = cobot::cobotctl::readSecret(whose + " new PIN", a.secret_file, true);
+                                                 a.secret_file, true);
+  if (op == cobot::UserOp::Pin && !a.clear)
+    request.secret = cobot::cobotctl::readSecret(whose + " new PIN", a.secret_file, true);
   SignedIn session(c);
   if (session.failed) return *session.failed;
   const auto reply = session.client().manageUser(request, c.timeout());
@@ -231,7 +236,8 @@ int runAudit(const Common& c, const std::string& since) {
     return cobot::exitCodeFor(reply->status);
   }
   std::cout << cobot::cobotctl::formatAudit(reply->entries, c.json);
-  if (reply->more) std::cerr << "cobotctl: more entries than one reply carries: ask again --since the last one's time\n";
+  if (reply->more)
+    std::cerr << "cobotctl: more entries than one reply carries: ask again --since the last one's time\n";
   return cobot::kExitSuccess;
 }
 
@@ -249,8 +255,11 @@ int runPing(const Common& c) {
   auto reply = connect(client, c);
   if (!reply) return noServer(c);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  printOrJson(c, {{"server", reply->server_name}, {"server_time", cobot::formatIso8601(reply->server_time)},
-                  {"domain", c.dds.domain}, {"elapsed_ms", ms}},
+  printOrJson(c,
+              {{"server", reply->server_name},
+               {"server_time", cobot::formatIso8601(reply->server_time)},
+               {"domain", c.dds.domain},
+               {"elapsed_ms", ms}},
               "server '" + reply->server_name + "' answers on domain " + std::to_string(c.dds.domain) +
                   " (fleet time " + cobot::formatIso8601(reply->server_time) + ")\n");
   return cobot::kExitSuccess;
@@ -278,7 +287,9 @@ std::optional<cobot::TaskStop> parseStop(const std::string& text) {
 
 int runBook(const Common& c, const BookArgs& a) {
   auto type = cobot::parseTaskType(a.type);
-  if (!type) return invalid("unknown task type '" + a.type + "' (GoToLocation, DeliverObject, DeliverMessage, Telepresence, MultiObjectDeliver)");
+  if (!type)
+    return invalid("unknown task type '" + a.type +
+                   "' (GoToLocation, DeliverObject, DeliverMessage, Telepresence, MultiObjectDeliver)");
   if ((a.now || a.after_current) && a.robot.empty()) return invalid("--now and --after-current need --robot");
   if (a.now && a.after_current) return invalid("choose one of --now and --after-current");
 
@@ -288,7 +299,9 @@ int runBook(const Common& c, const BookArgs& a) {
   const std::optional<cobot::TimeMs> now = session.now();
 
   cobot::BookingRequest request;
-  request.mode = a.now ? cobot::BookingMode::Now : a.after_current ? cobot::BookingMode::AfterCurrent : cobot::BookingMode::Window;
+  request.mode = a.now             ? cobot::BookingMode::Now
+                 : a.after_current ? cobot::BookingMode::AfterCurrent
+                                   : cobot::BookingMode::Window;
   request.robot = a.robot;
   cobot::Task& t = request.task;
   t.type = *type;
@@ -308,7 +321,8 @@ int runBook(const Common& c, const BookArgs& a) {
   // from the server (the robot's state), the window end from --end or an hour.
   const auto start = a.start.empty() ? now : cobot::parseTime(a.start, *now);
   if (!start) return invalid("--start: cannot read time '" + a.start + "' (ISO 8601 like 2026-12-12T14:30, or +10m)");
-  const auto end = a.end.empty() ? std::optional<cobot::TimeMs>(*start + cobot::kHourMs) : cobot::parseTime(a.end, *now);
+  const auto end =
+      a.end.empty() ? std::optional<cobot::TimeMs>(*start + cobot::kHourMs) : cobot::parseTime(a.end, *now);
   if (!end) return invalid("--end: cannot read time '" + a.end + "' (ISO 8601 like 2026-12-12T15:00, or +1h)");
   t.window_start = *start;
   t.window_end = *end;
@@ -321,8 +335,9 @@ int runBook(const Common& c, const BookArgs& a) {
 
 int runCancel(const Common& c, cobot::TaskId id, const std::string& robot, const std::string& as) {
   if (!as.empty())
-    return invalid("cancel --as is gone: a cancel is decided on who is signed in, not on a typed name; "
-                   "sign in as that person (cobotctl login NAME, or --user NAME) and cancel");
+    return invalid(
+        "cancel --as is gone: a cancel is decided on who is signed in, not on a typed name; "
+        "sign in as that person (cobotctl login NAME, or --user NAME) and cancel");
   if (id == 0 && robot.empty()) return invalid("give a task id, or --robot R to cancel its current task");
   SignedIn session(c);
   if (session.failed) return *session.failed;
@@ -334,7 +349,8 @@ int runCancel(const Common& c, cobot::TaskId id, const std::string& robot, const
 
 int runQuery(const Common& c, cobot::QueryKind kind, const std::string& robot, const std::string& status) {
   if (!status.empty() && !cobot::parseTaskStatus(status))
-    return invalid("--status: unknown status '" + status + "' (pending, scheduled, active, completed, cancelled, failed)");
+    return invalid("--status: unknown status '" + status +
+                   "' (pending, scheduled, active, completed, cancelled, failed)");
   SignedIn session(c);
   if (session.failed) return *session.failed;
   auto reply = session.client().query({.kind = kind, .robot_filter = robot, .status_filter = status}, c.timeout());
@@ -386,7 +402,8 @@ int runSchedule(const Common& c, const std::string& robot, const std::string& sv
     return cobot::kExitNotFound;
   }
   auto schedules = collect<cobot::msg::RobotSchedule, cobot::RobotSchedule>(
-      node, c, robot.empty() ? *robots : std::vector{robot}, cobot::dds::topics::kSchedule, cobot::dds::qos::kSchedule, 500ms);
+      node, c, robot.empty() ? *robots : std::vector{robot}, cobot::dds::topics::kSchedule, cobot::dds::qos::kSchedule,
+      500ms);
   if (schedules.empty()) {
     std::cerr << "cobotctl: no schedule came; on a secure bus only operators may read schedules\n";
     return cobot::kExitNotFound;
@@ -406,8 +423,8 @@ int runSchedule(const Common& c, const std::string& robot, const std::string& sv
     // Drawn from the newest revision's planning time: where the fleet stood when it was planned.
     cobot::TimeMs planned_at = 0;
     for (const auto& s : list) planned_at = std::max(planned_at, s.computed_at);
-    cobot::writeScheduleSvg(svg, list, {.title = "schedules as planned at " + cobot::formatIso8601(planned_at),
-                                        .now = planned_at});
+    cobot::writeScheduleSvg(
+        svg, list, {.title = "schedules as planned at " + cobot::formatIso8601(planned_at), .now = planned_at});
     std::cerr << "picture: " << svg << "\n";
   }
   return cobot::kExitSuccess;
@@ -460,7 +477,8 @@ class Conversation {
     std::unique_lock lock(mutex_);
     for (;;) {
       const Reply& reply = replies_[utterance];
-      for (; printed < reply.lines.size(); ++printed) std::cout << robot_ << ": " << reply.lines[printed] << "\n" << std::flush;
+      for (; printed < reply.lines.size(); ++printed)
+        std::cout << robot_ << ": " << reply.lines[printed] << "\n" << std::flush;
       if (reply.complete) {
         replies_.erase(utterance);
         return true;
@@ -568,9 +586,9 @@ int runPose(const Common& c, const PoseArgs& a) {
   if (!cobot::dds::topics::validTopicPart(a.robot)) return invalid("'" + a.robot + "' is not a robot id");
   cobot::dds::Node node(c.dds, "cobotctl");
   std::atomic<bool> seen{false};
-  auto status = node.reader<cobot::msg::RobotStatus>(cobot::dds::topics::robot(a.robot, cobot::dds::topics::kStatus),
-                                                     cobot::dds::qos::kStatus,
-                                                     [&](const cobot::msg::RobotStatus& s) { seen = s.robot_id() == a.robot; });
+  auto status = node.reader<cobot::msg::RobotStatus>(
+      cobot::dds::topics::robot(a.robot, cobot::dds::topics::kStatus), cobot::dds::qos::kStatus,
+      [&](const cobot::msg::RobotStatus& s) { seen = s.robot_id() == a.robot; });
   cobot::dds::RequestClient<cobot::msg::SetPoseRequest, cobot::msg::SetPoseReply> client(
       node, cobot::dds::setPoseChannel(a.robot), cobot::dds::makeClientId("cobotctl"));
   const auto deadline = std::chrono::steady_clock::now() + c.timeout();
@@ -582,7 +600,8 @@ int runPose(const Common& c, const PoseArgs& a) {
     for (const auto& id : robots.value_or(std::vector<std::string>{})) known += (known.empty() ? "" : ", ") + id;
     std::cerr << "cobotctl: robot '" << a.robot << "' was not seen: no status from it on DDS domain " << c.dds.domain
               << " within " << c.timeout_s << " s ("
-              << (robots ? "the fleet's robots: " + (known.empty() ? std::string("none") : known) : std::string("no server answered either"))
+              << (robots ? "the fleet's robots: " + (known.empty() ? std::string("none") : known)
+                         : std::string("no server answered either"))
               << ")\n";
     return cobot::kExitNotFound;
   }
@@ -592,7 +611,8 @@ int runPose(const Common& c, const PoseArgs& a) {
   request.pose = told;
   request.sigma_xy = a.sigma_xy;
   request.sigma_theta = a.sigma_deg * std::numbers::pi / 180.0;
-  const auto left = std::max(0ms, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+  const auto left =
+      std::max(0ms, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
   const auto wire = client.call(cobot::dds::toWire<cobot::msg::SetPoseRequest>(request), std::max(left, 1000ms));
   if (!wire) {
     std::cerr << "cobotctl: robot '" << a.robot << "' publishes status but did not answer the pose request\n";
@@ -649,7 +669,8 @@ int main(int argc, char** argv) {
 
   BookArgs b;
   auto* book = app.add_subcommand("book", "book a task");
-  book->add_option("type", b.type, "GoToLocation, DeliverObject, DeliverMessage, Telepresence, MultiObjectDeliver")->required();
+  book->add_option("type", b.type, "GoToLocation, DeliverObject, DeliverMessage, Telepresence, MultiObjectDeliver")
+      ->required();
   book->add_option("--to", b.to, "destination place (room number, name or alias)");
   book->add_option("--from", b.from, "DeliverObject: where the object is picked up");
   book->add_option("--object", b.object, "DeliverObject: the object");
@@ -695,17 +716,21 @@ int main(int argc, char** argv) {
   auto* users_role = users->add_subcommand("role", "make a user a user or an administrator (administrators)");
   users_role->add_option("name", ua.name, "user name")->required();
   users_role->add_option("role", ua.role, "user or administrator")->required();
-  auto* users_pin = users->add_subcommand("pin", "set the PIN that cancels your tasks at a robot's dialog (policy pin)");
+  auto* users_pin =
+      users->add_subcommand("pin", "set the PIN that cancels your tasks at a robot's dialog (policy pin)");
   users_pin->add_option("name", ua.name, "user name (default: you; someone else: administrators)");
   users_pin->add_flag("--clear", ua.clear, "remove the PIN");
   for (auto* sub : {users_add, users_passwd, users_pin})
     sub->add_option("--secret-file", ua.secret_file,
                     "the new password or PIN: this file's first line (\"-\": standard input); default: typed twice");
   std::string audit_since;
-  auto* audit = app.add_subcommand("audit", "the audit log: cancels, refusals, sign-ins, user changes (administrators)");
+  auto* audit =
+      app.add_subcommand("audit", "the audit log: cancels, refusals, sign-ins, user changes (administrators)");
   audit->add_option("--since", audit_since, "entries from this time on (ISO 8601, or epoch ms)");
   std::string problem_file;
-  auto* solve = app.add_subcommand("solve", "solve a scheduling problem file offline and print the schedule (or why none fits and the offer; --json: as JSON)");
+  auto* solve = app.add_subcommand("solve",
+                                   "solve a scheduling problem file offline and print the schedule (or why none fits "
+                                   "and the offer; --json: as JSON)");
   solve->add_option("file", problem_file, "problem JSON (see server/scheduling/README.md)")->required();
 
   std::string talk_robot, talk_text, talk_as = "cobotctl";
@@ -727,8 +752,9 @@ int main(int argc, char** argv) {
 
   PoseArgs pose_args;
   auto* pose = app.add_subcommand(
-      "pose", "tell a robot where it is (a place, or x y theta_deg on the map); it localizes again from there and "
-              "a navigation in progress replans. Waits for the robot's status (exit 6 if it is not seen).");
+      "pose",
+      "tell a robot where it is (a place, or x y theta_deg on the map); it localizes again from there and "
+      "a navigation in progress replans. Waits for the robot's status (exit 6 if it is not seen).");
   pose->add_option("robot", pose_args.robot, "robot id")->required();
   pose->add_option("where", pose_args.where, "a place (id, name or alias), or X Y THETA_DEG (m, m, degrees)")
       ->expected(1, 3)

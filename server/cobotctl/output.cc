@@ -16,9 +16,7 @@ using nlohmann::json;
 
 std::string time(TimeMs t) { return t == 0 ? std::string("-") : formatIso8601(t); }
 
-json taskJson(const Task& t) {
-  return cobot::taskJson(t, isoOrNull);
-}
+json taskJson(const Task& t) { return cobot::taskJson(t, isoOrNull); }
 
 std::string taskLine(const Task& t) {
   std::ostringstream out;
@@ -58,8 +56,8 @@ std::string solveText(const nlohmann::json& result) {
     }
     return out.str();
   }
-  out << "infeasible" << (result.value("proven", false) ? " (proven)" : " (no schedule found within the budget)") << ": "
-      << result.value("reason", "") << "\n";
+  out << "infeasible" << (result.value("proven", false) ? " (proven)" : " (no schedule found within the budget)")
+      << ": " << result.value("reason", "") << "\n";
   const auto& earliest = result["earliest_start"];
   out << offerLine(earliest.is_null() ? std::nullopt : std::optional<TimeMs>(earliest.get<TimeMs>()),
                    result.value("earliest_proven", false),
@@ -73,8 +71,12 @@ std::string formatPlaces(const Map& map, bool as_json) {
   if (as_json) {
     json list = json::array();
     for (const auto& p : map.places())
-      list.push_back({{"id", p.id}, {"name", p.name}, {"kind", toString(p.kind)}, {"aliases", p.aliases},
-                      {"occupant", p.occupant}, {"pose", {{"x", p.pose.x}, {"y", p.pose.y}, {"theta", p.pose.theta}}}});
+      list.push_back({{"id", p.id},
+                      {"name", p.name},
+                      {"kind", toString(p.kind)},
+                      {"aliases", p.aliases},
+                      {"occupant", p.occupant},
+                      {"pose", {{"x", p.pose.x}, {"y", p.pose.y}, {"theta", p.pose.theta}}}});
     return json{{"map", map.name()}, {"places", list}}.dump(2) + "\n";
   }
   std::ostringstream out;
@@ -121,9 +123,13 @@ std::string formatBookingReply(const BookingReply& r, bool as_json) {
 
 std::string formatCancelReply(const CancelReply& r, bool as_json) {
   if (as_json)
-    return json{{"status", toString(r.status)}, {"task_id", r.task_id}, {"owner", r.owner_name}, {"reason", r.reason},
+    return json{{"status", toString(r.status)},
+                {"task_id", r.task_id},
+                {"owner", r.owner_name},
+                {"reason", r.reason},
                 {"field", r.field}}
-               .dump(2) + "\n";
+               .dump(2) +
+           "\n";
   if (r.status == ReplyStatus::Success)
     return "cancelled task " + std::to_string(r.task_id) + "; its owner " + r.owner_name + " is notified\n";
   return std::string(toString(r.status)) + ": " + r.reason + "\n";
@@ -144,13 +150,14 @@ std::string formatTasks(const std::vector<Task>& tasks, bool as_json) {
 std::string formatUsers(const std::vector<UserInfo>& users, bool as_json) {
   if (as_json) {
     json list = json::array();
-    for (const auto& u : users) list.push_back({{"name", u.name}, {"email", u.email}, {"administrator", u.administrator}});
+    for (const auto& u : users)
+      list.push_back({{"name", u.name}, {"email", u.email}, {"administrator", u.administrator}});
     return list.dump(2) + "\n";
   }
   std::ostringstream out;
   for (const auto& u : users)
-    out << std::left << std::setw(20) << u.name << std::setw(30) << u.email << (u.administrator ? "administrator" : "user")
-        << "\n";
+    out << std::left << std::setw(20) << u.name << std::setw(30) << u.email
+        << (u.administrator ? "administrator" : "user") << "\n";
   return out.str();
 }
 
@@ -158,8 +165,13 @@ std::string formatAudit(const std::vector<AuditEntry>& entries, bool as_json) {
   if (as_json) {
     json list = json::array();
     for (const auto& e : entries)
-      list.push_back({{"seq", e.seq}, {"time", formatIso8601(e.time)}, {"kind", e.kind}, {"who", e.who},
-                      {"identity", e.identity}, {"robot", e.robot}, {"detail", e.detail}});
+      list.push_back({{"seq", e.seq},
+                      {"time", formatIso8601(e.time)},
+                      {"kind", e.kind},
+                      {"who", e.who},
+                      {"identity", e.identity},
+                      {"robot", e.robot},
+                      {"detail", e.detail}});
     return list.dump(2) + "\n";
   }
   if (entries.empty()) return "no audit entries\n";
@@ -176,7 +188,9 @@ std::string formatSchedules(const std::vector<RobotSchedule>& schedules, bool as
     for (const auto& s : schedules) {
       json tasks = json::array();
       for (const auto& t : s.tasks) tasks.push_back(taskJson(t));
-      list.push_back({{"robot", s.robot}, {"revision", s.revision}, {"computed_at", formatIso8601(s.computed_at)},
+      list.push_back({{"robot", s.robot},
+                      {"revision", s.revision},
+                      {"computed_at", formatIso8601(s.computed_at)},
                       {"tasks", tasks}});
     }
     return list.dump(2) + "\n";
@@ -208,12 +222,18 @@ std::string formatStatuses(const std::vector<RobotStatus>& statuses, bool as_jso
   if (as_json) {
     json list = json::array();
     for (const auto& s : statuses)
-      list.push_back({{"robot", s.robot}, {"stamp", formatIso8601(s.stamp)}, {"mode", toString(s.mode)},
+      list.push_back({{"robot", s.robot},
+                      {"stamp", formatIso8601(s.stamp)},
+                      {"mode", toString(s.mode)},
                       {"pose", {{"x", s.pose.x}, {"y", s.pose.y}, {"theta", s.pose.theta}}},
-                      {"confidence", s.pose_confidence}, {"task", s.current_task},
-                      {"task_type", toString(s.current_task_type)}, {"action", s.current_action},
-                      {"destination", s.destination}, {"eta", s.eta ? json(formatIso8601(s.eta)) : json(nullptr)},
-                      {"carrying", s.objects_carried}, {"schedule_revision", s.schedule_revision}});
+                      {"confidence", s.pose_confidence},
+                      {"task", s.current_task},
+                      {"task_type", toString(s.current_task_type)},
+                      {"action", s.current_action},
+                      {"destination", s.destination},
+                      {"eta", s.eta ? json(formatIso8601(s.eta)) : json(nullptr)},
+                      {"carrying", s.objects_carried},
+                      {"schedule_revision", s.schedule_revision}});
     return list.dump(2) + "\n";
   }
   std::ostringstream out;

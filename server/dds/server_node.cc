@@ -6,11 +6,11 @@
 #include "common/dds/topics.h"
 #include "common/log.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <map>
 #include <mutex>
-#include <algorithm>
 #include <variant>
 
 namespace cobot::server {
@@ -77,7 +77,9 @@ class ReplyWriters {
     auto it = writers_.find(identity);
     if (it == writers_.end()) {
       if (writers_.size() >= kMaxReplyIdentities) evictOldest();
-      it = writers_.emplace(identity, Entry{node_.writer<Wire>(dds::topics::reply(kind_, identity), dds::qos::kReply), 0}).first;
+      it = writers_
+               .emplace(identity, Entry{node_.writer<Wire>(dds::topics::reply(kind_, identity), dds::qos::kReply), 0})
+               .first;
     }
     it->second.used = ++uses_;
     if (!it->second.writer->write(reply)) log::error("could not write a {} reply to '{}'", kind_, identity);
@@ -102,16 +104,24 @@ class ReplyWriters {
 
 struct ServerNode::Impl {
   Impl(const dds::DdsOptions& options, accounts::RequestGate& gate, const Clock& clock)
-      : gate(gate), service(gate.booking()), clock(clock), node(options, "cobot-server"),
-        booking_replies(node, dds::topics::kBooking), cancel_replies(node, dds::topics::kCancel),
-        query_replies(node, dds::topics::kQuery), session_replies(node, dds::topics::kSession),
-        user_replies(node, dds::topics::kUsers), audit_replies(node, dds::topics::kAudit) {
+      : gate(gate),
+        service(gate.booking()),
+        clock(clock),
+        node(options, "cobot-server"),
+        booking_replies(node, dds::topics::kBooking),
+        cancel_replies(node, dds::topics::kCancel),
+        query_replies(node, dds::topics::kQuery),
+        session_replies(node, dds::topics::kSession),
+        user_replies(node, dds::topics::kUsers),
+        audit_replies(node, dds::topics::kAudit) {
     using namespace dds;
     for (const auto& [id, state] : service.robots()) {
       if (!topics::validTopicPart(id))
-        throw DdsError("robot id '" + id + "' cannot name a topic: 1-64 letters, digits, '_', '.', '-', starting with a letter or digit");
+        throw DdsError("robot id '" + id +
+                       "' cannot name a topic: 1-64 letters, digits, '_', '.', '-', starting with a letter or digit");
     }
-    for (const auto& [id, state] : service.robots()) schedules[id] = node.writer<msg::RobotSchedule>(topics::robot(id, topics::kSchedule), qos::kSchedule);
+    for (const auto& [id, state] : service.robots())
+      schedules[id] = node.writer<msg::RobotSchedule>(topics::robot(id, topics::kSchedule), qos::kSchedule);
     // People's requests name their reply identity; a robot's, on its own topics, are its own.
     listen<msg::BookingRequest, BookingRequest, BookingReply>(topics::kBooking, "");
     listen<msg::CancelRequest, CancelRequest, CancelReply>(topics::kCancel, "");
@@ -135,7 +145,8 @@ struct ServerNode::Impl {
     auto route = [this, robot](const Wire& w) -> std::optional<std::string> {
       std::string reply_to = robot.empty() ? w.reply_to() : robot;
       if (dds::topics::validTopicPart(reply_to)) return reply_to;
-      refuse("a request from client '{}' names no valid reply identity ('{}'): not answered", w.client_id(), w.reply_to());
+      refuse("a request from client '{}' names no valid reply identity ('{}'): not answered", w.client_id(),
+             w.reply_to());
       return std::nullopt;
     };
     auto reader = node.reader<Wire>(topic, dds::qos::kRequest, [this, route, robot](const Wire& w) {
@@ -152,16 +163,19 @@ struct ServerNode::Impl {
   // A robot's status and events come on its own topics; on a secure bus only it may write them.
   void listenToRobot(const std::string& id) {
     using namespace dds;
-    auto status = node.reader<msg::RobotStatus>(topics::robot(id, topics::kStatus), qos::kStatus, [this, id](const msg::RobotStatus& w) {
-      if (w.robot_id() != id) return forged(id, "status", "names robot '" + w.robot_id() + "'");
-      push(fromWire<RobotStatus>(w));
-    });
+    auto status = node.reader<msg::RobotStatus>(topics::robot(id, topics::kStatus), qos::kStatus,
+                                                [this, id](const msg::RobotStatus& w) {
+                                                  if (w.robot_id() != id)
+                                                    return forged(id, "status", "names robot '" + w.robot_id() + "'");
+                                                  push(fromWire<RobotStatus>(w));
+                                                });
     status->onWriterLost([this, id](const msg::RobotStatus&) { push(RobotLost{id}); });
     statuses.push_back(std::move(status));
-    events.push_back(node.reader<msg::TaskEvent>(topics::robot(id, topics::kTaskEvent), qos::kEvents, [this, id](const msg::TaskEvent& w) {
-      if (w.robot_id() != id) return forged(id, "task event", "names robot '" + w.robot_id() + "'");
-      push(fromWire<TaskEvent>(w));
-    }));
+    events.push_back(node.reader<msg::TaskEvent>(
+        topics::robot(id, topics::kTaskEvent), qos::kEvents, [this, id](const msg::TaskEvent& w) {
+          if (w.robot_id() != id) return forged(id, "task event", "names robot '" + w.robot_id() + "'");
+          push(fromWire<TaskEvent>(w));
+        }));
   }
 
   // A sample that cannot be answered: logged, never acted on.
@@ -173,7 +187,9 @@ struct ServerNode::Impl {
   // A sample on robot `robot`'s topic about another: never acted on; logged and audited (by the worker).
   void forged(const std::string& robot, const std::string& what, const std::string& detail) {
     const long n = ++refused;
-    if (worthTelling(n)) push(Forgery{robot, what, detail + " on robot '" + robot + "'s topic (" + std::to_string(n) + " refused so far)"});
+    if (worthTelling(n))
+      push(
+          Forgery{robot, what, detail + " on robot '" + robot + "'s topic (" + std::to_string(n) + " refused so far)"});
   }
   // The first refusals, then every 1000th: a flood must fill neither the log nor the audit.
   static bool worthTelling(long n) { return n <= 20 || n % 1000 == 0; }
@@ -236,7 +252,9 @@ struct ServerNode::Impl {
     query_replies.write(to, query_wire);
   }
   void send(const std::string& to, const CancelReply& r) { cancel_replies.write(to, dds::toWire<msg::CancelReply>(r)); }
-  void send(const std::string& to, const SessionReply& r) { session_replies.write(to, dds::toWire<msg::SessionReply>(r)); }
+  void send(const std::string& to, const SessionReply& r) {
+    session_replies.write(to, dds::toWire<msg::SessionReply>(r));
+  }
   void send(const std::string& to, const UserReply& r) { user_replies.write(to, dds::toWire<msg::UserReply>(r)); }
   void send(const std::string& to, const AuditReply& r) { audit_replies.write(to, dds::toWire<msg::AuditReply>(r)); }
 

@@ -6,11 +6,7 @@ namespace cobot::notify {
 
 NoticeDispatcher::NoticeDispatcher(store::TaskStore& store, MailTransport& transport, MailIdentity from,
                                    store::Backoff backoff, std::size_t max_per_round)
-    : store_(store),
-      transport_(transport),
-      from_(std::move(from)),
-      backoff_(backoff),
-      max_per_round_(max_per_round) {}
+    : store_(store), transport_(transport), from_(std::move(from)), backoff_(backoff), max_per_round_(max_per_round) {}
 
 DispatchSummary NoticeDispatcher::dispatchDue(TimeMs now) {
   // Two rounds at once would deliver the same notice twice.
@@ -41,8 +37,8 @@ DispatchSummary NoticeDispatcher::dispatchDue(TimeMs now) {
     }
     store_.markFailed(notice.id, now, result.error, backoff_);
     ++summary.failed;
-    log::warn("notice {} to {} not delivered (attempt {}): {}", notice.id, notice.to_address,
-              notice.attempts + 1, result.error);
+    log::warn("notice {} to {} not delivered (attempt {}): {}", notice.id, notice.to_address, notice.attempts + 1,
+              result.error);
     if (result.status == DeliveryStatus::Unreachable) {
       summary.deferred = due.size() - i - 1;
       break;

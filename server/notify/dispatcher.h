@@ -23,8 +23,8 @@ struct DispatchSummary {
 
 class NoticeDispatcher {
  public:
-  NoticeDispatcher(store::TaskStore& store, MailTransport& transport, MailIdentity from,
-                   store::Backoff backoff = {}, std::size_t max_per_round = 20);
+  NoticeDispatcher(store::TaskStore& store, MailTransport& transport, MailIdentity from, store::Backoff backoff = {},
+                   std::size_t max_per_round = 20);
 
   // Safe from any thread; a call made while another is running returns at once, empty.
   DispatchSummary dispatchDue(TimeMs now);

@@ -36,7 +36,8 @@ void Mailer::run(const Clock& clock, const std::atomic<bool>& stop) {
   while (!stop) {
     round(clock.now());
     const auto until = std::chrono::steady_clock::now() + nextDelay();
-    while (!stop && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    while (!stop && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 }
 

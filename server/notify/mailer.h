@@ -17,10 +17,10 @@
 namespace cobot::notify {
 
 struct MailerOptions {
-  std::chrono::milliseconds period{1000};  // wall time between rounds that went well
-  store::Backoff backoff{1000, 2.0, 60'000};      // wall ms after the n-th failed round in a row
-  TimeMs forget_after = 24 * kHourMs;      // fleet time
-  int forget_every = 600;                  // rounds
+  std::chrono::milliseconds period{1000};     // wall time between rounds that went well
+  store::Backoff backoff{1000, 2.0, 60'000};  // wall ms after the n-th failed round in a row
+  TimeMs forget_after = 24 * kHourMs;         // fleet time
+  int forget_every = 600;                     // rounds
 };
 
 class Mailer {

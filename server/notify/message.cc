@@ -7,7 +7,7 @@
 namespace cobot::notify {
 namespace {
 
-constexpr std::size_t kMaxLine = 76;             // RFC 2045 for quoted-printable lines
+constexpr std::size_t kMaxLine = 76;  // RFC 2045 for quoted-printable lines
 // 39 bytes are 52 base64 chars, a 64-char encoded-word: with "Subject: " within 78 columns.
 constexpr std::size_t kMaxEncodedWordBytes = 39;
 
@@ -29,10 +29,8 @@ std::string base64(std::string_view bytes) {
   for (std::size_t i = 0; i < bytes.size(); i += 3) {
     std::uint32_t group = 0;
     const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    for (std::size_t k = 0; k < 3; ++k)
-      group = (group << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
-    for (std::size_t k = 0; k < 4; ++k)
-      out.push_back(k <= n ? kDigits[(group >> (18 - 6 * k)) & 0x3f] : '=');
+    for (std::size_t k = 0; k < 3; ++k) group = (group << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) out.push_back(k <= n ? kDigits[(group >> (18 - 6 * k)) & 0x3f] : '=');
   }
   return out;
 }
@@ -75,8 +73,7 @@ std::string foldAscii(std::string_view text, std::size_t first_line_used) {
 
 std::string unstructured(std::string_view name, std::string_view value) {
   const std::string safe = headerSafe(value);
-  return std::string(name) + ": " +
-         (isAscii(safe) ? foldAscii(safe, name.size() + 2) : encodedWords(safe)) + "\r\n";
+  return std::string(name) + ": " + (isAscii(safe) ? foldAscii(safe, name.size() + 2) : encodedWords(safe)) + "\r\n";
 }
 
 // A display name as an RFC 5322 phrase: an atom sequence, a quoted-string, or encoded-words.
@@ -98,8 +95,7 @@ std::string mailbox(std::string_view name, std::string_view address, std::size_t
   if (name.empty()) return angle;
   const std::string words = phrase(name);
   const auto last_break = words.rfind("\r\n");
-  const std::size_t last_line = last_break == std::string::npos ? used + words.size()
-                                                                 : words.size() - last_break - 2;
+  const std::size_t last_line = last_break == std::string::npos ? used + words.size() : words.size() - last_break - 2;
   return words + (last_line + 1 + angle.size() > 78 ? "\r\n " : " ") + angle;
 }
 
@@ -117,8 +113,8 @@ std::string quotedPrintable(std::string_view text) {
       const auto c = static_cast<unsigned char>(line[i]);
       const bool last = i + 1 == line.size();
       const bool literal = (c >= 33 && c <= 126 && c != '=') || ((c == ' ' || c == '\t') && !last);
-      const std::string piece = literal ? std::string(1, static_cast<char>(c))
-                                        : std::string{'=', kHex[c >> 4], kHex[c & 0xF]};
+      const std::string piece =
+          literal ? std::string(1, static_cast<char>(c)) : std::string{'=', kHex[c >> 4], kHex[c & 0xF]};
       // A soft break keeps room for the '=' that ends the broken line.
       if (used + piece.size() > kMaxLine - (last ? 0 : 1)) {
         out += "=\r\n";
@@ -136,8 +132,7 @@ std::string quotedPrintable(std::string_view text) {
 
 std::string_view domainOf(std::string_view address) {
   const auto at = address.rfind('@');
-  return at == std::string_view::npos || at + 1 == address.size() ? "localhost"
-                                                                   : address.substr(at + 1);
+  return at == std::string_view::npos || at + 1 == address.size() ? "localhost" : address.substr(at + 1);
 }
 
 }  // namespace
@@ -150,8 +145,8 @@ std::string formatRfc5322Date(TimeMs t) {
   std::tm tm{};
   gmtime_r(&seconds, &tm);
   char text[64];
-  std::snprintf(text, sizeof text, "%s, %02d %s %04d %02d:%02d:%02d +0000", kDays[tm.tm_wday],
-                tm.tm_mday, kMonths[tm.tm_mon], tm.tm_year + 1900, tm.tm_hour, tm.tm_min, tm.tm_sec);
+  std::snprintf(text, sizeof text, "%s, %02d %s %04d %02d:%02d:%02d +0000", kDays[tm.tm_wday], tm.tm_mday,
+                kMonths[tm.tm_mon], tm.tm_year + 1900, tm.tm_hour, tm.tm_min, tm.tm_sec);
   return text;
 }
 
@@ -167,8 +162,8 @@ bool isDeliverableAddress(std::string_view address) {
     return false;
   return std::none_of(address.begin(), address.end(), [](char ch) {
     const auto c = static_cast<unsigned char>(ch);
-    return c <= 0x20 || c == 0x7f || c == '<' || c == '>' || c == '(' || c == ')' || c == ',' ||
-           c == ';' || c == '"' || c == '\\';
+    return c <= 0x20 || c == 0x7f || c == '<' || c == '>' || c == '(' || c == ')' || c == ',' || c == ';' || c == '"' ||
+           c == '\\';
   });
 }
 

@@ -21,6 +21,6 @@ std::optional<store::NewNotice> cancelNotice(const Task& task, std::string_view 
 std::optional<store::NewNotice> failedNotice(const Task& task, std::string_view reason, TimeMs when);
 // `earliest`: when the task would fit again, if the scheduler found such a time.
 std::optional<store::NewNotice> infeasibleNotice(const Task& task, std::string_view reason, TimeMs when,
-                                          std::optional<TimeMs> earliest = std::nullopt);
+                                                 std::optional<TimeMs> earliest = std::nullopt);
 
 }  // namespace cobot::notify

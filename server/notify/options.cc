@@ -45,8 +45,7 @@ NotifyOptions readNotifyOptions(const ConfigNode& node) {
   o.retry.max = positive(retry, "max_ms", o.retry.max);
   o.retry.factor = retry.get<double>("factor", o.retry.factor);
   if (o.retry.factor < 1.0) throw ConfigError(retry.where("factor") + ": factor must be at least 1");
-  if (o.retry.max < o.retry.initial)
-    throw ConfigError(retry.where("max_ms") + ": max_ms must not be below initial_ms");
+  if (o.retry.max < o.retry.initial) throw ConfigError(retry.where("max_ms") + ": max_ms must not be below initial_ms");
   return o;
 }
 

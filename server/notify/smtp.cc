@@ -24,18 +24,15 @@ std::size_t readUpload(char* buffer, std::size_t size, std::size_t count, void* 
 }
 
 bool serverUnreachable(CURLcode code) {
-  return code == CURLE_COULDNT_CONNECT || code == CURLE_COULDNT_RESOLVE_HOST ||
-         code == CURLE_COULDNT_RESOLVE_PROXY || code == CURLE_OPERATION_TIMEDOUT;
+  return code == CURLE_COULDNT_CONNECT || code == CURLE_COULDNT_RESOLVE_HOST || code == CURLE_COULDNT_RESOLVE_PROXY ||
+         code == CURLE_OPERATION_TIMEDOUT;
 }
 
 curl_usessl sslMode(TlsMode mode) {
   switch (mode) {
-    case TlsMode::Off:
-      return CURLUSESSL_NONE;
-    case TlsMode::Try:
-      return CURLUSESSL_TRY;
-    case TlsMode::Required:
-      return CURLUSESSL_ALL;
+    case TlsMode::Off: return CURLUSESSL_NONE;
+    case TlsMode::Try: return CURLUSESSL_TRY;
+    case TlsMode::Required: return CURLUSESSL_ALL;
   }
   return CURLUSESSL_NONE;
 }

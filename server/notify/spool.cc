@@ -1,9 +1,9 @@
 #include "server/notify/transport.h"
 
-#include <cerrno>
-#include <cstring>
 #include <fcntl.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
 
 namespace cobot::notify {
 namespace {

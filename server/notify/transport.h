@@ -54,7 +54,7 @@ class SpoolTransport final : public MailTransport {
 enum class TlsMode { Off, Try, Required };  // STARTTLS: never, when offered, or insist
 
 struct SmtpOptions {
-  std::string url;  // "smtp://mail.example.org:587" or "smtps://..."; empty: spool instead
+  std::string url;   // "smtp://mail.example.org:587" or "smtps://..."; empty: spool instead
   std::string user;  // AUTH when not empty
   std::string password;
   TlsMode tls = TlsMode::Off;

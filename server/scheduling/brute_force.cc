@@ -78,6 +78,8 @@ ExhaustiveOutcome exhaustive(const RouteEvaluator& evaluator, bool any, const De
   return Exhaustive(evaluator, any, deadline).run();
 }
 
-std::optional<Routes> bruteForce(const RouteEvaluator& evaluator) { return exhaustive(evaluator, false, nullptr).routes; }
+std::optional<Routes> bruteForce(const RouteEvaluator& evaluator) {
+  return exhaustive(evaluator, false, nullptr).routes;
+}
 
 }  // namespace cobot::scheduling::detail

@@ -66,10 +66,12 @@ std::vector<std::string> checkSchedule(const Problem& problem, const Schedule& s
         out.push_back(name + " starts at " + ms(planned.start) + ", before its window start " + ms(task.window_start));
       }
       if (planned.end != planned.start + task.duration) {
-        out.push_back(name + " planned for " + ms(planned.end - planned.start) + ", its service takes " + ms(task.duration));
+        out.push_back(name + " planned for " + ms(planned.end - planned.start) + ", its service takes " +
+                      ms(task.duration));
       }
       if (planned.start + task.duration > task.window_end) {
-        out.push_back(name + " ends at " + ms(planned.start + task.duration) + ", after its window end " + ms(task.window_end));
+        out.push_back(name + " ends at " + ms(planned.start + task.duration) + ", after its window end " +
+                      ms(task.window_end));
       }
       const TimeMs leg = problem.travel(here, task.entry);
       if (leg == kNoPath) {

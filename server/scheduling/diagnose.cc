@@ -7,7 +7,11 @@ namespace cobot::scheduling::detail {
 namespace {
 
 std::string windowText(const Task& task) {
-  return std::string("[").append(formatIso8601(task.window_start)).append(", ").append(formatIso8601(task.window_end)).append("]");
+  return std::string("[")
+      .append(formatIso8601(task.window_start))
+      .append(", ")
+      .append(formatIso8601(task.window_end))
+      .append("]");
 }
 
 }  // namespace
@@ -22,7 +26,8 @@ std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
     std::vector<std::size_t> alone{i};
     if (partner) alone = ev.isPickup(i) ? std::vector{i, *partner} : std::vector{*partner, i};
     bool fits = false;
-    for (std::size_t r = 0; r < ev.robotCount() && !fits; ++r) fits = ev.allowed(i, r) && ev.cost(r, alone) != kInfeasibleCost;
+    for (std::size_t r = 0; r < ev.robotCount() && !fits; ++r)
+      fits = ev.allowed(i, r) && ev.cost(r, alone) != kInfeasibleCost;
     if (fits) continue;
     Infeasible out;
     out.tasks = {task.id};
@@ -48,8 +53,8 @@ std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
       return out;
     }
     out.reason = taskName(task) + " cannot be done in its window " + windowText(task) +
-                 (partner ? " even with only its pair" : " even alone") + ": no robot" + (task.robot ? " ('" + *task.robot + "')" : std::string()) +
-                 " can reach it in time";
+                 (partner ? " even with only its pair" : " even alone") + ": no robot" +
+                 (task.robot ? " ('" + *task.robot + "')" : std::string()) + " can reach it in time";
     return out;
   }
 
@@ -76,8 +81,8 @@ std::optional<Infeasible> precheck(const RouteEvaluator& ev) {
         out.tasks = {problem.tasks[offending].id, problem.tasks[other].id};
         out.proven = true;
         out.reason = taskName(problem.tasks[offending]) + " " + windowText(problem.tasks[offending]) + " and " +
-                     taskName(problem.tasks[other]) + " " + windowText(problem.tasks[other]) +
-                     " conflict on robot '" + problem.robots[r].id + "': neither order fits both windows";
+                     taskName(problem.tasks[other]) + " " + windowText(problem.tasks[other]) + " conflict on robot '" +
+                     problem.robots[r].id + "': neither order fits both windows";
         return out;
       }
     }

@@ -19,8 +19,8 @@ constexpr double kPolishThreshold = 0.03;
 
 struct Insertion {
   std::size_t robot = 0;
-  std::size_t pos = 0;           // before routes[robot][pos]
-  std::size_t task = 0;          // the task, or the pair's pickup
+  std::size_t pos = 0;                  // before routes[robot][pos]
+  std::size_t task = 0;                 // the task, or the pair's pickup
   std::optional<std::size_t> delivery;  // a pair's delivery, before routes[robot][delivery_pos]
   std::size_t delivery_pos = 0;
   double delta = kInfeasibleCost;
@@ -109,7 +109,8 @@ Insertion bestInsertion(const RouteEvaluator& ev, const Routes& routes, const Pr
   return best;
 }
 
-void apply(const RouteEvaluator& ev, const Insertion& at, Routes& routes, Profiles& profiles, std::vector<double>& costs) {
+void apply(const RouteEvaluator& ev, const Insertion& at, Routes& routes, Profiles& profiles,
+           std::vector<double>& costs) {
   Route& route = routes[at.robot];
   if (at.delivery) route.insert(route.begin() + static_cast<std::ptrdiff_t>(at.delivery_pos), *at.delivery);
   route.insert(route.begin() + static_cast<std::ptrdiff_t>(at.pos), at.task);
@@ -134,8 +135,14 @@ struct State {
 class Search {
  public:
   Search(const RouteEvaluator& ev, const SolveOptions& options, const Deadline& deadline)
-      : ev_(ev), options_(options), deadline_(deadline), rng_(options.seed), began_(SteadyClock::now()),
-        pending_(ev.taskCount(), false), closed_(ev.robotCount(), false), absences_(ev.taskCount(), 0) {}
+      : ev_(ev),
+        options_(options),
+        deadline_(deadline),
+        rng_(options.seed),
+        began_(SteadyClock::now()),
+        pending_(ev.taskCount(), false),
+        closed_(ev.robotCount(), false),
+        absences_(ev.taskCount(), 0) {}
 
   State construct(const Routes* start) {
     State s;
@@ -179,8 +186,8 @@ class Search {
   void insertAll(State& s, const std::vector<std::size_t>& tasks, Blinks* blinks = nullptr) {
     profileAll(ev_, s.routes, profiles_);
     for (const Unit& unit : unitsOf(tasks)) {
-      const Insertion at = bestInsertion(ev_, s.routes, profiles_, s.costs, unit.pickup, unit.delivery.has_value(),
-                                         &closed_, blinks);
+      const Insertion at =
+          bestInsertion(ev_, s.routes, profiles_, s.costs, unit.pickup, unit.delivery.has_value(), &closed_, blinks);
       if (at.delta == kInfeasibleCost) {
         leaveOut(s, unit);
         continue;
@@ -199,7 +206,8 @@ class Search {
     const std::size_t robots = s.routes.size();
     std::vector<Insertion> best(units.size() * robots);  // of unit u on robot r at u * robots + r
     const auto place = [&](std::size_t u, std::size_t r) {
-      best[u * robots + r] = closed_[r] ? Insertion{} : bestOnRoute(ev_, s.routes, profiles_, s.costs, r, units[u], blinks);
+      best[u * robots + r] =
+          closed_[r] ? Insertion{} : bestOnRoute(ev_, s.routes, profiles_, s.costs, r, units[u], blinks);
     };
     for (std::size_t u = 0; u < units.size(); ++u) {
       for (std::size_t r = 0; r < robots; ++r) place(u, r);
@@ -222,7 +230,8 @@ class Search {
         if (cheapest[0] == kInfeasibleCost) continue;
         std::size_t options = 1;
         double regret = 0.0;
-        for (std::size_t i = 1; i < k && cheapest[i] < kInfeasibleCost; ++i, ++options) regret += cheapest[i] - cheapest[0];
+        for (std::size_t i = 1; i < k && cheapest[i] < kInfeasibleCost; ++i, ++options)
+          regret += cheapest[i] - cheapest[0];
         if (!chosen || options < chosen_options || (options == chosen_options && regret > chosen_regret)) {
           chosen = u;
           chosen_options = options;
@@ -323,11 +332,11 @@ class Search {
       // While tasks are left out (a route being eliminated), also a state that leaves out no
       // more of them, and ones left out less often so far (SISR's absences).
       for (std::size_t task : candidate.unassigned) ++absences_[task];
-      const bool accept = candidate.betterThan(current) ||
-                          (candidate.unassigned.size() == best.unassigned.size() &&
-                           candidate.cost < best.cost + threshold) ||
-                          (!candidate.unassigned.empty() && candidate.unassigned.size() <= current.unassigned.size() &&
-                           absences(candidate) < absences(current));
+      const bool accept =
+          candidate.betterThan(current) ||
+          (candidate.unassigned.size() == best.unassigned.size() && candidate.cost < best.cost + threshold) ||
+          (!candidate.unassigned.empty() && candidate.unassigned.size() <= current.unassigned.size() &&
+           absences(candidate) < absences(current));
       if (candidate.betterThan(best)) {
         localSearch(candidate);
         best = candidate;
@@ -348,10 +357,13 @@ class Search {
   }
 
   static std::size_t usedRoutes(const State& s) {
-    return static_cast<std::size_t>(std::count_if(s.routes.begin(), s.routes.end(), [](const Route& r) { return !r.empty(); }));
+    return static_cast<std::size_t>(
+        std::count_if(s.routes.begin(), s.routes.end(), [](const Route& r) { return !r.empty(); }));
   }
 
-  double vehicleCost(const State& s) const { return ev_.problem().objective.vehicle * static_cast<double>(usedRoutes(s)); }
+  double vehicleCost(const State& s) const {
+    return ev_.problem().objective.vehicle * static_cast<double>(usedRoutes(s));
+  }
 
   // How far the run is, in [0, 1]: by the iteration cap or by the time budget.
   double progress(SteadyClock::time_point since, std::size_t it, std::size_t cap) const {
@@ -360,7 +372,8 @@ class Search {
     if (total_s > 0.0 && total_s < 1e6) {
       by_time = std::chrono::duration<double>(SteadyClock::now() - since).count() / total_s;
     }
-    const double by_count = cap == std::numeric_limits<std::size_t>::max() ? 0.0 : static_cast<double>(it) / static_cast<double>(cap);
+    const double by_count =
+        cap == std::numeric_limits<std::size_t>::max() ? 0.0 : static_cast<double>(it) / static_cast<double>(cap);
     return std::clamp(std::max(by_time, by_count), 0.0, 1.0);
   }
 
@@ -448,13 +461,15 @@ class Search {
       Route& route = s.routes[r];
       for (std::size_t a = 0; a + 2 < route.size() + 1; ++a) {
         for (std::size_t b = a + 2; b < route.size(); ++b) {
-          std::reverse(route.begin() + static_cast<std::ptrdiff_t>(a), route.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+          std::reverse(route.begin() + static_cast<std::ptrdiff_t>(a),
+                       route.begin() + static_cast<std::ptrdiff_t>(b) + 1);
           const double c = ev_.cost(r, route);
           if (c < s.costs[r] - kEpsilon * std::max(1.0, std::abs(s.costs[r]))) {
             s.costs[r] = c;
             any = true;
           } else {
-            std::reverse(route.begin() + static_cast<std::ptrdiff_t>(a), route.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+            std::reverse(route.begin() + static_cast<std::ptrdiff_t>(a),
+                         route.begin() + static_cast<std::ptrdiff_t>(b) + 1);
           }
         }
       }
@@ -498,7 +513,8 @@ class Search {
         if (!route) break;
         const std::size_t len = std::min(k, route->size());
         const std::size_t from = std::uniform_int_distribution<std::size_t>(0, route->size() - len)(rng_);
-        chosen.assign(route->begin() + static_cast<std::ptrdiff_t>(from), route->begin() + static_cast<std::ptrdiff_t>(from + len));
+        chosen.assign(route->begin() + static_cast<std::ptrdiff_t>(from),
+                      route->begin() + static_cast<std::ptrdiff_t>(from + len));
         break;
       }
       case 3: stringsNear(s, k, chosen); break;
@@ -553,8 +569,10 @@ class Search {
     }
     if (used == 0) return;
     const std::size_t max_length = std::clamp<std::size_t>(planned / used, 1, 10);
-    const double most_strings = std::max(1.0, 4.0 * static_cast<double>(k) / (1.0 + static_cast<double>(max_length)) - 1.0);
-    const auto strings = static_cast<std::size_t>(std::uniform_real_distribution<double>(1.0, most_strings + 1.0)(rng_));
+    const double most_strings =
+        std::max(1.0, 4.0 * static_cast<double>(k) / (1.0 + static_cast<double>(max_length)) - 1.0);
+    const auto strings =
+        static_cast<std::size_t>(std::uniform_real_distribution<double>(1.0, most_strings + 1.0)(rng_));
     std::vector<bool> ruined(s.routes.size(), false);
     std::size_t done = 0;
     for (std::size_t task : neighboursOf(std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_))) {
@@ -562,7 +580,8 @@ class Search {
       const std::size_t r = route_of[task];
       if (r == kNowhere || ruined[r]) continue;
       const Route& route = s.routes[r];
-      const std::size_t length = std::uniform_int_distribution<std::size_t>(1, std::min(route.size(), max_length))(rng_);
+      const std::size_t length =
+          std::uniform_int_distribution<std::size_t>(1, std::min(route.size(), max_length))(rng_);
       const std::size_t p = pos_of[task];
       const std::size_t from = std::uniform_int_distribution<std::size_t>(p + 1 >= length ? p + 1 - length : 0,
                                                                           std::min(p, route.size() - length))(rng_);
@@ -581,7 +600,9 @@ class Search {
     const auto& tasks = ev_.problem().tasks;
     out.resize(tasks.size());
     std::iota(out.begin(), out.end(), 0);
-    const auto distance = [&](std::size_t i) { return i == seed ? TimeMs{-1} : ev_.travel(tasks[seed].exit, tasks[i].entry); };
+    const auto distance = [&](std::size_t i) {
+      return i == seed ? TimeMs{-1} : ev_.travel(tasks[seed].exit, tasks[i].entry);
+    };
     std::stable_sort(out.begin(), out.end(), [&](std::size_t a, std::size_t b) { return distance(a) < distance(b); });
     return out;
   }
@@ -636,10 +657,12 @@ class Search {
     switch (std::uniform_int_distribution<int>(0, 2)(rng_)) {
       case 0: std::shuffle(tasks.begin(), tasks.end(), rng_); break;
       case 1:
-        std::sort(tasks.begin(), tasks.end(), [&](std::size_t a, std::size_t b) { return all[a].window_end < all[b].window_end; });
+        std::sort(tasks.begin(), tasks.end(),
+                  [&](std::size_t a, std::size_t b) { return all[a].window_end < all[b].window_end; });
         break;
       default:
-        std::sort(tasks.begin(), tasks.end(), [&](std::size_t a, std::size_t b) { return all[a].window_start < all[b].window_start; });
+        std::sort(tasks.begin(), tasks.end(),
+                  [&](std::size_t a, std::size_t b) { return all[a].window_start < all[b].window_start; });
         break;
     }
     std::stable_partition(tasks.begin(), tasks.end(), [&](std::size_t t) { return all[t].first; });
@@ -650,12 +673,12 @@ class Search {
   const Deadline& deadline_;
   std::mt19937_64 rng_;
   SteadyClock::time_point began_;
-  std::vector<bool> pending_;  // insertAll's scratch: tasks still to insert
-  std::vector<bool> closed_;   // robots no task may be inserted on (route elimination)
-  Profiles profiles_;          // of the routes being inserted into
+  std::vector<bool> pending_;                         // insertAll's scratch: tasks still to insert
+  std::vector<bool> closed_;                          // robots no task may be inserted on (route elimination)
+  Profiles profiles_;                                 // of the routes being inserted into
   std::vector<std::vector<std::size_t>> neighbours_;  // neighboursOf's, per seed task
-  std::vector<std::uint64_t> absences_;  // per task: how many recreates left it out
-  RouteProfile spare_profile_;  // relocate's: the route before the task left it
+  std::vector<std::uint64_t> absences_;               // per task: how many recreates left it out
+  RouteProfile spare_profile_;                        // relocate's: the route before the task left it
 };
 
 }  // namespace
@@ -667,16 +690,16 @@ bool insertCheapest(const RouteEvaluator& ev, Routes& routes, std::size_t task) 
   for (std::size_t r = 0; r < routes.size(); ++r) costs[r] = profiles[r].cost;
   const auto partner = ev.partner(task);
   const bool with_partner = partner && std::none_of(routes.begin(), routes.end(), [&](const Route& route) {
-    return std::find(route.begin(), route.end(), *partner) != route.end();
-  });
+                              return std::find(route.begin(), route.end(), *partner) != route.end();
+                            });
   const Insertion at = bestInsertion(ev, routes, profiles, costs, task, with_partner);
   if (at.delta == kInfeasibleCost) return false;
   apply(ev, at, routes, profiles, costs);
   return true;
 }
 
-HeuristicResult runHeuristic(const RouteEvaluator& evaluator, const SolveOptions& options,
-                             const Deadline& deadline, const Routes* start) {
+HeuristicResult runHeuristic(const RouteEvaluator& evaluator, const SolveOptions& options, const Deadline& deadline,
+                             const Routes* start) {
   Search search(evaluator, options, deadline);
   State s = search.construct(start);
   search.localSearch(s);

@@ -18,12 +18,8 @@ using SteadyClock = std::chrono::steady_clock;
 struct Deadline {
   SteadyClock::time_point at;
   const std::atomic<bool>* stop = nullptr;
-  bool expired() const {
-    return SteadyClock::now() >= at || (stop && stop->load(std::memory_order_relaxed));
-  }
-  double remainingSeconds() const {
-    return std::chrono::duration<double>(at - SteadyClock::now()).count();
-  }
+  bool expired() const { return SteadyClock::now() >= at || (stop && stop->load(std::memory_order_relaxed)); }
+  double remainingSeconds() const { return std::chrono::duration<double>(at - SteadyClock::now()).count(); }
 };
 
 struct HeuristicResult {
@@ -34,8 +30,8 @@ struct HeuristicResult {
 
 // Insertion (starting from `start` if given: its infeasible parts are re-inserted), local
 // search, then ruin-and-recreate until the deadline, the iteration cap or convergence.
-HeuristicResult runHeuristic(const RouteEvaluator& evaluator, const SolveOptions& options,
-                             const Deadline& deadline, const Routes* start);
+HeuristicResult runHeuristic(const RouteEvaluator& evaluator, const SolveOptions& options, const Deadline& deadline,
+                             const Routes* start);
 
 // Cheapest feasible insertion of `task` into `routes`; false if it fits nowhere.
 bool insertCheapest(const RouteEvaluator& evaluator, Routes& routes, std::size_t task);
@@ -50,10 +46,11 @@ std::optional<Infeasible> precheck(const RouteEvaluator& evaluator);
 
 // Why `unassigned` did not fit beside `routes`: the offending task (Problem::new_task if it
 // is among them) and the tasks planned in its way.
-Infeasible explain(const RouteEvaluator& evaluator, const Routes& routes,
-                   const std::vector<std::size_t>& unassigned);
+Infeasible explain(const RouteEvaluator& evaluator, const Routes& routes, const std::vector<std::size_t>& unassigned);
 
-inline std::string taskName(const Task& task) { return task.name.empty() ? "task " + std::to_string(task.id) : task.name; }
+inline std::string taskName(const Task& task) {
+  return task.name.empty() ? "task " + std::to_string(task.id) : task.name;
+}
 
 // The offer of an infeasible answer (offer.cc): searches a later start for its offending task
 // (Problem::new_task if set, else out.tasks' first) from `plan` (the schedule the solve started

@@ -117,8 +117,8 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
   }
 
   const auto dist = closure(problem);
-  const bool per_robot_ends =
-      std::any_of(problem.robots.begin(), problem.robots.end(), [](const Robot& r) { return r.end_location.has_value(); });
+  const bool per_robot_ends = std::any_of(problem.robots.begin(), problem.robots.end(),
+                                          [](const Robot& r) { return r.end_location.has_value(); });
   std::vector<std::optional<std::size_t>> first_of(robots);
   for (std::size_t i = 0; i < n; ++i) {
     if (problem.tasks[i].first) first_of[*ev.pinnedRobot(i)] = i;
@@ -134,7 +134,8 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
     for (std::size_t r = 0; r < robots; ++r) {
       if (!ev.allowed(i, r)) continue;
       const Robot& robot = problem.robots[r];
-      if (dist[robot.location][task.entry] != kNoPath) earliest = std::min(earliest, ev.freeAt(r) + dist[robot.location][task.entry]);
+      if (dist[robot.location][task.entry] != kNoPath)
+        earliest = std::min(earliest, ev.freeAt(r) + dist[robot.location][task.entry]);
       if (!robot.end_location) {
         latest_by_end = std::numeric_limits<TimeMs>::max();
       } else if (dist[task.exit][*robot.end_location] != kNoPath) {
@@ -199,7 +200,9 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
       const Robot& robot = problem.robots[r];
       if (!ev.allowed(i, r)) continue;
       const TimeMs c = robot.end_location ? problem.travel(problem.tasks[i].exit, *robot.end_location) : 0;
-      if (c == kNoPath || lb[i] + static_cast<double>(problem.tasks[i].duration + c) > static_cast<double>(robot.end_by)) continue;
+      if (c == kNoPath ||
+          lb[i] + static_cast<double>(problem.tasks[i].duration + c) > static_cast<double>(robot.end_by))
+        continue;
       add_arc(i, end_node + r, static_cast<double>(c), 0.0, 0.0);
     }
   }
@@ -233,7 +236,8 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
   for (const Arc& arc : arcs) {
     if (arc.from >= start_node && arc.from < end_node) {
       const std::size_t r = arc.from - start_node, i = arc.to;
-      const double ready = static_cast<double>(ev.freeAt(r) + problem.travel(problem.robots[r].location, problem.tasks[i].entry));
+      const double ready =
+          static_cast<double>(ev.freeAt(r) + problem.travel(problem.robots[r].location, problem.tasks[i].entry));
       const double big = ready - lb[i];
       if (big > 0) m.row({{t[i], 1.0}, {arc.column, -big}}, ready - big, kInf);
     } else if (arc.to < n) {
@@ -241,11 +245,13 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
       // start as early as possible (always as good) has t_i <= max(t_j + s_ji, lb_i) when j
       // comes right before i.
       const std::size_t i = arc.from, j = arc.to;
-      const double s_ij = static_cast<double>(problem.tasks[i].duration + problem.travel(problem.tasks[i].exit, problem.tasks[j].entry));
+      const double s_ij = static_cast<double>(problem.tasks[i].duration +
+                                              problem.travel(problem.tasks[i].exit, problem.tasks[j].entry));
       const double big = ub[i] - lb[j] + s_ij;
       std::vector<std::pair<int, double>> terms{{t[i], 1.0}, {t[j], -1.0}, {arc.column, big}};
       if (const int back = arc_of[j][i]; back >= 0) {
-        const double s_ji = static_cast<double>(problem.tasks[j].duration + problem.travel(problem.tasks[j].exit, problem.tasks[i].entry));
+        const double s_ji = static_cast<double>(problem.tasks[j].duration +
+                                                problem.travel(problem.tasks[j].exit, problem.tasks[i].entry));
         const double alpha = big - s_ij - std::max(s_ji, lb[i] - lb[j]);
         if (alpha > 0) terms.push_back({arcs[static_cast<std::size_t>(back)].column, alpha});
       }
@@ -254,7 +260,8 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
       const std::size_t i = arc.from, r = arc.to - end_node;
       const Robot& robot = problem.robots[r];
       if (!robot.end_location) continue;
-      const double finish = static_cast<double>(problem.tasks[i].duration + problem.travel(problem.tasks[i].exit, *robot.end_location));
+      const double finish =
+          static_cast<double>(problem.tasks[i].duration + problem.travel(problem.tasks[i].exit, *robot.end_location));
       const double big = ub[i] + finish - static_cast<double>(robot.end_by);
       if (big > 0) m.row({{t[i], 1.0}, {arc.column, big}}, -kInf, static_cast<double>(robot.end_by) - finish + big);
     }
@@ -288,8 +295,10 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
           const double m2 = ub[j] + *g_ji - lb[i];
           m.row({{t[j], 1.0}, {t[i], -1.0}, {y, -m1}}, *g_ij - m1, kInf);
           m.row({{t[i], 1.0}, {t[j], -1.0}, {y, m2}}, *g_ji, kInf);
-          if (arc_of[i][j] >= 0) m.row({{arcs[static_cast<std::size_t>(arc_of[i][j])].column, 1.0}, {y, -1.0}}, -kInf, 0.0);
-          if (arc_of[j][i] >= 0) m.row({{arcs[static_cast<std::size_t>(arc_of[j][i])].column, 1.0}, {y, 1.0}}, -kInf, 1.0);
+          if (arc_of[i][j] >= 0)
+            m.row({{arcs[static_cast<std::size_t>(arc_of[i][j])].column, 1.0}, {y, -1.0}}, -kInf, 0.0);
+          if (arc_of[j][i] >= 0)
+            m.row({{arcs[static_cast<std::size_t>(arc_of[j][i])].column, 1.0}, {y, 1.0}}, -kInf, 1.0);
         }
       }
     }
@@ -297,12 +306,14 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
 
   // Several robots with pins or their own ends: a robot label carried along each route.
   std::vector<int> label(n, -1);
-  const bool any_pin = std::any_of(problem.tasks.begin(), problem.tasks.end(), [](const Task& task) { return task.robot.has_value(); });
+  const bool any_pin =
+      std::any_of(problem.tasks.begin(), problem.tasks.end(), [](const Task& task) { return task.robot.has_value(); });
   if (robots > 1 && (any_pin || per_robot_ends)) {
     const double top = static_cast<double>(robots - 1);
     for (std::size_t i = 0; i < n; ++i) {
       const auto pin = ev.pinnedRobot(i);
-      label[i] = pin ? m.column(static_cast<double>(*pin), static_cast<double>(*pin), 0.0, false) : m.column(0.0, top, 0.0, false);
+      label[i] = pin ? m.column(static_cast<double>(*pin), static_cast<double>(*pin), 0.0, false)
+                     : m.column(0.0, top, 0.0, false);
     }
     for (const Arc& arc : arcs) {
       const bool from_start = arc.from >= start_node && arc.from < end_node;
@@ -310,8 +321,8 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
       if (from_start || (to_end && per_robot_ends)) {
         const std::size_t i = from_start ? arc.to : arc.from;
         const double r = static_cast<double>(from_start ? arc.from - start_node : arc.to - end_node);
-        m.row({{label[i], 1.0}, {arc.column, -r}}, 0.0, kInf);             // z_i >= r when used
-        m.row({{label[i], 1.0}, {arc.column, top - r}}, -kInf, top);       // z_i <= r when used
+        m.row({{label[i], 1.0}, {arc.column, -r}}, 0.0, kInf);        // z_i >= r when used
+        m.row({{label[i], 1.0}, {arc.column, top - r}}, -kInf, top);  // z_i <= r when used
       } else if (arc.to < n) {
         m.row({{label[arc.to], 1.0}, {label[arc.from], -1.0}, {arc.column, top}}, -kInf, top);
         m.row({{label[arc.from], 1.0}, {label[arc.to], -1.0}, {arc.column, top}}, -kInf, top);
@@ -327,8 +338,10 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
     bool complete = true;
     auto use_arc = [&](std::size_t from, std::size_t to) {
       auto it = std::find_if(arcs.begin(), arcs.end(), [&](const Arc& a) { return a.from == from && a.to == to; });
-      if (it == arcs.end()) complete = false;
-      else warm[static_cast<std::size_t>(it->column)] = 1.0;
+      if (it == arcs.end())
+        complete = false;
+      else
+        warm[static_cast<std::size_t>(it->column)] = 1.0;
     };
     for (std::size_t r = 0; r < robots; ++r) {
       const Route& route = (*warm_start)[r];
@@ -408,8 +421,10 @@ MipOutcome solveMip(const RouteEvaluator& ev, const Routes* warm_start, const De
       ++covered;
     }
   }
-  if (covered == n && ev.totalCost(routes) != kInfeasibleCost) outcome.routes = std::move(routes);
-  else if (warm_start) outcome.routes = *warm_start;
+  if (covered == n && ev.totalCost(routes) != kInfeasibleCost)
+    outcome.routes = std::move(routes);
+  else if (warm_start)
+    outcome.routes = *warm_start;
   outcome.proven_optimal = model.isProvenOptimal() && outcome.routes.has_value();
   outcome.bound = model.getBestPossibleObjValue() + constant;
   if (outcome.proven_optimal) outcome.bound = std::min(*outcome.bound, ev.totalCost(*outcome.routes));

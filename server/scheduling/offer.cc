@@ -33,7 +33,8 @@ SolveOptions checkOptions(const SolveOptions& options) {
 }
 
 // See offerCandidates(); `plans` may hold nullptr.
-std::vector<TimeMs> candidates(const RouteEvaluator& ev, std::size_t task, std::initializer_list<const Schedule*> plans) {
+std::vector<TimeMs> candidates(const RouteEvaluator& ev, std::size_t task,
+                               std::initializer_list<const Schedule*> plans) {
   const Problem& p = ev.problem();
   const Task& o = p.tasks[task];
   std::vector<TimeMs> out;
@@ -62,7 +63,8 @@ std::vector<TimeMs> candidates(const RouteEvaluator& ev, std::size_t task, std::
   for (const Schedule* plan : plans) {
     if (!plan) continue;
     for (const RobotPlan& route : plan->robots) {
-      const auto robot = std::find_if(p.robots.begin(), p.robots.end(), [&](const Robot& r) { return r.id == route.robot; });
+      const auto robot =
+          std::find_if(p.robots.begin(), p.robots.end(), [&](const Robot& r) { return r.id == route.robot; });
       if (robot == p.robots.end() || !ev.allowed(task, static_cast<std::size_t>(robot - p.robots.begin()))) continue;
       for (const PlannedTask& planned : route.tasks) {
         const auto k = findTask(p, planned.id);
@@ -182,12 +184,14 @@ Offer search(const RouteEvaluator& ev, std::size_t task, const Schedule* plan, b
   if (o.duration > length) return {std::nullopt, false, "its window is shorter than its service time", false};
   const SolveOptions check_options = checkOptions(options);
   const Others others = planOthers(ev, task, plan, check_options, deadline);
-  if (others.proven_infeasible) return {std::nullopt, false, "the other tasks do not fit together even without " + taskName(o)};
+  if (others.proven_infeasible)
+    return {std::nullopt, false, "the other tasks do not fit together even without " + taskName(o)};
   const Routes base = others.routes.value_or(Routes(ev.robotCount()));
   const Schedule base_plan = others.routes ? ev.schedule(base) : Schedule{};
 
   std::vector<TimeMs> grid = candidates(ev, task, {plan, &base_plan});
-  if (grid.empty()) return {std::nullopt, false, "no later start is on the candidate grid (nothing that holds it up ends later)"};
+  if (grid.empty())
+    return {std::nullopt, false, "no later start is on the candidate grid (nothing that holds it up ends later)"};
   const std::size_t total = grid.size();
   if (grid.size() > options.offer_candidates) grid.resize(options.offer_candidates);
 
@@ -227,11 +231,13 @@ Offer search(const RouteEvaluator& ev, std::size_t task, const Schedule* plan, b
   if (inserted) return {fits(grid[*inserted], inserted_routes), refusal_proven && proven && finished};
   if (!finished || grid.size() < total) {
     return {std::nullopt, false,
-            "no start found to fit within the search's budget (" + std::to_string(tried) + " of " + std::to_string(total) +
-                " candidate starts tried" + (tried ? ", up to " + formatIso8601(grid[tried - 1]) : std::string()) + ")"};
+            "no start found to fit within the search's budget (" + std::to_string(tried) + " of " +
+                std::to_string(total) + " candidate starts tried" +
+                (tried ? ", up to " + formatIso8601(grid[tried - 1]) : std::string()) + ")"};
   }
   return {std::nullopt, false,
-          std::string(proven ? "no start on the candidate grid up to " : "no start found to fit on the candidate grid up to ") +
+          std::string(proven ? "no start on the candidate grid up to "
+                             : "no start found to fit on the candidate grid up to ") +
               formatIso8601(grid.back()) + " fits"};
 }
 
@@ -276,8 +282,9 @@ void offerStart(const Problem& problem, const Schedule* plan, const SolveOptions
   out.earliest_proven = offer.start && offer.proven;
   out.no_offer = offer.start ? std::string() : offer.none;
   if (offer.start) {
-    out.reason += std::string(offer.proven ? "; the earliest start that fits is " : "; the earliest start found to fit is ") +
-                  formatIso8601(*offer.start);
+    out.reason +=
+        std::string(offer.proven ? "; the earliest start that fits is " : "; the earliest start found to fit is ") +
+        formatIso8601(*offer.start);
   } else if (offer.say_none) {
     out.reason += "; " + offer.none;
   }

@@ -35,7 +35,7 @@ struct TravelMatrix {
 
 struct Robot {
   std::string id;
-  Location location = 0;  // where the robot is (or will be) when it becomes free
+  Location location = 0;    // where the robot is (or will be) when it becomes free
   TimeMs available_at = 0;  // earlier than `now` means `now`
   // Optional depot the route must return to (Solomon / Li & Lim style), by `end_by`.
   std::optional<Location> end_location;
@@ -53,9 +53,9 @@ struct Task {
   Location entry = 0;
   Location exit = 0;
   TimeMs duration = 0;
-  TimeMs window_start = 0;  // planned start >= window_start
-  TimeMs window_end = 0;    // planned start + duration <= window_end
-  double priority = 1.0;    // weight of this task's start delay
+  TimeMs window_start = 0;           // planned start >= window_start
+  TimeMs window_end = 0;             // planned start + duration <= window_end
+  double priority = 1.0;             // weight of this task's start delay
   std::optional<std::string> robot;  // pinned to this robot id
   // Must be the first task of its (pinned) robot: a NEW_TASK_NOW booking, a delivery whose
   // object the robot already carries, a task already started.
@@ -135,7 +135,7 @@ struct Solution {
 };
 
 struct Infeasible {
-  std::string reason;  // names the window or the tasks that conflict
+  std::string reason;         // names the window or the tasks that conflict
   std::vector<TaskId> tasks;  // the ids involved, the offending task first
   // A later window start (same window length) at which the offending task (Problem::new_task
   // if set) fits beside the others: the first start on the candidate grid (offerCandidates())

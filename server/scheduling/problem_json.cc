@@ -55,30 +55,36 @@ class Parser {
   explicit Parser(const ServiceTimes& service) : service_(service) {}
 
   ProblemFile parse(const json& root) {
-    onlyKeys(root, "", {"now", "locations", "travel", "service", "robots", "tasks", "pairs", "objective", "new_task", "options"});
+    onlyKeys(root, "",
+             {"now", "locations", "travel", "service", "robots", "tasks", "pairs", "objective", "new_task", "options"});
     ProblemFile file;
     Problem& p = file.problem;
     if (root.contains("now")) p.now = timeAt(root["now"], "now");
     if (root.contains("locations")) {
       const json& names = root["locations"];
       if (!names.is_array()) fail("locations", "expected an array of names");
-      for (std::size_t i = 0; i < names.size(); ++i) file.locations.push_back(stringAt(names[i], index("locations", i)));
+      for (std::size_t i = 0; i < names.size(); ++i)
+        file.locations.push_back(stringAt(names[i], index("locations", i)));
     }
     names_ = &file.locations;
     travel(root, p);
     if (!file.locations.empty() && file.locations.size() != p.travel.size()) {
-      fail("locations", std::to_string(file.locations.size()) + " names for " + std::to_string(p.travel.size()) + " matrix rows");
+      fail("locations",
+           std::to_string(file.locations.size()) + " names for " + std::to_string(p.travel.size()) + " matrix rows");
     }
     if (root.contains("service")) service(root["service"]);
     if (!root.contains("robots") || !root["robots"].is_array()) fail("robots", "expected an array of robots");
-    for (std::size_t r = 0; r < root["robots"].size(); ++r) p.robots.push_back(robot(root["robots"][r], index("robots", r)));
+    for (std::size_t r = 0; r < root["robots"].size(); ++r)
+      p.robots.push_back(robot(root["robots"][r], index("robots", r)));
     if (root.contains("tasks")) {
       if (!root["tasks"].is_array()) fail("tasks", "expected an array of tasks");
-      for (std::size_t i = 0; i < root["tasks"].size(); ++i) p.tasks.push_back(task(root["tasks"][i], index("tasks", i), p));
+      for (std::size_t i = 0; i < root["tasks"].size(); ++i)
+        p.tasks.push_back(task(root["tasks"][i], index("tasks", i), p));
     }
     if (root.contains("pairs")) {
       if (!root["pairs"].is_array()) fail("pairs", "expected an array of {\"pickup\": id, \"delivery\": id}");
-      for (std::size_t k = 0; k < root["pairs"].size(); ++k) p.pairs.push_back(pair(root["pairs"][k], index("pairs", k)));
+      for (std::size_t k = 0; k < root["pairs"].size(); ++k)
+        p.pairs.push_back(pair(root["pairs"][k], index("pairs", k)));
     }
     if (root.contains("objective")) p.objective = objective(root["objective"]);
     if (root.contains("new_task")) {
@@ -91,10 +97,12 @@ class Parser {
 
  private:
   void travel(const json& root, Problem& p) {
-    if (!root.contains("travel") || !root["travel"].is_array()) fail("travel", "expected a square matrix of ms (null: no path)");
+    if (!root.contains("travel") || !root["travel"].is_array())
+      fail("travel", "expected a square matrix of ms (null: no path)");
     const json& rows = root["travel"];
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (!rows[i].is_array() || rows[i].size() != rows.size()) fail(index("travel", i), "expected a row of " + std::to_string(rows.size()) + " entries");
+      if (!rows[i].is_array() || rows[i].size() != rows.size())
+        fail(index("travel", i), "expected a row of " + std::to_string(rows.size()) + " entries");
       std::vector<TimeMs> row;
       for (std::size_t j = 0; j < rows.size(); ++j) {
         const json& v = rows[i][j];
@@ -125,14 +133,18 @@ class Parser {
 
   void service(const json& s) {
     onlyKeys(s, "service", {"ask", "load", "unload", "speak", "telepresence", "telepresence_fills_window"});
-    for (auto [key, target] : {std::pair{"ask", &service_.ask}, {"load", &service_.load}, {"unload", &service_.unload},
-                               {"speak", &service_.speak}, {"telepresence", &service_.telepresence}}) {
+    for (auto [key, target] : {std::pair{"ask", &service_.ask},
+                               {"load", &service_.load},
+                               {"unload", &service_.unload},
+                               {"speak", &service_.speak},
+                               {"telepresence", &service_.telepresence}}) {
       if (!s.contains(key)) continue;
       *target = timeAt(s[key], join("service", key));
       if (*target < 0) fail(join("service", key), "negative");
     }
     if (s.contains("telepresence_fills_window")) {
-      if (!s["telepresence_fills_window"].is_boolean()) fail("service.telepresence_fills_window", "expected true or false");
+      if (!s["telepresence_fills_window"].is_boolean())
+        fail("service.telepresence_fills_window", "expected true or false");
       service_.telepresence_fills_window = s["telepresence_fills_window"].get<bool>();
     }
   }
@@ -145,9 +157,11 @@ class Parser {
     if (!r.contains("location")) fail(join(path, "location"), "missing");
     out.location = location(r["location"], join(path, "location"));
     if (r.contains("available_at")) out.available_at = timeAt(r["available_at"], join(path, "available_at"));
-    if (r.contains("end_location") && !r["end_location"].is_null()) out.end_location = location(r["end_location"], join(path, "end_location"));
+    if (r.contains("end_location") && !r["end_location"].is_null())
+      out.end_location = location(r["end_location"], join(path, "end_location"));
     if (r.contains("end_by") && !r["end_by"].is_null()) out.end_by = timeAt(r["end_by"], join(path, "end_by"));
-    if (r.contains("capacity") && !r["capacity"].is_null()) out.capacity = integerAt(r["capacity"], join(path, "capacity"));
+    if (r.contains("capacity") && !r["capacity"].is_null())
+      out.capacity = integerAt(r["capacity"], join(path, "capacity"));
     return out;
   }
 
@@ -162,7 +176,9 @@ class Parser {
   }
 
   Task task(const json& t, const std::string& path, const Problem& p) {
-    onlyKeys(t, path, {"id", "type", "entry", "exit", "duration", "from", "to", "stops", "window", "priority", "robot", "first", "stop_order", "demand"});
+    onlyKeys(t, path,
+             {"id", "type", "entry", "exit", "duration", "from", "to", "stops", "window", "priority", "robot", "first",
+              "stop_order", "demand"});
     Task out;
     if (!t.contains("id") || !t["id"].is_number_integer()) fail(join(path, "id"), "expected an integer task id");
     out.id = t["id"].get<TaskId>();
@@ -208,7 +224,8 @@ class Parser {
     shape.window_start = out.window_start;
     shape.window_end = out.window_end;
     if (*type == TaskType::MultiObjectDeliver) {
-      if (!t.contains("stops") || !t["stops"].is_array() || t["stops"].empty()) fail(join(path, "stops"), "expected an array of stops");
+      if (!t.contains("stops") || !t["stops"].is_array() || t["stops"].empty())
+        fail(join(path, "stops"), "expected an array of stops");
       for (std::size_t k = 0; k < t["stops"].size(); ++k) {
         const json& s = t["stops"][k];
         const std::string at = index(join(path, "stops"), k);
@@ -281,7 +298,8 @@ class Parser {
       out.offer_budget = std::chrono::milliseconds(budget);
     }
     if (o.contains("offer_candidates")) {
-      if (!o["offer_candidates"].is_number_unsigned()) fail("options.offer_candidates", "expected a non-negative integer");
+      if (!o["offer_candidates"].is_number_unsigned())
+        fail("options.offer_candidates", "expected a non-negative integer");
       out.offer_candidates = o["offer_candidates"].get<std::size_t>();
     }
     return out;
@@ -331,8 +349,12 @@ json problemToJson(const Problem& p) {
   }
   out["tasks"] = json::array();
   for (const Task& t : p.tasks) {
-    json j{{"id", t.id}, {"entry", t.entry}, {"exit", t.exit}, {"duration", t.duration},
-           {"window", {t.window_start, t.window_end}}, {"priority", t.priority}};
+    json j{{"id", t.id},
+           {"entry", t.entry},
+           {"exit", t.exit},
+           {"duration", t.duration},
+           {"window", {t.window_start, t.window_end}},
+           {"priority", t.priority}};
     if (t.robot) j["robot"] = *t.robot;
     if (t.first) j["first"] = true;
     if (!t.stop_order.empty()) j["stop_order"] = t.stop_order;
@@ -341,7 +363,8 @@ json problemToJson(const Problem& p) {
   }
   if (!p.pairs.empty()) {
     out["pairs"] = json::array();
-    for (const PickupDelivery& pair : p.pairs) out["pairs"].push_back({{"pickup", pair.pickup}, {"delivery", pair.delivery}});
+    for (const PickupDelivery& pair : p.pairs)
+      out["pairs"].push_back({{"pickup", pair.pickup}, {"delivery", pair.delivery}});
   }
   out["objective"] = {{"delay", p.objective.delay}, {"travel", p.objective.travel}, {"vehicle", p.objective.vehicle}};
   if (p.new_task) out["new_task"] = *p.new_task;

@@ -18,16 +18,15 @@ namespace cobot::scheduling {
 
 struct ProblemFile {
   Problem problem;
-  SolveOptions options;                 // from "options" (defaults where absent)
-  std::vector<std::string> locations;   // names of the matrix rows, if given
+  SolveOptions options;                // from "options" (defaults where absent)
+  std::vector<std::string> locations;  // names of the matrix rows, if given
 };
 
 // Parses a problem file. Typed tasks ("type": GoToLocation, DeliverObject, ...) are reduced
 // to blocks with `service` (overridable by the file's "service") and the file's matrix.
 // Errors name the field ("tasks[2].window: expected [start, end] in ms"); unknown keys are
 // errors too.
-std::variant<ProblemFile, Invalid> parseProblem(std::string_view text,
-                                                const ServiceTimes& service = {});
+std::variant<ProblemFile, Invalid> parseProblem(std::string_view text, const ServiceTimes& service = {});
 
 // The problem in block form (what parseProblem reads back to an equal Problem).
 nlohmann::json problemToJson(const Problem& problem);

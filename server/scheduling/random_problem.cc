@@ -21,7 +21,8 @@ Problem randomProblem(const RandomProblemOptions& o) {
     for (std::size_t b = 0; b < o.locations; ++b) p.travel.ms[a][b] = travel(a, b);
   }
   std::uniform_int_distribution<std::size_t> place(0, o.locations - 1);
-  for (std::size_t r = 0; r < o.robots; ++r) p.robots.push_back({"cobot" + std::to_string(r + 1), place(rng), 0, std::nullopt});
+  for (std::size_t r = 0; r < o.robots; ++r)
+    p.robots.push_back({"cobot" + std::to_string(r + 1), place(rng), 0, std::nullopt});
   std::uniform_int_distribution<TimeMs> service(20 * kSecondMs, 90 * kSecondMs), start(0, o.horizon),
       slack(o.min_slack, o.max_slack);
   std::uniform_int_distribution<std::size_t> robot(0, o.robots - 1);

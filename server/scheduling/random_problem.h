@@ -16,11 +16,11 @@ struct RandomProblemOptions {
   double floor_width_m = 80.0;
   double floor_depth_m = 30.0;
   double speed_mps = 0.5;
-  TimeMs horizon = 2 * kHourMs;     // window starts fall in [now, now + horizon]
+  TimeMs horizon = 2 * kHourMs;      // window starts fall in [now, now + horizon]
   TimeMs min_slack = 5 * kMinuteMs;  // window length = duration + slack in [min, max]
   TimeMs max_slack = 40 * kMinuteMs;
-  double delivery_share = 0.3;       // blocks whose exit differs from their entry
-  double pinned_share = 0.0;         // tasks pinned to a random robot
+  double delivery_share = 0.3;  // blocks whose exit differs from their entry
+  double pinned_share = 0.0;    // tasks pinned to a random robot
   std::uint64_t seed = 1;
 };
 

@@ -29,7 +29,8 @@ void finishProfile(const Problem& problem, At at, TimeMs end_slack, double cost,
   nodes[n].load_min = std::numeric_limits<std::int64_t>::max();
   nodes[n].load_max = std::numeric_limits<std::int64_t>::min();
   for (std::size_t k = n; k-- > 0;) {
-    nodes[k].slack_min = std::min(nodes[k + 1].slack_min, std::min(nodes[k].slack, kNoSlackLimit) + nodes[k + 1].waited);
+    nodes[k].slack_min =
+        std::min(nodes[k + 1].slack_min, std::min(nodes[k].slack, kNoSlackLimit) + nodes[k + 1].waited);
     nodes[k].load_min = std::min(nodes[k + 1].load_min, nodes[k + 1].load);
     nodes[k].load_max = std::max(nodes[k + 1].load_max, nodes[k + 1].load);
   }
@@ -159,29 +160,29 @@ bool RouteEvaluator::feasiblePrefix(std::size_t robot, std::span<const std::size
   return walk(robot, route.size(), [&](std::size_t k) { return route[k]; }, {.prefix = true}) != kInfeasibleCost;
 }
 
-double RouteEvaluator::costWithInsert(std::size_t robot, std::span<const std::size_t> route,
-                                      std::size_t pos, std::size_t task) const {
-  return walk(
-      robot, route.size() + 1,
-      [&](std::size_t k) { return k < pos ? route[k] : k == pos ? task : route[k - 1]; }, {});
+double RouteEvaluator::costWithInsert(std::size_t robot, std::span<const std::size_t> route, std::size_t pos,
+                                      std::size_t task) const {
+  return walk(robot, route.size() + 1,
+              [&](std::size_t k) { return k < pos    ? route[k]
+                                          : k == pos ? task
+                                                     : route[k - 1]; }, {});
 }
 
-double RouteEvaluator::costWithInsertPair(std::size_t robot, std::span<const std::size_t> route,
-                                          std::size_t pickup_pos, std::size_t pickup, std::size_t delivery_pos,
-                                          std::size_t delivery, std::size_t* failed_at) const {
+double RouteEvaluator::costWithInsertPair(std::size_t robot, std::span<const std::size_t> route, std::size_t pickup_pos,
+                                          std::size_t pickup, std::size_t delivery_pos, std::size_t delivery,
+                                          std::size_t* failed_at) const {
   // Positions in the new route: route[0, pickup_pos), pickup, route[pickup_pos, delivery_pos),
   // delivery, route[delivery_pos, end).
   const std::size_t d = delivery_pos + 1;
-  return walk(
-      robot, route.size() + 2,
-      [&](std::size_t k) {
-        if (k < pickup_pos) return route[k];
-        if (k == pickup_pos) return pickup;
-        if (k < d) return route[k - 1];
-        if (k == d) return delivery;
-        return route[k - 2];
-      },
-      {.failed_at = failed_at});
+  return walk(robot, route.size() + 2,
+              [&](std::size_t k) {
+                if (k < pickup_pos) return route[k];
+                if (k == pickup_pos) return pickup;
+                if (k < d) return route[k - 1];
+                if (k == d) return delivery;
+                return route[k - 2];
+              },
+              {.failed_at = failed_at});
 }
 
 void RouteEvaluator::profile(std::size_t robot, std::span<const std::size_t> route, RouteProfile& out) const {
@@ -216,8 +217,9 @@ double RouteEvaluator::finishFrom(const RouteProfile& profile, std::span<const s
   double delay_change = 0.0;
   if (problem_.objective.delay != 0.0 && shift > 0) {
     // Task j >= from starts later by shift - (waited_{j+1} - waited_from) while that is > 0.
-    const auto end = std::partition_point(nodes.begin() + static_cast<std::ptrdiff_t>(from) + 1, nodes.end(),
-                                          [&](const RouteProfile::Node& node) { return node.waited - next.waited < shift; });
+    const auto end =
+        std::partition_point(nodes.begin() + static_cast<std::ptrdiff_t>(from) + 1, nodes.end(),
+                             [&](const RouteProfile::Node& node) { return node.waited - next.waited < shift; });
     const RouteProfile::Node& last = *(end - 1);  // nodes[m]: m is the first task not delayed, or n
     delay_change = static_cast<double>(shift + next.waited) * (last.priority_sum - next.priority_sum) -
                    (last.priority_waited - next.priority_waited);
@@ -242,7 +244,8 @@ struct RouteEvaluator::Pass {
   double delay;
   double travel;
 
-  explicit Pass(const RouteProfile::Node& node) : t(node.depart), here(node.here), load(node.load), delay(node.delay), travel(node.travel) {}
+  explicit Pass(const RouteProfile::Node& node)
+      : t(node.depart), here(node.here), load(node.load), delay(node.delay), travel(node.travel) {}
 
   // Does `task` next (its order and pin checked by the caller); false if it does not fit.
   bool visit(const RouteEvaluator& ev, const Robot& robot, const Task& task) {
@@ -260,8 +263,8 @@ struct RouteEvaluator::Pass {
   }
 };
 
-double RouteEvaluator::costWithInsert(const RouteProfile& profile, std::span<const std::size_t> route,
-                                      std::size_t pos, std::size_t task) const {
+double RouteEvaluator::costWithInsert(const RouteProfile& profile, std::span<const std::size_t> route, std::size_t pos,
+                                      std::size_t task) const {
   const std::size_t robot = profile.robot;
   if (!profile.feasible) return costWithInsert(robot, route, pos, task);
   const Task& t = problem_.tasks[task];
@@ -317,18 +320,17 @@ double RouteEvaluator::costWithInsertPair(const RouteProfile& profile, std::span
   // The delivery, at delivery_pos + 1.
   const Task& q = problem_.tasks[delivery];
   if (q.first || !allowed(delivery, robot) || !pass.visit(*this, r, q)) return fail(delivery_pos + 1);
-  const double cost = finishFrom(profile, route, delivery_pos, pass.t, pass.here, p.demand + q.demand, pass.delay,
-                                 pass.travel);
+  const double cost =
+      finishFrom(profile, route, delivery_pos, pass.t, pass.here, p.demand + q.demand, pass.delay, pass.travel);
   if (cost == kInfeasibleCost) return fail(route.size() + 2);
   return cost;
 }
 
-std::optional<std::vector<PlannedTask>> RouteEvaluator::times(
-    std::size_t robot, std::span<const std::size_t> route) const {
+std::optional<std::vector<PlannedTask>> RouteEvaluator::times(std::size_t robot,
+                                                              std::span<const std::size_t> route) const {
   std::vector<PlannedTask> out;
   out.reserve(route.size());
-  if (walk(robot, route.size(), [&](std::size_t k) { return route[k]; }, {.out = &out}) ==
-      kInfeasibleCost) {
+  if (walk(robot, route.size(), [&](std::size_t k) { return route[k]; }, {.out = &out}) == kInfeasibleCost) {
     return std::nullopt;
   }
   return out;

@@ -34,22 +34,22 @@ struct RouteProfile {
     std::int64_t load = 0;  // the load then (demands of tasks 0..k-1)
     double delay = 0.0;     // the pass's delay and travel sums then
     double travel = 0.0;
-    TimeMs arrival = 0;     // at task k's entry
+    TimeMs arrival = 0;  // at task k's entry
     TimeMs start = 0;
-    TimeMs slack = 0;       // how much later task k may start (its window)
-    TimeMs waited = 0;      // waiting before tasks 0..k-1 (start - arrival), summed
+    TimeMs slack = 0;   // how much later task k may start (its window)
+    TimeMs waited = 0;  // waiting before tasks 0..k-1 (start - arrival), summed
     // min over j >= k of (slack_j + waited_{j+1}), and the end's slack + waited_L: an arrival
     // at task k later by d is feasible iff d <= slack_min - waited (forward time slack).
     TimeMs slack_min = 0;
     std::int64_t load_min = 0;  // min / max of the load after each task j >= k
     std::int64_t load_max = 0;
-    double priority_sum = 0.0;  // sum over j < k of priority_j
+    double priority_sum = 0.0;     // sum over j < k of priority_j
     double priority_waited = 0.0;  // sum over j < k of priority_j * waited_{j+1}
   };
   std::size_t robot = 0;
   bool feasible = false;
   double cost = kInfeasibleCost;
-  double delay = 0.0;   // the route's delay and travel sums
+  double delay = 0.0;  // the route's delay and travel sums
   double travel = 0.0;
   std::vector<Node> nodes;  // route length + 1
 };
@@ -64,9 +64,7 @@ class RouteEvaluator {
 
   // Robot index a task is pinned to, if any.
   std::optional<std::size_t> pinnedRobot(std::size_t task) const { return pinned_[task]; }
-  bool allowed(std::size_t task, std::size_t robot) const {
-    return !pinned_[task] || *pinned_[task] == robot;
-  }
+  bool allowed(std::size_t task, std::size_t robot) const { return !pinned_[task] || *pinned_[task] == robot; }
   // The other task of the task's pickup-and-delivery pair, if it has one.
   std::optional<std::size_t> partner(std::size_t task) const { return partner_[task]; }
   bool isPickup(std::size_t task) const { return partner_[task] && is_pickup_[task]; }
@@ -81,8 +79,7 @@ class RouteEvaluator {
   bool feasiblePrefix(std::size_t robot, std::span<const std::size_t> route) const;
   // The same with `task` inserted before position `pos` (pos == route.size(): appended), by a
   // full pass.
-  double costWithInsert(std::size_t robot, std::span<const std::size_t> route, std::size_t pos,
-                        std::size_t task) const;
+  double costWithInsert(std::size_t robot, std::span<const std::size_t> route, std::size_t pos, std::size_t task) const;
   // The same with a pair inserted: `pickup` before position `pickup_pos`, `delivery` before
   // `delivery_pos` (positions in `route`, pickup_pos <= delivery_pos; the pickup comes first).
   // If infeasible, `failed_at` (if given) gets the position in the new route where the pass
@@ -101,14 +98,13 @@ class RouteEvaluator {
   // it, the new route's length.
   double costWithInsert(const RouteProfile& profile, std::span<const std::size_t> route, std::size_t pos,
                         std::size_t task) const;
-  double costWithInsertPair(const RouteProfile& profile, std::span<const std::size_t> route,
-                            std::size_t pickup_pos, std::size_t pickup, std::size_t delivery_pos,
-                            std::size_t delivery, std::size_t* failed_at = nullptr) const;
+  double costWithInsertPair(const RouteProfile& profile, std::span<const std::size_t> route, std::size_t pickup_pos,
+                            std::size_t pickup, std::size_t delivery_pos, std::size_t delivery,
+                            std::size_t* failed_at = nullptr) const;
   // Planned times of a feasible route (empty optional if infeasible).
-  std::optional<std::vector<PlannedTask>> times(std::size_t robot,
-                                                std::span<const std::size_t> route) const;
+  std::optional<std::vector<PlannedTask>> times(std::size_t robot, std::span<const std::size_t> route) const;
 
-  double totalCost(const Routes& routes) const;  // kInfeasibleCost if any route is
+  double totalCost(const Routes& routes) const;   // kInfeasibleCost if any route is
   Schedule schedule(const Routes& routes) const;  // routes must be feasible
   // Routes of a schedule's task ids (unknown ids dropped); tasks it misses are appended to
   // `missing`.

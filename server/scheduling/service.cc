@@ -68,7 +68,8 @@ std::variant<Block, std::string> bestStopOrder(const std::vector<Stop>& stops, c
   for (std::size_t k = 0; k < n; ++k) {
     if (best[full * n + k] != kUnset && (last == n || best[full * n + k] < best[full * n + last])) last = k;
   }
-  if (last == n) return std::string("no order of the stops picks up every object before its dropoff along existing paths");
+  if (last == n)
+    return std::string("no order of the stops picks up every object before its dropoff along existing paths");
 
   Block block;
   block.duration = best[full * n + last];
@@ -90,10 +91,8 @@ std::variant<Block, std::string> makeBlock(const TaskShape& shape, const Service
                                            const TravelFunction& travel) {
   const Location at = shape.destination;
   switch (shape.type) {
-    case TaskType::GoToLocation:
-      return Block{at, at, times.ask, {}};
-    case TaskType::DeliverMessage:
-      return Block{at, at, times.ask + times.speak, {}};
+    case TaskType::GoToLocation: return Block{at, at, times.ask, {}};
+    case TaskType::DeliverMessage: return Block{at, at, times.ask + times.speak, {}};
     case TaskType::Telepresence: {
       const TimeMs window = shape.window_end - shape.window_start;
       const TimeMs hold = times.telepresence_fills_window ? window : std::min(times.telepresence, window);

@@ -58,8 +58,8 @@ std::variant<Block, std::string> bestStopOrder(const std::vector<Stop>& stops, c
 // A task description in place indices.
 struct TaskShape {
   TaskType type = TaskType::GoToLocation;
-  Location destination = 0;            // all but MultiObjectDeliver
-  std::optional<Location> pickup;      // DeliverObject: where the object is loaded
+  Location destination = 0;        // all but MultiObjectDeliver
+  std::optional<Location> pickup;  // DeliverObject: where the object is loaded
   // MultiObjectDeliver: service is filled in from ServiceTimes (ask + load / ask + unload).
   std::vector<Stop> stops;
   TimeMs window_start = 0;

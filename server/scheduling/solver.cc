@@ -108,7 +108,8 @@ class BruteForceSolver final : public Solver {
       return Invalid{"tasks", "brute force handles at most " + std::to_string(detail::kBruteForceMaxTasks) + " tasks"};
     }
     if (problem.robots.size() > detail::kBruteForceMaxRobots) {
-      return Invalid{"robots", "brute force handles at most " + std::to_string(detail::kBruteForceMaxRobots) + " robots"};
+      return Invalid{"robots",
+                     "brute force handles at most " + std::to_string(detail::kBruteForceMaxRobots) + " robots"};
     }
     const RouteEvaluator ev(problem);
     if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
@@ -139,16 +140,17 @@ class DpSolver final : public Solver {
     const auto start = SteadyClock::now();
     if (problem.robots.size() != 1) return Invalid{"robots", "the dynamic program plans exactly one robot"};
     if (problem.tasks.size() > detail::kSingleRobotMaxTasks)
-      return Invalid{"tasks", "the dynamic program handles at most " + std::to_string(detail::kSingleRobotMaxTasks) + " tasks"};
+      return Invalid{"tasks",
+                     "the dynamic program handles at most " + std::to_string(detail::kSingleRobotMaxTasks) + " tasks"};
     const RouteEvaluator ev(problem);
     if (auto proven = detail::precheck(ev)) return finish(std::move(*proven), name(), start);
     // The heuristic's schedule is the incumbent that cuts the search; a tenth of the budget.
     const auto previous = previousRoutes(ev, options);
-    const auto warm = detail::runHeuristic(ev, options, {start + options.budget / 10, options.stop},
-                                           previous ? &*previous : nullptr);
+    const auto warm =
+        detail::runHeuristic(ev, options, {start + options.budget / 10, options.stop}, previous ? &*previous : nullptr);
     const bool warm_ok = warm.unassigned.empty();
-    const auto exact = detail::solveSingleRobot(ev, warm_ok ? warm.cost : detail::kInfeasibleCost,
-                                                deadlineOf(options, start));
+    const auto exact =
+        detail::solveSingleRobot(ev, warm_ok ? warm.cost : detail::kInfeasibleCost, deadlineOf(options, start));
     if (!exact) {  // gave up: the incumbent, unproven
       if (warm_ok) return solution(ev, warm.routes, "heuristic", start);
       return finish(detail::explain(ev, warm.routes, warm.unassigned), name(), start);
@@ -208,7 +210,8 @@ std::string_view toString(SolverKind kind) {
 }
 
 std::optional<SolverKind> parseSolverKind(std::string_view text) {
-  for (SolverKind kind : {SolverKind::Auto, SolverKind::Heuristic, SolverKind::Mip, SolverKind::BruteForce, SolverKind::Dp}) {
+  for (SolverKind kind :
+       {SolverKind::Auto, SolverKind::Heuristic, SolverKind::Mip, SolverKind::BruteForce, SolverKind::Dp}) {
     if (text == toString(kind)) return kind;
   }
   return std::nullopt;

@@ -69,8 +69,8 @@ void AccountStore::addSession(const Session& session) {
 std::optional<Session> AccountStore::session(std::string_view selector) const {
   auto& db = *store_.impl_;
   std::lock_guard lock(db.mutex);
-  Statement s(db,
-              "SELECT selector, secret_hash, user, created, expires, revoked, identity FROM sessions WHERE selector = ?");
+  Statement s(
+      db, "SELECT selector, secret_hash, user, created, expires, revoked, identity FROM sessions WHERE selector = ?");
   s.bind(selector);
   if (!s.step()) return std::nullopt;
   return Session{s.text(0), s.text(1), s.text(2), s.integer(3), s.integer(4), s.optionalInteger(5), s.text(6)};
@@ -90,8 +90,7 @@ std::size_t AccountStore::revoke(std::string_view selector, TimeMs now) {
 std::size_t AccountStore::revokeAll(std::string_view user, TimeMs now, std::string_view except_selector) {
   auto& db = *store_.impl_;
   std::lock_guard lock(db.mutex);
-  Statement(db,
-            "UPDATE sessions SET revoked = ? WHERE user = ? AND selector != ? AND revoked IS NULL AND expires > ?")
+  Statement(db, "UPDATE sessions SET revoked = ? WHERE user = ? AND selector != ? AND revoked IS NULL AND expires > ?")
       .bind(now)
       .bind(user)
       .bind(except_selector)
@@ -146,7 +145,8 @@ std::vector<AuditEntry> AccountStore::auditSince(TimeMs since, std::size_t limit
               "SELECT seq, time, kind, who, identity, robot, detail FROM audit WHERE time >= ? ORDER BY seq LIMIT ?");
   s.bind(since).bind(static_cast<std::int64_t>(limit));
   std::vector<AuditEntry> entries;
-  while (s.step()) entries.push_back({s.integer(0), s.integer(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6)});
+  while (s.step())
+    entries.push_back({s.integer(0), s.integer(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6)});
   return entries;
 }
 

@@ -40,8 +40,7 @@ struct Database {
   }
 
   [[noreturn]] void fail(std::string_view what) const {
-    throw StoreError(path.string() + ": " + std::string(what) + ": " +
-                     (db ? sqlite3_errmsg(db) : "out of memory"));
+    throw StoreError(path.string() + ": " + std::string(what) + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
   }
 
   void exec(const char* sql) const {
@@ -66,8 +65,7 @@ class Statement {
       stmt_ = cached_->stmt;
       return;
     }
-    if (sqlite3_prepare_v2(store.db, sql.c_str(), static_cast<int>(sql.size()), &stmt_, nullptr) !=
-        SQLITE_OK) {
+    if (sqlite3_prepare_v2(store.db, sql.c_str(), static_cast<int>(sql.size()), &stmt_, nullptr) != SQLITE_OK) {
       if (added) store.statements.erase(it);
       store.fail("cannot prepare '" + sql.substr(0, 60) + "'");
     }
@@ -94,8 +92,7 @@ class Statement {
     return *this;
   }
   Statement& bind(std::string_view value) {
-    check(sqlite3_bind_text(stmt_, ++next_, value.data(), static_cast<int>(value.size()),
-                            SQLITE_TRANSIENT));
+    check(sqlite3_bind_text(stmt_, ++next_, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT));
     return *this;
   }
   Statement& bind(const std::optional<TimeMs>& value) {
@@ -103,8 +100,7 @@ class Statement {
     return *this;
   }
   Statement& bindBlob(std::string_view value) {
-    check(sqlite3_bind_blob(stmt_, ++next_, value.data(), static_cast<int>(value.size()),
-                            SQLITE_TRANSIENT));
+    check(sqlite3_bind_blob(stmt_, ++next_, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT));
     return *this;
   }
 
@@ -116,8 +112,7 @@ class Statement {
     store_.fail("statement failed");
   }
   void run() {
-    while (step()) {
-    }
+    while (step()) {}
   }
 
   std::int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
@@ -127,8 +122,7 @@ class Statement {
   }
   std::string text(int col) const {
     const auto* data = static_cast<const char*>(sqlite3_column_blob(stmt_, col));
-    return data ? std::string(data, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col)))
-                : std::string();
+    return data ? std::string(data, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))) : std::string();
   }
 
  private:

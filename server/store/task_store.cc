@@ -3,8 +3,8 @@
 #include "common/text.h"
 #include "server/store/sqlite_db.h"
 
-#include <nlohmann/json.hpp>
 #include <sqlite3.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -149,9 +149,7 @@ constexpr const char* kNoticeColumns =
 std::string stopsToJson(const std::vector<TaskStop>& stops) {
   auto array = nlohmann::json::array();
   for (const auto& stop : stops)
-    array.push_back({{"place", stop.place},
-                     {"action", std::string(toString(stop.action))},
-                     {"object", stop.object}});
+    array.push_back({{"place", stop.place}, {"action", std::string(toString(stop.action))}, {"object", stop.object}});
   return array.dump();
 }
 
@@ -246,9 +244,7 @@ int readSchemaVersion(Database& store) {
 
 }  // namespace
 
-std::string_view toString(UserRole role) {
-  return role == UserRole::Administrator ? "administrator" : "user";
-}
+std::string_view toString(UserRole role) { return role == UserRole::Administrator ? "administrator" : "user"; }
 
 std::optional<UserRole> parseUserRole(std::string_view text) {
   const std::string lower = asciiLower(text);
@@ -266,8 +262,7 @@ TaskStore TaskStore::open(const std::filesystem::path& path) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   const int rc = sqlite3_open_v2(path.c_str(), &impl->db,
-                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
-                                 nullptr);
+                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) impl->fail("cannot open the task database");
   sqlite3_extended_result_codes(impl->db, 1);
   sqlite3_busy_timeout(impl->db, 5000);
@@ -282,8 +277,8 @@ TaskStore TaskStore::open(const std::filesystem::path& path) {
 
   int version = readSchemaVersion(*impl);
   if (version > kSchemaVersion)
-    throw StoreError(path.string() + ": schema version " + std::to_string(version) +
-                     " is newer than this program's " + std::to_string(kSchemaVersion));
+    throw StoreError(path.string() + ": schema version " + std::to_string(version) + " is newer than this program's " +
+                     std::to_string(kSchemaVersion));
   for (; version < kSchemaVersion; ++version) {
     impl->exec("BEGIN IMMEDIATE");
     try {
@@ -362,13 +357,19 @@ bool TaskStore::updateTask(const StoredTask& record, TimeMs now) {
 
 bool TaskStore::setPin(TaskId id, const std::string& pin, const std::string& robot, TimeMs now) {
   std::lock_guard lock(impl_->mutex);
-  Statement(*impl_, "UPDATE tasks SET pin = ?, pin_robot = ?, updated = ? WHERE id = ?").bind(pin).bind(robot).bind(now).bind(id).run();
+  Statement(*impl_, "UPDATE tasks SET pin = ?, pin_robot = ?, updated = ? WHERE id = ?")
+      .bind(pin)
+      .bind(robot)
+      .bind(now)
+      .bind(id)
+      .run();
   return sqlite3_changes(impl_->db) > 0;
 }
 
 bool TaskStore::updatePlan(const Task& task, TimeMs now) {
   std::lock_guard lock(impl_->mutex);
-  Statement(*impl_, "UPDATE tasks SET status = ?, robot = ?, planned_start = ?, planned_end = ?, updated = ? WHERE id = ?")
+  Statement(*impl_,
+            "UPDATE tasks SET status = ?, robot = ?, planned_start = ?, planned_end = ?, updated = ? WHERE id = ?")
       .bind(toString(task.status))
       .bind(task.robot)
       .bind(task.planned_start)
@@ -406,12 +407,12 @@ std::vector<StoredTask> TaskStore::listTasks(const TaskFilter& filter) const {
 }
 
 std::vector<StoredTask> TaskStore::openTasks() const {
-  return listTasks({.robot = std::nullopt,
-                    .statuses = {TaskStatus::Pending, TaskStatus::Scheduled, TaskStatus::Active}});
+  return listTasks(
+      {.robot = std::nullopt, .statuses = {TaskStatus::Pending, TaskStatus::Scheduled, TaskStatus::Active}});
 }
 
-std::int64_t TaskStore::appendEvent(TaskId task, TimeMs time, std::string_view kind,
-                                    std::string_view robot, std::string_view detail) {
+std::int64_t TaskStore::appendEvent(TaskId task, TimeMs time, std::string_view kind, std::string_view robot,
+                                    std::string_view detail) {
   std::lock_guard lock(impl_->mutex);
   Statement(*impl_, "INSERT INTO task_events (task, time, kind, robot, detail) VALUES (?, ?, ?, ?, ?)")
       .bind(task)
@@ -425,12 +426,10 @@ std::int64_t TaskStore::appendEvent(TaskId task, TimeMs time, std::string_view k
 
 std::vector<TaskLogEntry> TaskStore::events(TaskId task) const {
   std::lock_guard lock(impl_->mutex);
-  Statement s(*impl_,
-              "SELECT seq, task, time, kind, robot, detail FROM task_events WHERE task = ? ORDER BY seq");
+  Statement s(*impl_, "SELECT seq, task, time, kind, robot, detail FROM task_events WHERE task = ? ORDER BY seq");
   s.bind(task);
   std::vector<TaskLogEntry> entries;
-  while (s.step())
-    entries.push_back({s.integer(0), s.integer(1), s.integer(2), s.text(3), s.text(4), s.text(5)});
+  while (s.step()) entries.push_back({s.integer(0), s.integer(1), s.integer(2), s.text(3), s.text(4), s.text(5)});
   return entries;
 }
 
@@ -515,8 +514,7 @@ void TaskStore::markDelivered(std::int64_t id, TimeMs now) {
   Statement(*impl_, "UPDATE outbox SET delivered = ? WHERE id = ?").bind(now).bind(id).run();
 }
 
-void TaskStore::markFailed(std::int64_t id, TimeMs now, std::string_view error,
-                           const Backoff& backoff) {
+void TaskStore::markFailed(std::int64_t id, TimeMs now, std::string_view error, const Backoff& backoff) {
   transaction([&] {
     Statement read(*impl_, "SELECT attempts FROM outbox WHERE id = ?");
     read.bind(id);
@@ -531,8 +529,7 @@ void TaskStore::markFailed(std::int64_t id, TimeMs now, std::string_view error,
   });
 }
 
-void TaskStore::rememberReply(std::string_view client, std::string_view request,
-                              std::string_view reply, TimeMs now) {
+void TaskStore::rememberReply(std::string_view client, std::string_view request, std::string_view reply, TimeMs now) {
   std::lock_guard lock(impl_->mutex);
   Statement(*impl_, "INSERT OR REPLACE INTO requests (client, request, reply, created) VALUES (?, ?, ?, ?)")
       .bind(client)
@@ -542,8 +539,7 @@ void TaskStore::rememberReply(std::string_view client, std::string_view request,
       .run();
 }
 
-std::optional<std::string> TaskStore::findReply(std::string_view client,
-                                                std::string_view request) const {
+std::optional<std::string> TaskStore::findReply(std::string_view client, std::string_view request) const {
   std::lock_guard lock(impl_->mutex);
   Statement s(*impl_, "SELECT reply FROM requests WHERE client = ? AND request = ?");
   s.bind(client).bind(request);

@@ -46,8 +46,8 @@ struct StoredTask {
 };
 
 struct TaskFilter {
-  std::optional<std::string> robot;      // exact robot id; "" selects tasks with no robot
-  std::vector<TaskStatus> statuses;      // empty: any status
+  std::optional<std::string> robot;  // exact robot id; "" selects tasks with no robot
+  std::vector<TaskStatus> statuses;  // empty: any status
 };
 
 // One line of a task's history ("booked", "scheduled", "started", "cancelled", ...). The store
@@ -63,7 +63,7 @@ struct TaskLogEntry {
 };
 
 enum class UserRole { User, Administrator };
-std::string_view toString(UserRole role);               // "user", "administrator"
+std::string_view toString(UserRole role);                      // "user", "administrator"
 std::optional<UserRole> parseUserRole(std::string_view text);  // any case
 
 // Names are unique ignoring ASCII case ("alice" finds "Alice"); non-ASCII letters compare exactly.
@@ -165,8 +165,7 @@ class TaskStore {
 
   // Replies per (client, request). Store the reply in the same transaction() as the task it
   // reports, so that a duplicate request either finds both or neither.
-  void rememberReply(std::string_view client, std::string_view request, std::string_view reply,
-                     TimeMs now);
+  void rememberReply(std::string_view client, std::string_view request, std::string_view reply, TimeMs now);
   std::optional<std::string> findReply(std::string_view client, std::string_view request) const;
   // Drops replies remembered before `before`; returns how many.
   std::size_t forgetRepliesBefore(TimeMs before);

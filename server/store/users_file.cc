@@ -21,7 +21,8 @@ std::string readPasswordFile(const ConfigNode& entry, const std::filesystem::pat
   if (!in || !std::getline(in, line))
     throw ConfigError(entry.where("password_file") + ": cannot read the password file " + file.string());
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line.empty()) throw ConfigError(entry.where("password_file") + ": " + file.string() + " starts with an empty line");
+  if (line.empty())
+    throw ConfigError(entry.where("password_file") + ": " + file.string() + " starts with an empty line");
   return line;
 }
 
@@ -48,8 +49,7 @@ std::vector<UserEntry> loadUsers(const std::filesystem::path& path) {
       throw ConfigError(entry.where("email") + ": not an email address: '" + user.email + "'");
     const auto role = parseUserRole(role_text);
     if (!role)
-      throw ConfigError(entry.where("role") + ": role must be 'user' or 'administrator', not '" +
-                        role_text + "'");
+      throw ConfigError(entry.where("role") + ": role must be 'user' or 'administrator', not '" + role_text + "'");
     user.role = *role;
     if (entry.has("password_file") && entry.has("password_hash"))
       throw ConfigError(entry.where("password_hash") + ": give password_file or password_hash, not both");
@@ -57,8 +57,9 @@ std::vector<UserEntry> loadUsers(const std::filesystem::path& path) {
     if (entry.has("password_hash")) {
       e.password_hash = entry.get<std::string>("password_hash", "");
       if (!e.password_hash.starts_with("$argon2id$"))
-        throw ConfigError(entry.where("password_hash") + ": not an argon2id hash (it starts with $argon2id$; "
-                                                        "`cobotctl hash-password` prints one)");
+        throw ConfigError(entry.where("password_hash") +
+                          ": not an argon2id hash (it starts with $argon2id$; "
+                          "`cobotctl hash-password` prints one)");
     }
     if (!seen.insert(asciiLower(user.name)).second)
       throw ConfigError(entry.where("name") + ": user '" + user.name + "' is listed twice");

@@ -13,13 +13,13 @@ ApiError bad(std::string field, std::string reason) {
 
 std::string typeName(const json& j) { return j.type_name(); }
 
-
 // A time field of a booking: a string (ISO 8601, relative, epoch ms as text) or a number of ms.
 std::variant<std::optional<TimeMs>, ApiError> timeField(const json& body, const std::string& key, TimeMs now) {
   if (!body.contains(key) || body[key].is_null()) return std::optional<TimeMs>{};
   const json& v = body[key];
   if (v.is_number_integer()) return std::optional<TimeMs>(v.get<TimeMs>());
-  if (!v.is_string()) return bad(key, "must be a time (ISO 8601 like 2026-12-12T14:30, +10m, or epoch ms), not " + typeName(v));
+  if (!v.is_string())
+    return bad(key, "must be a time (ISO 8601 like 2026-12-12T14:30, +10m, or epoch ms), not " + typeName(v));
   const auto text = v.get<std::string>();
   if (text.empty()) return std::optional<TimeMs>{};
   auto parsed = parseTime(text, now);
@@ -54,9 +54,9 @@ std::variant<std::string, ApiError> stringField(const json& body, const std::str
   return body[key].get<std::string>();
 }
 
-#define COBOT_TAKE(var, expr)                                     \
-  auto var##_r = (expr);                                          \
-  if (auto* e = std::get_if<ApiError>(&var##_r)) return *e;       \
+#define COBOT_TAKE(var, expr)                               \
+  auto var##_r = (expr);                                    \
+  if (auto* e = std::get_if<ApiError>(&var##_r)) return *e; \
   auto var = std::move(std::get<0>(var##_r))
 
 std::variant<LoginInput, ApiError> parseLogin(const json& body) {
@@ -89,10 +89,14 @@ std::variant<BookingRequest, ApiError> parseBooking(const json& body, TimeMs now
   t.message = message;
   t.owner_name = owner.empty() ? signed_in_user : owner;
   t.owner_email = email;
-  if (mode == "window") r.mode = BookingMode::Window;
-  else if (mode == "now") r.mode = BookingMode::Now;
-  else if (mode == "after_current") r.mode = BookingMode::AfterCurrent;
-  else return bad("mode", "must be 'window', 'now' or 'after_current', not '" + mode + "'");
+  if (mode == "window")
+    r.mode = BookingMode::Window;
+  else if (mode == "now")
+    r.mode = BookingMode::Now;
+  else if (mode == "after_current")
+    r.mode = BookingMode::AfterCurrent;
+  else
+    return bad("mode", "must be 'window', 'now' or 'after_current', not '" + mode + "'");
   if (r.mode != BookingMode::Window && robot.empty()) return bad("robot", "is required for mode '" + mode + "'");
   r.robot = robot;
   if (body.contains("priority") && !body["priority"].is_null()) {
@@ -149,7 +153,8 @@ std::variant<UserRequest, ApiError> parseUserAdd(const json& body) {
 
 std::variant<UserRequest, ApiError> parseUserRole(const std::string& name, const json& body) {
   COBOT_TAKE(role, stringField(body, "role", true));
-  if (role != "user" && role != "administrator") return bad("role", "must be 'user' or 'administrator', not '" + role + "'");
+  if (role != "user" && role != "administrator")
+    return bad("role", "must be 'user' or 'administrator', not '" + role + "'");
   return UserRequest{.op = UserOp::Role, .name = name, .administrator = role == "administrator"};
 }
 
@@ -178,9 +183,9 @@ std::variant<TimeMs, ApiError> parseTimeParam(const std::string& field, const st
 
 std::string apiField(const std::string& server_field) {
   static const std::pair<const char*, const char*> kNames[] = {
-      {"destination", "to"},   {"start_location", "from"}, {"object_name", "object"}, {"start_time", "start"},
-      {"end_time", "end"},     {"owner_name", "owner"},    {"owner_email", "email"},  {"task_type", "type"},
-      {"secret", "password"},  {"window", "start"}};
+      {"destination", "to"},  {"start_location", "from"}, {"object_name", "object"}, {"start_time", "start"},
+      {"end_time", "end"},    {"owner_name", "owner"},    {"owner_email", "email"},  {"task_type", "type"},
+      {"secret", "password"}, {"window", "start"}};
   std::string prefix, leaf = server_field;
   if (const auto dot = server_field.rfind('.'); dot != std::string::npos) {
     prefix = server_field.substr(0, dot + 1);
@@ -208,9 +213,7 @@ std::optional<ApiError> errorOf(ReplyStatus status, const std::string& reason, c
   return e;
 }
 
-ApiError noServer() {
-  return ApiError{503, "no_server", "", "no cobot-server answered on the bus; try again shortly"};
-}
+ApiError noServer() { return ApiError{503, "no_server", "", "no cobot-server answered on the bus; try again shortly"}; }
 
 json toJson(const Task& t) {
   json j = taskJson(t, [](TimeMs ms) { return ms; });
@@ -245,8 +248,9 @@ json toJson(const RobotSchedule& s) {
 json toJson(const UserInfo& u) { return {{"name", u.name}, {"email", u.email}, {"administrator", u.administrator}}; }
 
 json toJson(const AuditEntry& e) {
-  return {{"seq", e.seq},         {"time", e.time},         {"time_iso", isoOrNull(e.time)}, {"kind", e.kind},
-          {"who", e.who},         {"identity", e.identity}, {"robot", e.robot},         {"detail", e.detail}};
+  return {{"seq", e.seq},     {"time", e.time},    {"time_iso", isoOrNull(e.time)},
+          {"kind", e.kind},   {"who", e.who},      {"identity", e.identity},
+          {"robot", e.robot}, {"detail", e.detail}};
 }
 
 json toJson(const BookingReply& r) {

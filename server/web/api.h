@@ -31,7 +31,7 @@ struct ApiError {
   std::string status = "invalid";  // "invalid", "unauthorized", "forbidden", "not_found", "no_server", ...
   std::string field;               // the offending field ("body", "type", "stops[1].place", ...)
   std::string reason;
-  json extra = json::object();     // merged into the error object (earliest_fit, ...)
+  json extra = json::object();  // merged into the error object (earliest_fit, ...)
   json body() const;
 };
 

@@ -99,7 +99,8 @@ json LiveHub::posesJson(TimeMs now) const {
     robots.push_back(std::move(r));
   }
   for (const auto& [id, p] : people_)
-    people.push_back({{"id", p.id}, {"x", p.pose.x}, {"y", p.pose.y}, {"theta", p.pose.theta}, {"activity", p.activity}});
+    people.push_back(
+        {{"id", p.id}, {"x", p.pose.x}, {"y", p.pose.y}, {"theta", p.pose.theta}, {"activity", p.activity}});
   return {{"now", now}, {"robots", robots}, {"people", people}};
 }
 

@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "seconds to wait for the server's reply")->capture_default_str();
   app.add_option("--rate", link.tick_hz, "live pose updates per second at most")->capture_default_str();
   app.add_option("--max-body", site.max_body, "bytes a request body may have")->capture_default_str();
-  app.add_option("--threads", site.threads, "HTTP worker threads (each open live page holds one)")->capture_default_str();
+  app.add_option("--threads", site.threads, "HTTP worker threads (each open live page holds one)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -28,8 +28,9 @@ Session SessionTable::create(std::string token, std::string user, bool administr
   Session s{randomHex(32), randomHex(32), std::move(token), std::move(user), administrator, expires};
   std::lock_guard lock(mutex_);
   while (entries_.size() >= capacity_ && !entries_.empty()) {
-    auto oldest = std::min_element(entries_.begin(), entries_.end(),
-                                   [](const auto& a, const auto& b) { return a.second.last_used < b.second.last_used; });
+    auto oldest = std::min_element(entries_.begin(), entries_.end(), [](const auto& a, const auto& b) {
+      return a.second.last_used < b.second.last_used;
+    });
     entries_.erase(oldest);
   }
   entries_[s.id] = {s, now};

@@ -16,9 +16,9 @@
 namespace cobot::web {
 
 struct Session {
-  std::string id;    // 64 hex digits
-  std::string csrf;  // 64 hex digits
-  std::string token; // the server's token (common/accounts.h)
+  std::string id;     // 64 hex digits
+  std::string csrf;   // 64 hex digits
+  std::string token;  // the server's token (common/accounts.h)
   std::string user;
   bool administrator = false;
   long long expires = 0;  // the token's expiry on the fleet's clock (ms), as the server said

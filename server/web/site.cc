@@ -120,8 +120,8 @@ struct Site::Impl {
   }
 
   void routes();
-  void userChange(const httplib::Request& req, httplib::Response& res, const std::variant<UserRequest, ApiError>& parsed,
-                  const Session& s);
+  void userChange(const httplib::Request& req, httplib::Response& res,
+                  const std::variant<UserRequest, ApiError>& parsed, const Session& s);
 
   SiteOptions options;
   FleetPort& fleet;
@@ -164,197 +164,204 @@ void Site::Impl::routes() {
     sendError(res, {500, "error", "", "internal error"});
   });
 
-  svr.Get("/api/v1/openapi.json", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(openapi, "application/json");
-  });
+  svr.Get("/api/v1/openapi.json",
+          [this](const httplib::Request&, httplib::Response& res) { res.set_content(openapi, "application/json"); });
   svr.Get("/api/v1/map.svg", [this](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "max-age=3600");
     res.set_content(map_svg, "image/svg+xml");
   });
   svr.Get("/api/v1/map", api([this](const httplib::Request&, httplib::Response& res) { send(res, 200, map_json); }));
-  svr.Get("/api/v1/places", api([this](const httplib::Request&, httplib::Response& res) { send(res, 200, placesJson(map)); }));
+  svr.Get("/api/v1/places",
+          api([this](const httplib::Request&, httplib::Response& res) { send(res, 200, placesJson(map)); }));
 
   svr.Post("/api/v1/login", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto b = body(req, res);
-    if (!b) return;
-    auto parsed = parseLogin(*b);
-    if (auto* e = std::get_if<ApiError>(&parsed)) return sendError(res, *e);
-    const auto& in = std::get<LoginInput>(parsed);
-    auto reply = fleet.login(in.user, in.password);
-    if (!reply) return sendError(res, noServer());
-    if (reply->status != ReplyStatus::Success) {
-      auto e = *errorOf(reply->status, reply->reason, reply->field);
-      if (reply->status == ReplyStatus::Unauthorized) e.http = 401;
-      return sendError(res, e);
-    }
-    // A session that was open in this browser ends with the new sign-in.
-    if (auto old = sessions.remove(cookieValue(req, kCookie))) fleet.logout(old->token);
-    const Session s = sessions.create(reply->token, reply->user, reply->administrator, reply->expires,
-                                      SessionTable::Clock::now());
-    res.set_header("Set-Cookie", std::string(kCookie) + "=" + s.id + "; Path=/; HttpOnly; SameSite=Strict" +
-                                     (https() ? "; Secure" : ""));
-    send(res, 200, {{"user", s.user}, {"administrator", s.administrator}, {"expires", s.expires}, {"csrf", s.csrf}});
-  }));
+             auto b = body(req, res);
+             if (!b) return;
+             auto parsed = parseLogin(*b);
+             if (auto* e = std::get_if<ApiError>(&parsed)) return sendError(res, *e);
+             const auto& in = std::get<LoginInput>(parsed);
+             auto reply = fleet.login(in.user, in.password);
+             if (!reply) return sendError(res, noServer());
+             if (reply->status != ReplyStatus::Success) {
+               auto e = *errorOf(reply->status, reply->reason, reply->field);
+               if (reply->status == ReplyStatus::Unauthorized) e.http = 401;
+               return sendError(res, e);
+             }
+             // A session that was open in this browser ends with the new sign-in.
+             if (auto old = sessions.remove(cookieValue(req, kCookie))) fleet.logout(old->token);
+             const Session s = sessions.create(reply->token, reply->user, reply->administrator, reply->expires,
+                                               SessionTable::Clock::now());
+             res.set_header("Set-Cookie", std::string(kCookie) + "=" + s.id + "; Path=/; HttpOnly; SameSite=Strict" +
+                                              (https() ? "; Secure" : ""));
+             send(res, 200,
+                  {{"user", s.user}, {"administrator", s.administrator}, {"expires", s.expires}, {"csrf", s.csrf}});
+           }));
   svr.Post("/api/v1/logout", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, true);
-    if (!s) return;
-    sessions.remove(s->id);
-    const auto reply = fleet.logout(s->token);
-    res.set_header("Set-Cookie", std::string(kCookie) + "=; Path=/; Max-Age=0; HttpOnly; SameSite=Strict" +
-                                     (https() ? "; Secure" : ""));
-    send(res, 200, {{"signed_out", true}, {"revoked", reply && reply->status == ReplyStatus::Success}});
-  }));
+             auto s = session(req, res, true);
+             if (!s) return;
+             sessions.remove(s->id);
+             const auto reply = fleet.logout(s->token);
+             res.set_header("Set-Cookie", std::string(kCookie) + "=; Path=/; Max-Age=0; HttpOnly; SameSite=Strict" +
+                                              (https() ? "; Secure" : ""));
+             send(res, 200, {{"signed_out", true}, {"revoked", reply && reply->status == ReplyStatus::Success}});
+           }));
   svr.Get("/api/v1/me", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, false);
-    if (!s) return;
-    send(res, 200, {{"user", s->user}, {"administrator", s->administrator}, {"expires", s->expires}, {"csrf", s->csrf}});
-  }));
+            auto s = session(req, res, false);
+            if (!s) return;
+            send(res, 200,
+                 {{"user", s->user}, {"administrator", s->administrator}, {"expires", s->expires}, {"csrf", s->csrf}});
+          }));
   svr.Get("/api/v1/fleet", api([this](const httplib::Request& req, httplib::Response& res) {
-    if (!session(req, res, false)) return;
-    const TimeMs now = fleet.now();
-    send(res, 200, {{"server", hub.serverUp()}, {"robots", hub.robots()}, {"now", now}, {"now_iso", formatIso8601(now)}});
-  }));
+            if (!session(req, res, false)) return;
+            const TimeMs now = fleet.now();
+            send(res, 200,
+                 {{"server", hub.serverUp()}, {"robots", hub.robots()}, {"now", now}, {"now_iso", formatIso8601(now)}});
+          }));
 
   svr.Post("/api/v1/tasks", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, true);
-    if (!s) return;
-    auto b = body(req, res);
-    if (!b) return;
-    auto parsed = parseBooking(*b, fleet.now(), s->user);
-    if (auto* e = std::get_if<ApiError>(&parsed)) return sendError(res, *e);
-    auto request = std::get<BookingRequest>(std::move(parsed));
-    request.token = s->token;
-    const auto reply = fleet.book(request);
-    if (!reply) return sendError(res, noServer());
-    if (auto e = errorOf(reply->status, reply->reason, reply->field)) {
-      if (reply->status == ReplyStatus::Infeasible) {
-        e->extra = {{"earliest_fit", reply->earliest_fit},
-                    {"earliest_fit_iso", reply->earliest_fit ? json(formatIso8601(reply->earliest_fit)) : json(nullptr)},
-                    {"earliest_fit_proven", reply->earliest_fit_proven},
-                    {"no_fit_reason", reply->no_fit_reason}};
-      }
-      return sendError(res, *e);
-    }
-    hub.onTaskChanged(reply->task_id, "booked");
-    send(res, 201, toJson(*reply));
-  }));
+             auto s = session(req, res, true);
+             if (!s) return;
+             auto b = body(req, res);
+             if (!b) return;
+             auto parsed = parseBooking(*b, fleet.now(), s->user);
+             if (auto* e = std::get_if<ApiError>(&parsed)) return sendError(res, *e);
+             auto request = std::get<BookingRequest>(std::move(parsed));
+             request.token = s->token;
+             const auto reply = fleet.book(request);
+             if (!reply) return sendError(res, noServer());
+             if (auto e = errorOf(reply->status, reply->reason, reply->field)) {
+               if (reply->status == ReplyStatus::Infeasible) {
+                 e->extra = {{"earliest_fit", reply->earliest_fit},
+                             {"earliest_fit_iso",
+                              reply->earliest_fit ? json(formatIso8601(reply->earliest_fit)) : json(nullptr)},
+                             {"earliest_fit_proven", reply->earliest_fit_proven},
+                             {"no_fit_reason", reply->no_fit_reason}};
+               }
+               return sendError(res, *e);
+             }
+             hub.onTaskChanged(reply->task_id, "booked");
+             send(res, 201, toJson(*reply));
+           }));
   svr.Get("/api/v1/tasks", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, false);
-    if (!s) return;
-    const std::string scope = req.has_param("scope") ? req.get_param_value("scope") : "mine";
-    if (scope != "mine" && scope != "all")
-      return sendError(res, {400, "invalid", "scope", "must be 'mine' or 'all', not '" + scope + "'"});
-    if (scope == "all" && !s->administrator)
-      return sendError(res, {403, "forbidden", "scope", "all tasks: administrators only"});
-    QueryRequest q{.token = s->token, .kind = QueryKind::Tasks, .robot_filter = req.get_param_value("robot"),
-                   .status_filter = req.get_param_value("status")};
-    const auto reply = fleet.query(q);
-    if (!reply) return sendError(res, noServer());
-    if (auto e = errorOf(reply->status, reply->reason, reply->status == ReplyStatus::Invalid ? "status" : ""))
-      return sendError(res, *e);
-    json tasks = json::array();
-    for (const auto& t : reply->tasks)
-      if (scope == "all" || sameName(t.owner_name, s->user)) tasks.push_back(toJson(t));
-    send(res, 200, {{"tasks", tasks}, {"now", reply->server_time}, {"note", reply->reason}});
-  }));
+            auto s = session(req, res, false);
+            if (!s) return;
+            const std::string scope = req.has_param("scope") ? req.get_param_value("scope") : "mine";
+            if (scope != "mine" && scope != "all")
+              return sendError(res, {400, "invalid", "scope", "must be 'mine' or 'all', not '" + scope + "'"});
+            if (scope == "all" && !s->administrator)
+              return sendError(res, {403, "forbidden", "scope", "all tasks: administrators only"});
+            QueryRequest q{.token = s->token,
+                           .kind = QueryKind::Tasks,
+                           .robot_filter = req.get_param_value("robot"),
+                           .status_filter = req.get_param_value("status")};
+            const auto reply = fleet.query(q);
+            if (!reply) return sendError(res, noServer());
+            if (auto e = errorOf(reply->status, reply->reason, reply->status == ReplyStatus::Invalid ? "status" : ""))
+              return sendError(res, *e);
+            json tasks = json::array();
+            for (const auto& t : reply->tasks)
+              if (scope == "all" || sameName(t.owner_name, s->user)) tasks.push_back(toJson(t));
+            send(res, 200, {{"tasks", tasks}, {"now", reply->server_time}, {"note", reply->reason}});
+          }));
   svr.Delete(R"(/api/v1/tasks/([^/]+))", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, true);
-    if (!s) return;
-    const auto id = parseTaskId(req.matches[1]);
-    if (!id) return sendError(res, {400, "invalid", "id", "a task id is a positive whole number"});
-    const auto reply = fleet.cancel({.token = s->token, .task_id = *id});
-    if (!reply) return sendError(res, noServer());
-    if (auto e = errorOf(reply->status, reply->reason, reply->field)) return sendError(res, *e);
-    hub.onTaskChanged(*id, "cancelled");
-    send(res, 200, {{"task_id", reply->task_id}, {"owner", reply->owner_name}, {"cancelled", true}});
-  }));
+               auto s = session(req, res, true);
+               if (!s) return;
+               const auto id = parseTaskId(req.matches[1]);
+               if (!id) return sendError(res, {400, "invalid", "id", "a task id is a positive whole number"});
+               const auto reply = fleet.cancel({.token = s->token, .task_id = *id});
+               if (!reply) return sendError(res, noServer());
+               if (auto e = errorOf(reply->status, reply->reason, reply->field)) return sendError(res, *e);
+               hub.onTaskChanged(*id, "cancelled");
+               send(res, 200, {{"task_id", reply->task_id}, {"owner", reply->owner_name}, {"cancelled", true}});
+             }));
 
   svr.Get("/api/v1/users", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = admin(req, res, false);
-    if (!s) return;
-    const auto reply = fleet.query({.token = s->token, .kind = QueryKind::Users});
-    if (!reply) return sendError(res, noServer());
-    if (auto e = errorOf(reply->status, reply->reason)) return sendError(res, *e);
-    json users = json::array();
-    for (const auto& u : reply->users) users.push_back(toJson(u));
-    send(res, 200, {{"users", users}});
-  }));
+            auto s = admin(req, res, false);
+            if (!s) return;
+            const auto reply = fleet.query({.token = s->token, .kind = QueryKind::Users});
+            if (!reply) return sendError(res, noServer());
+            if (auto e = errorOf(reply->status, reply->reason)) return sendError(res, *e);
+            json users = json::array();
+            for (const auto& u : reply->users) users.push_back(toJson(u));
+            send(res, 200, {{"users", users}});
+          }));
   svr.Post("/api/v1/users", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, true);
-    if (!s) return;
-    auto b = body(req, res);
-    if (!b) return;
-    userChange(req, res, parseUserAdd(*b), *s);
-  }));
+             auto s = session(req, res, true);
+             if (!s) return;
+             auto b = body(req, res);
+             if (!b) return;
+             userChange(req, res, parseUserAdd(*b), *s);
+           }));
   svr.Delete(R"(/api/v1/users/([^/]+))", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, true);
-    if (!s) return;
-    userChange(req, res, UserRequest{.op = UserOp::Remove, .name = req.matches[1]}, *s);
-  }));
+               auto s = session(req, res, true);
+               if (!s) return;
+               userChange(req, res, UserRequest{.op = UserOp::Remove, .name = req.matches[1]}, *s);
+             }));
   svr.Post(R"(/api/v1/users/([^/]+)/role)", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, true);
-    if (!s) return;
-    auto b = body(req, res);
-    if (!b) return;
-    userChange(req, res, parseUserRole(req.matches[1], *b), *s);
-  }));
+             auto s = session(req, res, true);
+             if (!s) return;
+             auto b = body(req, res);
+             if (!b) return;
+             userChange(req, res, parseUserRole(req.matches[1], *b), *s);
+           }));
   svr.Post(R"(/api/v1/users/([^/]+)/password)", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = session(req, res, true);
-    if (!s) return;
-    auto b = body(req, res);
-    if (!b) return;
-    userChange(req, res, parseUserPassword(req.matches[1], *b), *s);
-  }));
+             auto s = session(req, res, true);
+             if (!s) return;
+             auto b = body(req, res);
+             if (!b) return;
+             userChange(req, res, parseUserPassword(req.matches[1], *b), *s);
+           }));
   svr.Get("/api/v1/audit", api([this](const httplib::Request& req, httplib::Response& res) {
-    auto s = admin(req, res, false);
-    if (!s) return;
-    auto since = parseTimeParam("since", req.get_param_value("since"), fleet.now(), 0);
-    if (auto* e = std::get_if<ApiError>(&since)) return sendError(res, *e);
-    const auto reply = fleet.audit({.token = s->token, .since = std::get<TimeMs>(since)});
-    if (!reply) return sendError(res, noServer());
-    if (auto e = errorOf(reply->status, reply->reason)) return sendError(res, *e);
-    json entries = json::array();
-    for (const auto& a : reply->entries) entries.push_back(toJson(a));
-    send(res, 200, {{"entries", entries}, {"more", reply->more}});
-  }));
+            auto s = admin(req, res, false);
+            if (!s) return;
+            auto since = parseTimeParam("since", req.get_param_value("since"), fleet.now(), 0);
+            if (auto* e = std::get_if<ApiError>(&since)) return sendError(res, *e);
+            const auto reply = fleet.audit({.token = s->token, .since = std::get<TimeMs>(since)});
+            if (!reply) return sendError(res, noServer());
+            if (auto e = errorOf(reply->status, reply->reason)) return sendError(res, *e);
+            json entries = json::array();
+            for (const auto& a : reply->entries) entries.push_back(toJson(a));
+            send(res, 200, {{"entries", entries}, {"more", reply->more}});
+          }));
 
   svr.Get("/api/v1/robots", api([this](const httplib::Request& req, httplib::Response& res) {
-    if (!session(req, res, false)) return;
-    json robots = json::array();
-    for (const auto& st : hub.statuses()) robots.push_back(toJson(st));
-    send(res, 200, {{"robots", robots}, {"fleet", hub.robots()}, {"now", fleet.now()}});
-  }));
+            if (!session(req, res, false)) return;
+            json robots = json::array();
+            for (const auto& st : hub.statuses()) robots.push_back(toJson(st));
+            send(res, 200, {{"robots", robots}, {"fleet", hub.robots()}, {"now", fleet.now()}});
+          }));
   svr.Get("/api/v1/schedule", api([this](const httplib::Request& req, httplib::Response& res) {
-    if (!session(req, res, false)) return;
-    const std::string robot = req.get_param_value("robot");
-    json list = json::array();
-    for (const auto& sch : hub.schedules())
-      if (robot.empty() || sch.robot == robot) list.push_back(toJson(sch));
-    if (!robot.empty() && list.empty())
-      return sendError(res, {404, "not_found", "robot", "no schedule of robot '" + robot + "' was seen"});
-    send(res, 200, {{"schedules", list}, {"now", fleet.now()}});
-  }));
+            if (!session(req, res, false)) return;
+            const std::string robot = req.get_param_value("robot");
+            json list = json::array();
+            for (const auto& sch : hub.schedules())
+              if (robot.empty() || sch.robot == robot) list.push_back(toJson(sch));
+            if (!robot.empty() && list.empty())
+              return sendError(res, {404, "not_found", "robot", "no schedule of robot '" + robot + "' was seen"});
+            send(res, 200, {{"schedules", list}, {"now", fleet.now()}});
+          }));
   svr.Get("/api/v1/events", [this](const httplib::Request& req, httplib::Response& res) {
     if (!session(req, res, false)) return;
     auto subscription = hub.subscribe(fleet.now());
     res.set_header("Cache-Control", "no-store");
     res.set_header("X-Accel-Buffering", "no");
-    res.set_chunked_content_provider("text/event-stream", [this, subscription, first = true](std::size_t, httplib::DataSink& sink) mutable {
-      if (stopping) {
-        sink.done();
-        return true;
-      }
-      std::string message;
-      if (first) {
-        message = "retry: 1000\n\n";
-        first = false;
-      } else if (auto m = subscription->next(std::chrono::milliseconds(500))) {
-        message = std::move(*m);
-      } else {
-        message = ": keep-alive\n\n";
-      }
-      return sink.write(message.data(), message.size());
-    });
+    res.set_chunked_content_provider("text/event-stream",
+                                     [this, subscription, first = true](std::size_t, httplib::DataSink& sink) mutable {
+                                       if (stopping) {
+                                         sink.done();
+                                         return true;
+                                       }
+                                       std::string message;
+                                       if (first) {
+                                         message = "retry: 1000\n\n";
+                                         first = false;
+                                       } else if (auto m = subscription->next(std::chrono::milliseconds(500))) {
+                                         message = std::move(*m);
+                                       } else {
+                                         message = ": keep-alive\n\n";
+                                       }
+                                       return sink.write(message.data(), message.size());
+                                     });
   });
 }
 

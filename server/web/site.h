@@ -22,7 +22,7 @@ struct SiteOptions {
   std::string listen = "127.0.0.1";
   int port = 8080;  // 0: any free port (port() says which)
   std::filesystem::path static_dir;
-  std::string cert_file, key_file;  // both: HTTPS
+  std::string cert_file, key_file;   // both: HTTPS
   std::size_t max_body = 64 * 1024;  // bytes of a request body
   std::size_t threads = 64;          // each open live stream holds one
 };

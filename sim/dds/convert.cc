@@ -6,7 +6,6 @@
 namespace cobot::sim {
 namespace {
 
-
 Activity activityFromName(const std::string& name) {
   for (auto a : {Activity::Standing, Activity::Walking, Activity::Approaching, Activity::InFront, Activity::Leaving})
     if (toString(a) == name) return a;

@@ -36,39 +36,45 @@ struct SimNode::Impl {
   void add(const std::string& id) {
     using namespace dds;
     if (!topics::validTopicPart(id))
-      throw DdsError("robot id '" + id + "' cannot name a topic: 1-64 letters, digits, '_', '.', '-', starting with a letter or digit");
+      throw DdsError("robot id '" + id +
+                     "' cannot name a topic: 1-64 letters, digits, '_', '.', '-', starting with a letter or digit");
     auto topic = [&](const char* leaf) { return topics::robot(id, leaf); };
     Robot& r = robots[id];
     r.odometry = node.writer<msg::Odometry>(topic(topics::kOdometry), qos::kStream);
     r.scans = node.writer<msg::LaserScan>(topic(topics::kLaserScan), qos::kStream);
     r.dialog = node.writer<msg::DialogInput>(topic(topics::kDialogInput), qos::kRequest);
     // What comes on a robot's topics is that robot's: a sample naming another is dropped.
-    r.commands = node.reader<msg::VelocityCommand>(topic(topics::kVelocityCommand), qos::kStream, [this, id](const msg::VelocityCommand& m) {
-      if (m.robot_id() != id) return;
-      {
-        std::lock_guard lock(mutex);
-        commands[id] = fromWire<VelocityCommand>(m);
-        TimeMs& tick = ticks[id];
-        tick = std::max(tick, static_cast<TimeMs>(m.stamp_ms()));
-      }
-      ticked.notify_all();
-    });
-    r.events = node.reader<msg::TaskEvent>(topic(topics::kTaskEvent), qos::kRequest, [this, id](const msg::TaskEvent& m) {
-      if (m.robot_id() != id) return;
-      auto e = fromWire<TaskEvent>(m);
-      std::lock_guard lock(mutex);
-      events.push_back(std::move(e));
-    });
-    r.replies = node.reader<msg::DialogOutput>(topic(topics::kDialogOutput), qos::kRequest, [this, id](const msg::DialogOutput& m) {
-      if (m.robot_id() != id || m.text().empty()) return;  // an empty line only closes a reply
-      std::lock_guard lock(mutex);
-      replies.push_back({id, m.text(), m.stamp_ms()});
-    });
-    r.status = node.reader<msg::RobotStatus>(topic(topics::kStatus), qos::kStatus, [this, id](const msg::RobotStatus& m) {
-      if (m.robot_id() != id) return;
-      std::lock_guard lock(mutex);
-      seen.insert(id);
-    });
+    r.commands = node.reader<msg::VelocityCommand>(topic(topics::kVelocityCommand), qos::kStream,
+                                                   [this, id](const msg::VelocityCommand& m) {
+                                                     if (m.robot_id() != id) return;
+                                                     {
+                                                       std::lock_guard lock(mutex);
+                                                       commands[id] = fromWire<VelocityCommand>(m);
+                                                       TimeMs& tick = ticks[id];
+                                                       tick = std::max(tick, static_cast<TimeMs>(m.stamp_ms()));
+                                                     }
+                                                     ticked.notify_all();
+                                                   });
+    r.events =
+        node.reader<msg::TaskEvent>(topic(topics::kTaskEvent), qos::kRequest, [this, id](const msg::TaskEvent& m) {
+          if (m.robot_id() != id) return;
+          auto e = fromWire<TaskEvent>(m);
+          std::lock_guard lock(mutex);
+          events.push_back(std::move(e));
+        });
+    r.replies = node.reader<msg::DialogOutput>(topic(topics::kDialogOutput), qos::kRequest,
+                                               [this, id](const msg::DialogOutput& m) {
+                                                 if (m.robot_id() != id || m.text().empty())
+                                                   return;  // an empty line only closes a reply
+                                                 std::lock_guard lock(mutex);
+                                                 replies.push_back({id, m.text(), m.stamp_ms()});
+                                               });
+    r.status =
+        node.reader<msg::RobotStatus>(topic(topics::kStatus), qos::kStatus, [this, id](const msg::RobotStatus& m) {
+          if (m.robot_id() != id) return;
+          std::lock_guard lock(mutex);
+          seen.insert(id);
+        });
   }
 
   dds::Node node;
@@ -204,7 +210,8 @@ void SimNode::signInAs(std::string user, std::string password) {
 bool SimNode::waitForServer(std::chrono::milliseconds timeout) {
   if (!impl_->fleet.waitForServer(timeout)) return false;
   if (impl_->user.empty() || !impl_->fleet.token().empty()) return true;
-  const auto reply = impl_->fleet.login(impl_->user, impl_->password, std::max(timeout, std::chrono::milliseconds(2000)));
+  const auto reply =
+      impl_->fleet.login(impl_->user, impl_->password, std::max(timeout, std::chrono::milliseconds(2000)));
   if (!reply) return false;
   if (reply->status != ReplyStatus::Success)
     log::error("the scenario's sign-in as '{}' was refused: {}; its bookings will be too", impl_->user, reply->reason);

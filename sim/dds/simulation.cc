@@ -40,8 +40,8 @@ constexpr double kTrailStep = 0.05;  // metres between recorded trail points
 void SimulationOptions::validate(TimeMs tick_ms) const {
   if (!(rate >= 0.0)) throw std::invalid_argument("rate: must be >= 0 (0: as fast as possible)");
   if (clock_period_ms <= 0 || clock_period_ms % tick_ms != 0)
-    throw std::invalid_argument("clock_period_ms: must be a positive multiple of the tick (" +
-                                std::to_string(tick_ms) + " ms)");
+    throw std::invalid_argument("clock_period_ms: must be a positive multiple of the tick (" + std::to_string(tick_ms) +
+                                " ms)");
   if (duration && *duration <= 0) throw std::invalid_argument("duration: must be positive");
   if (robot_tick_ms <= 0) throw std::invalid_argument("robot_tick_ms: must be positive");
   if (picture_every_ms < 0) throw std::invalid_argument("picture_every_ms: must be >= 0");
@@ -49,7 +49,11 @@ void SimulationOptions::validate(TimeMs tick_ms) const {
 
 Simulation::Simulation(World& world, SimNode& node, SimulationOptions options, ScenarioExecutor* executor,
                        RobotProcesses* processes)
-    : world_(world), node_(node), options_(std::move(options)), executor_(executor), processes_(processes),
+    : world_(world),
+      node_(node),
+      options_(std::move(options)),
+      executor_(executor),
+      processes_(processes),
       lockstep_(options_.robot_tick_ms) {
   options_.validate(world_.options().tick_ms);
   for (const auto& r : world_.robots()) trails_[r.id].push_back(r.pose.position());
@@ -71,12 +75,15 @@ void Simulation::waitForFleet(const std::atomic<bool>& stop) {
   // The clock is published (paused) meanwhile: the server and the robots wait for its first sample.
   while (!stop) {
     node_.publishClock(options_.epoch, options_.rate, true);
-    if (!server) server = node_.waitForServer(std::chrono::milliseconds(100));
-    else std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!server)
+      server = node_.waitForServer(std::chrono::milliseconds(100));
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const auto left = missing();
     if (server && left.empty()) return;
     if (std::chrono::steady_clock::now() >= deadline) {
-      if (!server) log::warn("no cobot-server answered within {} s; starting anyway", options_.wait_fleet.count() / 1000.0);
+      if (!server)
+        log::warn("no cobot-server answered within {} s; starting anyway", options_.wait_fleet.count() / 1000.0);
       for (const auto& id : left) log::warn("no status from robot '{}' yet; starting anyway", id);
       return;
     }
@@ -186,7 +193,8 @@ int Simulation::report() const {
   const auto results = executor_->results(world_.now(), true);
   std::cout << "scenario '" << executor_->scenario().name << "' at " << formatSimTime(world_.now()) << ":\n";
   for (const auto& r : results)
-    std::cout << "  " << toString(r.verdict) << ": " << r.description << " (line " << r.line << "): " << r.reason << "\n";
+    std::cout << "  " << toString(r.verdict) << ": " << r.description << " (line " << r.line << "): " << r.reason
+              << "\n";
   for (const auto& p : executor_->problems()) std::cout << "  problem: " << p << "\n";
   const bool ok = allPassed(results) && executor_->problems().empty();
   std::cout << (ok ? "all expectations passed\n" : "FAILED\n");

@@ -5,9 +5,9 @@
 #pragma once
 
 #include "common/time.h"
+#include "sim/dds/sim_node.h"
 #include "sim/processes/robot_processes.h"
 #include "sim/scenario/executor.h"
-#include "sim/dds/sim_node.h"
 #include "sim/world/lockstep.h"
 #include "sim/world/world.h"
 
@@ -22,12 +22,12 @@
 namespace cobot::sim {
 
 struct SimulationOptions {
-  TimeMs epoch = 0;                 // fleet time of sim time 0
-  double rate = 1.0;                // sim seconds per wall second; 0: as fast as possible
-  TimeMs clock_period_ms = 20;      // sim time between clock samples (a multiple of the tick)
-  std::optional<TimeMs> duration;   // sim time; none: until stopped (or the scenario ends)
-  std::filesystem::path picture;    // empty: no pictures
-  TimeMs picture_every_ms = 0;      // sim time; 0: only at the end and on request
+  TimeMs epoch = 0;                // fleet time of sim time 0
+  double rate = 1.0;               // sim seconds per wall second; 0: as fast as possible
+  TimeMs clock_period_ms = 20;     // sim time between clock samples (a multiple of the tick)
+  std::optional<TimeMs> duration;  // sim time; none: until stopped (or the scenario ends)
+  std::filesystem::path picture;   // empty: no pictures
+  TimeMs picture_every_ms = 0;     // sim time; 0: only at the end and on request
   // Before the clock starts (it is published paused meanwhile), wait up to this long of wall
   // time for the server (when `wait_for_server`) and for each of `wait_for_robots` to be up.
   std::chrono::milliseconds wait_fleet{0};
@@ -38,7 +38,7 @@ struct SimulationOptions {
   // run does not depend on the machine's load. Off: the clock keeps its rate whatever the robots
   // do (the fleet benchmark measures whether they keep up).
   bool lockstep = true;
-  TimeMs robot_tick_ms = 50;  // cobot-robot's control period
+  TimeMs robot_tick_ms = 50;                           // cobot-robot's control period
   std::chrono::milliseconds lockstep_patience{5'000};  // wall time a silent robot is waited for
 
   // Throws std::invalid_argument naming the bad field (for a world with tick `tick_ms`).

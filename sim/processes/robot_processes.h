@@ -4,9 +4,9 @@
 // object goes away, and a child dies with cobot-sim (PR_SET_PDEATHSIG).
 #pragma once
 
+#include <sys/types.h>
 #include <map>
 #include <string>
-#include <sys/types.h>
 #include <vector>
 
 namespace cobot::sim {

@@ -46,7 +46,8 @@ void ScenarioExecutor::populate(World& world) {
     } else if (const Place* place = world.map().findPlace(*p.place)) {
       start = place->pose;
     } else {
-      problems_.push_back("line " + std::to_string(p.line) + ": person '" + p.id + "': unknown place '" + *p.place + "'");
+      problems_.push_back("line " + std::to_string(p.line) + ": person '" + p.id + "': unknown place '" + *p.place +
+                          "'");
       continue;
     }
     if (auto refusal = world.addPerson({.id = p.id, .start = start, .radius = p.radius, .speed = p.speed}))
@@ -59,8 +60,8 @@ void ScenarioExecutor::runDue(World& world, FleetPort& fleet) {
 }
 
 void ScenarioExecutor::refused(const TimedAction& action, std::string_view what, const std::string& reason) {
-  problems_.push_back("line " + std::to_string(action.line) + " (at " + formatSimTime(action.at) + "): " +
-                      std::string(what) + " refused: " + reason);
+  problems_.push_back("line " + std::to_string(action.line) + " (at " + formatSimTime(action.at) +
+                      "): " + std::string(what) + " refused: " + reason);
   log::warn("scenario: {}", problems_.back());
 }
 
@@ -69,25 +70,28 @@ void ScenarioExecutor::run(const TimedAction& action, World& world, FleetPort& f
   auto check = [&](std::string_view what, const Outcome& outcome) {
     if (outcome) refused(action, what, outcome->reason);
   };
-  std::visit(Overloaded{
-                 [&](const BookTask& a) { book(action, a, fleet, now); },
-                 [&](const MovePerson& a) { check("move", world.walkTo(a.person, a.place)); },
-                 [&](const StepInFront& a) { check("step_in_front", world.stepInFront(a.person, a.robot)); },
-                 [&](const Leave& a) {
-                   check("leave", a.place ? world.leave(a.person, *a.place) : world.leave(a.person));
-                 },
-                 [&](const Say& a) { fleet.say({a.robot, a.speaker, a.text, false}, epoch_ + now); },
-                 [&](const PressSpeak& a) { fleet.say({a.robot, a.speaker, {}, true}, epoch_ + now); },
-                 [&](const StopRobot& a) {
-                   check("stop_robot", world.stopRobot(a.robot));
-                   fleet.stopProcess(a.robot);
-                 },
-                 [&](const RestartRobot& a) {
-                   check("restart_robot", world.restartRobot(a.robot));
-                   if (const auto body = world.robot(a.robot)) fleet.startProcess(a.robot, body->pose);
-                 },
-             },
-             action.action);
+  std::visit(
+      Overloaded{
+          [&](const BookTask& a) { book(action, a, fleet, now); },
+          [&](const MovePerson& a) { check("move", world.walkTo(a.person, a.place)); },
+          [&](const StepInFront& a) { check("step_in_front", world.stepInFront(a.person, a.robot)); },
+          [&](const Leave& a) { check("leave", a.place ? world.leave(a.person, *a.place) : world.leave(a.person)); },
+          [&](const Say& a) {
+            fleet.say({a.robot, a.speaker, a.text, false}, epoch_ + now);
+          },
+          [&](const PressSpeak& a) {
+            fleet.say({a.robot, a.speaker, {}, true}, epoch_ + now);
+          },
+          [&](const StopRobot& a) {
+            check("stop_robot", world.stopRobot(a.robot));
+            fleet.stopProcess(a.robot);
+          },
+          [&](const RestartRobot& a) {
+            check("restart_robot", world.restartRobot(a.robot));
+            if (const auto body = world.robot(a.robot)) fleet.startProcess(a.robot, body->pose);
+          },
+      },
+      action.action);
 }
 
 void ScenarioExecutor::book(const TimedAction& action, const BookTask& a, FleetPort& fleet, TimeMs now) {

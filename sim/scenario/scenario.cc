@@ -70,7 +70,8 @@ class Fields {
   }
   int integer(const std::string& key, int fallback) const {
     const double value = number(key, fallback);
-    if (value != std::floor(value) || value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+    if (value != std::floor(value) || value < std::numeric_limits<int>::min() ||
+        value > std::numeric_limits<int>::max())
       fail(node_[key], "'" + key + "' in " + what_ + " must be a whole number");
     return static_cast<int>(value);
   }
@@ -119,7 +120,8 @@ Pose2 parsePose(const YAML::Node& n) {
   } catch (const YAML::Exception&) {
     fail(n, "pose must be three numbers");
   }
-  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) fail(n, "pose must be three finite numbers");
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta))
+    fail(n, "pose must be three finite numbers");
   return pose;
 }
 
@@ -136,8 +138,9 @@ std::string robotOf(const YAML::Node& n, const std::string& what) {
 }
 
 BookTask parseBook(const YAML::Node& n, TimeMs at) {
-  const Fields f(n, "book", {"label", "type", "start", "destination", "object", "owner", "email", "message",
-                             "priority", "stops", "window", "mode", "robot"});
+  const Fields f(n, "book",
+                 {"label", "type", "start", "destination", "object", "owner", "email", "message", "priority", "stops",
+                  "window", "mode", "robot"});
   BookTask b;
   b.label = f.text("label");
   const auto type = parseTaskType(f.text("type"));
@@ -215,8 +218,8 @@ Action parseAction(const std::string& kind, const YAML::Node& n, TimeMs at, cons
   fail(key, "unknown action '" + kind + "'");
 }
 
-constexpr const char* kActionKinds[] = {"book", "move", "step_in_front", "leave", "say",
-                                        "press_speak", "stop_robot", "restart_robot"};
+constexpr const char* kActionKinds[] = {"book", "move",        "step_in_front", "leave",
+                                        "say",  "press_speak", "stop_robot",    "restart_robot"};
 
 TimedAction parseTimedAction(const YAML::Node& n, TimeMs previous) {
   if (!n.IsMap()) fail(n, "an action must be a map with 'at' and one action");
@@ -296,7 +299,8 @@ Scenario parseRoot(const YAML::Node& root) {
     if (!person_ids.insert(person.id).second) fail(p, "person '" + person.id + "' appears twice");
     person.place = pf.optionalText("place");
     if (pf.has("pose")) person.pose = parsePose(pf["pose"]);
-    if (person.place.has_value() == person.pose.has_value()) fail(p, "person '" + person.id + "' needs a place or a pose");
+    if (person.place.has_value() == person.pose.has_value())
+      fail(p, "person '" + person.id + "' needs a place or a pose");
     person.speed = pf.number("speed", person.speed);
     person.radius = pf.number("radius", person.radius);
     if (!(person.speed > 0.0) || !(person.radius > 0.0)) fail(p, "speed and radius must be positive");
@@ -382,7 +386,8 @@ std::vector<ScenarioError> checkPlaces(const Scenario& s, const Map& map, std::s
       for (const auto& place : placesOf(b->task)) addPlace(errors, map, source, a.line, place, "book");
   }
   for (const auto& e : s.expectations)
-    if (const auto* r = std::get_if<ReachesPlace>(&e.what)) addPlace(errors, map, source, e.line, r->place, "reaches_place");
+    if (const auto* r = std::get_if<ReachesPlace>(&e.what))
+      addPlace(errors, map, source, e.line, r->place, "reaches_place");
   return errors;
 }
 

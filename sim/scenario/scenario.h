@@ -72,8 +72,8 @@ struct TaskCompletes {
 };
 struct ReplyContains {
   std::string robot;
-  std::string phrase;           // case-insensitive substring
-  std::optional<TimeMs> by;     // none: by the end of the scenario
+  std::string phrase;        // case-insensitive substring
+  std::optional<TimeMs> by;  // none: by the end of the scenario
 };
 struct ReachesPlace {
   std::string robot;
@@ -153,7 +153,7 @@ struct ExpectationResult {
   int line = 0;
   std::string description;  // "task 'coffee' completes by 10m"
   Verdict verdict = Verdict::Pending;
-  std::string reason;       // why it passed or failed
+  std::string reason;  // why it passed or failed
 };
 
 // Judges a scenario's expectations from observed facts. Facts must be fed in time order.
@@ -174,8 +174,8 @@ class Expectations {
     ExpectationItem item;
     std::optional<Vec2> place;  // ReachesPlace: resolved position
     std::optional<TimeMs> passed_at;
-    std::string failure;        // a decisive failure seen (task failed, completed late)
-    std::string evidence;       // latest reply text, closest approach, ...
+    std::string failure;   // a decisive failure seen (task failed, completed late)
+    std::string evidence;  // latest reply text, closest approach, ...
     double closest = -1.0;
   };
   std::vector<Tracked> tracked_;

@@ -7,18 +7,18 @@
 namespace cobot::sim {
 
 struct Twist {
-  double vx = 0.0;     // m/s, robot frame
+  double vx = 0.0;  // m/s, robot frame
   double vy = 0.0;
   double omega = 0.0;  // rad/s
   bool operator==(const Twist&) const = default;
 };
 
 struct BaseLimits {
-  double max_speed = 0.8;   // m/s, norm of (vx, vy)
-  double max_omega = 1.5;   // rad/s
-  double max_accel = 1.0;   // m/s^2, norm of the change of (vx, vy)
-  double max_alpha = 3.0;   // rad/s^2
-  double radius = 0.25;     // round footprint, metres
+  double max_speed = 0.8;  // m/s, norm of (vx, vy)
+  double max_omega = 1.5;  // rad/s
+  double max_accel = 1.0;  // m/s^2, norm of the change of (vx, vy)
+  double max_alpha = 3.0;  // rad/s^2
+  double radius = 0.25;    // round footprint, metres
 
   // Throws std::invalid_argument naming the bad field.
   void validate() const;

@@ -9,7 +9,8 @@ namespace cobot::sim {
 void LaserConfig::validate() const {
   if (!(fov > 0.0 && fov <= 2.0 * std::numbers::pi)) throw std::invalid_argument("laser.fov must be in (0, 2 pi]");
   if (beams < 1) throw std::invalid_argument("laser.beams must be at least 1");
-  if (!(range_min >= 0.0 && range_max > range_min)) throw std::invalid_argument("laser.range_max must exceed range_min >= 0");
+  if (!(range_min >= 0.0 && range_max > range_min))
+    throw std::invalid_argument("laser.range_max must exceed range_min >= 0");
   if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) throw std::invalid_argument("laser.rate_hz must be in (0, 1000]");
   if (!(range_noise >= 0.0)) throw std::invalid_argument("laser.range_noise must be >= 0");
 }
@@ -25,8 +26,8 @@ std::optional<double> rayCircle(const Vec2& origin, const Vec2& dir, const Circl
   return b - std::sqrt(disc);
 }
 
-std::vector<double> castBeams(const WallGrid& walls, std::span<const Circle> bodies,
-                              const Pose2& sensor, const LaserConfig& config) {
+std::vector<double> castBeams(const WallGrid& walls, std::span<const Circle> bodies, const Pose2& sensor,
+                              const LaserConfig& config) {
   const Vec2 origin = sensor.position();
   // Only bodies that can be within range matter; most of a large fleet is not.
   std::vector<Circle> near;

@@ -53,8 +53,8 @@ struct LaserScan {
 std::optional<double> rayCircle(const Vec2& origin, const Vec2& dir, const Circle& circle);
 
 // True ranges (no noise) of every beam from `sensor`; kNoReturn beyond range_max.
-std::vector<double> castBeams(const WallGrid& walls, std::span<const Circle> bodies,
-                              const Pose2& sensor, const LaserConfig& config);
+std::vector<double> castBeams(const WallGrid& walls, std::span<const Circle> bodies, const Pose2& sensor,
+                              const LaserConfig& config);
 
 // One scan with noise drawn from `rng`; noisy ranges are kept within [range_min, range_max].
 LaserScan simulateScan(const WallGrid& walls, std::span<const Circle> bodies, const Pose2& sensor,

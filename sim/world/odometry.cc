@@ -9,12 +9,10 @@ void OdometryConfig::validate() const {
   if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) throw std::invalid_argument("odometry.rate_hz must be in (0, 1000]");
   if (!(translation_noise >= 0.0)) throw std::invalid_argument("odometry.translation_noise must be >= 0");
   if (!(rotation_noise >= 0.0)) throw std::invalid_argument("odometry.rotation_noise must be >= 0");
-  if (!(rotation_per_translation >= 0.0))
-    throw std::invalid_argument("odometry.rotation_per_translation must be >= 0");
+  if (!(rotation_per_translation >= 0.0)) throw std::invalid_argument("odometry.rotation_per_translation must be >= 0");
 }
 
-OdometryIntegrator::OdometryIntegrator(OdometryConfig config, std::uint64_t seed)
-    : config_(config), rng_(seed) {
+OdometryIntegrator::OdometryIntegrator(OdometryConfig config, std::uint64_t seed) : config_(config), rng_(seed) {
   config_.validate();
 }
 

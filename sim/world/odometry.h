@@ -16,9 +16,9 @@ struct OdometryConfig {
   double rate_hz = 50.0;
   // Standard deviation of the error after one metre (or radian); variances grow linearly with
   // the distance (or angle), so a drift of k*sqrt(d) does not depend on the step size.
-  double translation_noise = 0.02;        // m per sqrt(m), along and across the motion
-  double rotation_noise = 0.02;           // rad per sqrt(rad) turned
-  double rotation_per_translation = 0.01; // rad per sqrt(m) travelled
+  double translation_noise = 0.02;         // m per sqrt(m), along and across the motion
+  double rotation_noise = 0.02;            // rad per sqrt(rad) turned
+  double rotation_per_translation = 0.01;  // rad per sqrt(m) travelled
 
   // Throws std::invalid_argument naming the bad field.
   void validate() const;

@@ -196,7 +196,8 @@ Outcome World::startRoute(Person& person, const Vec2& goal, Activity activity) {
   }
   if (!route || route->empty())
     return Refusal{"no route for '" + person.config.id + "' from (" + std::to_string(from.x()) + ", " +
-                   std::to_string(from.y()) + ") to (" + std::to_string(goal.x()) + ", " + std::to_string(goal.y()) + ")"};
+                   std::to_string(from.y()) + ") to (" + std::to_string(goal.x()) + ", " + std::to_string(goal.y()) +
+                   ")"};
   person.route = std::move(*route);
   person.route_next = 0;
   person.activity = activity;
@@ -341,8 +342,7 @@ void World::movePerson(Person& p, double dt) {
   };
 
   switch (p.activity) {
-    case Activity::InFront:
-      return;
+    case Activity::InFront: return;
     case Activity::Standing:
       if (p.config.wander && !map_.places().empty() && now_ - p.idle_since >= p.config.dwell_ms) {
         std::uniform_int_distribution<std::size_t> pick(0, map_.places().size() - 1);
@@ -418,9 +418,7 @@ void World::emitDue(StepOutput& out) {
   }
 }
 
-PersonState World::stateOf(const Person& p) const {
-  return {p.config.id, now_, p.pose, p.config.radius, p.activity};
-}
+PersonState World::stateOf(const Person& p) const { return {p.config.id, now_, p.pose, p.config.radius, p.activity}; }
 
 RobotState World::stateOf(const Robot& r) const {
   return {r.config.id, r.pose, r.twist, r.config.base.radius, r.running, r.bumped};

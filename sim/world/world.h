@@ -41,8 +41,8 @@ struct PersonConfig {
   std::string id;
   Pose2 start;
   double radius = 0.25;
-  double speed = 1.0;       // walking speed, m/s
-  bool wander = false;      // when standing idle for dwell_ms, walk to a random place
+  double speed = 1.0;   // walking speed, m/s
+  bool wander = false;  // when standing idle for dwell_ms, walk to a random place
   TimeMs dwell_ms = 10'000;
 };
 
@@ -51,10 +51,10 @@ struct WorldOptions {
   // Physics step. step(dt) gives identical results however it is split into calls, as long
   // as every dt is a multiple of tick_ms.
   TimeMs tick_ms = 10;
-  double grid_cell = 1.0;             // metres, of the wall grid
+  double grid_cell = 1.0;  // metres, of the wall grid
   double ground_truth_rate_hz = 10.0;
   double people_rate_hz = 10.0;
-  double in_front_distance = 0.8;     // robot centre to person centre when stepping in front
+  double in_front_distance = 0.8;  // robot centre to person centre when stepping in front
 
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -90,8 +90,8 @@ struct PersonState {
 
 struct RobotState {
   std::string id;
-  Pose2 pose;    // ground truth
-  Twist twist;   // actual velocity, robot frame
+  Pose2 pose;   // ground truth
+  Twist twist;  // actual velocity, robot frame
   double radius = 0.0;
   bool running = true;  // false after stopRobot(): commands are ignored
   bool bumped = false;  // the last tick's translation was blocked by a wall or a body
@@ -177,8 +177,8 @@ class World {
     Activity activity = Activity::Standing;
     std::vector<Vec2> route;
     std::size_t route_next = 0;
-    std::string robot;            // Approaching / InFront: whose path
-    Vec2 return_to{0, 0};         // where stepInFront found them
+    std::string robot;     // Approaching / InFront: whose path
+    Vec2 return_to{0, 0};  // where stepInFront found them
     TimeMs idle_since = 0;
     std::mt19937_64 rng;
   };

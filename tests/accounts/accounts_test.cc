@@ -33,9 +33,9 @@ constexpr TimeMs kT0 = 1'800'000'000'000;
 class AccountsTest : public ::testing::Test {
  protected:
   AccountsTest()
-      : path_(fs::temp_directory_path() / ("cobot_accounts_test_" + std::to_string(::getpid()) + "_" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-                                           ".sqlite")) {
+      : path_(fs::temp_directory_path() /
+              ("cobot_accounts_test_" + std::to_string(::getpid()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".sqlite")) {
     remove();
     store_ = std::make_unique<TaskStore>(TaskStore::open(path_));
     accounts_ = std::make_unique<AccountStore>(*store_);
@@ -65,8 +65,12 @@ class AccountsTest : public ::testing::Test {
   }
   SessionReply login(const std::string& user, const std::string& password, TimeMs now, std::string request_id = {}) {
     static int counter = 0;
-    return service_->session({.client_id = "cli", .request_id = request_id.empty() ? std::to_string(++counter) : request_id,
-                              .op = SessionOp::Login, .user = user, .password = password, .identity = "cli"},
+    return service_->session({.client_id = "cli",
+                              .request_id = request_id.empty() ? std::to_string(++counter) : request_id,
+                              .op = SessionOp::Login,
+                              .user = user,
+                              .password = password,
+                              .identity = "cli"},
                              now);
   }
   std::string tokenOf(const std::string& user, const std::string& password, TimeMs now = kT0) {
@@ -93,7 +97,7 @@ class AccountsTest : public ::testing::Test {
 
 TEST(Secrets, Argon2idHashesVerifyOnlyTheirSecretAndTokensHaveTheFixedForm) {
   const std::string hash = accounts::hashSecret("correct horse");
-  EXPECT_TRUE(hash.starts_with("$argon2id$")) << hash;  // what a users file's password_hash takes
+  EXPECT_TRUE(hash.starts_with("$argon2id$")) << hash;     // what a users file's password_hash takes
   EXPECT_NE(hash, accounts::hashSecret("correct horse"));  // salted
   EXPECT_TRUE(accounts::verifySecret(hash, "correct horse"));
   EXPECT_FALSE(accounts::verifySecret(hash, "correct horse "));
@@ -237,7 +241,7 @@ TEST_F(AccountsTest, StringsFromTheWireAreBoundedAndTheFieldNamed) {
   EXPECT_EQ(long_password.status, ReplyStatus::Invalid);
   EXPECT_EQ(long_password.field, "password");
   EXPECT_EQ(login("Alice\n", "a-password", kT0).field, "user");  // control characters
-  EXPECT_EQ(accounts_->attempts("login:alice"), Attempts{});      // none of them counted as a try
+  EXPECT_EQ(accounts_->attempts("login:alice"), Attempts{});     // none of them counted as a try
 }
 
 // --- managing users --------------------------------------------------------------------------
@@ -251,11 +255,12 @@ TEST_F(AccountsTest, OnlyAdministratorsManageUsersAndReadTheAudit) {
     r.identity = "cli";
     return s.manageUser(r, kT0 + 10);
   };
-  for (const UserRequest& r : {UserRequest{.op = UserOp::Add, .name = "Eve", .email = "eve@example.org", .secret = "eve-password"},
-                               UserRequest{.op = UserOp::Remove, .name = "Bob"},
-                               UserRequest{.op = UserOp::Role, .name = "Alice", .administrator = true},
-                               UserRequest{.op = UserOp::Password, .name = "Bob", .secret = "bobs-new-password"},
-                               UserRequest{.op = UserOp::Pin, .name = "Bob", .secret = "1234"}})
+  for (const UserRequest& r :
+       {UserRequest{.op = UserOp::Add, .name = "Eve", .email = "eve@example.org", .secret = "eve-password"},
+        UserRequest{.op = UserOp::Remove, .name = "Bob"},
+        UserRequest{.op = UserOp::Role, .name = "Alice", .administrator = true},
+        UserRequest{.op = UserOp::Password, .name = "Bob", .secret = "bobs-new-password"},
+        UserRequest{.op = UserOp::Pin, .name = "Bob", .secret = "1234"}})
     EXPECT_EQ(as(alice, r).status, ReplyStatus::Unauthorized) << toString(r.op);
   EXPECT_FALSE(accounts_->find("Eve"));
   EXPECT_EQ(accounts_->find("Alice")->user.role, UserRole::User);
@@ -274,7 +279,8 @@ TEST_F(AccountsTest, OnlyAdministratorsManageUsersAndReadTheAudit) {
   EXPECT_EQ(login("Alice", "alice-new-password", kT0 + 11).status, ReplyStatus::Success);
 
   // An administrator does the rest.
-  EXPECT_EQ(as(root, {.op = UserOp::Add, .name = "Eve", .email = "eve@example.org", .secret = "short"}).field, "secret");
+  EXPECT_EQ(as(root, {.op = UserOp::Add, .name = "Eve", .email = "eve@example.org", .secret = "short"}).field,
+            "secret");
   EXPECT_EQ(as(root, {.op = UserOp::Add, .name = "Eve", .email = "eve@example.org", .secret = "eve-password"}).status,
             ReplyStatus::Success);
   EXPECT_EQ(as(root, {.op = UserOp::Add, .name = "eve", .email = "e@example.org", .secret = "eve-password"}).status,
@@ -342,7 +348,8 @@ TEST_F(AccountsTest, DialogPolicyNameTakesTheOwnersOrAnAdministratorsName) {
   EXPECT_TRUE(s.mayCancel(dialog, {.requester = "Root"}, taskOf("Alice"), kT0).allowed);
   EXPECT_FALSE(s.mayCancel(dialog, {.requester = "Bob"}, taskOf("Alice"), kT0).allowed);
   EXPECT_FALSE(s.mayCancel(dialog, {}, taskOf("Alice"), kT0).allowed);
-  EXPECT_NE(s.mayCancel(dialog, {.requester = "alice"}, taskOf("Alice"), kT0).by.find("cobot1's dialog"), std::string::npos);
+  EXPECT_NE(s.mayCancel(dialog, {.requester = "alice"}, taskOf("Alice"), kT0).by.find("cobot1's dialog"),
+            std::string::npos);
 }
 
 TEST_F(AccountsTest, DialogPolicyPinWantsTheOwnersPinAndThrottlesWrongOnes) {
@@ -369,7 +376,8 @@ TEST_F(AccountsTest, DialogPolicyPinWantsTheOwnersPinAndThrottlesWrongOnes) {
   EXPECT_TRUE(s.mayCancel(dialog, {.requester = "Root", .pin = "9999"}, taskOf("Alice"), kT0 + 2).allowed);
   EXPECT_FALSE(s.mayCancel(dialog, {.requester = "Bob", .pin = "9999"}, taskOf("Alice"), kT0 + 2).allowed);
   // Guessing: after three wrong PINs even the right one waits.
-  for (int i = 0; i < 3; ++i) s.mayCancel(dialog, {.requester = "x", .pin = "000" + std::to_string(i)}, taskOf("Alice"), kT0 + 3);
+  for (int i = 0; i < 3; ++i)
+    s.mayCancel(dialog, {.requester = "x", .pin = "000" + std::to_string(i)}, taskOf("Alice"), kT0 + 3);
   const auto held = s.mayCancel(dialog, {.requester = "x", .pin = "2468"}, taskOf("Alice"), kT0 + 4);
   EXPECT_FALSE(held.allowed);
   EXPECT_NE(held.reason.find("try again"), std::string::npos) << held.reason;
@@ -425,7 +433,8 @@ TEST_F(GateTest, TheOwnerOfABookingIsTheSignedInUserUnlessAnAdministratorBooksFo
   auto& g = gate();
   const std::string alice = tokenOf("Alice", "alice-password");
   const std::string root = tokenOf("Root", "root-password");
-  const auto replies = g.bookBatch({trip(alice), trip(alice, "bob"), trip(""), trip(root, "Bob"), trip(alice, "ALICE")}, kT0);
+  const auto replies =
+      g.bookBatch({trip(alice), trip(alice, "bob"), trip(""), trip(root, "Bob"), trip(alice, "ALICE")}, kT0);
   ASSERT_EQ(replies.size(), 5u);
   EXPECT_EQ(replies[0].status, ReplyStatus::Success) << replies[0].reason;
   EXPECT_EQ(replies[1].status, ReplyStatus::Unauthorized);
@@ -448,7 +457,8 @@ TEST_F(GateTest, ANonOwnerCannotCancelTheOwnerAndAnAdministratorCan) {
   const auto first = g.bookBatch({trip(alice)}, kT0)[0];
   const auto second = g.bookBatch({trip(alice)}, kT0)[0];
   // Bob typing Alice's name changes nothing: the cancel is decided on who is signed in.
-  const auto refused = g.cancel({.token = bob, .task_id = first.task_id, .requester = "Alice", .identity = "cli-b"}, kT0 + 1);
+  const auto refused =
+      g.cancel({.token = bob, .task_id = first.task_id, .requester = "Alice", .identity = "cli-b"}, kT0 + 1);
   EXPECT_EQ(refused.status, ReplyStatus::Unauthorized);
   EXPECT_EQ(store_->getTask(first.task_id)->task.status, TaskStatus::Scheduled);
   EXPECT_EQ(g.cancel({.token = alice, .task_id = first.task_id}, kT0 + 2).status, ReplyStatus::Success);
@@ -490,11 +500,13 @@ TEST_F(GateTest, ARobotsDialogBooksOnItsRobotAndNothingElse) {
   const auto long_name = g.cancel({.robot = "cobot1", .requester = std::string(65, 'n'), .via_robot = "cobot1"}, kT0);
   EXPECT_EQ(long_name.status, ReplyStatus::Invalid);
   EXPECT_EQ(long_name.field, "requester");
-  EXPECT_EQ(g.cancel({.robot = "cobot1", .requester = "Alice", .pin = std::string(13, '1'), .via_robot = "cobot1"}, kT0).field,
+  EXPECT_EQ(g.cancel({.robot = "cobot1", .requester = "Alice", .pin = std::string(13, '1'), .via_robot = "cobot1"}, kT0)
+                .field,
             "pin");
   // Its cancel is the dialog policy's (name, by default), for its own robot's current task only.
-  EXPECT_EQ(g.cancel({.task_id = replies[0].task_id, .requester = "a passer-by", .via_robot = "cobot1"}, kT0 + 1).status,
-            ReplyStatus::Unauthorized);
+  EXPECT_EQ(
+      g.cancel({.task_id = replies[0].task_id, .requester = "a passer-by", .via_robot = "cobot1"}, kT0 + 1).status,
+      ReplyStatus::Unauthorized);
 }
 
 TEST_F(GateTest, AUserSeesOthersTasksButNotTheirAddressesOrMessages) {

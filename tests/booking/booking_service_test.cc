@@ -11,10 +11,10 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <filesystem>
 #include <memory>
-#include <unistd.h>
 
 namespace cobot::server {
 namespace {
@@ -55,8 +55,11 @@ Task go(const std::string& to, TimeMs start, TimeMs end, const std::string& owne
 }
 
 BookingRequest window(Task task, const std::string& request_id = {}) {
-  return BookingRequest{.client_id = request_id.empty() ? "" : "test-client", .request_id = request_id,
-                        .mode = BookingMode::Window, .robot = "", .task = std::move(task)};
+  return BookingRequest{.client_id = request_id.empty() ? "" : "test-client",
+                        .request_id = request_id,
+                        .mode = BookingMode::Window,
+                        .robot = "",
+                        .task = std::move(task)};
 }
 
 BookingRequest onRobot(BookingMode mode, const std::string& robot, Task task) {
@@ -86,10 +89,13 @@ void execOn(const fs::path& path, const std::string& sql) {
 // Makes every commit that includes a new task to `place` fail -- at COMMIT, not before: the
 // task row adds a row that breaks a deferred foreign key.
 void failCommitsOfTasksTo(const fs::path& path, const std::string& place) {
-  execOn(path, "CREATE TABLE guard_parent (id INTEGER PRIMARY KEY);"
-               "CREATE TABLE guard (parent INTEGER REFERENCES guard_parent(id) DEFERRABLE INITIALLY DEFERRED);"
-               "CREATE TRIGGER refuse_place AFTER INSERT ON tasks WHEN NEW.destination = '" + place + "' "
-               "BEGIN INSERT INTO guard (parent) VALUES (1); END;");
+  execOn(path,
+         "CREATE TABLE guard_parent (id INTEGER PRIMARY KEY);"
+         "CREATE TABLE guard (parent INTEGER REFERENCES guard_parent(id) DEFERRABLE INITIALLY DEFERRED);"
+         "CREATE TRIGGER refuse_place AFTER INSERT ON tasks WHEN NEW.destination = '" +
+             place +
+             "' "
+             "BEGIN INSERT INTO guard (parent) VALUES (1); END;");
 }
 
 class BookingTest : public ::testing::Test {
@@ -190,8 +196,10 @@ TEST_F(BookingTest, EveryTaskTypeCanBeBooked) {
   telepresence.type = TaskType::Telepresence;
   Task multi;
   multi.type = TaskType::MultiObjectDeliver;
-  multi.stops = {{"7401", StopAction::Pickup, "mug"}, {"7430", StopAction::Dropoff, "mug"},
-                 {"7402", StopAction::Pickup, "book"}, {"7404", StopAction::Dropoff, "book"}};
+  multi.stops = {{"7401", StopAction::Pickup, "mug"},
+                 {"7430", StopAction::Dropoff, "mug"},
+                 {"7402", StopAction::Pickup, "book"},
+                 {"7404", StopAction::Dropoff, "book"}};
   multi.window_start = kT0;
   multi.window_end = kT0 + 2 * kHourMs;
   multi.owner_name = "Alice";
@@ -259,9 +267,13 @@ TEST_F(BookingTest, ARobotCarryingAnObjectRefusesNowAndAcceptsAfterCurrent) {
   const std::string robot = booked.robot;
   const TimeMs now = kT0 + 60 * kSecondMs;
   s.onEvent(event(robot, booked.task_id, TaskEventKind::Started, now), now);
-  RobotStatus status{.robot = robot, .stamp = now, .pose = defaultMap().findPlace("7401")->pose,
-                     .mode = RobotMode::Executing, .current_task = booked.task_id,
-                     .current_task_type = TaskType::DeliverObject, .objects_carried = {"coffee"}};
+  RobotStatus status{.robot = robot,
+                     .stamp = now,
+                     .pose = defaultMap().findPlace("7401")->pose,
+                     .mode = RobotMode::Executing,
+                     .current_task = booked.task_id,
+                     .current_task_type = TaskType::DeliverObject,
+                     .objects_carried = {"coffee"}};
   s.onStatus(status, now);
 
   const auto refused = s.book(onRobot(BookingMode::Now, robot, go("7402", 0, 0)), now);
@@ -528,7 +540,8 @@ TEST_F(BookingTest, AnOfferDoesNotRunIntoTheNextTaskAndBooksWhenTaken) {
   EXPECT_EQ(refused.earliest_fit, t + 50 * kSecondMs) << refused.reason;
   EXPECT_TRUE(refused.earliest_fit_proven);
   EXPECT_TRUE(refused.no_fit_reason.empty());
-  EXPECT_NE(refused.reason.find("the earliest start that fits is " + formatIso8601(t + 50 * kSecondMs)), std::string::npos)
+  EXPECT_NE(refused.reason.find("the earliest start that fits is " + formatIso8601(t + 50 * kSecondMs)),
+            std::string::npos)
       << refused.reason;
   const auto taken = s.book(window(go("7405", refused.earliest_fit, refused.earliest_fit + length)), kT0);
   ASSERT_EQ(taken.status, ReplyStatus::Success) << taken.reason;
@@ -541,7 +554,8 @@ TEST_F(BookingTest, AnOfferDoesNotRunIntoTheNextTaskAndBooksWhenTaken) {
   EXPECT_EQ(on_robot.earliest_fit, t + 50 * kSecondMs) << on_robot.reason;
   EXPECT_TRUE(on_robot.earliest_fit_proven);
   const auto taken_on_robot = s.book(
-      onRobot(BookingMode::AfterCurrent, "cobot1", go("7405", on_robot.earliest_fit, on_robot.earliest_fit + length)), kT0);
+      onRobot(BookingMode::AfterCurrent, "cobot1", go("7405", on_robot.earliest_fit, on_robot.earliest_fit + length)),
+      kT0);
   ASSERT_EQ(taken_on_robot.status, ReplyStatus::Success) << taken_on_robot.reason;
   EXPECT_EQ(taken_on_robot.robot, "cobot1");
   EXPECT_EQ(taken_on_robot.planned_start, on_robot.earliest_fit);
@@ -557,7 +571,8 @@ TEST_F(BookingTest, ARefusedNowBookingOffersWhenItsRobotCouldStartIt) {
   EXPECT_NE(refused.reason.find("cobot1 could start it from " + formatIso8601(refused.earliest_fit)), std::string::npos)
       << refused.reason;
   const auto taken = s.book(onRobot(BookingMode::AfterCurrent, "cobot1",
-                                    go("7430", refused.earliest_fit, refused.earliest_fit + 30 * kSecondMs)), kT0);
+                                    go("7430", refused.earliest_fit, refused.earliest_fit + 30 * kSecondMs)),
+                            kT0);
   ASSERT_EQ(taken.status, ReplyStatus::Success) << taken.reason;
   EXPECT_EQ(taken.robot, "cobot1");
 }
@@ -689,8 +704,11 @@ TEST_F(BookingTest, EventsMoveTheStatusAndReplan) {
 TEST_F(BookingTest, AStatusNamingATaskMarksItActive) {
   auto& s = start();
   const auto a = s.book(window(go("7405", kT0, kT0 + kHourMs)), kT0);
-  RobotStatus status{.robot = a.robot, .stamp = kT0 + 1000, .pose = robotAt(a.robot, a.robot == "cobot1" ? "elevator" : "lobby").pose,
-                     .mode = RobotMode::Executing, .current_task = a.task_id};
+  RobotStatus status{.robot = a.robot,
+                     .stamp = kT0 + 1000,
+                     .pose = robotAt(a.robot, a.robot == "cobot1" ? "elevator" : "lobby").pose,
+                     .mode = RobotMode::Executing,
+                     .current_task = a.task_id};
   s.onStatus(status, kT0 + 1000);
   EXPECT_EQ(stored(a.task_id).status, TaskStatus::Active);
 }
@@ -721,8 +739,7 @@ TEST_F(BookingTest, ALostRobotsPendingTasksMoveToTheOther) {
   EXPECT_EQ(orderOn("cobot2", kT0 + 1000).size(), 6u);
   EXPECT_TRUE(notices().empty());
   // A booking for the lost robot itself is refused.
-  EXPECT_EQ(s.book(onRobot(BookingMode::Now, "cobot1", go("7405", 0, 0)), kT0 + 2000).status,
-            ReplyStatus::Infeasible);
+  EXPECT_EQ(s.book(onRobot(BookingMode::Now, "cobot1", go("7405", 0, 0)), kT0 + 2000).status, ReplyStatus::Infeasible);
 }
 
 TEST_F(BookingTest, ALostRobotsTasksFailWithANoticeWhenNobodyCanTakeThem) {
@@ -784,7 +801,7 @@ TEST_F(BookingTest, RestoreRebuildsOpenTasksAndPins) {
       ASSERT_FALSE(sc.tasks.empty());
       EXPECT_EQ(sc.tasks.front().id, urgent.task_id);  // still first
     }
-  EXPECT_EQ(stored(later.task_id).robot, "cobot1");                          // still pinned
+  EXPECT_EQ(stored(later.task_id).robot, "cobot1");  // still pinned
   EXPECT_TRUE(again.takeChangedSchedules(kT0 + 11 * kSecondMs).empty());
   // The pins are the store's columns, which the restart read back.
   const auto pinned = store_->getTask(later.task_id);
@@ -854,7 +871,8 @@ TEST_F(BookingTest, ARequestIdReusedWithDifferentContentIsRefusedAndBooksNothing
   EXPECT_EQ(restart(kT0 + 3000).book(window(go("7405", kT0, kT0 + kHourMs), "req-1"), kT0 + 3000), first);
 
   // Cancels too.
-  CancelRequest cancel{.client_id = "test-client", .request_id = "c-1", .task_id = first.task_id, .requester = "Mallory"};
+  CancelRequest cancel{
+      .client_id = "test-client", .request_id = "c-1", .task_id = first.task_id, .requester = "Mallory"};
   const auto refused = service_->cancel(cancel, kT0 + 4000, refuse("Mallory", "not hers"));
   EXPECT_EQ(refused.status, ReplyStatus::Unauthorized);
   EXPECT_EQ(service_->cancel(cancel, kT0 + 5000, refuse("Mallory", "not hers")), refused);
@@ -869,10 +887,10 @@ TEST_F(BookingTest, WindowTimesOutOfTheSaneRangeAreRefusedBeforeAnyArithmetic) {
   auto& s = start();
   constexpr TimeMs kMax = std::numeric_limits<TimeMs>::max(), kMin = std::numeric_limits<TimeMs>::min();
   const std::vector<std::pair<Task, std::string>> cases{
-      {go("7405", kT0, kMax), "end_time"},             // far in the future: end - start overflowed
+      {go("7405", kT0, kMax), "end_time"},              // far in the future: end - start overflowed
       {go("7405", kMin, kT0 + kHourMs), "start_time"},  // far in the past
       {go("7405", -kHourMs, kT0 + kHourMs), "start_time"},
-      {go("7405", kT0, kLatestTime), "end_time"},       // 2200 is out
+      {go("7405", kT0, kLatestTime), "end_time"},  // 2200 is out
       {go("7405", kEarliestTime - 1, kT0 + kHourMs), "start_time"},
   };
   for (const auto& [task, field] : cases) {
@@ -899,7 +917,8 @@ TEST_F(BookingTest, AnOwnerNameTheJsonWriterWouldRejectIsRefusedAtBooking) {
     EXPECT_EQ(r.field, "owner_name");
     EXPECT_EQ(r.reason.rfind("not valid UTF-8 at byte 4", 0), 0u) << r.reason;
   }
-  const auto good = s.book(window(go("7405", kT0, kT0 + kHourMs, "Zo\xC3\xAB \xE5\xB1\xB1\xE7\x94\xB0 \xF0\x9F\xA4\x96")), kT0);
+  const auto good =
+      s.book(window(go("7405", kT0, kT0 + kHourMs, "Zo\xC3\xAB \xE5\xB1\xB1\xE7\x94\xB0 \xF0\x9F\xA4\x96")), kT0);
   EXPECT_EQ(good.status, ReplyStatus::Success) << good.reason;
   EXPECT_EQ(store_->listTasks().size(), 1u);
 }
@@ -930,13 +949,15 @@ TEST_F(BookingTest, AnEventFromARobotTheTaskIsNotAssignedToIsRefused) {
   ASSERT_EQ(a.robot, "cobot1");
   const TimeMs now = kT0 + kSecondMs;
   for (const std::string forger : {"mallory", "cobot2", ""})
-    for (auto kind : {TaskEventKind::Completed, TaskEventKind::Cancelled, TaskEventKind::Started, TaskEventKind::Failed})
+    for (auto kind :
+         {TaskEventKind::Completed, TaskEventKind::Cancelled, TaskEventKind::Started, TaskEventKind::Failed})
       s.onEvent(event(forger, a.task_id, kind, now), now);
   EXPECT_EQ(stored(a.task_id).status, TaskStatus::Scheduled);
   EXPECT_EQ(s.refusedEvents(), 12u);
   EXPECT_TRUE(notices().empty());
   // A status naming another robot's task does not start it either.
-  s.onStatus(RobotStatus{.robot = "mallory", .stamp = now, .mode = RobotMode::Executing, .current_task = a.task_id}, now);
+  s.onStatus(RobotStatus{.robot = "mallory", .stamp = now, .mode = RobotMode::Executing, .current_task = a.task_id},
+             now);
   EXPECT_EQ(stored(a.task_id).status, TaskStatus::Scheduled);
   // Its own robot's events count.
   s.onEvent(event("cobot1", a.task_id, TaskEventKind::Started, now), now);
@@ -1020,7 +1041,8 @@ TEST_F(BookingTest, ATaskQueryAnswersWithTheNewestTasksUpToItsLimit) {
   options_.max_query_tasks = 2;
   auto& s = start();
   std::vector<TaskId> ids;
-  for (const auto& place : {"7402", "7404", "7430"}) ids.push_back(s.book(window(go(place, kT0, kT0 + 2 * kHourMs)), kT0).task_id);
+  for (const auto& place : {"7402", "7404", "7430"})
+    ids.push_back(s.book(window(go(place, kT0, kT0 + 2 * kHourMs)), kT0).task_id);
   const auto reply = s.query({.kind = QueryKind::Tasks}, kT0);
   ASSERT_EQ(reply.tasks.size(), 2u);
   EXPECT_EQ(reply.tasks[0].id, ids[1]);
@@ -1030,7 +1052,8 @@ TEST_F(BookingTest, ATaskQueryAnswersWithTheNewestTasksUpToItsLimit) {
 
 TEST(Planner, BuildsBlocksPinsAndLeavesOutDeadRobotsAndUnknownPlaces) {
   Planner planner(oracle(), {});
-  std::vector<RobotState> robots = {robotAt("cobot1", "elevator"), robotAt("cobot2", "lobby"), robotAt("cobot3", "7401")};
+  std::vector<RobotState> robots = {robotAt("cobot1", "elevator"), robotAt("cobot2", "lobby"),
+                                    robotAt("cobot3", "7401")};
   robots[2].alive = false;
   Task a = go("7405", kT0, kT0 + kHourMs);
   a.id = 1;

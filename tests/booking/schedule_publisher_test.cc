@@ -48,7 +48,8 @@ TEST(SchedulePublisher, ASmallShiftIsNotSentAgainAnythingElseIs) {
   auto moved = publisher.takeChanged(kRobots, {{"cobot1", {planned(1, kStart + kTolerance)}}}, kStart + 2);
   ASSERT_EQ(moved.size(), 1u);
   EXPECT_EQ(moved[0].revision, kStart + 1);
-  auto other_field = publisher.takeChanged(kRobots, {{"cobot1", {planned(1, kStart + kTolerance, "7416")}}}, kStart + 3);
+  auto other_field =
+      publisher.takeChanged(kRobots, {{"cobot1", {planned(1, kStart + kTolerance, "7416")}}}, kStart + 3);
   ASSERT_EQ(other_field.size(), 1u);
   auto another_task = publisher.takeChanged(
       kRobots, {{"cobot1", {planned(1, kStart + kTolerance, "7416")}}, {"cobot2", {planned(2, kStart)}}}, kStart + 4);
@@ -76,7 +77,8 @@ TEST(SchedulePublisher, ANewLifetimeSendsEverythingAboveTheOldRevisions) {
   SchedulePublisher publisher(kTolerance);
   publisher.restart(kStart);
   const std::map<std::string, std::vector<Task>> plan{{"cobot1", {planned(1, kStart)}}};
-  for (int i = 0; i < 5; ++i) publisher.takeChanged(kRobots, {{"cobot1", {planned(1, kStart + i * kMinuteMs)}}}, kStart);
+  for (int i = 0; i < 5; ++i)
+    publisher.takeChanged(kRobots, {{"cobot1", {planned(1, kStart + i * kMinuteMs)}}}, kStart);
   const std::int64_t before = publisher.revision("cobot1");
   // A restart a minute later: its revisions start at its own start time.
   publisher.restart(kStart + kMinuteMs);

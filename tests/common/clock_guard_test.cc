@@ -79,8 +79,7 @@ TEST(ClockGuard, ABurstOfEqualOrInterruptedForgedSamplesIsNeverTaken) {
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(guard.check(1'000'000, 1.0, t0), Verdict::Take);
   const TimeMs far = 7'258'118'400'000;  // the latest sane time, as a fuzzer sends it again and again
-  for (int i = 1; i <= 40; ++i)
-    EXPECT_EQ(guard.check(far, 1.0, t0 + i * 50ms), Verdict::TooFarAhead) << i;
+  for (int i = 1; i <= 40; ++i) EXPECT_EQ(guard.check(far, 1.0, t0 + i * 50ms), Verdict::TooFarAhead) << i;
   // Rising forged samples, but the real clock's samples come in between.
   for (int i = 1; i <= 40; ++i) {
     EXPECT_EQ(guard.check(far - 1000 + i, 1.0, t0 + 2s + i * 50ms), Verdict::TooFarAhead) << i;

@@ -1,7 +1,7 @@
 // The small shared helpers: ASCII case folding (names compare without case, other bytes as
 // they are) and the "ID@PLACE" of --robot.
-#include "common/fleet.h"
 #include "common/text.h"
+#include "common/fleet.h"
 
 #include <gtest/gtest.h>
 

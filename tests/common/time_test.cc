@@ -47,7 +47,8 @@ TEST(Time, RelativeTimesAndExtremesNeverOverflow) {
   EXPECT_EQ(addTimes(kEarliestTime, kHourMs), std::optional<TimeMs>(kEarliestTime + kHourMs));
   // Far outside gmtime's years the number is written as it is.
   EXPECT_EQ(formatIso8601(kMax), std::to_string(kMax) + " ms since 1970");
-  EXPECT_EQ(formatIso8601(std::numeric_limits<TimeMs>::min()), std::to_string(std::numeric_limits<TimeMs>::min()) + " ms since 1970");
+  EXPECT_EQ(formatIso8601(std::numeric_limits<TimeMs>::min()),
+            std::to_string(std::numeric_limits<TimeMs>::min()) + " ms since 1970");
   EXPECT_EQ(formatIso8601(kEarliestTime), "2000-01-01T00:00:00Z");
   EXPECT_EQ(formatIso8601(kLatestTime), "2200-01-01T00:00:00Z");
   EXPECT_TRUE(isSaneTime(kEarliestTime));

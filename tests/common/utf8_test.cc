@@ -12,9 +12,9 @@ namespace cobot {
 namespace {
 
 TEST(Utf8, TakesWellFormedTextOfEveryLength) {
-  for (const std::string ok : {"", "Ann", "Zo\xC3\xAB", "\xE5\xB1\xB1\xE7\x94\xB0", "\xF0\x9F\xA4\x96",
-                               "\xC2\x80", "\xDF\xBF", "\xE0\xA0\x80", "\xED\x9F\xBF", "\xEE\x80\x80",
-                               "\xEF\xBF\xBF", "\xF0\x90\x80\x80", "\xF4\x8F\xBF\xBF"})
+  for (const std::string ok :
+       {"", "Ann", "Zo\xC3\xAB", "\xE5\xB1\xB1\xE7\x94\xB0", "\xF0\x9F\xA4\x96", "\xC2\x80", "\xDF\xBF", "\xE0\xA0\x80",
+        "\xED\x9F\xBF", "\xEE\x80\x80", "\xEF\xBF\xBF", "\xF0\x90\x80\x80", "\xF4\x8F\xBF\xBF"})
     EXPECT_TRUE(isValidUtf8(ok)) << ::testing::PrintToString(ok);
 }
 
@@ -48,8 +48,8 @@ TEST(Utf8, AgreesWithTheJsonWriterOnRandomBytes) {
   constexpr std::uint64_t kSeed = 20261221;
   std::mt19937_64 rng(kSeed);
   // Bytes drawn mostly from the interesting ranges: lead bytes, continuation bytes and ASCII.
-  const std::vector<unsigned char> pool{0x41, 0x7F, 0x80, 0x8F, 0x90, 0x9F, 0xA0, 0xBF, 0xC0, 0xC1, 0xC2, 0xDF,
-                                        0xE0, 0xED, 0xEF, 0xF0, 0xF4, 0xF5, 0xFF};
+  const std::vector<unsigned char> pool{0x41, 0x7F, 0x80, 0x8F, 0x90, 0x9F, 0xA0, 0xBF, 0xC0, 0xC1,
+                                        0xC2, 0xDF, 0xE0, 0xED, 0xEF, 0xF0, 0xF4, 0xF5, 0xFF};
   int valid = 0;
   for (int i = 0; i < 20'000; ++i) {
     std::string s(rng() % 8, '\0');

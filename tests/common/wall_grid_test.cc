@@ -143,7 +143,10 @@ TEST(WallGrid, VisitsEveryWallNearASegmentAndOnlyNearOnes) {
     if (i % 7 == 3) b = a;          // no motion at all
     const double r = i % 11 == 0 ? 0.0 : reach(rng);
     expectTheWallsNear(
-        walls, r, cell, [&](const Segment& w) { return distanceSegmentToSegment({a, b}, w); },
+        walls, r, cell,
+        [&](const Segment& w) {
+          return distanceSegmentToSegment({a, b}, w);
+        },
         [&](auto visit) { return grid.forWallsAlong(a, b, r, visit); });
   }
 }

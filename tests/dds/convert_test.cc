@@ -39,15 +39,23 @@ void expectRoundTrip(const Core& core) {
 TEST(Convert, TaskRoundTrip) { expectRoundTrip<msg::TaskDescriptor>(fullTask()); }
 
 TEST(Convert, BookingRoundTrips) {
-  expectRoundTrip<msg::BookingRequest>(BookingRequest{"cli", "r1", kToken, BookingMode::AfterCurrent, "cobot1", fullTask()});
-  expectRoundTrip<msg::BookingReply>(BookingReply{"cli", "r1", ReplyStatus::Infeasible, "conflicts with 3", "end_time", 9,
-                                                  "cobot1", 100, 200, 300, true, ""});
-  expectRoundTrip<msg::BookingReply>(BookingReply{"cli", "r1", ReplyStatus::Infeasible, "conflicts with 3", "", 0,
-                                                  "", 0, 0, 0, false, "no start on the candidate grid up to ... fits"});
+  expectRoundTrip<msg::BookingRequest>(
+      BookingRequest{"cli", "r1", kToken, BookingMode::AfterCurrent, "cobot1", fullTask()});
+  expectRoundTrip<msg::BookingReply>(BookingReply{"cli", "r1", ReplyStatus::Infeasible, "conflicts with 3", "end_time",
+                                                  9, "cobot1", 100, 200, 300, true, ""});
+  expectRoundTrip<msg::BookingReply>(BookingReply{"cli", "r1", ReplyStatus::Infeasible, "conflicts with 3", "", 0, "",
+                                                  0, 0, 0, false, "no start on the candidate grid up to ... fits"});
   expectRoundTrip<msg::CancelRequest>(CancelRequest{"cli", "r2", kToken, 0, "cobot1", "Adam", "2468"});
-  expectRoundTrip<msg::CancelReply>(CancelReply{"cli", "r2", ReplyStatus::Unauthorized, "a PIN is needed", "pin", 5, "Eve"});
+  expectRoundTrip<msg::CancelReply>(
+      CancelReply{"cli", "r2", ReplyStatus::Unauthorized, "a PIN is needed", "pin", 5, "Eve"});
   expectRoundTrip<msg::QueryRequest>(QueryRequest{"cli", "r3", kToken, QueryKind::Tasks, "cobot1", "pending"});
-  QueryReply q{"cli", "r3", ReplyStatus::Success, "", "server", 77, {fullTask(), fullTask()},
+  QueryReply q{"cli",
+               "r3",
+               ReplyStatus::Success,
+               "",
+               "server",
+               77,
+               {fullTask(), fullTask()},
                {{"Adam", "adam@example.org", false}, {"Root", "root@example.org", true}}};
   expectRoundTrip<msg::QueryReply>(q);
 }
@@ -61,7 +69,10 @@ TEST(Convert, AccountRoundTrips) {
       UserRequest{"cli", "r7", kToken, UserOp::Pin, "Adam", "adam@example.org", true, "2468"});
   expectRoundTrip<msg::UserReply>(UserReply{"cli", "r7", ReplyStatus::Invalid, "a PIN is 4 to 12 digits", "secret"});
   expectRoundTrip<msg::AuditRequest>(AuditRequest{"cli", "r8", kToken, 1'800'000'000'000});
-  expectRoundTrip<msg::AuditReply>(AuditReply{"cli", "r8", ReplyStatus::Success, "",
+  expectRoundTrip<msg::AuditReply>(AuditReply{"cli",
+                                              "r8",
+                                              ReplyStatus::Success,
+                                              "",
                                               {{1, 100, "cancel", "Adam", "cli", "cobot1", "task 3"},
                                                {2, 200, "login-failed", "Eve", "cli-2", "", "wrong password"}},
                                               true});

@@ -11,10 +11,10 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
 #include <deque>
 #include <map>
 #include <mutex>
-#include <csignal>
 #include <thread>
 
 namespace cobot::dds {
@@ -35,9 +35,12 @@ using namespace std::chrono_literals;
                                                      waiting.push_back(wire);
                                                    });
   // The parent's other request topics (cancel, query, session) need readers too, for waitForServer.
-  auto cancel_reader = node.reader<msg::CancelRequest>(topics::request(topics::kCancel), qos::kRequest, [](const auto&) {});
-  auto query_reader = node.reader<msg::QueryRequest>(topics::request(topics::kQuery), qos::kRequest, [](const auto&) {});
-  auto session_reader = node.reader<msg::SessionRequest>(topics::request(topics::kSession), qos::kRequest, [](const auto&) {});
+  auto cancel_reader =
+      node.reader<msg::CancelRequest>(topics::request(topics::kCancel), qos::kRequest, [](const auto&) {});
+  auto query_reader =
+      node.reader<msg::QueryRequest>(topics::request(topics::kQuery), qos::kRequest, [](const auto&) {});
+  auto session_reader =
+      node.reader<msg::SessionRequest>(topics::request(topics::kSession), qos::kRequest, [](const auto&) {});
   std::map<std::string, std::unique_ptr<Writer<msg::BookingReply>>> replies;
   int answered = 0;
   for (int i = 0; i < 6000; ++i) {  // killed by the parent
@@ -48,7 +51,8 @@ using namespace std::chrono_literals;
     }
     for (const auto& wire : batch) {
       auto& writer = replies[wire.reply_to()];
-      if (!writer) writer = node.writer<msg::BookingReply>(topics::reply(topics::kBooking, wire.reply_to()), qos::kReply);
+      if (!writer)
+        writer = node.writer<msg::BookingReply>(topics::reply(topics::kBooking, wire.reply_to()), qos::kReply);
       const auto request = fromWire<BookingRequest>(wire);
       BookingReply reply;
       reply.client_id = request.client_id;

@@ -56,9 +56,17 @@ msg::BookingRequest goodBooking() {
 }
 
 msg::RobotStatus goodStatus() {
-  RobotStatus s{.robot = "cobot1", .stamp = kT0, .pose = {18.5, 21.2, 1.5}, .pose_confidence = 1.0,
-                .mode = RobotMode::Executing, .current_task = 3, .current_action = "navigate",
-                .destination = "7405", .eta = kT0 + kMinuteMs, .objects_carried = {"coffee"}, .schedule_revision = 4};
+  RobotStatus s{.robot = "cobot1",
+                .stamp = kT0,
+                .pose = {18.5, 21.2, 1.5},
+                .pose_confidence = 1.0,
+                .mode = RobotMode::Executing,
+                .current_task = 3,
+                .current_action = "navigate",
+                .destination = "7405",
+                .eta = kT0 + kMinuteMs,
+                .objects_carried = {"coffee"},
+                .schedule_revision = 4};
   return toWire<msg::RobotStatus>(s);
 }
 
@@ -72,7 +80,7 @@ msg::LaserScan goodScan() {
   s.range_max(10.0f);
   std::vector<float> ranges(181, 3.0f);
   ranges[5] = std::numeric_limits<float>::infinity();  // no return (REP 117), as the simulator sends it
-  ranges[6] = 25.0f;                                  // beyond range_max: no return too
+  ranges[6] = 25.0f;                                   // beyond range_max: no return too
   s.ranges(ranges);
   return s;
 }
@@ -114,7 +122,13 @@ TEST(Validate, WhatTheFleetSendsPasses) {
   EXPECT_EQ(validate(toWire<msg::CancelRequest>(CancelRequest{"c", "r", "", 3, "cobot1", "Ann"})), std::nullopt);
   EXPECT_EQ(validate(toWire<msg::QueryRequest>(QueryRequest{"c", "r", "", QueryKind::Tasks, "cobot1", "pending"})),
             std::nullopt);
-  QueryReply reply{"c", "r", ReplyStatus::Success, "", "cobot-server", kT0, {fromWire<Task>(goodTask())},
+  QueryReply reply{"c",
+                   "r",
+                   ReplyStatus::Success,
+                   "",
+                   "cobot-server",
+                   kT0,
+                   {fromWire<Task>(goodTask())},
                    {{"Ann", "ann@example.org", true}}};
   EXPECT_EQ(validate(toWire<msg::QueryReply>(reply)), std::nullopt);
   EXPECT_EQ(validate(toWire<msg::SetPoseRequest>(SetPoseRequest{"c", "r", "cobot1", {1, 2, 3}, 0.5, 0.1})),

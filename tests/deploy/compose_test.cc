@@ -1,10 +1,10 @@
 // deploy/compose.yaml: Debian's `docker-compose config` accepts it (skipped when docker-compose
 // is not installed), and it runs the same processes as the launcher, all on the udp profile
 // (secure_udp when COBOT_DDS_PROFILE says so, with the keys mounted at /keys).
-#include "tests/testing/shell.h"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+#include "tests/testing/shell.h"
 
 #include <sys/wait.h>
 

@@ -1,7 +1,7 @@
 // Fleet files: the shipped one, every key read, and each kind of bad input rejected with the
 // file, the line and the key.
-#include "common/config.h"
 #include "deploy/launcher/fleet.h"
+#include "common/config.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -68,7 +68,9 @@ TEST(FleetFile, ServerOnlyFleetTakesDefaults) {
   EXPECT_EQ(fleet.restart.backoff_initial, 500);
 }
 
-TEST(FleetFile, NameDefaultsToTheFileName) { EXPECT_EQ(parseFleet("", "dir/night.yaml", "/b", testDefaults()).name, "night"); }
+TEST(FleetFile, NameDefaultsToTheFileName) {
+  EXPECT_EQ(parseFleet("", "dir/night.yaml", "/b", testDefaults()).name, "night");
+}
 
 TEST(FleetFile, EveryKeyIsRead) {
   const Fleet fleet = parse(R"(name: full
@@ -130,7 +132,8 @@ TEST(FleetFile, DiscoveryClientProfileStartsADefaultServer) {
 
 TEST(FleetFile, UnknownKeysNameFileLineAndKey) {
   EXPECT_THAT(errorOf("name: x\nrobts: []\n"), HasSubstr("f.yaml:2: unknown key 'robts'"));
-  EXPECT_THAT(errorOf("name: x\nserver:\n  log_level: info\n  smpt: x\n"), HasSubstr("f.yaml:4 (server): unknown key 'smpt'"));
+  EXPECT_THAT(errorOf("name: x\nserver:\n  log_level: info\n  smpt: x\n"),
+              HasSubstr("f.yaml:4 (server): unknown key 'smpt'"));
   EXPECT_THAT(errorOf("robots:\n  - id: a\n    start: lobby\n    sped: 2\n"),
               HasSubstr("f.yaml:4 (robots[0]): unknown key 'sped'"));
   EXPECT_THAT(errorOf("dds:\n  domian: 3\n"), HasSubstr("f.yaml:2 (dds): unknown key 'domian'"));
@@ -144,7 +147,8 @@ TEST(FleetFile, BadValuesNameTheirLine) {
   EXPECT_THAT(errorOf("dds:\n  profile: wifi\n"), HasSubstr("f.yaml:2 (dds): unknown profile 'wifi'"));
   EXPECT_THAT(errorOf("server:\n  log_level: loud\n"), HasSubstr("f.yaml:2 (server): unknown log level 'loud'"));
   EXPECT_THAT(errorOf("restart:\n  policy: sometimes\n"), HasSubstr("f.yaml:2 (restart): unknown restart policy"));
-  EXPECT_THAT(errorOf("restart:\n  backoff_initial_ms: 0\n"), HasSubstr("f.yaml:2 (restart): 'backoff_initial_ms' must be positive"));
+  EXPECT_THAT(errorOf("restart:\n  backoff_initial_ms: 0\n"),
+              HasSubstr("f.yaml:2 (restart): 'backoff_initial_ms' must be positive"));
   EXPECT_THAT(errorOf("restart:\n  backoff_initial_ms: 900\n  backoff_max_ms: 800\n"),
               HasSubstr("f.yaml:3 (restart): backoff_max_ms must be at least"));
   EXPECT_THAT(errorOf("name: a b\n"), HasSubstr("f.yaml:1: fleet name 'a b'"));
@@ -157,7 +161,8 @@ TEST(FleetFile, BadRobotsNameTheirLine) {
   EXPECT_THAT(errorOf("robots:\n  - id: a\n"), HasSubstr("(robots[0]): missing required key 'start'"));
   EXPECT_THAT(errorOf("robots:\n  - id: a\n    start: lobby\n  - id: a\n    start: elevator\n"),
               HasSubstr("f.yaml:4 (robots[1]): robot id 'a' is used twice"));
-  EXPECT_THAT(errorOf("robots:\n  - id: server\n    start: lobby\n"), HasSubstr("robot id 'server' is used twice (or is a process name)"));
+  EXPECT_THAT(errorOf("robots:\n  - id: server\n    start: lobby\n"),
+              HasSubstr("robot id 'server' is used twice (or is a process name)"));
   EXPECT_THAT(errorOf("robots:\n  - id: a\n    start: Room 9999\n"),
               HasSubstr("f.yaml:3 (robots[0]): unknown start place 'Room 9999' on map"));
   EXPECT_THAT(errorOf("robots:\n  - id: a/b\n    start: lobby\n"), HasSubstr("f.yaml:2 (robots[0]): robot id 'a/b'"));

@@ -1,10 +1,10 @@
 // One real fleet: `cobot-launch up` on a server-only fleet file, the server ready and answering
 // `cobotctl ping`, a SIGKILLed server restarted by the launcher, and `cobot-launch down` leaving
 // no process behind.
-#include "tests/testing/shell.h"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include "tests/testing/shell.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -26,8 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 std::string env(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
@@ -156,7 +156,8 @@ TEST_F(LaunchTest, UpRestartsACrashedServerAndDownStopsEverything) {
   startLauncher();
   std::optional<json> first;
   ASSERT_TRUE(eventually(45s, [&] { return (first = server()) && (*first)["state"] == "running"; }))
-      << "server never ready; launcher output:\n" << upLog();
+      << "server never ready; launcher output:\n"
+      << upLog();
   const int first_pid = (*first)["pid"];
   EXPECT_EQ((*first)["restarts"], 0);
 
@@ -166,9 +167,10 @@ TEST_F(LaunchTest, UpRestartsACrashedServerAndDownStopsEverything) {
 
   ASSERT_EQ(::kill(first_pid, SIGKILL), 0);
   std::optional<json> second;
-  ASSERT_TRUE(eventually(45s, [&] {
-    return (second = server()) && (*second)["state"] == "running" && (*second)["restarts"] == 1;
-  })) << "server not restarted; launcher output:\n" << upLog();
+  ASSERT_TRUE(eventually(
+      45s, [&] { return (second = server()) && (*second)["state"] == "running" && (*second)["restarts"] == 1; }))
+      << "server not restarted; launcher output:\n"
+      << upLog();
   const int second_pid = (*second)["pid"];
   EXPECT_NE(second_pid, first_pid);
   EXPECT_EQ((*second)["last_exit"], "killed by signal 9");
@@ -193,10 +195,13 @@ TEST_F(LaunchTest, UpRestartsACrashedServerAndDownStopsEverything) {
 TEST_F(LaunchTest, ADiscoveryServerComesFirstAndCarriesDiscovery) {
   writeFleet(", discovery_server: {}");
   startLauncher();
-  ASSERT_TRUE(eventually(45s, [&] {
-    auto s = server();
-    return s && (*s)["state"] == "running";
-  })) << "server never ready; launcher output:\n" << upLog();
+  ASSERT_TRUE(eventually(45s,
+                         [&] {
+                           auto s = server();
+                           return s && (*s)["state"] == "running";
+                         }))
+      << "server never ready; launcher output:\n"
+      << upLog();
   const auto discovery = process("discovery");
   ASSERT_TRUE(discovery);
   EXPECT_EQ((*discovery)["state"], "running");

@@ -76,7 +76,8 @@ TEST(Plan, OfficeFleetStartsSimThenServerThenRobots) {
 }
 
 TEST(Plan, ServerOnlyFleetRunsOnWallTime) {
-  const auto specs = planFleet(parseFleet("server: {users: u.yaml, smtp: 'smtp://h:25'}\n", "lone.yaml", "/b", testDefaults()), kBin);
+  const auto specs =
+      planFleet(parseFleet("server: {users: u.yaml, smtp: 'smtp://h:25'}\n", "lone.yaml", "/b", testDefaults()), kBin);
   ASSERT_THAT(names(specs), ElementsAre("server"));
   EXPECT_FALSE(has(specs[0], "--sim-clock"));
   EXPECT_FALSE(has(specs[0], "--robot"));
@@ -87,9 +88,10 @@ TEST(Plan, ServerOnlyFleetRunsOnWallTime) {
 }
 
 TEST(Plan, DiscoveryServerComesFirst) {
-  const auto specs = planFleet(parseFleet("dds: {profile: discovery_client, profiles: p.xml}\nrobots: [{id: r, start: lobby}]\n",
-                                          "ds.yaml", "/b", testDefaults()),
-                               kBin);
+  const auto specs =
+      planFleet(parseFleet("dds: {profile: discovery_client, profiles: p.xml}\nrobots: [{id: r, start: lobby}]\n",
+                           "ds.yaml", "/b", testDefaults()),
+                kBin);
   ASSERT_THAT(names(specs), ElementsAre("discovery", "server", "r"));
   EXPECT_THAT(specs[0].argv, ElementsAre("/opt/cobot/bin/cobot-discovery", "--domain", "17", "--profile",
                                          "discovery_server", "--profiles", "/b/p.xml"));

@@ -10,9 +10,9 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(State, SnapshotMovesTimesToWallClock) {
-  std::vector<ProcessStatus> status{{.name = "server", .state = ProcessState::Running, .pid = 42, .restarts = 2, .started_at = 1000},
-                                    {.name = "sim", .state = ProcessState::Backoff, .started_at = 3000,
-                                     .last_exit = ExitStatus{.code = 1}}};
+  std::vector<ProcessStatus> status{
+      {.name = "server", .state = ProcessState::Running, .pid = 42, .restarts = 2, .started_at = 1000},
+      {.name = "sim", .state = ProcessState::Backoff, .started_at = 3000, .last_exit = ExitStatus{.code = 1}}};
   const auto processes = snapshot(status, 5000, 1'700'000'005'000);
   ASSERT_EQ(processes.size(), 2u);
   EXPECT_EQ(processes[0].started_at, 1'700'000'001'000);
@@ -23,9 +23,17 @@ TEST(State, SnapshotMovesTimesToWallClock) {
 }
 
 TEST(State, JsonRoundTrip) {
-  LauncherState state{.launcher_pid = 7, .fleet = "f.yaml", .name = "office", .domain = 12, .profile = "udp",
+  LauncherState state{.launcher_pid = 7,
+                      .fleet = "f.yaml",
+                      .name = "office",
+                      .domain = 12,
+                      .profile = "udp",
                       .updated_at = 99,
-                      .processes = {{.name = "server", .pid = 8, .state = "running", .restarts = 1, .started_at = 50,
+                      .processes = {{.name = "server",
+                                     .pid = 8,
+                                     .state = "running",
+                                     .restarts = 1,
+                                     .started_at = 50,
                                      .last_exit = "killed by signal 9"}}};
   const auto back = parseState(toJson(state));
   ASSERT_TRUE(back);
@@ -45,10 +53,14 @@ TEST(State, JsonRoundTrip) {
 }
 
 TEST(State, StatusTable) {
-  LauncherState state{.launcher_pid = 7, .fleet = "f.yaml", .name = "office", .domain = 12, .profile = "loopback",
-                      .processes = {{.name = "server", .pid = 8, .state = "running", .restarts = 1, .started_at = 1000},
-                                    {.name = "cobot1", .pid = 0, .state = "backoff", .restarts = 3,
-                                     .last_exit = "exit code 2"}}};
+  LauncherState state{
+      .launcher_pid = 7,
+      .fleet = "f.yaml",
+      .name = "office",
+      .domain = 12,
+      .profile = "loopback",
+      .processes = {{.name = "server", .pid = 8, .state = "running", .restarts = 1, .started_at = 1000},
+                    {.name = "cobot1", .pid = 0, .state = "backoff", .restarts = 3, .last_exit = "exit code 2"}}};
   const std::string table = formatStatus(state, 1000 + 125'000, true);
   EXPECT_THAT(table, HasSubstr("fleet 'office' (f.yaml) on DDS domain 12, profile loopback: launcher pid 7\n"));
   EXPECT_THAT(table, HasSubstr("PROCESS      PID  STATE     RESTARTS    UPTIME  LAST EXIT\n"));

@@ -135,9 +135,10 @@ TEST(Supervisor, ARunThatLastedResetsTheBackoff) {
 }
 
 TEST(Supervisor, RestartPolicies) {
-  for (auto [policy, exit, restarts] :
-       {std::tuple{RestartOptions::Policy::OnFailure, kClean, false}, std::tuple{RestartOptions::Policy::OnFailure, kCrash, true},
-        std::tuple{RestartOptions::Policy::Always, kClean, true}, std::tuple{RestartOptions::Policy::Never, kCrash, false}}) {
+  for (auto [policy, exit, restarts] : {std::tuple{RestartOptions::Policy::OnFailure, kClean, false},
+                                        std::tuple{RestartOptions::Policy::OnFailure, kCrash, true},
+                                        std::tuple{RestartOptions::Policy::Always, kClean, true},
+                                        std::tuple{RestartOptions::Policy::Never, kCrash, false}}) {
     FakeControl control;
     auto o = options();
     o.policy = policy;

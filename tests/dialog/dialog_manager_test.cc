@@ -61,7 +61,8 @@ TEST(DialogManager, TheWholeDialogIsCapped) {
   w.dialog.start(kT0);
   TimeMs t = kT0;
   DialogStep s;
-  for (int i = 0; i < 1000 && w.dialog.active(); ++i) s = w.dialog.hear(i % 2 ? "yes" : "what are you doing", t += 5 * kSecondMs);
+  for (int i = 0; i < 1000 && w.dialog.active(); ++i)
+    s = w.dialog.hear(i % 2 ? "yes" : "what are you doing", t += 5 * kSecondMs);
   EXPECT_FALSE(w.dialog.active());
   EXPECT_LE(t - kT0, DialogOptions{}.max_dialog + 5 * kSecondMs);
 }
@@ -340,7 +341,8 @@ TEST(DialogManager, ACancelRefusedForOneNameAsksAgainAndTheOwnerCancels) {
   w.dialog.start(kT0);
   w.dialog.hear("cancel your task", kT0 + 1);
   DialogStep s = w.dialog.hear("Brian", kT0 + 2);
-  EXPECT_EQ(s.say, (std::vector<std::string>{"Sorry, I cannot cancel the task for you.", "Anything else I can do for you?"}));
+  EXPECT_EQ(s.say,
+            (std::vector<std::string>{"Sorry, I cannot cancel the task for you.", "Anything else I can do for you?"}));
   s = w.dialog.hear("cancel your task", kT0 + 3);
   EXPECT_EQ(s.say, (std::vector<std::string>{"May I have your name?"}));
   s = w.dialog.hear("Adam Smith", kT0 + 4);
@@ -394,7 +396,8 @@ TEST(DialogManagerPin, AWrongPinIsRefusedAndNotAskedAgain) {
   World w;
   cancelAsManuela(w);
   const DialogStep s = w.dialog.hear("1 2 3 4", kT0 + 3);
-  EXPECT_EQ(s.say, (std::vector<std::string>{"Sorry, I cannot cancel the task for you.", "Anything else I can do for you?"}));
+  EXPECT_EQ(s.say,
+            (std::vector<std::string>{"Sorry, I cannot cancel the task for you.", "Anything else I can do for you?"}));
   ASSERT_TRUE(w.agent.robot.current);
   // A second cancel in the same dialog asks whose task it is and for the PIN afresh: neither
   // the name nor the wrong PIN was kept.

@@ -56,7 +56,8 @@ class FakeAgent final : public SchedulingAgent {
   // Non-empty: the server's dialog policy is "pin" and this is the owner's PIN.
   std::string owner_pin;
   std::vector<std::string> cancel_pins;
-  CancelResult cancelCurrent(const std::string& robot_id, const std::string& requester, const std::string& pin) override {
+  CancelResult cancelCurrent(const std::string& robot_id, const std::string& requester,
+                             const std::string& pin) override {
     cancel_requests.push_back(requester);
     cancel_pins.push_back(pin);
     if (!robot.current) return {CancelStatus::NoTask, "no current task"};
@@ -97,7 +98,8 @@ struct World {
   World(KnowledgeBase knowledge, DialogOptions options)
       : kb(std::move(knowledge)),
         handler(agent, map_holder()),
-        dialog(kb, handler, [this] { return agent.robot; }, options) {}
+        dialog(
+            kb, handler, [this] { return agent.robot; }, options) {}
 
   static const Map& map_holder() {
     static const Map map = testMap();

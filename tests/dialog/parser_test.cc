@@ -33,18 +33,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Case{"could you take me to the kitchen", Intent::NewTaskNow, TT::DeliverObject, "the kitchen", "here"},
         Case{"Go to the meeting room.", Intent::NewTaskNow, TT::GoToLocation, "the meeting room"},
-        Case{"what are you doing", Intent::Inquiry},
-        Case{"Where are you going?", Intent::Inquiry},
+        Case{"what are you doing", Intent::Inquiry}, Case{"Where are you going?", Intent::Inquiry},
         Case{"bring this to Room 7412 once you are done", Intent::NewTaskLater, TT::DeliverObject, "room 7412", "here"},
         Case{"after your current task take the stapler from 7401 to 7420", Intent::NewTaskLater, TT::DeliverObject,
              "7420", "7401", "stapler"},
-        Case{"never mind, cancel that", Intent::CancelTask},
-        Case{"cancel your task", Intent::CancelTask},
-        Case{"thanks, I got the package", Intent::ThanksGotIt},
-        Case{"yes", Intent::Yes},
-        Case{"yeah that's right", Intent::Yes},
-        Case{"no", Intent::No},
-        Case{"my name is Adam", Intent::Name},
+        Case{"never mind, cancel that", Intent::CancelTask}, Case{"cancel your task", Intent::CancelTask},
+        Case{"thanks, I got the package", Intent::ThanksGotIt}, Case{"yes", Intent::Yes},
+        Case{"yeah that's right", Intent::Yes}, Case{"no", Intent::No}, Case{"my name is Adam", Intent::Name},
         Case{"I'm Adam", Intent::Name}));
 
 INSTANTIATE_TEST_SUITE_P(
@@ -54,19 +49,15 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"go to room 7402 later", Intent::NewTaskLater, TT::GoToLocation, "room 7402"},
         Case{"when you are done go to the elevator", Intent::NewTaskLater, TT::GoToLocation, "the elevator"},
         Case{"escort me to the elevator", Intent::NewTaskNow, TT::DeliverObject, "the elevator", "here"},
-        Case{"I need to go to the kitchen, can you guide me", Intent::NewTaskNow, TT::DeliverObject, "the kitchen", "here"},
+        Case{"I need to go to the kitchen, can you guide me", Intent::NewTaskNow, TT::DeliverObject, "the kitchen",
+             "here"},
         Case{"bring me the stapler from the supply closet", Intent::NewTaskNow, TT::DeliverObject, "here",
              "the supply closet", "stapler"},
         Case{"drop off the mail at room 7410", Intent::NewTaskNow, TT::DeliverObject, "room 7410", "here", "mail"},
-        Case{"what’s your task", Intent::Inquiry},
-        Case{"are you busy right now?", Intent::Inquiry},
-        Case{"abort", Intent::CancelTask},
-        Case{"I don't need you anymore, please cancel", Intent::CancelTask},
-        Case{"thank you", Intent::Thanks},
-        Case{"no thanks", Intent::No},
-        Case{"that is not right", Intent::No},
-        Case{"of course", Intent::Yes},
-        Case{"I am looking for the kitchen", Intent::Unknown},
+        Case{"what’s your task", Intent::Inquiry}, Case{"are you busy right now?", Intent::Inquiry},
+        Case{"abort", Intent::CancelTask}, Case{"I don't need you anymore, please cancel", Intent::CancelTask},
+        Case{"thank you", Intent::Thanks}, Case{"no thanks", Intent::No}, Case{"that is not right", Intent::No},
+        Case{"of course", Intent::Yes}, Case{"I am looking for the kitchen", Intent::Unknown},
         Case{"do it after your current task then", Intent::NewTaskLater},
         Case{"start telepresence in the meeting room", Intent::NewTaskNow, TT::Telepresence, "the meeting room"}));
 
@@ -115,9 +106,7 @@ TEST(Parser, GarbageEmptyHugeAndNonAsciiAreUnknownOrSafe) {
   EXPECT_EQ(big.intent, Intent::NewTaskNow);  // the first sentence still counts
 }
 
-TEST(Parser, NonAsciiNameIsKept) {
-  EXPECT_EQ(parse("my name is José").name, "José");
-}
+TEST(Parser, NonAsciiNameIsKept) { EXPECT_EQ(parse("my name is José").name, "José"); }
 
 TEST(Parser, NBestPrefersTheHypothesisThatParses) {
   const Parse p = parseBest({{"go to the kitten", 0.5}, {"goat of the kitchen", 0.45}, {"who tooth kitchen", 0.6}});

@@ -64,7 +64,8 @@ TEST_F(RequestHandlerTest, FailureIsThePapersSentence) {
 TEST_F(RequestHandlerTest, ATaskOfSomeoneWhoGaveNoNameIsNotBooked) {
   auto r = request(Intent::NewTaskNow, "7405");
   r.user.clear();
-  EXPECT_EQ(handler.handle(r, agent.robot, kNow).say, (std::vector<std::string>{"I am sorry I cannot schedule this task."}));
+  EXPECT_EQ(handler.handle(r, agent.robot, kNow).say,
+            (std::vector<std::string>{"I am sorry I cannot schedule this task."}));
   EXPECT_TRUE(agent.bookings.empty()) << "nobody could ever cancel a task without an owner";
 }
 
@@ -113,7 +114,9 @@ TEST_F(RequestHandlerTest, TaskToSpeechPerType) {
   t.type = TaskType::DeliverMessage;
   EXPECT_EQ(handler.taskToSpeech(t, "Room 7420"), "Delivering your message to Room 7420");
   t.type = TaskType::MultiObjectDeliver;
-  t.stops = {{"7420", StopAction::Pickup, "mug"}, {"7401", StopAction::Dropoff, "mug"}, {"elevator", StopAction::Dropoff, "cup"}};
+  t.stops = {{"7420", StopAction::Pickup, "mug"},
+             {"7401", StopAction::Dropoff, "mug"},
+             {"elevator", StopAction::Dropoff, "cup"}};
   EXPECT_EQ(handler.taskToSpeech(t), "Delivering the mug to Room 7401 and the cup to Elevator");
 }
 

@@ -13,8 +13,8 @@ TEST(SpeakGate, OnePressPerSpeakerPerIntervalAndOnePerOverallInterval) {
   const SpeakPolicy p{.per_speaker = 3 * kSecondMs, .overall = kSecondMs};
   SpeakGate gate(p);
   EXPECT_TRUE(gate.admit("ann", kT0));
-  EXPECT_FALSE(gate.admit("ann", kT0 + 100));                // a double press
-  EXPECT_FALSE(gate.admit("bob", kT0 + p.overall - 1));      // anybody, too soon
+  EXPECT_FALSE(gate.admit("ann", kT0 + 100));            // a double press
+  EXPECT_FALSE(gate.admit("bob", kT0 + p.overall - 1));  // anybody, too soon
   EXPECT_TRUE(gate.admit("bob", kT0 + p.overall));
   EXPECT_FALSE(gate.admit("ann", kT0 + p.per_speaker - 1));  // ann, too soon
   EXPECT_TRUE(gate.admit("ann", kT0 + p.per_speaker));

@@ -17,13 +17,16 @@ TEST(EndToEnd, CarryingRobotIsNotPreempted) {
   Fleet fleet({.robots = {{"cobot1", "lobby"}, {"cobot2", "7441"}}, .rate = 10});
   ASSERT_TRUE(fleet.ready()) << fleet.logs();
 
-  const auto delivery = fleet.book(task(TaskType::DeliverObject, "7443", "7410", "paper"),
-                                   BookingMode::AfterCurrent, "cobot2");
+  const auto delivery =
+      fleet.book(task(TaskType::DeliverObject, "7443", "7410", "paper"), BookingMode::AfterCurrent, "cobot2");
   ASSERT_TRUE(delivery && delivery->status == ReplyStatus::Success) << (delivery ? delivery->reason : "no reply");
-  ASSERT_TRUE(fleet.until([&] {
-    const auto s = fleet.latestStatus("cobot2");
-    return s && s->current_task == delivery->task_id && !s->objects_carried.empty();
-  }, 5 * kMinuteMs)) << fleet.logs();
+  ASSERT_TRUE(fleet.until(
+      [&] {
+        const auto s = fleet.latestStatus("cobot2");
+        return s && s->current_task == delivery->task_id && !s->objects_carried.empty();
+      },
+      5 * kMinuteMs))
+      << fleet.logs();
   // The server follows the same status topic: give it a sim second to have seen the load.
   const TimeMs loaded_at = fleet.simNow();
   fleet.until([&] { return fleet.simNow() > loaded_at + kSecondMs; }, 10 * kMinuteMs);

@@ -44,10 +44,12 @@ class Conversation : public ::testing::Test {
     return trip->task_id;
   }
   bool runningOn(TaskId task) {
-    return fleet().until([&] {
-      const auto s = fleet().latestStatus(kRobot);
-      return s && s->current_task == task && s->mode == RobotMode::Executing;
-    }, fleet().simNow() + 2 * kMinuteMs);
+    return fleet().until(
+        [&] {
+          const auto s = fleet().latestStatus(kRobot);
+          return s && s->current_task == task && s->mode == RobotMode::Executing;
+        },
+        fleet().simNow() + 2 * kMinuteMs);
   }
   std::optional<TaskStatus> statusOf(TaskId id) {
     const auto t = fleet().task(id);
@@ -69,8 +71,8 @@ TEST_F(Conversation, TheOwnerCancelsThroughTwoSayCalls) {
   EXPECT_TRUE(has(asked, "cobot1: May I have your name?")) << asked;
   EXPECT_FALSE(has(asked, "Hello")) << "say pressed Speak\n" << asked;
   const std::string answered = say("adam", "Adam Smith");
-  EXPECT_TRUE(has(answered, "cobot1: Task has been cancelled. Anything else I can do for you?")) << answered
-                                                                                                 << fleet().logs();
+  EXPECT_TRUE(has(answered, "cobot1: Task has been cancelled. Anything else I can do for you?"))
+      << answered << fleet().logs();
   EXPECT_FALSE(has(answered, "May I have your name?")) << "the last call's reply printed again\n" << answered;
   EXPECT_EQ(statusOf(trip), TaskStatus::Cancelled);
   EXPECT_TRUE(has(say("adam", "no thanks"), "Goodbye"));
@@ -103,9 +105,9 @@ TEST_F(Conversation, TwoSpeakersTakeTurns) {
 }
 
 TEST_F(Conversation, DialogWithPipedInputPrintsEveryReply) {
-  const auto r = testing::runCommand("printf 'what are you doing\\nno thanks\\n' | " +
-                                     (testing::binDir() / "cobotctl").string() + " --timeout 20 dialog " + kRobot +
-                                     " --as carol");
+  const auto r =
+      testing::runCommand("printf 'what are you doing\\nno thanks\\n' | " + (testing::binDir() / "cobotctl").string() +
+                          " --timeout 20 dialog " + kRobot + " --as carol");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(has(r.out, "cobot1: Hello, what can I do for you?")) << r.out;
   EXPECT_TRUE(has(r.out, "cobot1: I am free.")) << r.out;

@@ -18,28 +18,34 @@ constexpr const char* kAnythingElse = "Anything else I can do for you?";
 
 // The robot is under way on `task`: it reports it and is driving.
 bool underWay(Fleet& fleet, TaskId task, TimeMs sim_deadline) {
-  return fleet.until([&] {
-    const auto s = fleet.latestStatus(kRobot);
-    return s && s->current_task == task && s->mode == RobotMode::Executing && s->current_action == "navigate";
-  }, sim_deadline);
+  return fleet.until(
+      [&] {
+        const auto s = fleet.latestStatus(kRobot);
+        return s && s->current_task == task && s->mode == RobotMode::Executing && s->current_action == "navigate";
+      },
+      sim_deadline);
 }
 
 // The robot drives `metres` from where it is now (the simulator's ground truth).
 bool drives(Fleet& fleet, double metres, TimeMs sim_deadline) {
   std::optional<sim::GroundTruth> from;
-  return fleet.until([&] {
-    const auto at = fleet.truth(kRobot);
-    if (!from) from = at;
-    return at && (at->pose.position() - from->pose.position()).norm() >= metres;
-  }, sim_deadline);
+  return fleet.until(
+      [&] {
+        const auto at = fleet.truth(kRobot);
+        if (!from) from = at;
+        return at && (at->pose.position() - from->pose.position()).norm() >= metres;
+      },
+      sim_deadline);
 }
 
 // The dialog is over and the robot back on `task` (its own schedule, not the dialog).
 bool backOn(Fleet& fleet, TaskId task, TimeMs sim_deadline) {
-  return fleet.until([&] {
-    const auto s = fleet.latestStatus(kRobot);
-    return s && s->current_task == task && s->mode != RobotMode::InDialog;
-  }, sim_deadline);
+  return fleet.until(
+      [&] {
+        const auto s = fleet.latestStatus(kRobot);
+        return s && s->current_task == task && s->mode != RobotMode::InDialog;
+      },
+      sim_deadline);
 }
 
 std::vector<Task> tasksOtherThan(Fleet& fleet, TaskId id) {
@@ -68,7 +74,8 @@ TEST(Demonstration, Table1GoToTheMeetingRoom) {
   // Beyond the paper's Table 1, whose dialog could not ask for a name yet: the booker owns the
   // task, so that they can cancel it.
   EXPECT_EQ(fleet.talk(kRobot, "Yes.").say, (Lines{"May I have your name?"})) << fleet.logs();
-  EXPECT_EQ(fleet.talk(kRobot, "Ana Lima").say, (Lines{"Going to \u201Cthe meeting room\u201D, Room 7405.", kAnythingElse}))
+  EXPECT_EQ(fleet.talk(kRobot, "Ana Lima").say,
+            (Lines{"Going to \u201Cthe meeting room\u201D, Room 7405.", kAnythingElse}))
       << fleet.logs();
   const auto bye = fleet.talk(kRobot, "No, thank you.");
   EXPECT_TRUE(bye.ended) << ::testing::PrintToString(bye.say);
@@ -90,8 +97,7 @@ TEST(Demonstration, Table1GoToTheMeetingRoom) {
   ASSERT_TRUE(truth);
   const Place* room = map.findPlace("7405");
   ASSERT_TRUE(room);
-  EXPECT_LT((truth->pose.position() - room->pose.position()).norm(), 1.0)
-      << truth->pose.x << ", " << truth->pose.y;
+  EXPECT_LT((truth->pose.position() - room->pose.position()).norm(), 1.0) << truth->pose.x << ", " << truth->pose.y;
   const auto log = kinds(fleet.storedEvents(go.id));
   EXPECT_EQ(log.front(), "booked");
   EXPECT_NE(std::find(log.begin(), log.end(), "started"), log.end()) << ::testing::PrintToString(log);
@@ -130,7 +136,8 @@ TEST(Demonstration, Figure2OnlyTheOwnerCancelsByDialog) {
   // Its owner may.
   fleet.pressSpeak(kRobot);
   EXPECT_EQ(fleet.talk(kRobot, "Cancel your task").say, (Lines{"May I have your name?"}));
-  EXPECT_EQ(fleet.talk(kRobot, "Joydeep Biswas").say, (Lines{"Task has been cancelled. Anything else I can do for you?"}))
+  EXPECT_EQ(fleet.talk(kRobot, "Joydeep Biswas").say,
+            (Lines{"Task has been cancelled. Anything else I can do for you?"}))
       << fleet.logs();
   EXPECT_TRUE(fleet.talk(kRobot, "No, thank you.").ended);
 
@@ -142,13 +149,17 @@ TEST(Demonstration, Figure2OnlyTheOwnerCancelsByDialog) {
   EXPECT_EQ(log.back().kind, "cancelled") << ::testing::PrintToString(kinds(log));
   EXPECT_NE(log.back().detail.find("Joydeep Biswas"), std::string::npos) << log.back().detail;
   // The robot drops it, and the owner is told by mail (the notice spool, without SMTP).
-  EXPECT_TRUE(fleet.until([&] {
-    const auto s = fleet.latestStatus(kRobot);
-    return s && s->current_task == 0 && s->mode == RobotMode::Idle;
-  }, fleet.simNow() + kMinuteMs)) << fleet.logs();
+  EXPECT_TRUE(fleet.until(
+      [&] {
+        const auto s = fleet.latestStatus(kRobot);
+        return s && s->current_task == 0 && s->mode == RobotMode::Idle;
+      },
+      fleet.simNow() + kMinuteMs))
+      << fleet.logs();
   std::vector<std::string> mail;
   EXPECT_TRUE(fleet.until([&] { return !(mail = fleet.notices()).empty(); }, fleet.simNow() + kMinuteMs))
-      << "no notice spooled\n" << fleet.logs();
+      << "no notice spooled\n"
+      << fleet.logs();
   ASSERT_EQ(mail.size(), 1u);
   EXPECT_NE(mail[0].find("joydeep@example.org"), std::string::npos) << mail[0];
   EXPECT_NE(mail[0].find("Subject: CoBot task #" + std::to_string(trip->task_id) + " was cancelled"), std::string::npos)
@@ -211,11 +222,15 @@ TEST(Demonstration, Figure4InquiryThenNowRefusedThenAfterCurrentBooked) {
   // At the kitchen it asks for the cups; someone puts them in and says so.
   ASSERT_TRUE(fleet.hasSaid(kRobot, "Please put the cups in my basket", 5 * kMinuteMs)) << fleet.logs();
   fleet.tell(kRobot, "Done, thanks.");
-  ASSERT_TRUE(fleet.hasSaid(kRobot, "Thank you.", fleet.simNow() + kMinuteMs)) << "the answer was heard\n" << fleet.logs();
-  ASSERT_TRUE(fleet.until([&] {
-    const auto s = fleet.latestStatus(kRobot);
-    return s && s->current_task == delivery->task_id && s->objects_carried == std::vector<std::string>{"cups"};
-  }, fleet.simNow() + kMinuteMs)) << fleet.logs();
+  ASSERT_TRUE(fleet.hasSaid(kRobot, "Thank you.", fleet.simNow() + kMinuteMs)) << "the answer was heard\n"
+                                                                               << fleet.logs();
+  ASSERT_TRUE(fleet.until(
+      [&] {
+        const auto s = fleet.latestStatus(kRobot);
+        return s && s->current_task == delivery->task_id && s->objects_carried == std::vector<std::string>{"cups"};
+      },
+      fleet.simNow() + kMinuteMs))
+      << fleet.logs();
   ASSERT_TRUE(underWay(fleet, delivery->task_id, fleet.simNow() + kMinuteMs)) << fleet.logs();
   ASSERT_TRUE(drives(fleet, 2.0, fleet.simNow() + kMinuteMs)) << fleet.logs();
 

@@ -82,10 +82,11 @@ class Fleet {
     const auto bin = testing::binDir();
     std::vector<std::string> server_args = launch_.serverArgs(data());
     std::vector<std::string> sim_args = launch_.simArgs(setup_.rate);
-    sim_args.insert(sim_args.end(), {"--spawn-robots", (bin / "cobot-robot").string(), "--picture", picture().string(),
-                                     "--wait", "60",
-                                     "--robot-arg=--ask-timeout=" + std::to_string(setup_.ask_timeout_s)});
-    for (const auto& [id, place] : setup_.told_starts) sim_args.insert(sim_args.end(), {"--tell-start", id + "@" + place});
+    sim_args.insert(sim_args.end(),
+                    {"--spawn-robots", (bin / "cobot-robot").string(), "--picture", picture().string(), "--wait", "60",
+                     "--robot-arg=--ask-timeout=" + std::to_string(setup_.ask_timeout_s)});
+    for (const auto& [id, place] : setup_.told_starts)
+      sim_args.insert(sim_args.end(), {"--tell-start", id + "@" + place});
     server_args.insert(server_args.end(), setup_.server_args.begin(), setup_.server_args.end());
     for (const auto& a : accounts_.serverArgs()) server_args.push_back(a);
     for (const auto& a : accounts_.signInArgs()) sim_args.push_back(a);
@@ -139,11 +140,13 @@ class Fleet {
   bool ready() {
     if (!client().waitForServer(60s) || !observer_.waitForClock(60s) || !signIn()) return false;
     if (!observer_.dialog().waitForRobots(60s)) return false;
-    return until([&] {
-      for (const auto& [id, place] : setup_.robots)
-        if (!latestStatus(id)) return false;
-      return true;
-    }, 60'000);
+    return until(
+        [&] {
+          for (const auto& [id, place] : setup_.robots)
+            if (!latestStatus(id)) return false;
+          return true;
+        },
+        60'000);
   }
 
   std::optional<BookingReply> book(Task task, BookingMode mode = BookingMode::Window, std::string robot = {}) {
@@ -172,11 +175,13 @@ class Fleet {
   // Waits (on the sim clock, up to `sim_deadline`) until the task is finished; its last status.
   std::optional<TaskStatus> finished(TaskId id, TimeMs sim_deadline) {
     std::optional<TaskStatus> status;
-    until([&] {
-      const auto t = task(id);
-      if (t) status = t->status;
-      return status && isTerminal(*status);
-    }, sim_deadline);
+    until(
+        [&] {
+          const auto t = task(id);
+          if (t) status = t->status;
+          return status && isTerminal(*status);
+        },
+        sim_deadline);
     return status;
   }
 
@@ -210,17 +215,20 @@ class Fleet {
   // Says `text` to `robot` in a dialog and waits, up to `sim_wait` of fleet time, for the
   // robot's whole reply to it (the lines in reply to its number); no answer: an empty reply.
   DialogReply talk(const std::string& robot, const std::string& text, TimeMs sim_wait = 30 * kSecondMs) {
-    return exchange(robot, [&] { return observer_.dialog().say(robot, text, clock().now()); }, sim_wait);
+    return exchange(
+        robot, [&] { return observer_.dialog().say(robot, text, clock().now()); }, sim_wait);
   }
   // Says `text` to `robot` without waiting for an answer (e.g. "done" to the ask it makes).
   void tell(const std::string& robot, const std::string& text) { observer_.dialog().say(robot, text, clock().now()); }
   // Waits (on the sim clock, up to `sim_deadline`) until `robot` has said a line containing `part`.
   bool hasSaid(const std::string& robot, const std::string& part, TimeMs sim_deadline) {
-    return until([&] {
-      for (const auto& w : words())
-        if (w.robot == robot && w.text.find(part) != std::string::npos) return true;
-      return false;
-    }, sim_deadline);
+    return until(
+        [&] {
+          for (const auto& w : words())
+            if (w.robot == robot && w.text.find(part) != std::string::npos) return true;
+          return false;
+        },
+        sim_deadline);
   }
   // Every line the robots said, in the order heard.
   std::vector<dds::RobotWords> words() {
@@ -293,12 +301,14 @@ class Fleet {
     const std::int64_t utterance = send();
     DialogReply reply;
     if (!utterance) return reply;
-    until([&] {
-      std::lock_guard lock(mutex_);
-      return std::any_of(words_.begin(), words_.end(), [&](const dds::RobotWords& w) {
-        return w.robot == robot && w.in_reply_to == utterance && w.reply_complete;
-      });
-    }, simNow() + sim_wait);
+    until(
+        [&] {
+          std::lock_guard lock(mutex_);
+          return std::any_of(words_.begin(), words_.end(), [&](const dds::RobotWords& w) {
+            return w.robot == robot && w.in_reply_to == utterance && w.reply_complete;
+          });
+        },
+        simNow() + sim_wait);
     std::lock_guard lock(mutex_);
     for (const auto& w : words_) {
       if (w.robot != robot || w.in_reply_to != utterance) continue;

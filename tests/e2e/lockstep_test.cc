@@ -60,9 +60,8 @@ struct Outcome {
 // The robot's ground truth at fleet time `t`: the latest sample at or before it (the first one
 // for a time before every sample). `track` is in stamp order and not empty.
 Pose2 poseAt(const std::vector<sim::GroundTruth>& track, TimeMs t) {
-  const auto after = std::upper_bound(track.begin(), track.end(), t, [](TimeMs at, const sim::GroundTruth& g) {
-    return at < g.stamp;
-  });
+  const auto after = std::upper_bound(track.begin(), track.end(), t,
+                                      [](TimeMs at, const sim::GroundTruth& g) { return at < g.stamp; });
   return (after == track.begin() ? *after : *std::prev(after)).pose;
 }
 

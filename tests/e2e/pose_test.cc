@@ -54,10 +54,14 @@ TEST(Pose, AnOperatorsPoseFixesAWrongStartAndTheRobotNavigatesFromIt) {
   ASSERT_EQ(told.code, 0) << told.out << fleet.logs();
   EXPECT_NE(told.out.find("\"status\": \"success\""), std::string::npos) << told.out;
   std::optional<RobotStatus> after;
-  EXPECT_TRUE(fleet.until([&] {
-    after = fleet.latestStatus("cobot1");
-    return after && apart(after->pose, truth) < 0.1 && after->pose_confidence == 1.0;
-  }, fleet.simNow() + 20 * kSecondMs)) << (after ? apart(after->pose, truth) : -1.0) << "\n" << fleet.logs();
+  EXPECT_TRUE(fleet.until(
+      [&] {
+        after = fleet.latestStatus("cobot1");
+        return after && apart(after->pose, truth) < 0.1 && after->pose_confidence == 1.0;
+      },
+      fleet.simNow() + 20 * kSecondMs))
+      << (after ? apart(after->pose, truth) : -1.0) << "\n"
+      << fleet.logs();
   EXPECT_LT(headingApart(after->pose, truth), 3.0 * std::numbers::pi / 180.0);
 
   // From there, the next room west: still sure of 7414, it would have driven to 7410's

@@ -17,10 +17,13 @@ TEST(EndToEnd, NowBookingPreemptsGoToWhichResumes) {
   const auto first = fleet.book(goTo("7431"), BookingMode::AfterCurrent, "cobot1");
   ASSERT_TRUE(first && first->status == ReplyStatus::Success) << (first ? first->reason : "no reply");
   // Under way: the robot reports the task and is moving.
-  ASSERT_TRUE(fleet.until([&] {
-    const auto s = fleet.latestStatus("cobot1");
-    return s && s->current_task == first->task_id && s->mode == RobotMode::Executing && s->eta > 0;
-  }, 2 * kMinuteMs)) << fleet.logs();
+  ASSERT_TRUE(fleet.until(
+      [&] {
+        const auto s = fleet.latestStatus("cobot1");
+        return s && s->current_task == first->task_id && s->mode == RobotMode::Executing && s->eta > 0;
+      },
+      2 * kMinuteMs))
+      << fleet.logs();
 
   const auto second = fleet.book(goTo("7415"), BookingMode::Now, "cobot1");
   ASSERT_TRUE(second && second->status == ReplyStatus::Success) << (second ? second->reason : "no reply");

@@ -10,7 +10,9 @@ namespace {
 TEST(EndToEnd, KilledRobotRestartsAndCompletesItsTask) {
   // No shared memory with the process that is killed (deploy/dds/profiles.xml, loopback_udp).
   const testing::ScopedEnv no_shared_memory("COBOT_DDS_PROFILE", "loopback_udp");
-  Fleet fleet({.robots = {{"cobot2", "7441"}}, .rate = 10, .scenario = R"(
+  Fleet fleet({.robots = {{"cobot2", "7441"}},
+               .rate = 10,
+               .scenario = R"(
 name: restart
 duration: 6m
 actions:
@@ -24,7 +26,8 @@ actions:
 expect:
   - task_completes: {label: trip, by: 5m}
   - reaches_place: {robot: cobot2, place: "7431", by: 5m}
-)", .server_args = {"--robot-lost-grace", "120"}});
+)",
+               .server_args = {"--robot-lost-grace", "120"}});
   ASSERT_EQ(fleet.sim().waitExit(120s), 0) << fleet.logs();
 
   const auto tasks = fleet.tasks();

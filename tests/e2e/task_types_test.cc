@@ -39,11 +39,13 @@ TEST(EndToEnd, EveryTaskTypeBookedWithCobotctlCompletes) {
     if (auto id = bookWithCobotctl(args)) ids.push_back(*id);
   ASSERT_EQ(ids.size(), bookings.size()) << fleet.logs();
 
-  const bool all_finished = fleet.until([&] {
-    const auto tasks = fleet.tasks();
-    return tasks.size() == ids.size() &&
-           std::all_of(tasks.begin(), tasks.end(), [](const Task& t) { return isTerminal(t.status); });
-  }, fleet.simNow() + 15 * kMinuteMs, 150s);
+  const bool all_finished = fleet.until(
+      [&] {
+        const auto tasks = fleet.tasks();
+        return tasks.size() == ids.size() &&
+               std::all_of(tasks.begin(), tasks.end(), [](const Task& t) { return isTerminal(t.status); });
+      },
+      fleet.simNow() + 15 * kMinuteMs, 150s);
   EXPECT_TRUE(all_finished) << fleet.logs();
   fleet.sim().signal(SIGTERM);
   EXPECT_EQ(fleet.sim().waitExit(20s), 0) << fleet.logs();

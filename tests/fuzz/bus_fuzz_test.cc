@@ -82,8 +82,8 @@ class BusFuzz : public ::testing::Test {
         node_(options(), "bus-fuzz-test"),
         clock_(node_),
         server_(binDir() / "cobot-server",
-                {"--data-dir", (dir_.path() / "server").string(), "--robot", "cobot1@elevator", "--sim-clock", "--domain",
-                 std::to_string(testDomain()), "--profile", "loopback"},
+                {"--data-dir", (dir_.path() / "server").string(), "--robot", "cobot1@elevator", "--sim-clock",
+                 "--domain", std::to_string(testDomain()), "--profile", "loopback"},
                 dir_.path() / "server.log"),
         robot_(binDir() / "cobot-robot",
                {"--id", "cobot1", "--start", "elevator", "--pose-source", "odometry", "--sim-clock", "--data-dir",
@@ -100,7 +100,8 @@ class BusFuzz : public ::testing::Test {
 
   // Pings until the server answers: its readers may not have matched a new client's writers yet.
   bool serverAnswers(dds::FleetClient& client, std::chrono::milliseconds limit) {
-    return waitFor([&] { return client.waitForServer(1s) && client.query({.kind = QueryKind::Ping}, 2s).has_value(); }, limit);
+    return waitFor([&] { return client.waitForServer(1s) && client.query({.kind = QueryKind::Ping}, 2s).has_value(); },
+                   limit);
   }
   // A few statuses of cobot1 arrive. The reader lives only while the fuzzer does not run: a
   // flood of made-up statuses is for the server's reader, not the test's.
@@ -126,23 +127,28 @@ TEST_F(BusFuzz, ServerAndRobotSurviveFuzzedSamplesOnEveryTopicTheyRead) {
   ASSERT_TRUE(robotPublishes(30s)) << logs();
 
   const std::uint64_t n = samples();
-  ChildProcess fuzzer(binDir() / "cobot-dds-fuzz",
-                      {"--samples", std::to_string(n), "--seed", "12", "--robot", "cobot1", "--now-ms",
-                       std::to_string(kEpoch), "--wait-readers", "20", "--domain", std::to_string(testDomain()),
-                       "--profile", "loopback"},
-                      dir_.path() / "fuzz.log");
+  ChildProcess fuzzer(
+      binDir() / "cobot-dds-fuzz",
+      {"--samples", std::to_string(n), "--seed", "12", "--robot", "cobot1", "--now-ms", std::to_string(kEpoch),
+       "--wait-readers", "20", "--domain", std::to_string(testDomain()), "--profile", "loopback"},
+      dir_.path() / "fuzz.log");
   // Both must stay up the whole time, not only at the end.
   const auto started = Steady::now();
   std::optional<int> fuzz_exit;
   while (!(fuzz_exit = fuzzer.waitExit(200ms))) {
-    ASSERT_TRUE(server_.running()) << "cobot-server died while being fuzzed" << logs() << "\n--- fuzzer:\n" << fuzzer.output();
-    ASSERT_TRUE(robot_.running()) << "cobot-robot died while being fuzzed" << logs() << "\n--- fuzzer:\n" << fuzzer.output();
-    ASSERT_LT(Steady::now() - started, 240s) << "the fuzzer did not finish" << "\n--- fuzzer:\n" << fuzzer.output();
+    ASSERT_TRUE(server_.running()) << "cobot-server died while being fuzzed" << logs() << "\n--- fuzzer:\n"
+                                   << fuzzer.output();
+    ASSERT_TRUE(robot_.running()) << "cobot-robot died while being fuzzed" << logs() << "\n--- fuzzer:\n"
+                                  << fuzzer.output();
+    ASSERT_LT(Steady::now() - started, 240s) << "the fuzzer did not finish"
+                                             << "\n--- fuzzer:\n"
+                                             << fuzzer.output();
   }
   const double seconds = std::chrono::duration<double>(Steady::now() - started).count();
   std::cout << fuzzer.output() << "fuzzing took " << seconds << " s\n";
   ASSERT_EQ(*fuzz_exit, 0) << fuzzer.output();
-  EXPECT_NE(fuzzer.output().find("cobot-dds-fuzz: " + std::to_string(n) + " samples"), std::string::npos) << fuzzer.output();
+  EXPECT_NE(fuzzer.output().find("cobot-dds-fuzz: " + std::to_string(n) + " samples"), std::string::npos)
+      << fuzzer.output();
 
   // The fuzzer's last samples drain; then only the real processes write what is checked.
   std::this_thread::sleep_for(1s);

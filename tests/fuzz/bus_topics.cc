@@ -104,7 +104,8 @@ std::vector<BusTopic> busTopics(const std::vector<std::string>& robots, bool clo
     for (const auto& leaf : robotLeaves())
       topics.push_back(named(dds::topics::robot(robot, leaf.leaf), leaf.server_reads, leaf.robot_reads, leaf.kind));
   // Both follow the fleet clock when they run on the simulator's time (--sim-clock).
-  if (clock) topics.push_back(named(dds::topics::kSimClock, true, true, samplesOf(dds::qos::kClock, &SampleSource::clock)));
+  if (clock)
+    topics.push_back(named(dds::topics::kSimClock, true, true, samplesOf(dds::qos::kClock, &SampleSource::clock)));
   return topics;
 }
 

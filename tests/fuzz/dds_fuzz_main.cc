@@ -57,7 +57,8 @@ int run(const Flags& flags, const dds::DdsOptions& dds_options) {
   // A sample written before a volatile reader matched is lost: wait for every topic's reader.
   int unmatched = 0;
   if (flags.wait_readers_s > 0) {
-    const auto deadline = Steady::now() + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(flags.wait_readers_s));
+    const auto deadline = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                              std::chrono::duration<double>(flags.wait_readers_s));
     for (std::size_t k = 0; k < targets.size(); ++k) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Steady::now());
       if (!targets[k]->waitForReaders(std::max(left, std::chrono::milliseconds(0)))) {
@@ -80,7 +81,8 @@ int run(const Flags& flags, const dds::DdsOptions& dds_options) {
     const auto elapsed = Steady::now() - started;
     source.setNow(flags.now_ms + std::chrono::duration_cast<std::chrono::milliseconds>(elapsed).count());
     if (flags.rate > 0) {
-      const auto due = started + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(sent / flags.rate));
+      const auto due =
+          started + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(sent / flags.rate));
       std::this_thread::sleep_until(due);
     }
     targets[source.pick(targets.size())]->write(source);

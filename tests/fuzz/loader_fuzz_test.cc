@@ -24,6 +24,7 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -37,7 +38,6 @@
 #include <regex>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 namespace cobot {
 namespace {
@@ -122,9 +122,9 @@ class Watchdog {
 // ---- one format ------------------------------------------------------------------------------
 
 struct Outcome {
-  bool loaded = false;     // a value (else the loader's own error)
-  std::string message;     // the error's message
-  std::string broken;      // a promise the returned value breaks ("" if none)
+  bool loaded = false;  // a value (else the loader's own error)
+  std::string message;  // the error's message
+  std::string broken;   // a promise the returned value breaks ("" if none)
 };
 
 struct Format {
@@ -134,7 +134,7 @@ struct Format {
   // How often each seed is mutated relative to the others (default: equally often). The shipped
   // floor (43 kB, 300 walls) takes ten times as long to parse, and thirty to copy as a tree.
   std::vector<std::size_t> weights;
-  std::size_t inputs = 0;         // at scale 1
+  std::size_t inputs = 0;  // at scale 1
   std::uint64_t seed = 0;
   // Loads `file` (which holds the input). Throws only what the loader lets through.
   std::function<Outcome(const fs::path& file)> load;
@@ -173,7 +173,8 @@ std::string check(const Format& f, const fs::path& file, Tally& tally) {
   }
   ++tally.refused;
   if (outcome.message.empty()) return "an error with an empty message";
-  if (!f.names_where(outcome.message, file)) return "an error that names no line or field: " + outcome.message.substr(0, 300);
+  if (!f.names_where(outcome.message, file))
+    return "an error that names no line or field: " + outcome.message.substr(0, 300);
   return "";
 }
 
@@ -181,12 +182,14 @@ std::string printable(const std::string& text, std::size_t max = 400) {
   std::string out;
   for (char c : text.substr(0, max)) {
     const auto u = static_cast<unsigned char>(c);
-    if (u == '\n') out += "\\n";
+    if (u == '\n')
+      out += "\\n";
     else if (u < 0x20 || u >= 0x7f) {
       char b[8];
       std::snprintf(b, sizeof b, "\\x%02x", u);
       out += b;
-    } else out += c;
+    } else
+      out += c;
   }
   return text.size() > max ? out + "... (" + std::to_string(text.size()) + " bytes)" : out;
 }
@@ -238,7 +241,8 @@ class LoaderFuzz : public ::testing::Test {
     }
     std::vector<std::string> seeds;
     for (std::size_t k = 0; k < f.shipped.size(); ++k)
-      for (std::size_t w = 0; w < (k < f.weights.size() ? f.weights[k] : 1); ++w) seeds.push_back(readFile(f.shipped[k]));
+      for (std::size_t w = 0; w < (k < f.weights.size() ? f.weights[k] : 1); ++w)
+        seeds.push_back(readFile(f.shipped[k]));
     const auto run = [&](const std::string& label, const std::string& text) {
       writeFile(file, text);
       std::snprintf(g_current.what, sizeof g_current.what, "%s (kept in %s)", label.c_str(), file.c_str());
@@ -262,7 +266,8 @@ class LoaderFuzz : public ::testing::Test {
       const std::string text = mutator.input(i);
       const auto begin = Steady::now();
       making += std::chrono::duration<double>(begin - made).count();
-      const std::string failure = run(f.name + " input #" + std::to_string(i) + " (seed " + std::to_string(f.seed) + ")", text);
+      const std::string failure =
+          run(f.name + " input #" + std::to_string(i) + " (seed " + std::to_string(f.seed) + ")", text);
       slowest = std::max(slowest, {std::chrono::duration<double, std::milli>(Steady::now() - begin).count(), i});
       if (failure.empty()) continue;
       ADD_FAILURE() << f.name << " input #" << i << ": " << failure << "\n  input: " << printable(text);
@@ -270,7 +275,8 @@ class LoaderFuzz : public ::testing::Test {
     }
     const double seconds = std::chrono::duration<double>(Steady::now() - started).count();
     std::printf("%-14s %6zu inputs: %6zu loaded, %6zu refused, %.1f s (%.1f s making them; slowest: #%zu, %.0f ms)\n",
-                f.name.c_str(), n, tally.loaded - f.shipped.size(), tally.refused, seconds, making, slowest.second, slowest.first);
+                f.name.c_str(), n, tally.loaded - f.shipped.size(), tally.refused, seconds, making, slowest.second,
+                slowest.first);
     // A fuzzer that never gets past the parser, or never gets refused, tests little.
     EXPECT_GT(tally.refused, n / 4) << f.name;
     EXPECT_GT(tally.loaded - f.shipped.size(), n / 100) << f.name << ": hardly any mutated input loads";
@@ -293,9 +299,12 @@ TEST_F(LoaderFuzz, ServerConfig) {
       const server::ServerConfig config = server::loadServerConfig(file);
       const auto robots = server::initialRobots(config, map_);
       o.loaded = true;
-      if (!finite(config.travel.speed) || !(config.travel.speed > 0)) o.broken = "speed " + std::to_string(config.travel.speed);
-      if (!finite(config.travel.clearance) || config.travel.clearance < 0) o.broken = "clearance " + std::to_string(config.travel.clearance);
-      if (config.service.booking_budget.count() <= 0 || config.service.replan_budget.count() <= 0) o.broken = "a budget that is not positive";
+      if (!finite(config.travel.speed) || !(config.travel.speed > 0))
+        o.broken = "speed " + std::to_string(config.travel.speed);
+      if (!finite(config.travel.clearance) || config.travel.clearance < 0)
+        o.broken = "clearance " + std::to_string(config.travel.clearance);
+      if (config.service.booking_budget.count() <= 0 || config.service.replan_budget.count() <= 0)
+        o.broken = "a budget that is not positive";
       for (const auto& r : robots)
         if (!finite(r.pose)) o.broken = "robot '" + r.id + "' starts at a pose that is not finite";
       for (const auto& r : config.robots)
@@ -324,7 +333,8 @@ TEST_F(LoaderFuzz, FleetFile) {
   f.shipped = {kSource / "deploy/fleet/office.yaml"};
   f.inputs = 1500;
   f.seed = 202;
-  const deploy::FleetDefaults defaults{.domain = 17, .data_root = dir_.path(), .map = dir_.path() / "maps/office_floor.yaml"};
+  const deploy::FleetDefaults defaults{
+      .domain = 17, .data_root = dir_.path(), .map = dir_.path() / "maps/office_floor.yaml"};
   f.load = [defaults](const fs::path& file) {
     Outcome o;
     try {
@@ -388,20 +398,26 @@ TEST_F(LoaderFuzz, Scenario) {
     (void)s.endTime();
     o.loaded = true;
     for (const auto& p : s.people)
-      if ((p.pose && !finite(*p.pose)) || !finite(p.speed) || !finite(p.radius)) o.broken = "person '" + p.id + "' with a number that is not finite";
+      if ((p.pose && !finite(*p.pose)) || !finite(p.speed) || !finite(p.radius))
+        o.broken = "person '" + p.id + "' with a number that is not finite";
     for (const auto& e : s.expectations)
-      if (const auto* r = std::get_if<sim::ReachesPlace>(&e.what); r && !finite(r->within)) o.broken = "'within' that is not finite";
+      if (const auto* r = std::get_if<sim::ReachesPlace>(&e.what); r && !finite(r->within))
+        o.broken = "'within' that is not finite";
     return o;
   };
   f.names_where = namesFileAndLine;
-  fuzz(f, {{"nan pose", "people:\n  - {id: a, pose: [.nan, 1, 0]}\n"},
-           {"infinite speed", "people:\n  - {id: a, place: lobby, speed: .inf}\n"},
-           {"huge priority", "actions:\n  - at: 0\n    book: {label: a, type: GoToLocation, destination: lobby, priority: 1e300}\n"},
-           {"nan priority", "actions:\n  - at: 0\n    book: {label: a, type: GoToLocation, destination: lobby, priority: .nan}\n"},
-           {"time past the end of time", "actions:\n  - at: 9223372036854775\n    book: {label: a, type: GoToLocation, destination: lobby}\n"},
-           {"relative time overflowing", "actions:\n  - at: 9e15\n    stop_robot: r\n  - at: +9e15\n    stop_robot: r\n"},
-           {"huge seconds", "duration: 1e300\n"},
-           {"key that is a list", "[a]: 1\n"}});
+  fuzz(f,
+       {{"nan pose", "people:\n  - {id: a, pose: [.nan, 1, 0]}\n"},
+        {"infinite speed", "people:\n  - {id: a, place: lobby, speed: .inf}\n"},
+        {"huge priority",
+         "actions:\n  - at: 0\n    book: {label: a, type: GoToLocation, destination: lobby, priority: 1e300}\n"},
+        {"nan priority",
+         "actions:\n  - at: 0\n    book: {label: a, type: GoToLocation, destination: lobby, priority: .nan}\n"},
+        {"time past the end of time",
+         "actions:\n  - at: 9223372036854775\n    book: {label: a, type: GoToLocation, destination: lobby}\n"},
+        {"relative time overflowing", "actions:\n  - at: 9e15\n    stop_robot: r\n  - at: +9e15\n    stop_robot: r\n"},
+        {"huge seconds", "duration: 1e300\n"},
+        {"key that is a list", "[a]: 1\n"}});
 }
 
 TEST_F(LoaderFuzz, Map) {
@@ -425,7 +441,8 @@ TEST_F(LoaderFuzz, Map) {
     const Map& map = std::get<Map>(result);
     o.loaded = true;
     for (const auto& w : map.walls())
-      if (!finite(w.a.x()) || !finite(w.a.y()) || !finite(w.b.x()) || !finite(w.b.y())) o.broken = "a wall that is not finite";
+      if (!finite(w.a.x()) || !finite(w.a.y()) || !finite(w.b.x()) || !finite(w.b.y()))
+        o.broken = "a wall that is not finite";
     // Place names go out in replies and as JSON (cobotctl places --json).
     std::vector<std::string> texts{map.name()};
     for (const auto& p : map.places()) {
@@ -439,9 +456,12 @@ TEST_F(LoaderFuzz, Map) {
     return o;
   };
   f.names_where = namesFileAndLine;
-  fuzz(f, {{"place id not UTF-8", "name: m\nwalls: [[0, 0, 1, 0]]\nplaces:\n  - {id: \"\\xff\", name: x, kind: office, pose: [5, 5, 0]}\n"},
-           {"wall at the end of the doubles", "name: m\nwalls: [[-1.7e308, 0, 1.7e308, 0]]\nplaces:\n  - {id: a, name: x, kind: office, pose: [5, 5, 0]}\n"},
-           {"key that is a list", "name: m\n[a]: 1\nwalls: []\nplaces: []\n"}});
+  fuzz(f,
+       {{"place id not UTF-8",
+         "name: m\nwalls: [[0, 0, 1, 0]]\nplaces:\n  - {id: \"\\xff\", name: x, kind: office, pose: [5, 5, 0]}\n"},
+        {"wall at the end of the doubles",
+         "name: m\nwalls: [[-1.7e308, 0, 1.7e308, 0]]\nplaces:\n  - {id: a, name: x, kind: office, pose: [5, 5, 0]}\n"},
+        {"key that is a list", "name: m\n[a]: 1\nwalls: []\nplaces: []\n"}});
 }
 
 TEST_F(LoaderFuzz, VectorMap) {
@@ -449,7 +469,8 @@ TEST_F(LoaderFuzz, VectorMap) {
   const fs::path seed = dir_.path() / "vector_map.txt";
   std::string text;
   for (int i = 0; i < 40; ++i)
-    text += std::to_string(i * 0.5) + "," + std::to_string(i % 7) + ", " + std::to_string(i * 0.5 + 1.25) + " ,-" + std::to_string(i) + "\n";
+    text += std::to_string(i * 0.5) + "," + std::to_string(i % 7) + ", " + std::to_string(i * 0.5 + 1.25) + " ,-" +
+            std::to_string(i) + "\n";
   writeFile(seed, text + "\n  0,0,3,4  \r\n");
   Format f;
   f.name = "vector_map";
@@ -466,7 +487,8 @@ TEST_F(LoaderFuzz, VectorMap) {
     }
     o.loaded = true;
     for (const auto& w : std::get<Map>(result).walls())
-      if (!finite(w.a.x()) || !finite(w.a.y()) || !finite(w.b.x()) || !finite(w.b.y())) o.broken = "a wall that is not finite";
+      if (!finite(w.a.x()) || !finite(w.a.y()) || !finite(w.b.x()) || !finite(w.b.y()))
+        o.broken = "a wall that is not finite";
     return o;
   };
   // An empty file is refused as a whole ("has no walls"): the file is its place.
@@ -496,7 +518,9 @@ TEST_F(LoaderFuzz, SchedulingProblem) {
     return o;
   };
   // Errors name the field ("tasks[2].window: ..."), or "(file)" for the file as a whole.
-  f.names_where = [](const std::string& m, const fs::path&) { return m.find(": ") != std::string::npos && m.find(": ") > 0; };
+  f.names_where = [](const std::string& m, const fs::path&) {
+    return m.find(": ") != std::string::npos && m.find(": ") > 0;
+  };
   fuzz(f, {{"number overflowing a double", R"({"travel": [[0]], "robots": [], "now": 1e400})"},
            {"integer overflowing 64 bits", R"({"travel": [[123456789012345678901234567890]], "robots": []})"},
            {"window at the end of time", R"({"travel": [[0]], "robots": [{"id": "r", "location": 0}],

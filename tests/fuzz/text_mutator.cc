@@ -1,7 +1,7 @@
 #include "tests/fuzz/text_mutator.h"
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <limits>
@@ -66,9 +66,7 @@ YAML::Node hostileYamlNode(Rng& rng) {
   switch (below(rng, 6)) {
     case 0: return YAML::Node(longText(rng));
     case 1: return YAML::Node(invalidUtf8(rng));
-    case 2:
-      try {
-        return YAML::Load(deepNesting(1 + below(rng, 3000), TextSyntax::Yaml));
+    case 2: try { return YAML::Load(deepNesting(1 + below(rng, 3000), TextSyntax::Yaml));
       } catch (const YAML::Exception&) {
         return YAML::Node(YAML::NodeType::Sequence);
       }
@@ -234,7 +232,9 @@ class JsonTree {
         }
         switch (static_cast<Edit>(below(rng_, 6))) {
           case Edit::Delete: break;
-          case Edit::Rename: out[oneOf(rng_, std::vector<std::string>{"unknown", "", "ID", key + " "})] = rebuild(value); break;
+          case Edit::Rename:
+            out[oneOf(rng_, std::vector<std::string>{"unknown", "", "ID", key + " "})] = rebuild(value);
+            break;
           case Edit::Wrap: out[key] = json::object({{key, rebuild(value)}}); break;
           case Edit::AddKey:
             out[key] = rebuild(value);
@@ -264,21 +264,98 @@ class JsonTree {
 }  // namespace
 
 std::string hostileScalar(Rng& rng, TextSyntax syntax) {
-  static const std::vector<std::string> common{
-      "1e308", "-1e308", "1e309", "-1e309", "1e-400", "9223372036854775807", "9223372036854775808",
-      "-9223372036854775808", "-9223372036854775809", "18446744073709551615", "18446744073709551616",
-      "340282366920938463463374607431768211456", "2147483648", "-2147483649", "4294967296", "0", "-0", "-1",
-      "0.5", "1.0000000000000002", "1e3", "[]", "{}", "[1, 2, 3]", "null", "true", "false", "\"\"",
-      "\"x\"", "\"\\u0000\"", "\"\\ud800\"", "\"\\uffff\"", "01", "0x10", "1_000", "+1", "1e", "."};
-  static const std::vector<std::string> yaml{
-      ".nan", ".NaN", ".inf", "-.inf", "+.inf", "nan", "inf", "-inf", "NaN", "Infinity", "~", "''", "yes",
-      "no", "on", "off", "Null", "{a: 1}", "{a: [1, {b: 2}]}", "[[], [[]]]", "!!binary AAAA", "!!int x",
-      "!!float .nan", "!<tag:yaml.org,2002:str> 1", "&anchor x", "*undefined", "\"\\xff\\x00\"", "|\n  block",
-      ">-\n  folded", "? a\n  : b", "- a\n- b", "0o17", "0b101", "12:30:00", "2001-12-14t21:59:43.10-05:00",
-      "'it''s'", "\"\\N\\_\\L\\P\"", "@x", "`x", "%x"};
-  static const std::vector<std::string> json{"NaN", "Infinity", "-Infinity", "1e400", "-1e400", "1E+400",
-                                             "123456789012345678901234567890", "-123456789012345678901234567890",
-                                             "0.1e-400", "1.", ".5", "--1", "\"\\ud83d\"", "\"\\udc00\\ud800\""};
+  static const std::vector<std::string> common{"1e308",
+                                               "-1e308",
+                                               "1e309",
+                                               "-1e309",
+                                               "1e-400",
+                                               "9223372036854775807",
+                                               "9223372036854775808",
+                                               "-9223372036854775808",
+                                               "-9223372036854775809",
+                                               "18446744073709551615",
+                                               "18446744073709551616",
+                                               "340282366920938463463374607431768211456",
+                                               "2147483648",
+                                               "-2147483649",
+                                               "4294967296",
+                                               "0",
+                                               "-0",
+                                               "-1",
+                                               "0.5",
+                                               "1.0000000000000002",
+                                               "1e3",
+                                               "[]",
+                                               "{}",
+                                               "[1, 2, 3]",
+                                               "null",
+                                               "true",
+                                               "false",
+                                               "\"\"",
+                                               "\"x\"",
+                                               "\"\\u0000\"",
+                                               "\"\\ud800\"",
+                                               "\"\\uffff\"",
+                                               "01",
+                                               "0x10",
+                                               "1_000",
+                                               "+1",
+                                               "1e",
+                                               "."};
+  static const std::vector<std::string> yaml{".nan",
+                                             ".NaN",
+                                             ".inf",
+                                             "-.inf",
+                                             "+.inf",
+                                             "nan",
+                                             "inf",
+                                             "-inf",
+                                             "NaN",
+                                             "Infinity",
+                                             "~",
+                                             "''",
+                                             "yes",
+                                             "no",
+                                             "on",
+                                             "off",
+                                             "Null",
+                                             "{a: 1}",
+                                             "{a: [1, {b: 2}]}",
+                                             "[[], [[]]]",
+                                             "!!binary AAAA",
+                                             "!!int x",
+                                             "!!float .nan",
+                                             "!<tag:yaml.org,2002:str> 1",
+                                             "&anchor x",
+                                             "*undefined",
+                                             "\"\\xff\\x00\"",
+                                             "|\n  block",
+                                             ">-\n  folded",
+                                             "? a\n  : b",
+                                             "- a\n- b",
+                                             "0o17",
+                                             "0b101",
+                                             "12:30:00",
+                                             "2001-12-14t21:59:43.10-05:00",
+                                             "'it''s'",
+                                             "\"\\N\\_\\L\\P\"",
+                                             "@x",
+                                             "`x",
+                                             "%x"};
+  static const std::vector<std::string> json{"NaN",
+                                             "Infinity",
+                                             "-Infinity",
+                                             "1e400",
+                                             "-1e400",
+                                             "1E+400",
+                                             "123456789012345678901234567890",
+                                             "-123456789012345678901234567890",
+                                             "0.1e-400",
+                                             "1.",
+                                             ".5",
+                                             "--1",
+                                             "\"\\ud83d\"",
+                                             "\"\\udc00\\ud800\""};
   const auto& own = syntax == TextSyntax::Yaml ? yaml : json;
   return chance(rng, 0.5) ? oneOf(rng, common) : oneOf(rng, own);
 }
@@ -295,11 +372,24 @@ std::string deepNesting(std::size_t depth, TextSyntax syntax) {
 }
 
 std::string invalidUtf8(Rng& rng) {
-  static const std::vector<std::string> bad{
-      "\xff",         "\xfe\xff",         "\xc0\xaf",          "\xc1\xbf",         "\xe0\x80\xaf",
-      "\xed\xa0\x80", "\xed\xbf\xbf",     "\xf4\x90\x80\x80",  "\xf8\x88\x80\x80\x80", "\xc3",
-      "\xe2\x82",     "\x80",             "\xf0\x9f\x98",      std::string("a\0b", 3), "\x01\x02\x1b[31m",
-      "\x7f",         "\xef\xbb\xbf",     "\xe2\x80\xae"};
+  static const std::vector<std::string> bad{"\xff",
+                                            "\xfe\xff",
+                                            "\xc0\xaf",
+                                            "\xc1\xbf",
+                                            "\xe0\x80\xaf",
+                                            "\xed\xa0\x80",
+                                            "\xed\xbf\xbf",
+                                            "\xf4\x90\x80\x80",
+                                            "\xf8\x88\x80\x80\x80",
+                                            "\xc3",
+                                            "\xe2\x82",
+                                            "\x80",
+                                            "\xf0\x9f\x98",
+                                            std::string("a\0b", 3),
+                                            "\x01\x02\x1b[31m",
+                                            "\x7f",
+                                            "\xef\xbb\xbf",
+                                            "\xe2\x80\xae"};
   std::string out = "name" + oneOf(rng, bad);
   if (chance(rng, 0.3)) out += oneOf(rng, bad) + "tail";
   return out;
@@ -341,7 +431,8 @@ std::string TextMutator::input(std::uint64_t index) {
   // Inputs stay below about a megabyte: bigger ones test the parser's speed, not the loader.
   constexpr std::size_t kLarge = 1'000'000;
   if (roll >= 50 || !tree) {
-    for (std::size_t k = 0, n = 1 + below(rng, 4); k < n && text.size() < kLarge; ++k) text = textMutation(rng, std::move(text));
+    for (std::size_t k = 0, n = 1 + below(rng, 4); k < n && text.size() < kLarge; ++k)
+      text = textMutation(rng, std::move(text));
   }
   if (text.size() > 2 * kLarge) text.resize(kLarge);
   return text;
@@ -413,20 +504,45 @@ std::string TextMutator::textMutation(Rng& rng, std::string text) {
       const std::string token = hostileScalar(rng, syntax_);
       if (colon != std::string::npos) {
         const auto end = syntax_ == TextSyntax::Json ? l.find_first_of(",}]", colon) : std::string::npos;
-        l = l.substr(0, colon + (syntax_ == TextSyntax::Yaml ? 2 : 1)) + token + (end == std::string::npos ? "" : l.substr(end));
+        l = l.substr(0, colon + (syntax_ == TextSyntax::Yaml ? 2 : 1)) + token +
+            (end == std::string::npos ? "" : l.substr(end));
       } else {
         const auto at = l.find_first_of("0123456789");
-        if (at != std::string::npos) l = l.substr(0, at) + token + l.substr(l.find_first_not_of("0123456789.-e", at) == std::string::npos ? l.size() : l.find_first_not_of("0123456789.-e", at));
+        if (at != std::string::npos)
+          l = l.substr(0, at) + token +
+              l.substr(l.find_first_not_of("0123456789.-e", at) == std::string::npos
+                           ? l.size()
+                           : l.find_first_not_of("0123456789.-e", at));
       }
       return joinLines(lines);
     }
     case 7: {  // a hostile line inserted
-      static const std::vector<std::string> yaml{
-          "unknown_key: 1", "? [a, b]\n: 1", "[k]: v", "{k: v}: 1", "<<: *x", "---", "...", "%YAML 1.2", "&a",
-          "!!binary", "- ", "-", ":", "? ", "x: &a [*a]", "a: *a", "\t", "#", "key: value: other", "  - [1, 2",
-          "\"unterminated", "'", "|", "x: !!python/object:os.system 1"};
-      static const std::vector<std::string> json{",", "{", "}", "[", "]", "\"k\": 1,", "\"", "//", "/* */", "null",
-                                                 ":", "\"a\":"};
+      static const std::vector<std::string> yaml{"unknown_key: 1",
+                                                 "? [a, b]\n: 1",
+                                                 "[k]: v",
+                                                 "{k: v}: 1",
+                                                 "<<: *x",
+                                                 "---",
+                                                 "...",
+                                                 "%YAML 1.2",
+                                                 "&a",
+                                                 "!!binary",
+                                                 "- ",
+                                                 "-",
+                                                 ":",
+                                                 "? ",
+                                                 "x: &a [*a]",
+                                                 "a: *a",
+                                                 "\t",
+                                                 "#",
+                                                 "key: value: other",
+                                                 "  - [1, 2",
+                                                 "\"unterminated",
+                                                 "'",
+                                                 "|",
+                                                 "x: !!python/object:os.system 1"};
+      static const std::vector<std::string> json{",",  "{",  "}",     "[",    "]", "\"k\": 1,",
+                                                 "\"", "//", "/* */", "null", ":", "\"a\":"};
       const auto& pool = syntax_ == TextSyntax::Yaml ? yaml : json;
       lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(lines.empty() ? 0 : line()), oneOf(rng, pool));
       return joinLines(lines);
@@ -444,7 +560,8 @@ std::string TextMutator::textMutation(Rng& rng, std::string text) {
       if (lines.empty()) return text;
       const auto from = line();
       const auto to = std::min(lines.size(), from + 1 + below(rng, 4));
-      const std::vector<std::string> block(lines.begin() + static_cast<std::ptrdiff_t>(from), lines.begin() + static_cast<std::ptrdiff_t>(to));
+      const std::vector<std::string> block(lines.begin() + static_cast<std::ptrdiff_t>(from),
+                                           lines.begin() + static_cast<std::ptrdiff_t>(to));
       std::size_t bytes = 1;
       for (const auto& l : block) bytes += l.size() + 1;
       for (std::size_t k = 0, n = std::min<std::size_t>(10 + below(rng, 1000), 50'000 / bytes); k < n; ++k)
@@ -468,9 +585,13 @@ std::string TextMutator::textMutation(Rng& rng, std::string text) {
 std::string TextMutator::hostileFile(Rng& rng) {
   switch (below(rng, 10)) {
     case 0: return "";
-    case 1: return oneOf(rng, std::vector<std::string>{" ", "\n\n", "\t\n", "\xef\xbb\xbf", std::string(1, '\0'), "#", "---", "..."});
+    case 1:
+      return oneOf(
+          rng, std::vector<std::string>{" ", "\n\n", "\t\n", "\xef\xbb\xbf", std::string(1, '\0'), "#", "---", "..."});
     case 2: return randomBytes(rng, below(rng, 4096));
-    case 3: return deepNesting(1 + below(rng, syntax_ == TextSyntax::Json ? 100'000 : 10'000), syntax_);  // yaml-cpp stops at 2000
+    case 3:
+      return deepNesting(1 + below(rng, syntax_ == TextSyntax::Json ? 100'000 : 10'000),
+                         syntax_);  // yaml-cpp stops at 2000
     case 4: return std::string(chance(rng, 0.1) ? 100'000 : 20'000, 'x');
     case 5: return hostileScalar(rng, syntax_);
     case 6: {

@@ -24,11 +24,11 @@
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
 
 namespace cobot::fuzz {
 namespace {
@@ -98,7 +98,7 @@ TEST(WireFuzz, TheServerCoreTakesAnySampleAndStillBooks) {
   options.booking_budget = std::chrono::milliseconds(5);
   options.replan_budget = std::chrono::milliseconds(20);
   const std::vector<server::RobotState> robots{{.id = "cobot1", .pose = officeMap().findPlace("elevator")->pose},
-                                              {.id = "cobot2", .pose = officeMap().findPlace("lobby")->pose}};
+                                               {.id = "cobot2", .pose = officeMap().findPlace("lobby")->pose}};
   std::unique_ptr<store::TaskStore> store;
   std::unique_ptr<server::BookingService> service;
   SampleSource source(seed, {.now = kT0});
@@ -182,14 +182,16 @@ TEST(WireFuzz, TheServerCoreTakesAnySampleAndStillBooks) {
             << " bookings accepted\n";
   EXPECT_EQ(tally.total(), samples);
   EXPECT_GT(accepted, samples / 1000) << "the fuzzer hardly reached the scheduler";
-  for (const auto& [type, c] : tally.by_type) EXPECT_GT(c.second, c.first / 10) << type << ": the boundary let almost nothing in";
+  for (const auto& [type, c] : tally.by_type)
+    EXPECT_GT(c.second, c.first / 10) << type << ": the boundary let almost nothing in";
 
   // It still answers, books and publishes.
   now += kMinuteMs;
   const auto pong = service->query({.kind = QueryKind::Ping}, now);
   EXPECT_EQ(pong.status, ReplyStatus::Success);
   for (const auto& id : {"cobot1", "cobot2"})
-    service->onStatus(RobotStatus{.robot = id, .stamp = now, .pose = robots[id == std::string("cobot1") ? 0 : 1].pose}, now);
+    service->onStatus(RobotStatus{.robot = id, .stamp = now, .pose = robots[id == std::string("cobot1") ? 0 : 1].pose},
+                      now);
   BookingRequest normal;
   normal.task.type = TaskType::GoToLocation;
   normal.task.destination = "7405";
@@ -216,7 +218,8 @@ struct Robot {
   // One control step, as RobotNode's; the task events it gives.
   std::vector<TaskEvent> step(TimeMs now) {
     const executive::Directive d = executive.tick(now, odometry_pose->pose(), feedback);
-    if (d.kind == executive::Directive::Kind::Navigate) feedback = {d.goal_id, executive::NavFeedback::State::Arrived, ""};
+    if (d.kind == executive::Directive::Kind::Navigate)
+      feedback = {d.goal_id, executive::NavFeedback::State::Arrived, ""};
     if (executive.status().asking && now % 3 == 0) executive.respond(now);
     executive.setInDialog(dialog.active(), now);
     executive.takeUtterances();
@@ -317,7 +320,8 @@ TEST(WireFuzz, TheRobotCoresTakeAnySampleAndStillWork) {
   std::cout << "robot fuzz: " << tally.total() << " samples in " << seconds << " s, " << localized
             << " scans localized, " << r.gate.ignored() << " Speak presses ignored\n";
   EXPECT_EQ(tally.total(), samples);
-  for (const auto& [type, c] : tally.by_type) EXPECT_GT(c.second, c.first / 10) << type << ": the boundary let almost nothing in";
+  for (const auto& [type, c] : tally.by_type)
+    EXPECT_GT(c.second, c.first / 10) << type << ": the boundary let almost nothing in";
 
   // Still a robot: a normal schedule is carried out, the pose is a pose, and it answers a
   // passer-by (after any rest its dialog cap imposed).

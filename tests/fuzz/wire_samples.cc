@@ -11,14 +11,47 @@ namespace {
 using namespace dds::limits;
 
 // UTF-8 the JSON writer rejects, and other bytes that have broken text handling somewhere.
-const std::vector<std::string> kNastyBytes{
-    "\xC0\xAF", "\xE0\x80\xAF", "\xF0\x80\x80\xAF", "\xED\xA0\x80", "\xED\xBF\xBF", "\xF4\x90\x80\x80",
-    "\xF5\x80", "\xFF", "\x80", "\xE2\x82", std::string("\0", 1), "\x1b[2J", "\r\n", "\t", "%s%n", "'; DROP TABLE tasks; --",
-    "\xEF\xBB\xBF", "\xE2\x80\xAE", "\xF0\x9F\xA4\x96", "{\"a\":", "\\u0000", "..", "/etc/passwd"};
+const std::vector<std::string> kNastyBytes{"\xC0\xAF",
+                                           "\xE0\x80\xAF",
+                                           "\xF0\x80\x80\xAF",
+                                           "\xED\xA0\x80",
+                                           "\xED\xBF\xBF",
+                                           "\xF4\x90\x80\x80",
+                                           "\xF5\x80",
+                                           "\xFF",
+                                           "\x80",
+                                           "\xE2\x82",
+                                           std::string("\0", 1),
+                                           "\x1b[2J",
+                                           "\r\n",
+                                           "\t",
+                                           "%s%n",
+                                           "'; DROP TABLE tasks; --",
+                                           "\xEF\xBB\xBF",
+                                           "\xE2\x80\xAE",
+                                           "\xF0\x9F\xA4\x96",
+                                           "{\"a\":",
+                                           "\\u0000",
+                                           "..",
+                                           "/etc/passwd"};
 
-const std::vector<std::string> kWords{"cobot1", "cobot2", "7405", "kitchen", "Ann", "Manuela Veloso", "pending",
-                                      "what are you doing", "cancel your task", "go to the kitchen", "yes", "no",
-                                      "coffee", "navigate", "ask", "thanks", "deliver the cups to 7412"};
+const std::vector<std::string> kWords{"cobot1",
+                                      "cobot2",
+                                      "7405",
+                                      "kitchen",
+                                      "Ann",
+                                      "Manuela Veloso",
+                                      "pending",
+                                      "what are you doing",
+                                      "cancel your task",
+                                      "go to the kitchen",
+                                      "yes",
+                                      "no",
+                                      "coffee",
+                                      "navigate",
+                                      "ask",
+                                      "thanks",
+                                      "deliver the cups to 7412"};
 
 }  // namespace
 
@@ -355,7 +388,9 @@ msg::RobotStatus SampleSource::status() {
   // Statuses name a few robots only (any name joins the fleet, and each costs the planner), and
   // mostly at one spot each (a robot that moves costs it a new row of travel times).
   const std::uint64_t who = pick(options_.robots.size() + 2);
-  s.robot_id() = who < options_.robots.size() ? options_.robots[who] : who == options_.robots.size() ? "mallory" : "intruder";
+  s.robot_id() = who < options_.robots.size()    ? options_.robots[who]
+                 : who == options_.robots.size() ? "mallory"
+                                                 : "intruder";
   s.stamp_ms(options_.now);
   const bool moved = chance(0.03);
   s.pose().x(moved ? std::uniform_real_distribution<double>(5.0, 60.0)(rng_) : 10.0 + 5.0 * static_cast<double>(who));
@@ -454,7 +489,8 @@ msg::LaserScan SampleSource::scan() {
   s.range_min(0.05f);
   s.range_max(10.0f);
   std::vector<float> ranges(181);
-  for (auto& r : ranges) r = chance(0.1) ? std::numeric_limits<float>::infinity() : 0.3f + static_cast<float>(pick(900)) / 100.0f;
+  for (auto& r : ranges)
+    r = chance(0.1) ? std::numeric_limits<float>::infinity() : 0.3f + static_cast<float>(pick(900)) / 100.0f;
   s.ranges(std::move(ranges));
   if (kind() != Kind::Good) {
     for (std::uint64_t i = 0, n = 1 + pick(4); i < n; ++i) {

@@ -53,11 +53,11 @@ class SampleSource {
   void setKnownTasks(std::vector<std::int64_t> ids) { tasks_ = std::move(ids); }
 
   // The building blocks, for other generators.
-  std::string text();                       // any bytes, any length
-  std::string wellFormed(std::size_t max);  // short printable UTF-8
-  double number();                          // NaN, infinities, huge, tiny, ordinary
-  std::int64_t integer();                   // extremes, times, small
-  std::size_t count(std::size_t limit);     // around 0, around `limit`, or large
+  std::string text();                               // any bytes, any length
+  std::string wellFormed(std::size_t max);          // short printable UTF-8
+  double number();                                  // NaN, infinities, huge, tiny, ordinary
+  std::int64_t integer();                           // extremes, times, small
+  std::size_t count(std::size_t limit);             // around 0, around `limit`, or large
   std::uint32_t enumeration(std::uint32_t values);  // in range mostly
   bool chance(double p);
   std::uint64_t pick(std::uint64_t n);

@@ -74,8 +74,8 @@ TEST_F(ScanMatching, RecoversKnownPoseFromOffsets) {
   std::mt19937 rng(1);
   laser.noise_sigma = 0.01;
   const auto points = scanPoints(simulateScan(map.walls(), {}, truth, {}, laser, 0, &rng), {}, 120);
-  for (const Pose2& offset : {Pose2{0.3, 0, 0}, Pose2{0, -0.3, 0}, Pose2{0, 0, 10 * kDeg},
-                              Pose2{0.2, 0.2, -10 * kDeg}, Pose2{-0.25, 0.1, 8 * kDeg}}) {
+  for (const Pose2& offset : {Pose2{0.3, 0, 0}, Pose2{0, -0.3, 0}, Pose2{0, 0, 10 * kDeg}, Pose2{0.2, 0.2, -10 * kDeg},
+                              Pose2{-0.25, 0.1, 8 * kDeg}}) {
     const Pose2 start = compose(truth, offset);
     const auto m = matchScan(index, points, start, std::nullopt, {}, options);
     EXPECT_LT(positionError(m.pose, truth), 0.02) << offset.x << " " << offset.y << " " << offset.theta;
@@ -88,8 +88,8 @@ TEST_F(ScanMatching, RecoversKnownPoseFromOffsets) {
 
 TEST_F(ScanMatching, IgnoresAThirdOfPointsOnUnmappedObstacles) {
   // People standing near the robot hide about a third of the beams.
-  const std::vector<Disc> people = {{{7.2, 4.6}, 0.3}, {{5.0, 5.1}, 0.3}, {{6.5, 2.6}, 0.3},
-                                    {{4.6, 3.2}, 0.3}, {{7.6, 3.0}, 0.25}};
+  const std::vector<Disc> people = {
+      {{7.2, 4.6}, 0.3}, {{5.0, 5.1}, 0.3}, {{6.5, 2.6}, 0.3}, {{4.6, 3.2}, 0.3}, {{7.6, 3.0}, 0.25}};
   std::mt19937 rng(2);
   laser.noise_sigma = 0.01;
   const auto scan = simulateScan(map.walls(), people, truth, {}, laser, 0, &rng);
@@ -112,7 +112,7 @@ TEST_F(ScanMatching, PeopleHideWallsButAWrongPoseSeesThroughThem) {
   const std::vector<Disc> people = {{{7.2, 4.6}, 0.3}, {{5.0, 5.1}, 0.3}, {{6.5, 2.6}, 0.3}};
   const auto points = scanPoints(simulateScan(map.walls(), people, truth, {}, laser, 0), {}, 150);
   const auto at_truth = evaluateScan(index, points, truth, {}, options);
-  EXPECT_LT(at_truth.inlier_fraction, 0.9);  // the people are not on walls ...
+  EXPECT_LT(at_truth.inlier_fraction, 0.9);   // the people are not on walls ...
   EXPECT_LT(at_truth.beyond_fraction, 0.01);  // ... but nothing is seen through a wall
   const auto wrong = evaluateScan(index, points, compose(truth, Pose2{0.7, 0.7, 30 * kDeg}), {}, options);
   EXPECT_GT(wrong.beyond_fraction, 0.1);
@@ -131,7 +131,8 @@ TEST_F(ScanMatching, WindowWithOdometryKeepsEveryPose) {
     problem.poses.push_back(compose(path[i], Pose2{0.15, -0.1, 4 * kDeg}));
     problem.scans.push_back(&scans[i]);
   }
-  for (int i = 0; i + 1 < 3; ++i) problem.odometry.push_back({i, i + 1, between(path[i], path[i + 1]), {0.02, 0.02, 0.01}});
+  for (int i = 0; i + 1 < 3; ++i)
+    problem.odometry.push_back({i, i + 1, between(path[i], path[i + 1]), {0.02, 0.02, 0.01}});
   const auto solved = solveWindow(index, problem, {}, options);
   ASSERT_EQ(solved.poses.size(), 3u);
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -310,8 +311,10 @@ TEST(Localizer, SetPoseEndsAWholeFloorSearchThatCannotChoose) {
 // robot turns and the box is not where the second room has it, the first room is taken.
 TEST(Localizer, AWholeFloorSearchFollowsLookAlikesUntilOneIsLeft) {
   std::vector<Segment> walls = testkit::twinRooms().walls();
-  const std::vector<Segment> box = {{{20.75, 0.75}, {21.25, 0.75}}, {{21.25, 0.75}, {21.25, 1.25}},
-                                    {{21.25, 1.25}, {20.75, 1.25}}, {{20.75, 1.25}, {20.75, 0.75}}};
+  const std::vector<Segment> box = {{{20.75, 0.75}, {21.25, 0.75}},
+                                    {{21.25, 0.75}, {21.25, 1.25}},
+                                    {{21.25, 1.25}, {20.75, 1.25}},
+                                    {{20.75, 1.25}, {20.75, 0.75}}};
   walls.insert(walls.end(), box.begin(), box.end());
   Drive drive(Map("twin rooms, a box in one", std::move(walls), {}));
   auto wrongAndSure = [&] {

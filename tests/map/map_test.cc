@@ -23,18 +23,18 @@ bool isRoomNumber(const std::string& id) {
 TEST(DefaultMap, LoadsWithNumberedRoomsAndEveryKind) {
   const Map& map = defaultMap();
   EXPECT_EQ(map.name(), "office_floor");
-  const auto rooms = std::count_if(map.places().begin(), map.places().end(),
-                                   [](const Place& p) { return isRoomNumber(p.id); });
+  const auto rooms =
+      std::count_if(map.places().begin(), map.places().end(), [](const Place& p) { return isRoomNumber(p.id); });
   EXPECT_GE(rooms, 30);
   std::map<PlaceKind, int> kinds;
   for (const auto& p : map.places()) ++kinds[p.kind];
-  for (PlaceKind k : {PlaceKind::Office, PlaceKind::MeetingRoom, PlaceKind::Kitchen, PlaceKind::Elevator,
-                      PlaceKind::Lab, PlaceKind::PrinterRoom, PlaceKind::Restroom, PlaceKind::Lobby,
-                      PlaceKind::Storage})
+  for (PlaceKind k :
+       {PlaceKind::Office, PlaceKind::MeetingRoom, PlaceKind::Kitchen, PlaceKind::Elevator, PlaceKind::Lab,
+        PlaceKind::PrinterRoom, PlaceKind::Restroom, PlaceKind::Lobby, PlaceKind::Storage})
     EXPECT_GE(kinds[k], 1) << toString(k);
   EXPECT_GE(kinds[PlaceKind::MeetingRoom], 2);
-  const auto named = std::count_if(map.places().begin(), map.places().end(),
-                                   [](const Place& p) { return !p.occupant.empty(); });
+  const auto named =
+      std::count_if(map.places().begin(), map.places().end(), [](const Place& p) { return !p.occupant.empty(); });
   EXPECT_GE(named, 5);
   // Roughly the footprint of a floor of the Gates Hillman Center.
   EXPECT_NEAR(map.bounds().max.x() - map.bounds().min.x(), 60.0, 5.0);
@@ -145,8 +145,8 @@ const BrokenCase kBroken[] = {
      "  - {id: b, name: B, kind: office, aliases: [room 7405], pose: [2, 2, 0]}\n",
      5, "already used by place '7405'"},
     {"unknown key in place",
-     "name: m\nwalls: []\nplaces:\n  - id: a\n    name: A\n    kind: office\n    colour: red\n    pose: [1, 1, 0]\n",
-     7, "unknown key 'colour' in place"},
+     "name: m\nwalls: []\nplaces:\n  - id: a\n    name: A\n    kind: office\n    colour: red\n    pose: [1, 1, 0]\n", 7,
+     "unknown key 'colour' in place"},
     {"unknown top-level key", "name: m\nwall: []\nplaces: []\n", 2, "unknown key 'wall' in map"},
     {"duplicate key", "name: m\nwalls: []\nname: n\nplaces: []\n", 3, "duplicate key 'name'"},
     {"non-numeric wall coordinate", "name: m\nwalls:\n  - [0, 0, 1, 0]\n  - [0, 1, two, 1]\nplaces: []\n", 4,
@@ -162,7 +162,8 @@ const BrokenCase kBroken[] = {
      "name: m\nwalls:\n  - [0, 0, 10, 0]\nplaces:\n  - id: a\n    name: A\n    kind: office\n    pose: [5, 0.2, 0]\n",
      8, "0.2 m from the wall of line 3, inside the clearance of 0.35 m"},
     {"pose inside a larger declared clearance",
-     "name: m\nclearance: 0.5\nwalls:\n  - [0, 0, 10, 0]\nplaces:\n  - {id: a, name: A, kind: office, pose: [5, 0.4, 0]}\n",
+     "name: m\nclearance: 0.5\nwalls:\n  - [0, 0, 10, 0]\nplaces:\n  - {id: a, name: A, kind: office, pose: [5, 0.4, "
+     "0]}\n",
      6, "inside the clearance of 0.5 m"},
     {"pose with two numbers", "name: m\nwalls: []\nplaces:\n  - {id: a, name: A, kind: office, pose: [1, 1]}\n", 4,
      "pose must be [x, y, theta_degrees]"},

@@ -25,15 +25,19 @@ constexpr TimeMs kNow = 1'767'603'600'000;  // 2026-01-05T09:00:00Z
 
 TEST(ScheduleSvg, OneRowPerRobotOneBarAndWindowPerTask) {
   const std::vector<RobotSchedule> schedules{
-      {"cobot1", 3, kNow, {planned(1, TaskType::GoToLocation, "7405", kNow + kMinuteMs, kNow + 3 * kMinuteMs),
-                           planned(4, TaskType::DeliverObject, "R&D <lab>", kNow + 4 * kMinuteMs, kNow + 9 * kMinuteMs)}},
+      {"cobot1",
+       3,
+       kNow,
+       {planned(1, TaskType::GoToLocation, "7405", kNow + kMinuteMs, kNow + 3 * kMinuteMs),
+        planned(4, TaskType::DeliverObject, "R&D <lab>", kNow + 4 * kMinuteMs, kNow + 9 * kMinuteMs)}},
       {"cobot2", 1, kNow, {planned(2, TaskType::Telepresence, "7412", kNow, kNow + 20 * kMinuteMs)}},
       {"cobot3", 1, kNow, {}},
   };
   const std::string svg = renderScheduleSvg(schedules, {.title = "fleet", .now = kNow});
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
-  for (const char* robot : {"cobot1 (2)", "cobot2 (1)", "cobot3 (0)"}) EXPECT_NE(svg.find(robot), std::string::npos) << robot;
+  for (const char* robot : {"cobot1 (2)", "cobot2 (1)", "cobot3 (0)"})
+    EXPECT_NE(svg.find(robot), std::string::npos) << robot;
   // Three tasks: a window band and a planned bar each (plus the legend's five swatches).
   EXPECT_EQ(testing::occurrences(svg, "fill-opacity=\"0.12\""), 3u);
   EXPECT_EQ(testing::occurrences(svg, "<title>"), 3u);
@@ -45,8 +49,11 @@ TEST(ScheduleSvg, OneRowPerRobotOneBarAndWindowPerTask) {
 
 TEST(ScheduleSvg, LaterTasksLieFurtherRight) {
   const std::vector<RobotSchedule> schedules{
-      {"cobot1", 1, kNow, {planned(1, TaskType::GoToLocation, "a", kNow, kNow + kMinuteMs),
-                           planned(2, TaskType::GoToLocation, "b", kNow + 30 * kMinuteMs, kNow + 31 * kMinuteMs)}}};
+      {"cobot1",
+       1,
+       kNow,
+       {planned(1, TaskType::GoToLocation, "a", kNow, kNow + kMinuteMs),
+        planned(2, TaskType::GoToLocation, "b", kNow + 30 * kMinuteMs, kNow + 31 * kMinuteMs)}}};
   const std::string svg = renderScheduleSvg(schedules);
   const auto xOfLabel = [&](const std::string& label) {
     const auto at = svg.rfind("x=\"", svg.find(">" + label + "</text>"));

@@ -1,5 +1,5 @@
-#include "common/map_svg.h"
 #include "common/travel_oracle.h"
+#include "common/map_svg.h"
 #include "tests/map/test_maps.h"
 
 #include <gtest/gtest.h>
@@ -87,8 +87,15 @@ TEST(TravelOracle, AroundAWallEndNearTheExactOptimum) {
 TEST(TravelOracle, RefusesPointsInsideClearanceAndClosedRooms) {
   // A closed 4 m box, and a second box whose only door is too narrow for the clearance.
   Map map("boxes",
-          {{{0, 0}, {4, 0}}, {{4, 0}, {4, 4}}, {{4, 4}, {0, 4}}, {{0, 4}, {0, 0}},
-           {{10, 0}, {14, 0}}, {{14, 0}, {14, 4}}, {{14, 4}, {10, 4}}, {{10, 4}, {10, 2.3}}, {{10, 1.7}, {10, 0}}},
+          {{{0, 0}, {4, 0}},
+           {{4, 0}, {4, 4}},
+           {{4, 4}, {0, 4}},
+           {{0, 4}, {0, 0}},
+           {{10, 0}, {14, 0}},
+           {{14, 0}, {14, 4}},
+           {{14, 4}, {10, 4}},
+           {{10, 4}, {10, 2.3}},
+           {{10, 1.7}, {10, 0}}},
           {placeAt("out", -2, 2), placeAt("in", 2, 2), placeAt("narrow", 12, 2)});
   const TravelOracle oracle(map, {kClearance, 0.5});
   EXPECT_TRUE(oracle.isFree({2, 2}));
@@ -160,7 +167,8 @@ TEST(TravelOracle, DefaultMapEveryPairReachableSymmetricAndTriangular) {
       const auto d = oracle.placeDistance(i, j);
       ASSERT_TRUE(d) << defaultMap().places()[i].id << " -> " << defaultMap().places()[j].id;
       EXPECT_EQ(*d, *oracle.placeDistance(j, i));
-      const double straight = (defaultMap().places()[i].pose.position() - defaultMap().places()[j].pose.position()).norm();
+      const double straight =
+          (defaultMap().places()[i].pose.position() - defaultMap().places()[j].pose.position()).norm();
       EXPECT_GE(*d, straight - 1e-9);
       EXPECT_EQ(*oracle.placeTravelTime(i, j), static_cast<TimeMs>(std::ceil(*d / 0.5 * 1000)));
     }
@@ -214,7 +222,8 @@ TEST(TravelOracle, ConcurrentQueriesAgreeWithSequentialOnes) {
   std::vector<std::thread> threads;
   for (int t = 0; t < 2; ++t)
     threads.emplace_back([&, t] {
-      for (std::size_t i = t; i < queries.size(); i += 2) parallel[i] = oracle.distance(queries[i].first, queries[i].second);
+      for (std::size_t i = t; i < queries.size(); i += 2)
+        parallel[i] = oracle.distance(queries[i].first, queries[i].second);
     });
   for (auto& th : threads) th.join();
   for (std::size_t i = 0; i < queries.size(); ++i) {
@@ -292,8 +301,10 @@ TEST(TravelOracle, Ghc4BuildsAndItsPathsKeepClearance) {
   int found = 0;
   for (int q = 0; q < 20; ++q) {
     Vec2 a, b;
-    do a = {x(rng), y(rng)}; while (!oracle.isFree(a));
-    do b = {x(rng), y(rng)}; while (!oracle.isFree(b));
+    do a = {x(rng), y(rng)};
+    while (!oracle.isFree(a));
+    do b = {x(rng), y(rng)};
+    while (!oracle.isFree(b));
     const auto p = oracle.path(a, b);
     if (!p) continue;
     ++found;

@@ -53,8 +53,8 @@ struct Outcome {
 
 // Drives start -> goal for at most `limit_ms`; the person stands at `person` from the start
 // and leaves at `person_leaves` (never if negative).
-Outcome drive(const Map& map, const Pose2& start, const Pose2& goal, const Circle& person,
-              TimeMs person_leaves, TimeMs limit_ms) {
+Outcome drive(const Map& map, const Pose2& start, const Pose2& goal, const Circle& person, TimeMs person_leaves,
+              TimeMs limit_ms) {
   GlobalPlanner planner(map);
   const ObstacleStopOptions stop_options;
   auto first = planner.plan(start, goal);

@@ -17,7 +17,8 @@ LaserScan scanOf(const std::vector<Vec2>& points) {
   scan.range_max = 10.0;
   scan.ranges.assign(360, 30.0f);
   for (const Vec2& p : points) {
-    const auto i = static_cast<std::size_t>(std::lround((std::atan2(p.y(), p.x()) - scan.angle_min) / scan.angle_increment)) % 360;
+    const auto i =
+        static_cast<std::size_t>(std::lround((std::atan2(p.y(), p.x()) - scan.angle_min) / scan.angle_increment)) % 360;
     scan.ranges[i] = static_cast<float>(p.norm());
   }
   return scan;
@@ -48,16 +49,16 @@ TEST(ObstacleStop, IgnoresPointsBesideOrBehind) {
 TEST(ObstacleStop, LooksWhereTheRobotMoves) {
   const LaserScan left = scanOf({{0.0, 0.6}});
   EXPECT_FALSE(checkAhead(left, kForward, kOptions).blocked);
-  EXPECT_TRUE(checkAhead(left, {0, 0.3, 0}, kOptions).blocked);     // moving sideways to the left
-  EXPECT_FALSE(checkAhead(left, {0, -0.3, 0}, kOptions).blocked);   // away from it
-  EXPECT_FALSE(checkAhead(left, {0, 0, 1.0}, kOptions).blocked);    // turning in place
+  EXPECT_TRUE(checkAhead(left, {0, 0.3, 0}, kOptions).blocked);                      // moving sideways to the left
+  EXPECT_FALSE(checkAhead(left, {0, -0.3, 0}, kOptions).blocked);                    // away from it
+  EXPECT_FALSE(checkAhead(left, {0, 0, 1.0}, kOptions).blocked);                     // turning in place
   EXPECT_TRUE(checkAhead(scanOf({{0.45, 0.45}}), {0.3, 0.3, 0}, kOptions).blocked);  // diagonal
 }
 
 TEST(ObstacleStop, NoReturnIsNoObstacle) {
   LaserScan scan = scanOf({});
   scan.ranges[180] = std::numeric_limits<float>::quiet_NaN();  // straight ahead
-  scan.ranges[181] = 0.01f;                                     // below range_min
+  scan.ranges[181] = 0.01f;                                    // below range_min
   const AheadCheck check = checkAhead(scan, kForward, kOptions);
   EXPECT_FALSE(check.blocked);
   EXPECT_FALSE(check.gap.has_value());

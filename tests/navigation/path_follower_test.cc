@@ -30,7 +30,8 @@ struct Drive {
 
 double distanceToPath(const Vec2& p, const std::vector<Vec2>& path) {
   double best = (p - path.front()).norm();
-  for (std::size_t i = 1; i < path.size(); ++i) best = std::min(best, distancePointToSegment(p, {path[i - 1], path[i]}));
+  for (std::size_t i = 1; i < path.size(); ++i)
+    best = std::min(best, distancePointToSegment(p, {path[i - 1], path[i]}));
   return best;
 }
 

@@ -20,8 +20,7 @@ Plan expectPlan(const PlanResult& r) {
   return p ? *p : Plan{};
 }
 
-void expectSound(const Plan& plan, const Pose2& start, const Pose2& goal, const Map& map,
-                 const PlannerOptions& o) {
+void expectSound(const Plan& plan, const Pose2& start, const Pose2& goal, const Map& map, const PlannerOptions& o) {
   ASSERT_GE(plan.points.size(), 2u);
   EXPECT_EQ(plan.points.front(), start.position());
   EXPECT_EQ(plan.points.back(), goal.position());

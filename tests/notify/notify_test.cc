@@ -1,28 +1,28 @@
-#include "tests/testing/shell.h"
-#include "tests/testing/ports.h"
 #include "server/notify/dispatcher.h"
 #include "server/notify/mailer.h"
 #include "server/notify/message.h"
 #include "server/notify/notices.h"
 #include "server/notify/transport.h"
+#include "tests/testing/ports.h"
+#include "tests/testing/shell.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <nlohmann/json.hpp>
 
 #include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <deque>
-#include <fcntl.h>
 #include <fstream>
-#include <netinet/in.h>
 #include <sstream>
-#include <sys/socket.h>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 namespace cobot::notify {
 namespace {
@@ -100,9 +100,8 @@ Notice sampleNotice() {
 class TempDir {
  public:
   TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("cobot_notify_test_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    path_ = fs::temp_directory_path() / ("cobot_notify_test_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -183,12 +182,14 @@ TEST(Message, ADecoderReadsBackNamesSubjectAndBody) {
   Notice n = sampleNotice();
   n.to_name = "Zoë Müller-Łukasiewicz 山田太郎 Ünïcödé Ñame Straße";  // more than one encoded-word
   n.subject = "Ihre Aufgabe #12 für Zoë wurde storniert — 取り消されました, and a long tail of words";
-  n.body = "Grüße, Zoë!\n"
-           "a = b and 100% of =3D\n"
-           "trailing spaces   \n"
-           "tab\tinside\n" +
-           std::string(200, 'x') + "\n" + std::string(60, 'y') + "ü" + std::string(60, 'z') + "\n"
-           ".\n";
+  n.body =
+      "Grüße, Zoë!\n"
+      "a = b and 100% of =3D\n"
+      "trailing spaces   \n"
+      "tab\tinside\n" +
+      std::string(200, 'x') + "\n" + std::string(60, 'y') + "ü" + std::string(60, 'z') +
+      "\n"
+      ".\n";
   const std::string message = composeMessage(n, {"Fleet Ops", "ops@example.org"});
   for (const auto& line : crlfLines(message)) EXPECT_LE(line.size(), 78u) << line;
   std::ofstream(dir.path() / "m.eml", std::ios::binary) << message;
@@ -234,8 +235,7 @@ TEST(Notices, FailedAndInfeasibleGiveTheReason) {
   EXPECT_EQ(failed->subject, "CoBot task #12 failed");
   EXPECT_NE(failed->body.find("robot cobot2 stopped responding"), std::string::npos);
 
-  const auto infeasible = infeasibleNotice(sampleTask(), "overlaps task #9 on every robot", kT0,
-                                           kT0 + kHourMs);
+  const auto infeasible = infeasibleNotice(sampleTask(), "overlaps task #9 on every robot", kT0, kT0 + kHourMs);
   ASSERT_TRUE(infeasible);
   EXPECT_NE(infeasible->subject.find("#12"), std::string::npos);
   EXPECT_NE(infeasible->body.find("overlaps task #9 on every robot"), std::string::npos);
@@ -320,8 +320,8 @@ TEST_F(DispatchTest, UnreachableServerStopsTheRoundAndNothingIsLost) {
 
 TEST_F(DispatchTest, BackoffGrowsWithEachFailure) {
   const auto id = enqueue("a@example.org");
-  ScriptedTransport transport({DeliveryStatus::Rejected, DeliveryStatus::Rejected,
-                               DeliveryStatus::Rejected, DeliveryStatus::Rejected});
+  ScriptedTransport transport(
+      {DeliveryStatus::Rejected, DeliveryStatus::Rejected, DeliveryStatus::Rejected, DeliveryStatus::Rejected});
   NoticeDispatcher dispatcher(store_, transport, {}, backoff_);
   TimeMs now = kT0;
   std::vector<TimeMs> waits;
@@ -548,8 +548,7 @@ class SmtpTest : public DispatchTest {
     options_.smtp.connect_timeout_ms = 1000;
   }
   std::unique_ptr<SmtpServer> startServer() {
-    auto server = std::make_unique<SmtpServer>(python_, port_, dir_.path() / "maildir",
-                                               dir_.path() / "smtpd.log");
+    auto server = std::make_unique<SmtpServer>(python_, port_, dir_.path() / "maildir", dir_.path() / "smtpd.log");
     if (!server->waitUntilListening())
       ADD_FAILURE() << "aiosmtpd did not start: " << readFile(dir_.path() / "smtpd.log");
     return server;

@@ -21,17 +21,19 @@ namespace {
 
 constexpr TimeMs kTickMs = robot::RunnerOptions{}.control_period;  // the robot process's control tick
 
-navigation::LaserScan toNav(const sim::LaserScan& s) { return {s.angle_min, s.angle_increment, s.range_min, s.range_max, s.ranges}; }
+navigation::LaserScan toNav(const sim::LaserScan& s) {
+  return {s.angle_min, s.angle_increment, s.range_min, s.range_max, s.ranges};
+}
 localization::ScanData toData(const sim::LaserScan& s) {
   return {s.stamp, s.angle_min, s.angle_increment, s.ranges, s.range_min, s.range_max};
 }
 
 struct Drive {
   bool arrived = false;
-  std::string reason;      // of a failed navigation
-  TimeMs took = 0;         // sim ms
-  int blocked_ticks = 0;   // ticks stopped for an obstacle ahead
-  int bumps = 0;           // ticks the base's translation was blocked by a wall
+  std::string reason;             // of a failed navigation
+  TimeMs took = 0;                // sim ms
+  int blocked_ticks = 0;          // ticks stopped for an obstacle ahead
+  int bumps = 0;                  // ticks the base's translation was blocked by a wall
   double worst_pose_error = 0.0;  // m, estimate against ground truth
 };
 

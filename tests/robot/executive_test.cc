@@ -29,8 +29,8 @@ Map floorMap() {
   auto walls = box(0, 0, 20, 10);
   auto vault = box(14, 6, 18, 9);
   walls.insert(walls.end(), vault.begin(), vault.end());
-  return Map("hall", walls, {place("A", 2, 2), place("B", 18, 2), place("C", 10, 5), place("D", 2, 8),
-                             place("vault", 16, 7.5)});
+  return Map("hall", walls,
+             {place("A", 2, 2), place("B", 18, 2), place("C", 10, 5), place("D", 2, 8), place("vault", 16, 7.5)});
 }
 
 Task goTo(TaskId id, std::string destination) {
@@ -53,7 +53,8 @@ Task deliver(TaskId id, std::string from, std::string to, std::string object) {
 
 class ExecutiveTest : public ::testing::Test {
  protected:
-  explicit ExecutiveTest(ExecutiveOptions options = {}) : map_(floorMap()), oracle_(map_), exec_("r1", oracle_, options) {}
+  explicit ExecutiveTest(ExecutiveOptions options = {})
+      : map_(floorMap()), oracle_(map_), exec_("r1", oracle_, options) {}
 
   void publish(std::vector<Task> tasks) { exec_.setSchedule({"r1", ++revision_, now_, std::move(tasks)}, now_); }
 
@@ -65,7 +66,8 @@ class ExecutiveTest : public ::testing::Test {
     if (d.kind == Directive::Kind::Navigate) {
       if (d.goal_id != feedback_.goal_id) {
         feedback_ = {d.goal_id, NavFeedback::State::Working, ""};
-        if (!oracle_.path(pose_.position(), d.goal.position())) feedback_ = {d.goal_id, NavFeedback::State::Failed, "no path"};
+        if (!oracle_.path(pose_.position(), d.goal.position()))
+          feedback_ = {d.goal_id, NavFeedback::State::Failed, "no path"};
       }
       if (feedback_.state == NavFeedback::State::Working) {
         const Vec2 to_goal = d.goal.position() - pose_.position();
@@ -149,8 +151,9 @@ TEST(Actions, EachTaskTypeBreaksIntoThePapersActions) {
   EXPECT_EQ(kindsOf(goTo(1, "B")), (V{{ActionKind::Navigate, "B"}, {ActionKind::Ask, "B"}}));
   const auto d = actionsFor(deliver(2, "A", "B", "stapler"));
   ASSERT_EQ(d.size(), 4u);
-  EXPECT_EQ(kindsOf(deliver(2, "A", "B", "stapler")),
-            (V{{ActionKind::Navigate, "A"}, {ActionKind::Ask, "A"}, {ActionKind::Navigate, "B"}, {ActionKind::Ask, "B"}}));
+  EXPECT_EQ(
+      kindsOf(deliver(2, "A", "B", "stapler")),
+      (V{{ActionKind::Navigate, "A"}, {ActionKind::Ask, "A"}, {ActionKind::Navigate, "B"}, {ActionKind::Ask, "B"}}));
   EXPECT_EQ(d[1].ask, AskKind::Load);
   EXPECT_EQ(d[3].ask, AskKind::Unload);
   EXPECT_EQ(d[3].object, "stapler");
@@ -159,8 +162,9 @@ TEST(Actions, EachTaskTypeBreaksIntoThePapersActions) {
   m.type = TaskType::DeliverMessage;
   m.message = "the robot is charged";
   const auto ma = actionsFor(m);
-  EXPECT_EQ(kindsOf(m), (V{{ActionKind::Navigate, "C"}, {ActionKind::Display, "C"}, {ActionKind::Speak, "C"},
-                           {ActionKind::Ask, "C"}}));
+  EXPECT_EQ(
+      kindsOf(m),
+      (V{{ActionKind::Navigate, "C"}, {ActionKind::Display, "C"}, {ActionKind::Speak, "C"}, {ActionKind::Ask, "C"}}));
   EXPECT_EQ(ma[1].text, "the robot is charged");
   EXPECT_NE(ma[2].text.find("the robot is charged"), std::string::npos);
   EXPECT_EQ(ma[3].ask, AskKind::Acknowledge);
@@ -171,10 +175,16 @@ TEST(Actions, EachTaskTypeBreaksIntoThePapersActions) {
 
   Task multi = goTo(5, "");
   multi.type = TaskType::MultiObjectDeliver;
-  multi.stops = {{"A", StopAction::Pickup, "x"}, {"A", StopAction::Pickup, "y"}, {"C", StopAction::Dropoff, "y"},
+  multi.stops = {{"A", StopAction::Pickup, "x"},
+                 {"A", StopAction::Pickup, "y"},
+                 {"C", StopAction::Dropoff, "y"},
                  {"B", StopAction::Dropoff, "x"}};
-  EXPECT_EQ(kindsOf(multi), (V{{ActionKind::Navigate, "A"}, {ActionKind::Ask, "A"}, {ActionKind::Ask, "A"},
-                               {ActionKind::Navigate, "C"}, {ActionKind::Ask, "C"}, {ActionKind::Navigate, "B"},
+  EXPECT_EQ(kindsOf(multi), (V{{ActionKind::Navigate, "A"},
+                               {ActionKind::Ask, "A"},
+                               {ActionKind::Ask, "A"},
+                               {ActionKind::Navigate, "C"},
+                               {ActionKind::Ask, "C"},
+                               {ActionKind::Navigate, "B"},
                                {ActionKind::Ask, "B"}}));
 }
 
@@ -259,7 +269,9 @@ TEST_F(ExecutiveTest, TelepresenceHoldsUntilTheWindowEndsOrTheSessionIsEnded) {
 TEST_F(ExecutiveTest, MultiObjectDeliverVisitsItsStopsInTheScheduledOrder) {
   Task multi = goTo(1, "");
   multi.type = TaskType::MultiObjectDeliver;
-  multi.stops = {{"D", StopAction::Pickup, "x"}, {"B", StopAction::Pickup, "y"}, {"A", StopAction::Dropoff, "x"},
+  multi.stops = {{"D", StopAction::Pickup, "x"},
+                 {"B", StopAction::Pickup, "y"},
+                 {"A", StopAction::Dropoff, "x"},
                  {"C", StopAction::Dropoff, "y"}};
   publish({multi});
   ASSERT_TRUE(runUntil([&] { return exec_.status().carried.size() == 2; }));
@@ -315,7 +327,9 @@ TEST_F(ExecutiveTest, ADeliveryNotYetLoadedMayBePreempted) {
 TEST_F(ExecutiveTest, AMultiDeliveryIsPreemptedOnlyOnceNothingIsOnBoardAndDoesNotLoadAgain) {
   Task multi = goTo(1, "");
   multi.type = TaskType::MultiObjectDeliver;
-  multi.stops = {{"A", StopAction::Pickup, "x"}, {"B", StopAction::Dropoff, "x"}, {"D", StopAction::Pickup, "y"},
+  multi.stops = {{"A", StopAction::Pickup, "x"},
+                 {"B", StopAction::Dropoff, "x"},
+                 {"D", StopAction::Pickup, "y"},
                  {"C", StopAction::Dropoff, "y"}};
   publish({multi});
   ASSERT_TRUE(runUntil([&] { return !exec_.status().carried.empty(); }));

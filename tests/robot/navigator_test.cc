@@ -10,9 +10,15 @@ namespace cobot::executive {
 namespace {
 
 Map hall() {
-  std::vector<Segment> walls = {{{0, 0}, {20, 0}}, {{20, 0}, {20, 6}}, {{20, 6}, {0, 6}}, {{0, 6}, {0, 0}},
+  std::vector<Segment> walls = {{{0, 0}, {20, 0}},
+                                {{20, 0}, {20, 6}},
+                                {{20, 6}, {0, 6}},
+                                {{0, 6}, {0, 0}},
                                 // a closed closet
-                                {{15, 4}, {18, 4}}, {{18, 4}, {18, 5.8}}, {{18, 5.8}, {15, 5.8}}, {{15, 5.8}, {15, 4}}};
+                                {{15, 4}, {18, 4}},
+                                {{18, 4}, {18, 5.8}},
+                                {{18, 5.8}, {15, 5.8}},
+                                {{15, 5.8}, {15, 4}}};
   return Map("hall", walls, {});
 }
 
@@ -161,7 +167,8 @@ TEST_F(NavigatorTest, WaitsForABlockageThatStaysThenPlansAroundIt) {
 
 TEST(NavigatorBlocked, ABlockageWithNoWayAroundFailsTheNavigationWithAReason) {
   // A corridor 1.2 m wide: something standing in its middle leaves no way past.
-  const Map corridor("corridor", {{{0, 0}, {20, 0}}, {{20, 0}, {20, 1.2}}, {{20, 1.2}, {0, 1.2}}, {{0, 1.2}, {0, 0}}}, {});
+  const Map corridor("corridor", {{{0, 0}, {20, 0}}, {{20, 0}, {20, 1.2}}, {{20, 1.2}, {0, 1.2}}, {{0, 1.2}, {0, 0}}},
+                     {});
   navigation::GlobalPlanner planner(corridor);
   const NavigatorOptions options;
   Navigator navigator(planner, options);

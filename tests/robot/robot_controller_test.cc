@@ -46,7 +46,8 @@ Task task(TaskId id, TaskType type, const std::string& destination) {
 }
 
 bool says(const std::vector<Utterance>& lines, const std::string& part) {
-  return std::any_of(lines.begin(), lines.end(), [&](const Utterance& u) { return u.text.find(part) != std::string::npos; });
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const Utterance& u) { return u.text.find(part) != std::string::npos; });
 }
 
 class RobotControllerTest : public ::testing::Test {

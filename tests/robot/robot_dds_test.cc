@@ -94,13 +94,13 @@ class FakeBase {
     clock_ = node.writer<msg::SimClock>(dds::topics::kSimClock, dds::qos::kClock);
     odometry_ = node.writer<msg::Odometry>(dds::topics::robot(robot_, dds::topics::kOdometry), dds::qos::kStream);
     scans_ = node.writer<msg::LaserScan>(dds::topics::robot(robot_, dds::topics::kLaserScan), dds::qos::kStream);
-    commands_ = node.reader<msg::VelocityCommand>(dds::topics::robot(robot_, dds::topics::kVelocityCommand), dds::qos::kStream,
-        [this](const msg::VelocityCommand& c) {
-          if (c.robot_id() != robot_) return;
-          std::lock_guard lock(mutex_);
-          command_ = {c.vx(), c.vy(), c.omega()};
-          ++commands_seen_;
-        });
+    commands_ = node.reader<msg::VelocityCommand>(dds::topics::robot(robot_, dds::topics::kVelocityCommand),
+                                                  dds::qos::kStream, [this](const msg::VelocityCommand& c) {
+                                                    if (c.robot_id() != robot_) return;
+                                                    std::lock_guard lock(mutex_);
+                                                    command_ = {c.vx(), c.vy(), c.omega()};
+                                                    ++commands_seen_;
+                                                  });
     thread_ = std::thread([this] { run(); });
   }
   ~FakeBase() {
@@ -207,8 +207,8 @@ class RobotOverDds : public ::testing::Test {
         base_(node_, "cobot1", map_.findPlace("elevator")->pose) {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    accounts_.emplace(dir_ / "accounts", std::vector<testing::TestUser>{
-                                             {"Manuela Veloso", "mmv@example.org", false, "manuela-password"}});
+    accounts_.emplace(dir_ / "accounts",
+                      std::vector<testing::TestUser>{{"Manuela Veloso", "mmv@example.org", false, "manuela-password"}});
     const std::string d = std::to_string(domain());
     startServer();
     robot_.emplace(binDir() + "/cobot-robot",
@@ -278,8 +278,8 @@ class RobotOverDds : public ::testing::Test {
   dds::Node node_;
   FakeBase base_;
   void startServer() {
-    std::vector<std::string> args{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator",
-                                  "--sim-clock", "--domain", std::to_string(domain())};
+    std::vector<std::string> args{"--data-dir", (dir_ / "server").string(), "--robot", "cobot1@elevator", "--sim-clock",
+                                  "--domain",   std::to_string(domain())};
     for (const auto& a : accounts_->serverArgs()) args.push_back(a);
     server_.emplace(binDir() + "/cobot-server", args, dir_ / ("server" + std::to_string(++server_starts_) + ".log"));
   }
@@ -312,8 +312,8 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
   std::mutex mutex;
   std::vector<std::string> said;
   RobotStatus status;
-  auto words = node_.reader<msg::DialogOutput>(dds::topics::robot("cobot1", dds::topics::kDialogOutput), dds::qos::kStream,
-                                               [&](const msg::DialogOutput& o) {
+  auto words = node_.reader<msg::DialogOutput>(dds::topics::robot("cobot1", dds::topics::kDialogOutput),
+                                               dds::qos::kStream, [&](const msg::DialogOutput& o) {
                                                  std::lock_guard lock(mutex);
                                                  said.push_back(o.text());
                                                });
@@ -322,7 +322,8 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
                                                    std::lock_guard lock(mutex);
                                                    status = dds::fromWire<RobotStatus>(w);
                                                  });
-  auto speak = node_.writer<msg::DialogInput>(dds::topics::robot("cobot1", dds::topics::kDialogInput), dds::qos::kStream);
+  auto speak =
+      node_.writer<msg::DialogInput>(dds::topics::robot("cobot1", dds::topics::kDialogInput), dds::qos::kStream);
   auto current = [&] {
     std::lock_guard lock(mutex);
     return status;
@@ -344,10 +345,12 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
   ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto reply = bookGoTo("7431", "Manuela Veloso");  // 30 m down the corridor
   ASSERT_TRUE(reply && reply->status == ReplyStatus::Success) << logs();
-  ASSERT_TRUE(waitFor([&] { return current().current_task == reply->task_id && current().mode == RobotMode::Executing; }))
-      << logs();
+  ASSERT_TRUE(waitFor([&] {
+    return current().current_task == reply->task_id && current().mode == RobotMode::Executing;
+  })) << logs();
   ASSERT_TRUE(speak->waitForReaders(1, 10s));
-  ASSERT_TRUE(waitFor([&] { return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0; }));
+  ASSERT_TRUE(
+      waitFor([&] { return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0; }));
 
   say("", true);
   ASSERT_TRUE(waitFor([&] { return current().mode == RobotMode::InDialog; })) << logs();
@@ -357,7 +360,7 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
   const TimeMs since = base_.now();
   ASSERT_TRUE(waitFor([&] { return base_.now() > since + 5 * kSecondMs; }));
   EXPECT_LT((base_.pose().position() - stopped.position()).norm(), 0.1);  // it holds still while in dialog
-  EXPECT_EQ(current().current_task, reply->task_id);                     // and keeps its task
+  EXPECT_EQ(current().current_task, reply->task_id);                      // and keeps its task
 
   say("where are you going", false);
   ASSERT_TRUE(waitFor([&] { return heard("I am on my way"); })) << logs();
@@ -378,12 +381,12 @@ TEST_F(RobotOverDds, ThePressedSpeakButtonStopsTheRobotAndItsOwnerCancelsTheTask
 TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
   std::mutex mutex;
   std::vector<TaskId> current_tasks;  // the robot's current task, each time it changes
-  auto statuses = node_.reader<msg::RobotStatus>(dds::topics::robot("cobot1", dds::topics::kStatus), dds::qos::kStatus,
-                                                 [&](const msg::RobotStatus& w) {
-                                                   std::lock_guard lock(mutex);
-                                                   if (current_tasks.empty() || current_tasks.back() != w.current_task_id())
-                                                     current_tasks.push_back(w.current_task_id());
-                                                 });
+  auto statuses = node_.reader<msg::RobotStatus>(
+      dds::topics::robot("cobot1", dds::topics::kStatus), dds::qos::kStatus, [&](const msg::RobotStatus& w) {
+        std::lock_guard lock(mutex);
+        if (current_tasks.empty() || current_tasks.back() != w.current_task_id())
+          current_tasks.push_back(w.current_task_id());
+      });
   auto seen = [&] {
     std::lock_guard lock(mutex);
     std::vector<TaskId> nonzero;
@@ -396,7 +399,8 @@ TEST_F(RobotOverDds, ANowBookingPreemptsAGoToWhichResumesAfterAndCompletes) {
   const auto first = bookGoTo("7431", "Ann");  // 30 m away
   ASSERT_TRUE(first && first->status == ReplyStatus::Success) << logs();
   ASSERT_TRUE(waitFor([&] { return seen() == std::vector<TaskId>{first->task_id}; })) << logs();
-  ASSERT_TRUE(waitFor([&] { return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0; }));
+  ASSERT_TRUE(
+      waitFor([&] { return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0; }));
 
   BookingRequest now;
   now.mode = BookingMode::Now;
@@ -424,13 +428,14 @@ TEST_F(RobotOverDds, ANavigationInProgressReplansFromAPoseAnOperatorSets) {
   const Pose2 goal = map_.findPlace("7431")->pose;
   const auto trip = bookGoTo("7431", "Ann");  // 30 m down the south corridor
   ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << logs();
-  ASSERT_TRUE(waitFor([&] { return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0; }))
-      << logs();
+  ASSERT_TRUE(waitFor([&] {
+    return (base_.pose().position() - map_.findPlace("elevator")->pose.position()).norm() > 1.0;
+  })) << logs();
 
   const Pose2 there{52.0, 18.9, 0.0};  // in the north corridor
   base_.carry(there);
-  dds::RequestClient<msg::SetPoseRequest, msg::SetPoseReply> operator_(
-      node_, dds::setPoseChannel("cobot1"), dds::makeClientId("robot-dds-test"));
+  dds::RequestClient<msg::SetPoseRequest, msg::SetPoseReply> operator_(node_, dds::setPoseChannel("cobot1"),
+                                                                       dds::makeClientId("robot-dds-test"));
   SetPoseRequest request;
   request.robot = "cobot1";
   request.pose = there;
@@ -478,8 +483,9 @@ TEST_F(RobotOverDds, ATaskCompletedWhileTheServerIsDownIsCompletedWhenItIsBack) 
   ASSERT_TRUE(client_->waitForServer(20s) && accounts_->signIn(*client_)) << logs();
   const auto trip = bookGoTo("7431", "Ann");
   ASSERT_TRUE(trip && trip->status == ReplyStatus::Success) << logs();
-  ASSERT_TRUE(waitFor([&] { return current().current_task == trip->task_id && current().mode == RobotMode::Executing; }))
-      << logs();
+  ASSERT_TRUE(waitFor([&] {
+    return current().current_task == trip->task_id && current().mode == RobotMode::Executing;
+  })) << logs();
 
   // The clock stands while the server goes down: the robot is still on its way then.
   base_.pause();

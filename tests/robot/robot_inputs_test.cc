@@ -2,11 +2,11 @@
 // schedules, odometry, scans, set-pose requests and dialog input of its own topics, a sample
 // that names another robot than its topic's is refused, and a robot removed gets nothing more.
 // The schedule is transient-local: one written before the readers exist still arrives.
+#include "robot/dds/robot_inputs.h"
 #include "common/dds/convert.h"
 #include "common/dds/node.h"
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
-#include "robot/dds/robot_inputs.h"
 
 #include <gtest/gtest.h>
 

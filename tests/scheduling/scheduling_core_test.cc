@@ -1,11 +1,11 @@
 // The scheduler core without CBC: service blocks, stop ordering, the checker, the heuristic,
 // the booking fast path, pinned/first rules, infeasibility reasons, the problem JSON.
-#include "tests/scheduling/solution_checks.h"
 #include "server/scheduling/checker.h"
 #include "server/scheduling/problem_json.h"
 #include "server/scheduling/random_problem.h"
 #include "server/scheduling/service.h"
 #include "server/scheduling/solver.h"
+#include "tests/scheduling/solution_checks.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -91,8 +91,10 @@ TEST(ServiceTest, MultiStopOrderPicksUpBeforeDroppingOff) {
   // Places on a line: the dropoff of "mug" (at 1) is nearest to the start, its pickup (at 5)
   // is far; visiting by distance alone would drop the mug before having it.
   const TravelMatrix m = lineMatrix(6);
-  const std::vector<Stop> stops{{1, StopAction::Dropoff, "mug", 30}, {5, StopAction::Pickup, "mug", 30},
-                                {2, StopAction::Pickup, "book", 30}, {4, StopAction::Dropoff, "book", 30}};
+  const std::vector<Stop> stops{{1, StopAction::Dropoff, "mug", 30},
+                                {5, StopAction::Pickup, "mug", 30},
+                                {2, StopAction::Pickup, "book", 30},
+                                {4, StopAction::Dropoff, "book", 30}};
   const auto b = std::get<Block>(bestStopOrder(stops, travelOf(m)));
   auto pos = [&](std::size_t k) { return std::find(b.order.begin(), b.order.end(), k) - b.order.begin(); };
   ASSERT_EQ(b.order.size(), 4u);
@@ -109,7 +111,8 @@ TEST(ServiceTest, MultiStopOrderIsTheBestOfAllFeasiblePermutations) {
     const Problem p = randomProblem({.locations = 8, .seed = seed});
     std::vector<Stop> stops;
     for (std::size_t k = 0; k < 6; ++k) {
-      stops.push_back({static_cast<Location>((seed * 7 + k * 3) % 8), k % 2 == 0 ? StopAction::Pickup : StopAction::Dropoff,
+      stops.push_back({static_cast<Location>((seed * 7 + k * 3) % 8),
+                       k % 2 == 0 ? StopAction::Pickup : StopAction::Dropoff,
                        std::string("o").append(std::to_string(k / 2)), static_cast<TimeMs>(10 * k)});
     }
     const auto travel = travelOf(p.travel);
@@ -125,7 +128,8 @@ TEST(ServiceTest, MultiStopOrderIsTheBestOfAllFeasiblePermutations) {
       }
       if (!ok) continue;
       TimeMs t = stops[order[0]].service;
-      for (std::size_t k = 1; k < order.size(); ++k) t += *travel(stops[order[k - 1]].place, stops[order[k]].place) + stops[order[k]].service;
+      for (std::size_t k = 1; k < order.size(); ++k)
+        t += *travel(stops[order[k - 1]].place, stops[order[k]].place) + stops[order[k]].service;
       best = std::min(best, t);
     } while (std::next_permutation(order.begin(), order.end()));
     EXPECT_EQ(b.duration, best) << "seed " << seed;
@@ -206,7 +210,8 @@ TEST(HeuristicTest, VehiclesThenDistanceUsesFewestRobots) {
   p.objective = Objective::vehiclesThenDistance();
   const Solution fleet = solved(solve(p, heuristicOptions()));
   expectValid(p, fleet);
-  const std::size_t used = (fleet.schedule.robots[0].tasks.empty() ? 0 : 1) + (fleet.schedule.robots[1].tasks.empty() ? 0 : 1);
+  const std::size_t used =
+      (fleet.schedule.robots[0].tasks.empty() ? 0 : 1) + (fleet.schedule.robots[1].tasks.empty() ? 0 : 1);
   EXPECT_EQ(used, 1u);
 }
 
@@ -217,7 +222,8 @@ TEST(RulesTest, NowTaskGoesFirstOnItsRobotAndCarriedTaskStaysFirst) {
   p.travel = lineMatrix(6);
   p.robots = {{"r1", 0, 0, std::nullopt}, {"r2", 5, 0, std::nullopt}};
   // A cheap task right where r1 is, and a "now" task far away pinned first on r1.
-  p.tasks = {block(1, 0, kMinuteMs, 0, kHourMs), block(2, 5, kMinuteMs, 0, kHourMs), block(3, 4, kMinuteMs, 0, kHourMs)};
+  p.tasks = {block(1, 0, kMinuteMs, 0, kHourMs), block(2, 5, kMinuteMs, 0, kHourMs),
+             block(3, 4, kMinuteMs, 0, kHourMs)};
   p.tasks[1].robot = "r1";
   p.tasks[1].first = true;
   // r2 carries an object: its delivery (to 1) must finish before anything else.
@@ -407,10 +413,14 @@ TEST(ProblemJsonTest, ErrorsNameTheField) {
   };
   EXPECT_EQ(field(R"({"id": 1, "entry": 1, "exit": 1, "duration": 5, "window": [5]})"),
             "tasks[0].window: expected [start, end] in ms");
-  EXPECT_EQ(field(R"({"id": 1, "type": "goto", "to": "kitchen", "window": [0, 9000]})"), "tasks[0].to: unknown location 'kitchen'");
-  EXPECT_EQ(field(R"({"id": 1, "type": "goto", "to": "lab", "window": [0, 9000], "colour": 1})"), "tasks[0].colour: unknown key");
-  EXPECT_EQ(field(R"({"id": 1, "type": "goto", "to": "lab", "window": [0, 90000], "robot": "r2"})"), "tasks[0].robot: unknown robot 'r2'");
-  EXPECT_EQ(field(R"({"id": 1, "type": "deliver", "to": "lab", "window": [0, 90000]})"), "tasks[0].type: a DeliverObject needs a pickup place");
+  EXPECT_EQ(field(R"({"id": 1, "type": "goto", "to": "kitchen", "window": [0, 9000]})"),
+            "tasks[0].to: unknown location 'kitchen'");
+  EXPECT_EQ(field(R"({"id": 1, "type": "goto", "to": "lab", "window": [0, 9000], "colour": 1})"),
+            "tasks[0].colour: unknown key");
+  EXPECT_EQ(field(R"({"id": 1, "type": "goto", "to": "lab", "window": [0, 90000], "robot": "r2"})"),
+            "tasks[0].robot: unknown robot 'r2'");
+  EXPECT_EQ(field(R"({"id": 1, "type": "deliver", "to": "lab", "window": [0, 90000]})"),
+            "tasks[0].type: a DeliverObject needs a pickup place");
   EXPECT_EQ(field(R"({"id": 1, "type": "deliver", "from": "dock", "to": "lab", "window": [0, 900000]})"), "parsed");
   EXPECT_THAT(field("{"), HasSubstr("(file): not JSON"));
   const nlohmann::json invalid = solveProblemFile("{}");

@@ -36,9 +36,14 @@ TEST_P(ExactTest, MipMatchesBruteForceAndBeatsOrTiesHeuristic) {
   const Size size = GetParam();
   int solved = 0, infeasible = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    Problem p = randomProblem({.robots = size.robots, .tasks = size.tasks, .locations = 12,
-                               .horizon = 40 * kMinuteMs, .min_slack = 2 * kMinuteMs, .max_slack = 25 * kMinuteMs,
-                               .pinned_share = size.pinned_share, .seed = seed * 101 + size.tasks});
+    Problem p = randomProblem({.robots = size.robots,
+                               .tasks = size.tasks,
+                               .locations = 12,
+                               .horizon = 40 * kMinuteMs,
+                               .min_slack = 2 * kMinuteMs,
+                               .max_slack = 25 * kMinuteMs,
+                               .pinned_share = size.pinned_share,
+                               .seed = seed * 101 + size.tasks});
     if (size.depot) {
       for (Robot& r : p.robots) {
         r.end_location = r.location;
@@ -92,8 +97,13 @@ INSTANTIATE_TEST_SUITE_P(Sizes, ExactTest,
                          });
 
 Problem oneRobot(std::size_t tasks, std::uint64_t seed, TimeMs max_slack = 25 * kMinuteMs) {
-  return randomProblem({.robots = 1, .tasks = tasks, .locations = 12, .horizon = 40 * kMinuteMs,
-                        .min_slack = 2 * kMinuteMs, .max_slack = max_slack, .seed = seed});
+  return randomProblem({.robots = 1,
+                        .tasks = tasks,
+                        .locations = 12,
+                        .horizon = 40 * kMinuteMs,
+                        .min_slack = 2 * kMinuteMs,
+                        .max_slack = max_slack,
+                        .seed = seed});
 }
 
 void expectSameOptimum(const Problem& p, const SolveResult& reference, const SolveResult& dp, const std::string& what) {

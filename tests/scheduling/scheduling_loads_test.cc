@@ -1,11 +1,11 @@
 // Loads and pickup-and-delivery pairs in the scheduler core: validation, the checker catching
 // each violation, the heuristic's schedules passing it and agreeing with brute force on tiny
 // instances, interleaved pairs, the booking fast path with a new pair, the problem JSON.
-#include "tests/scheduling/solution_checks.h"
 #include "server/scheduling/checker.h"
 #include "server/scheduling/problem_json.h"
 #include "server/scheduling/random_problem.h"
 #include "server/scheduling/solver.h"
+#include "tests/scheduling/solution_checks.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -69,8 +69,13 @@ std::vector<TaskId> idsOn(const Solution& s, std::size_t robot) {
 // and singles (demand 1), with robots of the given capacity returning to where they started.
 Problem pickupDeliveryProblem(std::size_t robots, std::size_t pairs, std::size_t singles, std::int64_t capacity,
                               std::uint64_t seed) {
-  Problem p = randomProblem({.robots = robots, .tasks = 2 * pairs + singles, .locations = 12, .horizon = 40 * kMinuteMs,
-                             .min_slack = 10 * kMinuteMs, .max_slack = 40 * kMinuteMs, .seed = seed});
+  Problem p = randomProblem({.robots = robots,
+                             .tasks = 2 * pairs + singles,
+                             .locations = 12,
+                             .horizon = 40 * kMinuteMs,
+                             .min_slack = 10 * kMinuteMs,
+                             .max_slack = 40 * kMinuteMs,
+                             .seed = seed});
   std::mt19937_64 rng(seed);
   for (std::size_t k = 0; k < pairs; ++k) {
     Task& pickup = p.tasks[2 * k];
@@ -78,7 +83,8 @@ Problem pickupDeliveryProblem(std::size_t robots, std::size_t pairs, std::size_t
     pickup.demand = 1 + static_cast<std::int64_t>(rng() % 3);
     delivery.demand = -pickup.demand;
     // The delivery's window may not end before the pickup's begins.
-    delivery.window_end = std::max(delivery.window_end, pickup.window_start + pickup.duration + delivery.duration + 20 * kMinuteMs);
+    delivery.window_end =
+        std::max(delivery.window_end, pickup.window_start + pickup.duration + delivery.duration + 20 * kMinuteMs);
     p.pairs.push_back({pickup.id, delivery.id});
   }
   for (std::size_t i = 2 * pairs; i < p.tasks.size(); ++i) p.tasks[i].demand = 1;
@@ -107,13 +113,21 @@ TEST(LoadsValidationTest, BadPairsAndCapacitiesNameTheirField) {
     return v ? v->message() : std::string("valid");
   };
   EXPECT_THAT(invalid([](Problem& p) { p.pairs = {{1, 9}}; }), HasSubstr("pairs[0].delivery: no task with id 9"));
-  EXPECT_THAT(invalid([](Problem& p) { p.pairs = {{1, 2}, {3, 2}}; }), HasSubstr("pairs[1].delivery: task 2 is in another pair"));
-  EXPECT_THAT(invalid([](Problem& p) { p.pairs = {{3, 3}}; }), HasSubstr("pairs[0]: pickup and delivery are the same task"));
-  EXPECT_THAT(invalid([](Problem& p) { p.tasks[0].robot = "r1"; }), HasSubstr("pairs[0]: pickup and delivery are pinned differently"));
   EXPECT_THAT(invalid([](Problem& p) {
-    p.tasks[1].robot = p.tasks[0].robot = "r1";
-    p.tasks[1].first = true;
-  }), HasSubstr("pairs[0].delivery: a delivery cannot be first"));
+                p.pairs = {{1, 2}, {3, 2}};
+              }),
+              HasSubstr("pairs[1].delivery: task 2 is in another pair"));
+  EXPECT_THAT(invalid([](Problem& p) {
+                p.pairs = {{3, 3}};
+              }),
+              HasSubstr("pairs[0]: pickup and delivery are the same task"));
+  EXPECT_THAT(invalid([](Problem& p) { p.tasks[0].robot = "r1"; }),
+              HasSubstr("pairs[0]: pickup and delivery are pinned differently"));
+  EXPECT_THAT(invalid([](Problem& p) {
+                p.tasks[1].robot = p.tasks[0].robot = "r1";
+                p.tasks[1].first = true;
+              }),
+              HasSubstr("pairs[0].delivery: a delivery cannot be first"));
   EXPECT_THAT(invalid([](Problem& p) { p.robots[0].capacity = -1; }), HasSubstr("robots[0].capacity: negative"));
 }
 
@@ -128,15 +142,18 @@ TEST(LoadsCheckerTest, CatchesLoadAndPairViolations) {
   const TimeMs m = kMinuteMs;
   // Over capacity after task 3 (2 + 1), and task 4's delivery of nothing is fine on its own.
   Schedule over{{{"r1", {{1, m, m}, {3, 3 * m, 3 * m}, {2, 4 * m, 4 * m}}}, {"r2", {{4, 4 * m, 4 * m}}}}};
-  EXPECT_THAT(checkSchedule(p, over), Contains(HasSubstr("robot 'r1' carries a load of 3 after task 3, outside [0, 2]")));
+  EXPECT_THAT(checkSchedule(p, over),
+              Contains(HasSubstr("robot 'r1' carries a load of 3 after task 3, outside [0, 2]")));
   // The delivery before its pickup: the load also goes below zero.
-  Schedule backwards{{{"r1", {{2, 2 * m, 2 * m}, {1, 3 * m, 3 * m}, {3, 5 * m, 5 * m}, {4, 6 * m, 6 * m}}}, {"r2", {}}}};
+  Schedule backwards{
+      {{"r1", {{2, 2 * m, 2 * m}, {1, 3 * m, 3 * m}, {3, 5 * m, 5 * m}, {4, 6 * m, 6 * m}}}, {"r2", {}}}};
   const auto b = checkSchedule(p, backwards);
   EXPECT_THAT(b, Contains(HasSubstr("pickup 1 and delivery 2: the delivery comes before the pickup on 'r1'")));
   EXPECT_THAT(b, Contains(HasSubstr("carries a load of -2 after task 2")));
   // Pickup and delivery on different robots.
   Schedule split{{{"r1", {{1, m, m}, {3, 3 * m, 3 * m}}}, {"r2", {{2, 2 * m, 2 * m}, {4, 4 * m, 4 * m}}}}};
-  EXPECT_THAT(checkSchedule(p, split), Contains(HasSubstr("pickup 1 and delivery 2 are on different robots ('r1', 'r2')")));
+  EXPECT_THAT(checkSchedule(p, split),
+              Contains(HasSubstr("pickup 1 and delivery 2 are on different robots ('r1', 'r2')")));
   // And a valid one passes.
   Schedule good{{{"r1", {{1, m, m}, {2, 2 * m, 2 * m}, {3, 3 * m, 3 * m}, {4, 4 * m, 4 * m}}}, {"r2", {}}}};
   EXPECT_THAT(checkSchedule(p, good), IsEmpty());

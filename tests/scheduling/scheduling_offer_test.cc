@@ -6,9 +6,9 @@
 // entries: solve() (cobotctl solve) and insertTask() (a booking, from
 // the plan of the others). Plus the offer's cases one by one: a second conflict behind the
 // first, the budget, and no offer when the others do not fit either.
-#include "tests/scheduling/solution_checks.h"
 #include "server/scheduling/random_problem.h"
 #include "server/scheduling/solver.h"
+#include "tests/scheduling/solution_checks.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -56,9 +56,14 @@ Problem smallProblem(std::uint64_t seed) {
   const std::size_t robots = 1 + seed % 3;
   const std::size_t tasks = 2 + (seed / 3) % 6;
   const TimeMs horizon = static_cast<TimeMs>(tasks / robots + 1) * 2 * kMinuteMs;
-  Problem p = randomProblem({.robots = robots, .tasks = tasks, .locations = 8, .horizon = horizon,
-                             .min_slack = 0, .max_slack = 5 * kMinuteMs,
-                             .pinned_share = seed % 3 == 0 ? 0.3 : 0.0, .seed = seed});
+  Problem p = randomProblem({.robots = robots,
+                             .tasks = tasks,
+                             .locations = 8,
+                             .horizon = horizon,
+                             .min_slack = 0,
+                             .max_slack = 5 * kMinuteMs,
+                             .pinned_share = seed % 3 == 0 ? 0.3 : 0.0,
+                             .seed = seed});
   if (seed % 4 == 1) {
     for (Robot& r : p.robots) {
       r.end_location = r.location;
@@ -137,8 +142,9 @@ TEST(OfferPropertyTest, EveryOfferFitsAndNoEarlierCandidateDoes) {
     const auto result = solve(p, options);
     ASSERT_TRUE(std::holds_alternative<Infeasible>(result)) << what;
     ++solved.refusals;
-    checkOffer(p, id, std::get<Infeasible>(result), offerCandidates(p, id),
-               [&](const Problem& moved) { return std::holds_alternative<Solution>(solve(moved, options)); }, solved, what);
+    checkOffer(
+        p, id, std::get<Infeasible>(result), offerCandidates(p, id),
+        [&](const Problem& moved) { return std::holds_alternative<Solution>(solve(moved, options)); }, solved, what);
 
     // insertTask(): as a booking gets it, the others planned (their optimum).
     const Schedule current = std::get<Solution>(others_solved).schedule;
@@ -147,13 +153,14 @@ TEST(OfferPropertyTest, EveryOfferFitsAndNoEarlierCandidateDoes) {
     ++booked.refusals;
     const Infeasible& answer = std::get<Infeasible>(refused);
     EXPECT_TRUE(answer.proven) << what << ": a small refusal is decided exactly";
-    checkOffer(p, id, answer, offerCandidates(p, id, &current),
-               [&](const Problem& moved) {
-                 const auto again = insertTask(moved, current, id, options);
-                 if (const auto* s = std::get_if<Solution>(&again)) expectValid(moved, *s);
-                 return std::holds_alternative<Solution>(again);
-               },
-               booked, what + " (booking)");
+    checkOffer(
+        p, id, answer, offerCandidates(p, id, &current),
+        [&](const Problem& moved) {
+          const auto again = insertTask(moved, current, id, options);
+          if (const auto* s = std::get_if<Solution>(&again)) expectValid(moved, *s);
+          return std::holds_alternative<Solution>(again);
+        },
+        booked, what + " (booking)");
   }
   for (const auto& [tally, name] : {std::pair<const Tally*, const char*>{&solved, "solve"}, {&booked, "insertTask"}}) {
     std::cout << name << ": " << tally->refusals << " refusals, " << tally->offers << " offers, "

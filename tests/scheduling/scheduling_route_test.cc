@@ -16,7 +16,9 @@ namespace {
 struct Generator {
   std::mt19937_64 rng;
   explicit Generator(std::uint64_t seed) : rng(seed) {}
-  std::int64_t between(std::int64_t lo, std::int64_t hi) { return std::uniform_int_distribution<std::int64_t>(lo, hi)(rng); }
+  std::int64_t between(std::int64_t lo, std::int64_t hi) {
+    return std::uniform_int_distribution<std::int64_t>(lo, hi)(rng);
+  }
   bool chance(double p) { return std::bernoulli_distribution(p)(rng); }
 
   Problem problem(bool whole_priorities) {
@@ -51,8 +53,8 @@ struct Generator {
       task.exit = chance(0.5) ? task.entry : static_cast<Location>(between(0, static_cast<std::int64_t>(places) - 1));
       task.duration = between(0, 25);
       task.window_start = between(0, 250);
-      task.window_end = chance(0.1) ? std::numeric_limits<TimeMs>::max() / 2
-                                    : task.window_start + task.duration + between(0, 300);
+      task.window_end =
+          chance(0.1) ? std::numeric_limits<TimeMs>::max() / 2 : task.window_start + task.duration + between(0, 300);
       task.priority = whole_priorities ? static_cast<double>(between(0, 3)) : 0.1 * static_cast<double>(between(0, 30));
       task.demand = chance(0.5) ? between(-2, 2) : 0;
       if (chance(0.15)) {
@@ -88,7 +90,8 @@ struct Generator {
     const std::size_t n = ev.taskCount();
     if (chance(0.2)) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (!used[i] && chance(0.4)) route.insert(route.begin() + between(0, static_cast<std::int64_t>(route.size())), i);
+        if (!used[i] && chance(0.4))
+          route.insert(route.begin() + between(0, static_cast<std::int64_t>(route.size())), i);
       }
       return route;
     }
@@ -141,7 +144,8 @@ void compareOn(const Problem& problem, Generator& gen, bool exact, Counts& count
         for (std::size_t pos = 0; pos <= route.size(); ++pos) {
           const double full = ev.costWithInsert(robot, route, pos, task);
           const double fast = ev.costWithInsert(profile, route, pos, task);
-          ASSERT_TRUE(sameCost(fast, full, exact)) << "task " << task << " at " << pos << ": " << fast << " vs " << full;
+          ASSERT_TRUE(sameCost(fast, full, exact))
+              << "task " << task << " at " << pos << ": " << fast << " vs " << full;
           ++counts.single;
           counts.single_feasible += full != kInfeasibleCost ? 1 : 0;
         }
@@ -152,8 +156,8 @@ void compareOn(const Problem& problem, Generator& gen, bool exact, Counts& count
             std::size_t full_at = 0, fast_at = 0;
             const double full = ev.costWithInsertPair(robot, route, pos, task, dpos, *partner, &full_at);
             const double fast = ev.costWithInsertPair(profile, route, pos, task, dpos, *partner, &fast_at);
-            ASSERT_TRUE(sameCost(fast, full, exact)) << "pair " << task << " at " << pos << ", " << dpos << ": " << fast
-                                                     << " vs " << full;
+            ASSERT_TRUE(sameCost(fast, full, exact))
+                << "pair " << task << " at " << pos << ", " << dpos << ": " << fast << " vs " << full;
             if (full == kInfeasibleCost) {
               // Where it failed, exactly up to the delivery; past it, only that it was past it.
               if (full_at <= dpos + 1) {

@@ -43,11 +43,12 @@ class SecureBus : public ::testing::Test {
     ASSERT_TRUE(makeKeys(keys(), "--server server --robot cobot1,cobot2 --client alice,bob --operator opal"));
     // Another fleet's CA: well-formed DDS Security credentials that this fleet never trusted.
     ASSERT_TRUE(makeKeys(dir_->path() / "other-keys", "--operator mallory"));
-    accounts_ = new testing::TestAccounts(dir_->path() / "accounts", {{"Alice Able", "alice@example.org", false, "alice-password"},
-                                                                      {"Bob Baker", "bob@example.org", false, "bob-password"}});
-    std::vector<std::string> args{"--data-dir", (dir_->path() / "data").string(), "--profile", "secure", "--keys",
-                                  keys().string(), "--domain", std::to_string(testing::testDomain()), "--robot",
-                                  "cobot1@elevator", "--robot", "cobot2@lobby"};
+    accounts_ = new testing::TestAccounts(dir_->path() / "accounts",
+                                          {{"Alice Able", "alice@example.org", false, "alice-password"},
+                                           {"Bob Baker", "bob@example.org", false, "bob-password"}});
+    std::vector<std::string> args{
+        "--data-dir", (dir_->path() / "data").string(),      "--profile", "secure",          "--keys",  keys().string(),
+        "--domain",   std::to_string(testing::testDomain()), "--robot",   "cobot1@elevator", "--robot", "cobot2@lobby"};
     for (const auto& a : accounts_->serverArgs()) args.push_back(a);
     server_ = new ChildProcess(testing::binDir() / "cobot-server", args, dir_->path() / "server.log");
   }
@@ -110,8 +111,8 @@ class SecureBus : public ::testing::Test {
     Robots robots;
     for (const auto& [id, place] : {std::pair<std::string, std::string>{"cobot1", "elevator"}, {"cobot2", "lobby"}}) {
       robots.nodes.push_back(std::make_unique<dds::Node>(as(id), id));
-      robots.statuses.push_back(robots.nodes.back()->writer<msg::RobotStatus>(dds::topics::robot(id, dds::topics::kStatus),
-                                                                           dds::qos::kStatus));
+      robots.statuses.push_back(robots.nodes.back()->writer<msg::RobotStatus>(
+          dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus));
       EXPECT_TRUE(robots.statuses.back()->waitForReaders(1, 20s)) << serverLog();
       RobotStatus status;
       status.robot = id;
@@ -160,14 +161,16 @@ TEST_F(SecureBus, AParticipantWithoutTheFleetsCertificateMatchesNothing) {
   dds::Node stranger(as("mallory", dir_->path() / "other-keys"), "mallory");
   for (dds::Node* node : {&intruder, &stranger}) {
     auto requests = node->writer<msg::QueryRequest>(dds::topics::request(dds::topics::kQuery), dds::qos::kRequest);
-    auto schedules = node->reader<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule), dds::qos::kSchedule,
-                                                      [](const msg::RobotSchedule&) {});
-    EXPECT_FALSE(requests->waitForReaders(1, 3s)) << "the server's request reader matched a participant it cannot trust";
+    auto schedules = node->reader<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule),
+                                                      dds::qos::kSchedule, [](const msg::RobotSchedule&) {});
+    EXPECT_FALSE(requests->waitForReaders(1, 3s))
+        << "the server's request reader matched a participant it cannot trust";
     EXPECT_FALSE(schedules->waitForWriters(1, 1s)) << "a robot's schedule reached an untrusted participant";
     EXPECT_FALSE(ping(*node, 2s));
   }
   // What an intruder writes never reaches the server: a forged completion is not even heard.
-  auto events = intruder.writer<msg::TaskEvent>(dds::topics::robot("cobot1", dds::topics::kTaskEvent), dds::qos::kRequest);
+  auto events =
+      intruder.writer<msg::TaskEvent>(dds::topics::robot("cobot1", dds::topics::kTaskEvent), dds::qos::kRequest);
   EXPECT_FALSE(events->waitForReaders(1, 1s));
   EXPECT_EQ(serverLog().find("refused"), std::string::npos) << serverLog();
 }
@@ -177,28 +180,31 @@ TEST_F(SecureBus, ARobotsCertificateWritesOnlyItsOwnTopicsAndNoSchedule) {
   // Its own status and events: allowed, and the server reads them.
   auto own = cobot1.writer<msg::RobotStatus>(dds::topics::robot("cobot1", dds::topics::kStatus), dds::qos::kStatus);
   EXPECT_TRUE(own->waitForReaders(1, 20s)) << serverLog();
-  EXPECT_NO_THROW(cobot1.writer<msg::TaskEvent>(dds::topics::robot("cobot1", dds::topics::kTaskEvent), dds::qos::kRequest));
+  EXPECT_NO_THROW(
+      cobot1.writer<msg::TaskEvent>(dds::topics::robot("cobot1", dds::topics::kTaskEvent), dds::qos::kRequest));
   // Another robot's status or events, any schedule, anybody's replies: refused when made.
   EXPECT_THROW(cobot1.writer<msg::RobotStatus>(dds::topics::robot("cobot2", dds::topics::kStatus), dds::qos::kStatus),
                dds::DdsError);
   EXPECT_THROW(cobot1.writer<msg::TaskEvent>(dds::topics::robot("cobot2", dds::topics::kTaskEvent), dds::qos::kRequest),
                dds::DdsError);
-  EXPECT_THROW(cobot1.writer<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule), dds::qos::kSchedule),
-               dds::DdsError);
+  EXPECT_THROW(
+      cobot1.writer<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule), dds::qos::kSchedule),
+      dds::DdsError);
   EXPECT_THROW(cobot1.writer<msg::BookingReply>(dds::topics::reply(dds::topics::kBooking, "alice"), dds::qos::kReply),
                dds::DdsError);
   // It reads its own schedule, not another robot's.
-  EXPECT_NO_THROW(cobot1.reader<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule), dds::qos::kSchedule,
-                                                    [](const msg::RobotSchedule&) {}));
-  EXPECT_THROW(cobot1.reader<msg::RobotSchedule>(dds::topics::robot("cobot2", dds::topics::kSchedule), dds::qos::kSchedule,
-                                                 [](const msg::RobotSchedule&) {}),
+  EXPECT_NO_THROW(cobot1.reader<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule),
+                                                    dds::qos::kSchedule, [](const msg::RobotSchedule&) {}));
+  EXPECT_THROW(cobot1.reader<msg::RobotSchedule>(dds::topics::robot("cobot2", dds::topics::kSchedule),
+                                                 dds::qos::kSchedule, [](const msg::RobotSchedule&) {}),
                dds::DdsError);
 }
 
 TEST_F(SecureBus, AClientsCertificateCannotWriteSchedulesOrEventsNorReadOthersReplies) {
   dds::Node alice(as("alice"), "alice");
-  EXPECT_THROW(alice.writer<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule), dds::qos::kSchedule),
-               dds::DdsError);
+  EXPECT_THROW(
+      alice.writer<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule), dds::qos::kSchedule),
+      dds::DdsError);
   EXPECT_THROW(alice.writer<msg::TaskEvent>(dds::topics::robot("cobot1", dds::topics::kTaskEvent), dds::qos::kRequest),
                dds::DdsError);
   EXPECT_THROW(alice.writer<msg::RobotStatus>(dds::topics::robot("cobot1", dds::topics::kStatus), dds::qos::kStatus),
@@ -207,12 +213,12 @@ TEST_F(SecureBus, AClientsCertificateCannotWriteSchedulesOrEventsNorReadOthersRe
                                                [](const msg::BookingReply&) {}),
                dds::DdsError);
   // Nor read schedules (owners, e-mail addresses): an operator may.
-  EXPECT_THROW(alice.reader<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule), dds::qos::kSchedule,
-                                                [](const msg::RobotSchedule&) {}),
+  EXPECT_THROW(alice.reader<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule),
+                                                dds::qos::kSchedule, [](const msg::RobotSchedule&) {}),
                dds::DdsError);
   dds::Node opal(as("opal"), "opal");
-  EXPECT_NO_THROW(opal.reader<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule), dds::qos::kSchedule,
-                                                  [](const msg::RobotSchedule&) {}));
+  EXPECT_NO_THROW(opal.reader<msg::RobotSchedule>(dds::topics::robot("cobot1", dds::topics::kSchedule),
+                                                  dds::qos::kSchedule, [](const msg::RobotSchedule&) {}));
 }
 
 TEST_F(SecureBus, RepliesGoOnlyToTheIdentityThatAsked) {
@@ -234,7 +240,8 @@ TEST_F(SecureBus, ARobotsCompletionOfAnotherRobotsTaskIsRefusedAndAudited) {
   ASSERT_TRUE(alice) << serverLog();
   const auto robots = reportIn(alice->query({.kind = QueryKind::Ping}, 10s)->server_time);
   const auto booked = bookMessage(*alice, "the forged completion's task");
-  ASSERT_TRUE(booked && booked->status == ReplyStatus::Success) << (booked ? booked->reason : "no reply") << serverLog();
+  ASSERT_TRUE(booked && booked->status == ReplyStatus::Success)
+      << (booked ? booked->reason : "no reply") << serverLog();
   const std::string other = booked->robot == "cobot1" ? "cobot2" : "cobot1";
 
   // The other robot's certificate may write its own event topic; the server checks the task.
@@ -258,7 +265,8 @@ TEST_F(SecureBus, ARobotsCompletionOfAnotherRobotsTaskIsRefusedAndAudited) {
   }
   ASSERT_EQ(forgeries.size(), 1u) << serverLog();
   EXPECT_EQ(forgeries[0].identity, other);
-  EXPECT_NE(forgeries[0].detail.find("task " + std::to_string(booked->task_id)), std::string::npos) << forgeries[0].detail;
+  EXPECT_NE(forgeries[0].detail.find("task " + std::to_string(booked->task_id)), std::string::npos)
+      << forgeries[0].detail;
   const auto task = taskOf(*alice, booked->task_id);
   ASSERT_TRUE(task);
   EXPECT_FALSE(isTerminal(task->status)) << toString(task->status);
@@ -295,7 +303,8 @@ TEST_F(SecureBus, PeopleActAsTheirAccountOnlyTheOwnerOrAnAdministratorCancels) {
   EXPECT_EQ(by_bob->status, ReplyStatus::Unauthorized) << by_bob->reason;
   EXPECT_FALSE(isTerminal(taskOf(*alice, first->task_id)->status));
   bool audited_bob = false;
-  for (const auto& e : audited(*admin, "cancel-refused")) audited_bob = audited_bob || (e.who == "Bob Baker" && e.identity == "bob");
+  for (const auto& e : audited(*admin, "cancel-refused"))
+    audited_bob = audited_bob || (e.who == "Bob Baker" && e.identity == "bob");
   EXPECT_TRUE(audited_bob) << serverLog();
 
   const auto by_owner = alice->cancel({.task_id = first->task_id}, 10s);

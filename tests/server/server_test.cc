@@ -7,14 +7,14 @@
 // for administrators only, and a robot's dialog cancel under the PIN policy. Every cobotctl run
 // signs in as the test administrator unless it says otherwise. Every wait is on a condition and
 // bounded.
+#include "common/dds/convert.h"
+#include "common/dds/fleet_client.h"
+#include "common/dds/limits.h"
+#include "common/dds/qos.h"
+#include "common/dds/topics.h"
 #include "tests/testing/accounts.h"
 #include "tests/testing/ports.h"
 #include "tests/testing/scoped_env.h"
-#include "common/dds/convert.h"
-#include "common/dds/limits.h"
-#include "common/dds/fleet_client.h"
-#include "common/dds/qos.h"
-#include "common/dds/topics.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -140,8 +140,8 @@ class ScheduleWatch {
  public:
   explicit ScheduleWatch(dds::Node& node) {
     for (const char* robot : {"cobot1", "cobot2"}) {
-      readers_.push_back(node.reader<msg::RobotSchedule>(dds::topics::robot(robot, dds::topics::kSchedule), dds::qos::kSchedule,
-                                                         [this](const msg::RobotSchedule& w) {
+      readers_.push_back(node.reader<msg::RobotSchedule>(dds::topics::robot(robot, dds::topics::kSchedule),
+                                                         dds::qos::kSchedule, [this](const msg::RobotSchedule& w) {
                                                            auto s = dds::fromWire<RobotSchedule>(w);
                                                            std::lock_guard lock(mutex_);
                                                            latest_[s.robot] = s;
@@ -171,17 +171,16 @@ class ScheduleWatch {
 class ServerTest : public ::testing::Test {
  protected:
   ServerTest()
-      : dir_(fs::temp_directory_path() /
-             ("cobot_server_test_" + std::to_string(::getpid()) + "_" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+      : dir_(fs::temp_directory_path() / ("cobot_server_test_" + std::to_string(::getpid()) + "_" +
+                                          ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    accounts_.emplace(dir_ / "accounts",
-                      std::vector<testing::TestUser>{{"Manuela Veloso", "manuela@example.org", true, "manuela-password"},
-                                                     {"Joydeep Biswas", "joydeep@example.org", false, "joydeep-password"},
-                                                     {"Brian Coltin", "brian@example.org", false, "brian-password"},
-                                                     {"Stephanie Rosenthal", "stephanie@example.org", false,
-                                                      "stephanie-password"}});
+    accounts_.emplace(
+        dir_ / "accounts",
+        std::vector<testing::TestUser>{{"Manuela Veloso", "manuela@example.org", true, "manuela-password"},
+                                       {"Joydeep Biswas", "joydeep@example.org", false, "joydeep-password"},
+                                       {"Brian Coltin", "brian@example.org", false, "brian-password"},
+                                       {"Stephanie Rosenthal", "stephanie@example.org", false, "stephanie-password"}});
     accounts_->signInChildrenAs();
     ::setenv("XDG_CONFIG_HOME", (dir_ / "config").c_str(), 1);
   }
@@ -263,7 +262,8 @@ class ServerTest : public ::testing::Test {
 
   // Books a task for Joydeep and has him cancel it; returns the task id.
   std::string bookAndCancel() {
-    const json reply = book({"GoToLocation", "--to", "7405", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"});
+    const json reply =
+        book({"GoToLocation", "--to", "7405", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"});
     const std::string id = std::to_string(reply.value("task_id", 0));
     const CtlRun cancelled = signedInAsOwner_ ? as("Joydeep Biswas", {"cancel", id}) : cobotctl({"cancel", id});
     EXPECT_EQ(cancelled.rc, 0) << cancelled.out << cancelled.err;
@@ -283,9 +283,11 @@ TEST_F(ServerTest, BooksEveryTaskTypeWithCobotctl) {
       {"GoToLocation", "--to", "7405", "--owner", "Joydeep Biswas"},
       {"DeliverObject", "--from", "7401", "--to", "Manuela's office", "--object", "coffee", "--owner", "Brian Coltin"},
       {"DeliverMessage", "--to", "7410", "--message", "the seminar moved to 4pm", "--owner", "Brian Coltin"},
-      {"Telepresence", "--to", "the meeting room", "--start", "+10m", "--end", "+40m", "--owner", "Stephanie Rosenthal"},
+      {"Telepresence", "--to", "the meeting room", "--start", "+10m", "--end", "+40m", "--owner",
+       "Stephanie Rosenthal"},
       {"MultiObjectDeliver", "--stop", "pickup:7401:mug", "--stop", "dropoff:7430:mug", "--stop", "pickup:7402:book",
-       "--stop", "dropoff:7404:book", "--start", "now", "--end", "+2h", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"},
+       "--stop", "dropoff:7404:book", "--start", "now", "--end", "+2h", "--owner", "Joydeep Biswas", "--email",
+       "joydeep@example.org"},
   };
   std::map<TaskId, std::string> booked;
   for (const auto& args : bookings) {
@@ -326,7 +328,8 @@ TEST_F(ServerTest, BooksEveryTaskTypeWithCobotctl) {
 
 TEST_F(ServerTest, InfeasibleAndInvalidBookingsSayWhy) {
   startServer();
-  const json infeasible = book({"GoToLocation", "--to", "7430", "--start", "now", "--end", "+30s", "--owner", "Brian Coltin"}, 3);
+  const json infeasible =
+      book({"GoToLocation", "--to", "7430", "--start", "now", "--end", "+30s", "--owner", "Brian Coltin"}, 3);
   EXPECT_EQ(infeasible.value("status", ""), "infeasible");
   EXPECT_FALSE(infeasible.value("reason", "").empty());
   EXPECT_TRUE(infeasible.contains("earliest_fit")) << infeasible.dump();
@@ -362,14 +365,16 @@ TEST_F(ServerTest, ARefusedBookingsOfferIsBookedWhenTaken) {
   }
   const TimeMs length = 30 * kSecondMs;
   const auto go = [](TimeMs from, TimeMs to, std::vector<std::string> more = {}) {
-    std::vector<std::string> args = {"GoToLocation", "--to", "7405", "--start", formatIso8601(from), "--end",
-                                     formatIso8601(to), "--owner", "Brian Coltin"};
+    std::vector<std::string> args = {
+        "GoToLocation",    "--to",    "7405",        "--start", formatIso8601(from), "--end",
+        formatIso8601(to), "--owner", "Brian Coltin"};
     args.insert(args.end(), more.begin(), more.end());
     return args;
   };
   for (const std::string robot : {"cobot1", "cobot2"}) {
     for (const TimeMs from : {t, t + 30 * kSecondMs}) {
-      const json held = book(go(from, from + (from == t ? length : 20 * kSecondMs), {"--after-current", "--robot", robot}));
+      const json held =
+          book(go(from, from + (from == t ? length : 20 * kSecondMs), {"--after-current", "--robot", robot}));
       ASSERT_EQ(held.value("status", ""), "success") << held.dump();
       ASSERT_EQ(held.value("planned_start", ""), formatIso8601(from)) << held.dump();
     }
@@ -381,7 +386,8 @@ TEST_F(ServerTest, ARefusedBookingsOfferIsBookedWhenTaken) {
   text.insert(text.begin(), "book");
   const CtlRun refused_text = cobotctl(text);
   EXPECT_EQ(refused_text.rc, 3) << refused_text.out << refused_text.err;
-  EXPECT_NE(refused_text.out.find("earliest time it would fit: " + offer + " (same window length; no earlier candidate start fits)"),
+  EXPECT_NE(refused_text.out.find("earliest time it would fit: " + offer +
+                                  " (same window length; no earlier candidate start fits)"),
             std::string::npos)
       << refused_text.out;
   const json refused = book(go(t, t + length), 3);
@@ -414,8 +420,10 @@ TEST_F(ServerTest, CobotctlSolveShowsTheOffer) {
   const CtlRun text = cobotctl({"solve", file.string()});
   EXPECT_EQ(text.rc, 3) << text.out << text.err;
   EXPECT_NE(text.out.find("infeasible (proven): "), std::string::npos) << text.out;
-  EXPECT_NE(text.out.find("earliest time it would fit: 1970-01-01T00:10:50Z (same window length; no earlier candidate start fits)"),
-            std::string::npos)
+  EXPECT_NE(
+      text.out.find(
+          "earliest time it would fit: 1970-01-01T00:10:50Z (same window length; no earlier candidate start fits)"),
+      std::string::npos)
       << text.out;
   const CtlRun as_json = cobotctl({"--json", "solve", file.string()});
   EXPECT_EQ(as_json.rc, 3) << as_json.err;
@@ -563,8 +571,8 @@ TEST_F(ServerTest, LoginKeepsATokenFileOnly0600AndLogoutRevokesTheToken) {
   ::unsetenv("COBOT_USER");  // these runs use the token file
   ::unsetenv("COBOT_PASSWORD_FILE");
   EXPECT_EQ(cobotctl({"tasks"}).rc, 5);  // not signed in
-  const CtlRun login = cobotctl({"login", "joydeep biswas", "--password-file",
-                                 accounts_->passwordFile("Joydeep Biswas").string()});
+  const CtlRun login =
+      cobotctl({"login", "joydeep biswas", "--password-file", accounts_->passwordFile("Joydeep Biswas").string()});
   ASSERT_EQ(login.rc, 0) << login.out << login.err;
   EXPECT_NE(login.out.find("signed in as Joydeep Biswas"), std::string::npos) << login.out;
   const fs::path file = dir_ / "config" / "cobot" / ("token-domain-" + std::to_string(dds::defaultDdsOptions().domain));
@@ -629,7 +637,8 @@ TEST_F(ServerTest, OnlyAnAdministratorManagesUsers) {
   startServer();
   const fs::path secret = dir_ / "eve.password";
   std::ofstream(secret) << "eve-password-1\n";
-  const std::vector<std::string> add = {"users", "add", "Eve", "--email", "eve@example.org", "--secret-file", secret.string()};
+  const std::vector<std::string> add = {"users",           "add",           "Eve",          "--email",
+                                        "eve@example.org", "--secret-file", secret.string()};
   const CtlRun refused = as("Stephanie Rosenthal", add);
   EXPECT_EQ(refused.rc, 5) << refused.out << refused.err;
   EXPECT_EQ(as("Stephanie Rosenthal", {"users", "role", "Stephanie Rosenthal", "administrator"}).rc, 5);
@@ -645,7 +654,8 @@ TEST_F(ServerTest, OnlyAnAdministratorManagesUsers) {
 // secure bus) carries no token: the server's dialog policy decides its cancel. Here "pin".
 TEST_F(ServerTest, ARobotsDialogCancelsUnderThePinPolicy) {
   startServer({"--dialog-cancel", "pin"});
-  const json booked = book({"GoToLocation", "--to", "7430", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"});
+  const json booked =
+      book({"GoToLocation", "--to", "7430", "--owner", "Joydeep Biswas", "--email", "joydeep@example.org"});
   ASSERT_EQ(booked.value("status", ""), "success") << booked.dump();
   const TaskId id = booked["task_id"].get<TaskId>();
   const std::string robot = booked["robot"];
@@ -659,10 +669,13 @@ TEST_F(ServerTest, ARobotsDialogCancelsUnderThePinPolicy) {
   s.schedule_revision = dds::limits::kMaxRevision;
   dds::FleetClient dialog(node, "cobot-robot-" + robot, robot);
   ASSERT_TRUE(connect(dialog));
-  ASSERT_TRUE(waitFor([&] {
-    status->write(dds::toWire<msg::RobotStatus>(s));
-    return tasks({"--status", "active"}).size() == 1u;
-  }, 20s)) << serverLog();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        status->write(dds::toWire<msg::RobotStatus>(s));
+        return tasks({"--status", "active"}).size() == 1u;
+      },
+      20s))
+      << serverLog();
 
   const auto cancel = [&](const std::string& pin) {
     const auto reply = dialog.cancel({.robot = robot, .requester = "Joydeep Biswas", .pin = pin}, 10s);
@@ -703,7 +716,6 @@ TEST_F(ServerTest, ARobotsDialogCancelsUnderThePinPolicy) {
 
 // --- notices --------------------------------------------------------------------------------
 
-
 TEST_F(ServerTest, ACancelNoticeIsDeliveredOverSmtp) {
   if (std::system("/usr/bin/python3 -c 'import aiosmtpd' >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "/usr/bin/python3 -m aiosmtpd is not available";
@@ -716,8 +728,8 @@ TEST_F(ServerTest, ACancelNoticeIsDeliveredOverSmtp) {
   startServer({"--smtp", "smtp://127.0.0.1:" + std::to_string(port)});
 
   const std::string id = bookAndCancel();
-  ASSERT_TRUE(waitFor([&] { return !filesIn(maildir / "new").empty(); }, 20s))
-      << "no mail arrived; server log:\n" << serverLog();
+  ASSERT_TRUE(waitFor([&] { return !filesIn(maildir / "new").empty(); }, 20s)) << "no mail arrived; server log:\n"
+                                                                               << serverLog();
   const auto mails = filesIn(maildir / "new");
   ASSERT_EQ(mails.size(), 1u);
   const std::string mail = readFile(mails[0]);
@@ -733,7 +745,8 @@ TEST_F(ServerTest, WithoutSmtpACancelNoticeIsSpooledWithTheExampleConfig) {
   const std::string id = bookAndCancel();
   const fs::path spool = dataDir() / "notices";
   ASSERT_TRUE(waitFor([&] { return !filesIn(spool, ".eml").empty(); }, 20s))
-      << "nothing spooled in " << spool << "; server log:\n" << serverLog();
+      << "nothing spooled in " << spool << "; server log:\n"
+      << serverLog();
   const auto files = filesIn(spool, ".eml");
   ASSERT_EQ(files.size(), 1u);
   const std::string mail = readFile(files[0]);
@@ -786,13 +799,15 @@ TEST_F(ServerTest, TheServerOutlivesAStoreErrorInItsMailer) {
     sqlite3_close(db);
   };
   sql("ALTER TABLE outbox RENAME TO outbox_away");
-  ASSERT_TRUE(waitFor([&] { return serverLog().find("mailer: round failed") != std::string::npos; }, 20s)) << serverLog();
+  ASSERT_TRUE(waitFor([&] { return serverLog().find("mailer: round failed") != std::string::npos; }, 20s))
+      << serverLog();
   EXPECT_TRUE(server_->running()) << serverLog();
   EXPECT_EQ(cobotctl({"ping"}).rc, 0) << serverLog();
   sql("ALTER TABLE outbox_away RENAME TO outbox");
   const std::string id = bookAndCancel();
   const fs::path spool = dataDir() / "notices";
-  ASSERT_TRUE(waitFor([&] { return !filesIn(spool, ".eml").empty(); }, 60s)) << "nothing spooled; server log:\n" << serverLog();
+  ASSERT_TRUE(waitFor([&] { return !filesIn(spool, ".eml").empty(); }, 60s)) << "nothing spooled; server log:\n"
+                                                                             << serverLog();
   EXPECT_NE(serverLog().find("mailer: working again"), std::string::npos) << serverLog();
 }
 

@@ -109,7 +109,7 @@ TEST(ScenarioParse, GoodFile) {
   EXPECT_EQ(coffee.task.type, TaskType::DeliverObject);
   EXPECT_EQ(coffee.task.start_location, "the kitchen");
   EXPECT_EQ(coffee.task.priority, 3);
-  EXPECT_EQ(coffee.task.window_start, 40'000);       // +30s after the booking at 10 s
+  EXPECT_EQ(coffee.task.window_start, 40'000);        // +30s after the booking at 10 s
   EXPECT_EQ(coffee.task.window_end, 20 * kMinuteMs);  // absolute
   EXPECT_EQ(coffee.mode, BookMode::Window);
 

@@ -85,8 +85,8 @@ void scanWithGrid(benchmark::State& state, const std::vector<Segment>& walls, Po
   std::size_t returns = 0;
   for (auto _ : state) {
     const LaserScan scan = simulateScan(grid, {}, sensor, laser, rng);
-    returns = static_cast<std::size_t>(std::count_if(scan.ranges.begin(), scan.ranges.end(),
-                                                     [](float r) { return r != kNoReturn; }));
+    returns = static_cast<std::size_t>(
+        std::count_if(scan.ranges.begin(), scan.ranges.end(), [](float r) { return r != kNoReturn; }));
     benchmark::DoNotOptimize(scan);
   }
   state.counters["walls"] = static_cast<double>(walls.size());
@@ -142,8 +142,8 @@ void worldStep(benchmark::State& state) {
   }
   state.counters["robots"] = n;
   // Sim seconds per wall second: above 1 the world keeps up with real time.
-  state.counters["realtime_factor"] = benchmark::Counter(0.1 * static_cast<double>(state.iterations()),
-                                                         benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] =
+      benchmark::Counter(0.1 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(worldStep)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 

@@ -216,7 +216,7 @@ TEST(Kinematics, NeverPassesThroughAWall) {
   }
   EXPECT_TRUE(world.robot("r1")->bumped);
   EXPECT_GT(world.robot("r1")->pose.x, 10.0 - c.base.radius - 0.02);  // it did get there
-  for (int i = 0; i < 10; ++i) {  // and can back away
+  for (int i = 0; i < 10; ++i) {                                      // and can back away
     ASSERT_FALSE(world.command("r1", {-0.5, 0, 0}));
     world.step(100);
   }
@@ -270,9 +270,9 @@ TEST(Kinematics, StoppedRobotIgnoresCommandsAndRestarts) {
 TEST(World, RefusesWhatItCannotDo) {
   World world(corridor());
   ASSERT_FALSE(world.addRobot(robotAt("r1", {-5, 0, 0})));
-  EXPECT_TRUE(world.addRobot(robotAt("r1", {0, 0, 0})));                // duplicate
-  EXPECT_TRUE(world.addRobot(robotAt("r2", {-5.2, 0, 0})));             // overlaps r1
-  EXPECT_TRUE(world.addRobot(robotAt("r3", {9.9, 0, 0})));              // in the wall
+  EXPECT_TRUE(world.addRobot(robotAt("r1", {0, 0, 0})));     // duplicate
+  EXPECT_TRUE(world.addRobot(robotAt("r2", {-5.2, 0, 0})));  // overlaps r1
+  EXPECT_TRUE(world.addRobot(robotAt("r3", {9.9, 0, 0})));   // in the wall
   EXPECT_TRUE(world.command("nobody", {}));
   ASSERT_FALSE(world.addPerson({.id = "p", .start = {0, 0, 0}}));
   EXPECT_TRUE(world.walkTo("p", "nowhere"));
@@ -311,7 +311,8 @@ TEST(Odometry, StraightDriftHasTheModelledStatistics) {
     across.push_back(odom.pose().y);
     heading.push_back(odom.pose().theta);
   }
-  const double t2 = c.translation_noise * c.translation_noise, r2 = c.rotation_per_translation * c.rotation_per_translation;
+  const double t2 = c.translation_noise * c.translation_noise,
+               r2 = c.rotation_per_translation * c.rotation_per_translation;
   const Moments a = moments(along), y = moments(across), h = moments(heading);
   // Sample variances of 600 runs are within ~6% (1 sigma) of the truth; allow 25%.
   EXPECT_NEAR(a.mean, 0.0, 4 * std::sqrt(t2 * kLength / kRuns));

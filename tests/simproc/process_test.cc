@@ -1,13 +1,13 @@
 // The real cobot-sim process over DDS: its clock runs at the requested rate from the start
 // epoch, odometry and scans arrive for its robot, a velocity command moves the robot, a
 // scenario speaks to a robot once the robot reports, and the scenario's verdict is the exit code.
+#include "tests/testing/process.h"
 #include "common/dds/convert.h"
 #include "common/dds/node.h"
 #include "common/dds/qos.h"
 #include "common/dds/topics.h"
 #include "sim/dds/convert.h"
 #include "tests/testing/fleet_epoch.h"
-#include "tests/testing/process.h"
 
 #include <gtest/gtest.h>
 
@@ -59,21 +59,24 @@ TEST(SimProcess, ClockOdometryScansAndVelocityCommands) {
     std::lock_guard lock(latest.mutex);
     latest.clock = c;
   });
-  auto odometry = node.reader<msg::Odometry>(dds::topics::robot("r1", dds::topics::kOdometry), dds::qos::kStream, [&](const msg::Odometry& m) {
-    std::lock_guard lock(latest.mutex);
-    latest.odometry = dds::fromWire<Odometry>(m);
-    ++latest.odometry_count;
-  });
-  auto scans = node.reader<msg::LaserScan>(dds::topics::robot("r1", dds::topics::kLaserScan), dds::qos::kStream, [&](const msg::LaserScan& m) {
-    std::lock_guard lock(latest.mutex);
-    latest.scan = dds::fromWire<LaserScan>(m);
-  });
+  auto odometry = node.reader<msg::Odometry>(dds::topics::robot("r1", dds::topics::kOdometry), dds::qos::kStream,
+                                             [&](const msg::Odometry& m) {
+                                               std::lock_guard lock(latest.mutex);
+                                               latest.odometry = dds::fromWire<Odometry>(m);
+                                               ++latest.odometry_count;
+                                             });
+  auto scans = node.reader<msg::LaserScan>(dds::topics::robot("r1", dds::topics::kLaserScan), dds::qos::kStream,
+                                           [&](const msg::LaserScan& m) {
+                                             std::lock_guard lock(latest.mutex);
+                                             latest.scan = dds::fromWire<LaserScan>(m);
+                                           });
   auto truth = node.reader<msg::GroundTruthPose>(dds::topics::kGroundTruth, dds::qos::kStream,
                                                  [&](const msg::GroundTruthPose& m) {
                                                    std::lock_guard lock(latest.mutex);
                                                    latest.truth = dds::fromWire<GroundTruth>(m);
                                                  });
-  auto commands = node.writer<msg::VelocityCommand>(dds::topics::robot("r1", dds::topics::kVelocityCommand), dds::qos::kStream);
+  auto commands =
+      node.writer<msg::VelocityCommand>(dds::topics::robot("r1", dds::topics::kVelocityCommand), dds::qos::kStream);
 
   const auto picture = dir.path() / "world.svg";
   ChildProcess sim(simBinary(),
@@ -148,14 +151,14 @@ TEST(SimProcess, ScenarioVerdictIsTheExitCode) {
   TempDir dir("simproc");
   writeFile(dir.path() / "pass.yaml", "expect:\n  - reaches_place: {robot: r1, place: lobby, by: 2s}\n");
   writeFile(dir.path() / "fail.yaml", "expect:\n  - reaches_place: {robot: r1, place: \"7405\", by: 2s}\n");
-  ChildProcess pass(simBinary(),
-                    simArgs({"--robot", "r1@lobby", "--rate", "0", "--wait", "0", "--scenario",
-                             (dir.path() / "pass.yaml").string()}),
-                    dir.path() / "pass.log");
-  ChildProcess fail(simBinary(),
-                    simArgs({"--robot", "r1@lobby", "--rate", "0", "--wait", "0", "--scenario",
-                             (dir.path() / "fail.yaml").string()}),
-                    dir.path() / "fail.log");
+  ChildProcess pass(
+      simBinary(),
+      simArgs({"--robot", "r1@lobby", "--rate", "0", "--wait", "0", "--scenario", (dir.path() / "pass.yaml").string()}),
+      dir.path() / "pass.log");
+  ChildProcess fail(
+      simBinary(),
+      simArgs({"--robot", "r1@lobby", "--rate", "0", "--wait", "0", "--scenario", (dir.path() / "fail.yaml").string()}),
+      dir.path() / "fail.log");
   EXPECT_EQ(pass.waitExit(30s), 0) << pass.output();
   EXPECT_NE(pass.output().find("all expectations passed"), std::string::npos) << pass.output();
   EXPECT_EQ(fail.waitExit(30s), 1) << fail.output();
@@ -184,8 +187,8 @@ TEST(SimProcess, ScenarioSpeaksToTheRobotAndHearsItsReply) {
   std::vector<msg::DialogInput> inputs;
   std::optional<msg::SimClock> clock;
   // The dialog's endpoints: "stream" matches cobot-sim's whichever profile it got (sim_node.cc).
-  auto input_reader = node.reader<msg::DialogInput>(dds::topics::robot("r1", dds::topics::kDialogInput), dds::qos::kStream,
-                                                    [&](const msg::DialogInput& m) {
+  auto input_reader = node.reader<msg::DialogInput>(dds::topics::robot("r1", dds::topics::kDialogInput),
+                                                    dds::qos::kStream, [&](const msg::DialogInput& m) {
                                                       std::lock_guard lock(mutex);
                                                       inputs.push_back(m);
                                                     });
@@ -194,7 +197,8 @@ TEST(SimProcess, ScenarioSpeaksToTheRobotAndHearsItsReply) {
     clock = c;
   });
   auto status = node.writer<msg::RobotStatus>(dds::topics::robot("r1", dds::topics::kStatus), dds::qos::kStatus);
-  auto replies = node.writer<msg::DialogOutput>(dds::topics::robot("r1", dds::topics::kDialogOutput), dds::qos::kStream);
+  auto replies =
+      node.writer<msg::DialogOutput>(dds::topics::robot("r1", dds::topics::kDialogOutput), dds::qos::kStream);
   writeFile(dir.path() / "talk.yaml", R"(
 duration: 60s
 actions:

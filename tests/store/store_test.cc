@@ -1,5 +1,5 @@
-#include "server/store/task_store.h"
 #include "server/store/account_store.h"
+#include "server/store/task_store.h"
 #include "server/store/users_file.h"
 
 #include "common/config.h"
@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace cobot::store {
 namespace {
@@ -21,9 +21,8 @@ namespace fs = std::filesystem;
 class StoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cobot_store_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("cobot_store_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -82,8 +81,10 @@ TEST_F(StoreTest, VersionThreeTakesEachTasksPinFromItsLatestPinEvent) {
   // The file as version 2 left it: no pin columns.
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(db().c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw, "ALTER TABLE tasks DROP COLUMN pin; ALTER TABLE tasks DROP COLUMN pin_robot; "
-                              "UPDATE schema_version SET version = 2", nullptr, nullptr, nullptr),
+  ASSERT_EQ(sqlite3_exec(raw,
+                         "ALTER TABLE tasks DROP COLUMN pin; ALTER TABLE tasks DROP COLUMN pin_robot; "
+                         "UPDATE schema_version SET version = 2",
+                         nullptr, nullptr, nullptr),
             SQLITE_OK)
       << sqlite3_errmsg(raw);
   sqlite3_close(raw);
@@ -107,8 +108,7 @@ TEST_F(StoreTest, RefusesADatabaseFromANewerProgram) {
   // A newer program migrated the file further.
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(db().c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw, "UPDATE schema_version SET version = 99", nullptr, nullptr, nullptr),
-            SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "UPDATE schema_version SET version = 99", nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(raw);
   try {
     TaskStore::open(db());
@@ -228,11 +228,9 @@ TEST_F(StoreTest, ListsByRobotAndStatusAndOpenTasks) {
   EXPECT_EQ(ids(store.listTasks()), (std::vector<TaskId>{a, b, c, d, e}));
   EXPECT_EQ(ids(store.listTasks({.robot = "cobot1", .statuses = {}})), (std::vector<TaskId>{a, b}));
   EXPECT_EQ(ids(store.listTasks({.robot = "", .statuses = {}})), (std::vector<TaskId>{d}));
-  EXPECT_EQ(ids(store.listTasks({.robot = std::nullopt,
-                                 .statuses = {TaskStatus::Pending, TaskStatus::Cancelled}})),
+  EXPECT_EQ(ids(store.listTasks({.robot = std::nullopt, .statuses = {TaskStatus::Pending, TaskStatus::Cancelled}})),
             (std::vector<TaskId>{a, d, e}));
-  EXPECT_EQ(ids(store.listTasks({.robot = "cobot2", .statuses = {TaskStatus::Active}})),
-            (std::vector<TaskId>{c}));
+  EXPECT_EQ(ids(store.listTasks({.robot = "cobot2", .statuses = {TaskStatus::Active}})), (std::vector<TaskId>{c}));
   EXPECT_EQ(ids(store.openTasks()), (std::vector<TaskId>{a, c, d}));
 }
 
@@ -369,8 +367,7 @@ TEST_F(StoreTest, ATransactionThatThrowsLeavesNothing) {
         store.rememberReply("c", "r", "reply", 10);
         throw std::runtime_error("inner");
       });
-    } catch (const std::runtime_error&) {
-    }
+    } catch (const std::runtime_error&) {}
   });
   EXPECT_EQ(store.listTasks().size(), 1u);
   EXPECT_FALSE(store.findReply("c", "r"));
@@ -529,9 +526,16 @@ TEST_F(StoreTest, AttemptsAndTheAuditLogSurviveReopening) {
     auto store = TaskStore::open(db());
     AccountStore accounts(store);
     accounts.setAttempts("login:alice", {3, 1500});
-    accounts.appendAudit({.time = 1000, .kind = "login-failed", .who = "alice", .identity = "cli-1", .robot = "", .detail = "wrong password"});
-    accounts.appendAudit({.time = 2000, .kind = "cancel", .who = "bob", .identity = "cli-2", .robot = "cobot1", .detail = "task 3"});
-    accounts.appendAudit({.time = 3000, .kind = "login-failed", .who = "alice", .identity = "cli-1", .robot = "", .detail = "again"});
+    accounts.appendAudit({.time = 1000,
+                          .kind = "login-failed",
+                          .who = "alice",
+                          .identity = "cli-1",
+                          .robot = "",
+                          .detail = "wrong password"});
+    accounts.appendAudit(
+        {.time = 2000, .kind = "cancel", .who = "bob", .identity = "cli-2", .robot = "cobot1", .detail = "task 3"});
+    accounts.appendAudit(
+        {.time = 3000, .kind = "login-failed", .who = "alice", .identity = "cli-1", .robot = "", .detail = "again"});
   }
   auto store = TaskStore::open(db());
   AccountStore accounts(store);

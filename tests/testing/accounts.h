@@ -36,8 +36,8 @@ class TestAccounts {
       const auto& u = users_[i];
       const std::string file = std::to_string(i) + ".password";
       std::ofstream(dir_ / file) << u.password << "\n";
-      yaml << "  - name: \"" << u.name << "\"\n    email: " << u.email << "\n    role: "
-           << (u.administrator ? "administrator" : "user") << "\n    password_file: " << file << "\n";
+      yaml << "  - name: \"" << u.name << "\"\n    email: " << u.email
+           << "\n    role: " << (u.administrator ? "administrator" : "user") << "\n    password_file: " << file << "\n";
     }
   }
 

@@ -3,6 +3,10 @@
 // process behind), and a temporary folder removed the same way.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -13,11 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <thread>
-#include <fcntl.h>
-#include <unistd.h>
 #include <vector>
 
 namespace cobot::testing {
@@ -37,7 +37,8 @@ class TempDir {
  public:
   explicit TempDir(const std::string& prefix) {
     std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / (prefix + "-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() /
+            (prefix + "-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {

@@ -41,7 +41,9 @@ int main(int argc, char** argv) {
   const auto period = std::chrono::microseconds(static_cast<long>(1e6 / hz));
   auto next = std::chrono::steady_clock::now();
   for (long tick = 0;; ++tick) {
-    const auto now = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const auto now =
+        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count();
     for (int i = 0; i < robots; ++i) {
       const auto& place = map.places()[static_cast<std::size_t>(i) % map.places().size()];
       const double a = 0.05 * static_cast<double>(tick) + i;

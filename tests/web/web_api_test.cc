@@ -3,8 +3,8 @@
 // would (cookie, CSRF token). Every endpoint of the OpenAPI document and its documented
 // errors; bad input (missing fields, wrong types, oversized bodies, garbage JSON) gets a 4xx
 // naming the field, never a 500.
-#include "tests/testing/process.h"
 #include "tests/testing/accounts.h"
+#include "tests/testing/process.h"
 
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -97,13 +97,17 @@ class WebApi : public ::testing::Test {
     dir_ = new TempDir("web-api");
     accounts_ = new testing::TestAccounts(dir_->path() / "accounts", {kAlice, kBob});
     const std::string domain = std::to_string(testing::testDomain());
-    std::vector<std::string> server_args{"--data-dir", (dir_->path() / "data").string(), "--domain", domain,
-                                         "--profile", "loopback", "--robot", "cobot1@lobby", "--robot", "cobot2@elevator"};
+    std::vector<std::string> server_args{"--data-dir", (dir_->path() / "data").string(),
+                                         "--domain",   domain,
+                                         "--profile",  "loopback",
+                                         "--robot",    "cobot1@lobby",
+                                         "--robot",    "cobot2@elevator"};
     for (const auto& a : accounts_->serverArgs()) server_args.push_back(a);
     server_ = new ChildProcess(testing::binDir() / "cobot-server", server_args, dir_->path() / "server.log");
-    web_ = new ChildProcess(testing::binDir() / "cobot-web",
-                            {"--port", "0", "--domain", domain, "--profile", "loopback", "--max-body", "16384", "--timeout", "3"},
-                            dir_->path() / "web.log");
+    web_ = new ChildProcess(
+        testing::binDir() / "cobot-web",
+        {"--port", "0", "--domain", domain, "--profile", "loopback", "--max-body", "16384", "--timeout", "3"},
+        dir_->path() / "web.log");
     port_ = waitForPort(*web_, 20s);
     ASSERT_GT(port_, 0) << web_->output();
     // Until the server answers through the website (discovery).
@@ -154,11 +158,26 @@ TEST_F(WebApi, ServesItsOpenApiDocumentNamingEveryEndpointTestedHere) {
   for (auto it = r.body["paths"].begin(); it != r.body["paths"].end(); ++it)
     for (auto op = it.value().begin(); op != it.value().end(); ++op) documented.insert(op.key() + " " + it.key());
   // The endpoints this file tests; a new endpoint must be documented and tested.
-  const std::set<std::string> tested{
-      "post /login", "post /logout", "get /me", "get /fleet", "get /places", "get /map", "get /map.svg",
-      "get /tasks", "post /tasks", "delete /tasks/{id}", "get /users", "post /users", "delete /users/{name}",
-      "post /users/{name}/role", "post /users/{name}/password", "get /audit", "get /robots", "get /schedule",
-      "get /events", "get /openapi.json"};
+  const std::set<std::string> tested{"post /login",
+                                     "post /logout",
+                                     "get /me",
+                                     "get /fleet",
+                                     "get /places",
+                                     "get /map",
+                                     "get /map.svg",
+                                     "get /tasks",
+                                     "post /tasks",
+                                     "delete /tasks/{id}",
+                                     "get /users",
+                                     "post /users",
+                                     "delete /users/{name}",
+                                     "post /users/{name}/role",
+                                     "post /users/{name}/password",
+                                     "get /audit",
+                                     "get /robots",
+                                     "get /schedule",
+                                     "get /events",
+                                     "get /openapi.json"};
   EXPECT_EQ(documented, tested);
 }
 
@@ -232,8 +251,9 @@ TEST_F(WebApi, BooksEveryTaskTypeAndListsThemAsTheOwners) {
       {{"type", "DeliverMessage"}, {"to", "7405"}, {"message", "Lunch at noon <b>sharp</b>"}},
       {{"type", "Telepresence"}, {"to", "7401"}, {"start", "+5m"}, {"end", "+50m"}},
       {{"type", "MultiObjectDeliver"},
-       {"stops", {{{"action", "pickup"}, {"place", "kitchen"}, {"object", "cups"}},
-                  {{"action", "dropoff"}, {"place", "7405"}, {"object", "cups"}}}}}};
+       {"stops",
+        {{{"action", "pickup"}, {"place", "kitchen"}, {"object", "cups"}},
+         {{"action", "dropoff"}, {"place", "7405"}, {"object", "cups"}}}}}};
   std::set<long long> ids;
   for (const auto& booking : bookings) {
     const Reply r = b.post("tasks", booking);
@@ -290,7 +310,9 @@ TEST_F(WebApi, BadBookingsGetAClear4xxNamingTheField) {
       {{{"type", "GoToLocation"}, {"to", "7405"}, {"start", true}}, 400, "start"},
       {{{"type", "GoToLocation"}, {"to", "7405"}, {"end", "tomorrowish"}}, 400, "end"},
       {{{"type", "MultiObjectDeliver"}, {"stops", "kitchen"}}, 400, "stops"},
-      {{{"type", "MultiObjectDeliver"}, {"stops", {{{"action", "juggle"}, {"place", "7405"}}}}}, 400, "stops[0].action"},
+      {{{"type", "MultiObjectDeliver"}, {"stops", {{{"action", "juggle"}, {"place", "7405"}}}}},
+       400,
+       "stops[0].action"},
       {{{"type", "MultiObjectDeliver"}, {"stops", {json(1)}}}, 400, "stops[0]"},
       // What the values mean is the server's validation, passed through.
       {{{"type", "GoToLocation"}, {"to", "Room 9999"}}, 422, "to"},
@@ -315,7 +337,8 @@ TEST_F(WebApi, BadBookingsGetAClear4xxNamingTheField) {
   EXPECT_EQ(r.status, 400);
   r = b.send("POST", "/api/v1/tasks", "\"a string\"");
   EXPECT_EQ(field(r), "body");
-  r = b.send("POST", "/api/v1/tasks", json{{"type", "DeliverMessage"}, {"to", "7405"}, {"message", std::string(20000, 'x')}}.dump());
+  r = b.send("POST", "/api/v1/tasks",
+             json{{"type", "DeliverMessage"}, {"to", "7405"}, {"message", std::string(20000, 'x')}}.dump());
   EXPECT_EQ(r.status, 413);
   EXPECT_EQ(statusOf(r), "too_large");
   r = b.send("POST", "/api/v1/tasks", "\xff\xfe{}");
@@ -327,8 +350,12 @@ TEST_F(WebApi, AnInfeasibleBookingIs409WithTheServersOfferOrWhyNone) {
   // Far more work in a ten-minute window than two robots can do.
   Reply r;
   for (int i = 0; i < 40; ++i) {
-    r = b.post("tasks", {{"type", "DeliverObject"}, {"from", "kitchen"}, {"to", i % 2 ? "7441" : "7401"}, {"object", "box"},
-                         {"start", "+20m"}, {"end", "+30m"}});
+    r = b.post("tasks", {{"type", "DeliverObject"},
+                         {"from", "kitchen"},
+                         {"to", i % 2 ? "7441" : "7401"},
+                         {"object", "box"},
+                         {"start", "+20m"},
+                         {"end", "+30m"}});
     if (r.status != 201) break;
   }
   ASSERT_EQ(r.status, 409) << r.body.dump();
@@ -339,8 +366,12 @@ TEST_F(WebApi, AnInfeasibleBookingIs409WithTheServersOfferOrWhyNone) {
   if (e["earliest_fit"].get<long long>() > 0) {
     // The offer fits: booking it succeeds.
     const long long start = e["earliest_fit"];
-    r = b.post("tasks", {{"type", "DeliverObject"}, {"from", "kitchen"}, {"to", "7401"}, {"object", "box"},
-                         {"start", start}, {"end", start + 10 * 60 * 1000}});
+    r = b.post("tasks", {{"type", "DeliverObject"},
+                         {"from", "kitchen"},
+                         {"to", "7401"},
+                         {"object", "box"},
+                         {"start", start},
+                         {"end", start + 10 * 60 * 1000}});
     EXPECT_EQ(r.status, 201) << r.body.dump();
   }
 }
@@ -402,7 +433,9 @@ TEST_F(WebApi, AdministratorsAddChangeAndRemoveUsers) {
   r = boss.post("users", {{"name", carol}, {"email", "carol@example.org"}, {"password", "carol-password"}});
   ASSERT_EQ(r.status, 200) << r.body.dump();
   EXPECT_EQ(field(boss.post("users", {{"name", carol}, {"email", "x@example.org"}})), "password");
-  EXPECT_EQ(field(boss.post("users", {{"name", "Dave"}, {"email", "d@example.org"}, {"password", "long-enough"}, {"administrator", "yes"}})),
+  EXPECT_EQ(field(boss.post(
+                "users",
+                {{"name", "Dave"}, {"email", "d@example.org"}, {"password", "long-enough"}, {"administrator", "yes"}})),
             "administrator");
   r = boss.post("users", {{"name", "Dave"}, {"email", "d@example.org"}, {"password", "short"}});
   EXPECT_EQ(r.status, 422) << r.body.dump();
@@ -496,8 +529,9 @@ TEST_F(WebApi, SignOutEndsTheSessionAndRevokesTheToken) {
 // the session cookie is Secure.
 TEST_F(WebApi, ServesHttpsWhenGivenACertificateAndKey) {
   const auto cert = dir_->path() / "site.pem", key = dir_->path() / "site.key";
-  const std::string make = "openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -days 2 -subj /CN=127.0.0.1 -keyout " +
-                           key.string() + " -out " + cert.string() + " >/dev/null 2>&1";
+  const std::string make =
+      "openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -days 2 -subj /CN=127.0.0.1 -keyout " +
+      key.string() + " -out " + cert.string() + " >/dev/null 2>&1";
   ASSERT_EQ(std::system(make.c_str()), 0);
   ChildProcess secure(testing::binDir() / "cobot-web",
                       {"--port", "0", "--domain", std::to_string(testing::testDomain()), "--profile", "loopback",
@@ -509,8 +543,10 @@ TEST_F(WebApi, ServesHttpsWhenGivenACertificateAndKey) {
   while (port == 0 && std::chrono::steady_clock::now() < give_up) {
     std::smatch m;
     const std::string out = secure.output();
-    if (std::regex_search(out, m, serving)) port = std::stoi(m[1]);
-    else std::this_thread::sleep_for(50ms);
+    if (std::regex_search(out, m, serving))
+      port = std::stoi(m[1]);
+    else
+      std::this_thread::sleep_for(50ms);
   }
   ASSERT_GT(port, 0) << secure.output();
   httplib::SSLClient client("127.0.0.1", port);
@@ -554,7 +590,8 @@ TEST_F(WebApi, WhenTheServerIsGoneItSaysSo) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, 10s);
   EXPECT_EQ(Browser(port_).post("login", {{"user", kAlice.name}, {"password", kAlice.password}}).status, 503);
   const auto give_up = std::chrono::steady_clock::now() + 10s;
-  while (b.get("fleet").body["server"] == true && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(200ms);
+  while (b.get("fleet").body["server"] == true && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(200ms);
   EXPECT_EQ(b.get("fleet").body["server"], false);
 }
 

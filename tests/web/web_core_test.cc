@@ -30,7 +30,8 @@ TEST(WebApiParse, GarbageAndNonObjectsNameTheBody) {
 
 TEST(WebApiParse, ABookingTakesEveryFieldAndDefaultsTheWindowAndOwner) {
   auto r = parseBooking(parsed(R"({"type":"deliver","from":"kitchen","to":"7405","object":"tea","priority":3,
-                                   "start":"+10m","mode":"window","email":"a@example.org"})"), kNow, "Alice");
+                                   "start":"+10m","mode":"window","email":"a@example.org"})"),
+                        kNow, "Alice");
   ASSERT_TRUE(std::holds_alternative<BookingRequest>(r));
   const auto& b = std::get<BookingRequest>(r);
   EXPECT_EQ(b.task.type, TaskType::DeliverObject);
@@ -39,9 +40,11 @@ TEST(WebApiParse, ABookingTakesEveryFieldAndDefaultsTheWindowAndOwner) {
   EXPECT_EQ(b.task.priority, 3);
   EXPECT_EQ(b.task.window_start, kNow + 10 * kMinuteMs);
   EXPECT_EQ(b.task.window_end, kNow + 70 * kMinuteMs);
-  auto multi = parseBooking(parsed(R"({"type":"MultiObjectDeliver","stops":[{"action":"pickup","place":"a","object":"x"},
+  auto multi =
+      parseBooking(parsed(R"({"type":"MultiObjectDeliver","stops":[{"action":"pickup","place":"a","object":"x"},
                                        {"action":"dropoff","place":"b"}],"mode":"after_current","robot":"cobot1",
-                                       "start":1767603700000,"end":"2026-01-05T10:00Z"})"), kNow, "Alice");
+                                       "start":1767603700000,"end":"2026-01-05T10:00Z"})"),
+                   kNow, "Alice");
   ASSERT_TRUE(std::holds_alternative<BookingRequest>(multi));
   const auto& m = std::get<BookingRequest>(multi);
   ASSERT_EQ(m.task.stops.size(), 2u);
@@ -57,9 +60,14 @@ TEST(WebApiParse, WrongTypesNameTheirField) {
   EXPECT_EQ(fieldOf(parseBooking(parsed(R"({"type":"GoToLocation","priority":1.5})"), kNow, "a")), "priority");
   EXPECT_EQ(fieldOf(parseBooking(parsed(R"({"type":"GoToLocation","start":{}})"), kNow, "a")), "start");
   EXPECT_EQ(fieldOf(parseBooking(parsed(R"({"type":"GoToLocation","mode":"now"})"), kNow, "a")), "robot");
-  EXPECT_EQ(fieldOf(parseBooking(parsed(R"({"type":"MultiObjectDeliver","stops":[{"place":"a"}]})"), kNow, "a")), "action");
-  EXPECT_EQ(fieldOf(parseBooking(parsed(R"({"type":"MultiObjectDeliver","stops":[{"action":"pickup","place":"a"},{"action":"x","place":"b"}]})"), kNow, "a")),
-            "stops[1].action");
+  EXPECT_EQ(fieldOf(parseBooking(parsed(R"({"type":"MultiObjectDeliver","stops":[{"place":"a"}]})"), kNow, "a")),
+            "action");
+  EXPECT_EQ(
+      fieldOf(parseBooking(
+          parsed(
+              R"({"type":"MultiObjectDeliver","stops":[{"action":"pickup","place":"a"},{"action":"x","place":"b"}]})"),
+          kNow, "a")),
+      "stops[1].action");
   // What values mean is left to the server: an unknown place passes here.
   EXPECT_EQ(fieldOf(parseBooking(parsed(R"({"type":"GoToLocation","to":"Room 9999"})"), kNow, "a")), "");
 }
@@ -80,9 +88,7 @@ TEST(WebApiParse, RepliesMapToHttpStatuses) {
   for (const char* bad : {"", "0", "-1", "1x", "99999999999999999999", "+3"}) EXPECT_FALSE(parseTaskId(bad)) << bad;
 }
 
-TEST(WebApiParse, DumpNeverThrowsOnBadUtf8) {
-  EXPECT_NO_THROW(dump(json{{"a", std::string("\xff\xfe")}}));
-}
+TEST(WebApiParse, DumpNeverThrowsOnBadUtf8) { EXPECT_NO_THROW(dump(json{{"a", std::string("\xff\xfe")}})); }
 
 TEST(WebSessions, CreateFindExpireAndRemove) {
   SessionTable table(60s, 2);

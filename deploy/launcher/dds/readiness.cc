@@ -56,8 +56,10 @@ struct ReadinessProbes::Impl {
       std::optional<QueryReply> pong;
       if (client.waitForServer(500ms)) pong = client.query({.kind = QueryKind::Ping}, 1000ms);
       lock.lock();
-      if (pong) pong_seen = now();
-      else wake.wait_for(lock, 200ms, [&] { return stop; });
+      if (pong)
+        pong_seen = now();
+      else
+        wake.wait_for(lock, 200ms, [&] { return stop; });
     }
   }
 
@@ -85,15 +87,13 @@ ReadinessProbes::~ReadinessProbes() = default;
 bool ReadinessProbes::ready(const ProcessSpec& spec, TimeMs since) {
   std::lock_guard lock(impl_->mutex);
   switch (spec.readiness) {
-    case Readiness::Started:
-      return true;
+    case Readiness::Started: return true;
     case Readiness::ServerPing:
       if (impl_->pong_seen >= since) return true;
       impl_->ping_wanted = true;
       impl_->wake.notify_all();
       return false;
-    case Readiness::SimClock:
-      return impl_->clock_seen >= since;
+    case Readiness::SimClock: return impl_->clock_seen >= since;
     case Readiness::RobotStatus: {
       auto it = impl_->robot_seen.find(spec.robot_id);
       return it != impl_->robot_seen.end() && it->second >= since;

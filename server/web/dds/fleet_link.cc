@@ -24,10 +24,11 @@ using namespace std::chrono_literals;
 struct FleetLink::Impl {
   Impl(const FleetLinkOptions& o, LiveHub& h)
       : options(o), hub(h), node(o.dds, "cobot-web"), client(node, "cobot-web"), follower(node, sim_clock) {
-    people = node.reader<msg::PasserbyState>(dds::topics::kPasserby, dds::qos::kStream, [this](const msg::PasserbyState& m) {
-      const auto p = dds::fromWire<sim::PersonState>(m);
-      hub.onPerson({p.id, p.pose, std::string(sim::toString(p.activity))});
-    });
+    people =
+        node.reader<msg::PasserbyState>(dds::topics::kPasserby, dds::qos::kStream, [this](const msg::PasserbyState& m) {
+          const auto p = dds::fromWire<sim::PersonState>(m);
+          hub.onPerson({p.id, p.pose, std::string(sim::toString(p.activity))});
+        });
     people->onWriterLost([this](const msg::PasserbyState& m) { hub.onPersonGone(m.person_id().to_string()); });
     ticker = std::thread([this] { tickLoop(); });
     pinger = std::thread([this] { pingLoop(); });
@@ -82,23 +83,24 @@ struct FleetLink::Impl {
       if (!dds::topics::validTopicPart(id) || followed.count(id)) continue;
       followed.insert(id);
       log::info("following robot {} (the server names it)", id);
-      auto status = node.reader<msg::RobotStatus>(
-          dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus, [this, id](const msg::RobotStatus& m) {
-            auto s = dds::fromWire<RobotStatus>(m);
-            if (s.robot != id) return;  // only what its own topic may carry
-            if (std::lock_guard lock(heard_mutex); heard.insert(id).second) log::info("first status from robot {}", id);
-            hub.onStatus(s);
-          });
+      auto status = node.reader<msg::RobotStatus>(dds::topics::robot(id, dds::topics::kStatus), dds::qos::kStatus,
+                                                  [this, id](const msg::RobotStatus& m) {
+                                                    auto s = dds::fromWire<RobotStatus>(m);
+                                                    if (s.robot != id) return;  // only what its own topic may carry
+                                                    if (std::lock_guard lock(heard_mutex); heard.insert(id).second)
+                                                      log::info("first status from robot {}", id);
+                                                    hub.onStatus(s);
+                                                  });
       status->onWriterLost([this, id](const msg::RobotStatus&) {
         log::info("robot {} stopped reporting (its status writer went away or lost liveliness)", id);
         hub.onStatusLost(id);
       });
       statuses.push_back(std::move(status));
-      schedules.push_back(node.reader<msg::RobotSchedule>(
-          dds::topics::robot(id, dds::topics::kSchedule), dds::qos::kSchedule, [this, id](const msg::RobotSchedule& m) {
-            auto s = dds::fromWire<RobotSchedule>(m);
-            if (s.robot == id) hub.onSchedule(s);
-          }));
+      schedules.push_back(node.reader<msg::RobotSchedule>(dds::topics::robot(id, dds::topics::kSchedule),
+                                                          dds::qos::kSchedule, [this, id](const msg::RobotSchedule& m) {
+                                                            auto s = dds::fromWire<RobotSchedule>(m);
+                                                            if (s.robot == id) hub.onSchedule(s);
+                                                          }));
     }
   }
 

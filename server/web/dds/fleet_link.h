@@ -15,8 +15,8 @@ namespace cobot::web {
 
 struct FleetLinkOptions {
   dds::DdsOptions dds;
-  std::chrono::milliseconds timeout{5000};       // per request to the server
-  double tick_hz = 10.0;                         // "poses" events per second at most
+  std::chrono::milliseconds timeout{5000};  // per request to the server
+  double tick_hz = 10.0;                    // "poses" events per second at most
   std::chrono::milliseconds ping_period{1000};
 };
 

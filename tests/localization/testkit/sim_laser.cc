@@ -25,8 +25,8 @@ void addBox(std::vector<Segment>& w, double x0, double y0, double x1, double y1)
 
 // A row of rooms between x0 and the sum of `widths`, from the corridor wall at y_door to the
 // back wall at y_back, each with a 1 m door at `door_at` (fraction of the room's width).
-void addRooms(std::vector<Segment>& w, double x0, double y_door, double y_back,
-              const std::vector<double>& widths, const std::vector<double>& door_at) {
+void addRooms(std::vector<Segment>& w, double x0, double y_door, double y_back, const std::vector<double>& widths,
+              const std::vector<double>& door_at) {
   double x = x0;
   for (std::size_t i = 0; i < widths.size(); ++i) {
     const double door = x + 0.2 + door_at[i] * (widths[i] - 1.4);
@@ -39,9 +39,8 @@ void addRooms(std::vector<Segment>& w, double x0, double y_door, double y_back,
 
 }  // namespace
 
-ScanData simulateScan(const std::vector<Segment>& walls, const std::vector<Disc>& discs,
-                      const Pose2& robot, const Pose2& sensor, const LaserModel& laser, TimeMs stamp,
-                      std::mt19937* rng) {
+ScanData simulateScan(const std::vector<Segment>& walls, const std::vector<Disc>& discs, const Pose2& robot,
+                      const Pose2& sensor, const LaserModel& laser, TimeMs stamp, std::mt19937* rng) {
   const Pose2 origin = compose(robot, sensor);
   const Vec2 o = origin.position();
   std::vector<const Segment*> near;
@@ -70,8 +69,8 @@ ScanData simulateScan(const std::vector<Segment>& walls, const std::vector<Disc>
 
 Map oddRoom() {
   std::vector<Segment> w = {
-      {{0, 0}, {12, 0}},    {{12, 0}, {12, 5}},   {{12, 5}, {13.5, 5}}, {{13.5, 5}, {13.5, 8}},
-      {{13.5, 8}, {0, 8}},  {{0, 8}, {0, 0}},     {{4, 0}, {4, 3}},     {{8, 8}, {8, 6.5}},
+      {{0, 0}, {12, 0}},   {{12, 0}, {12, 5}}, {{12, 5}, {13.5, 5}}, {{13.5, 5}, {13.5, 8}},
+      {{13.5, 8}, {0, 8}}, {{0, 8}, {0, 0}},   {{4, 0}, {4, 3}},     {{8, 8}, {8, 6.5}},
   };
   addBox(w, 8.5, 2.0, 9.1, 2.6);
   return Map("odd room", std::move(w), {});
@@ -94,7 +93,7 @@ Map officeFloor() {
   w.push_back({{6, 8.5}, {6, 13.5}});
   w.push_back({{34, 8.5}, {34, 13.5}});
   addRooms(w, 6, 8.5, 13.5, {5, 4, 6, 3, 5, 5}, {0.5, 0.1, 0.8, 0.4, 0.3, 0.9});
-  addBox(w, 2.3, 10.8, 2.7, 11.2);    // lobby pillars
+  addBox(w, 2.3, 10.8, 2.7, 11.2);  // lobby pillars
   addBox(w, 38.3, 9.3, 38.7, 9.7);
   addBox(w, 38.3, 12.3, 38.7, 12.7);
   addBox(w, 15.0, 18.5, 16.2, 19.3);  // furniture in the rooms

@@ -19,17 +19,16 @@ struct Disc {
 };
 
 struct LaserModel {
-  double angle_min = -2.35619449;      // -135 degrees
-  double angle_increment = 0.01745329; // 1 degree
+  double angle_min = -2.35619449;       // -135 degrees
+  double angle_increment = 0.01745329;  // 1 degree
   int beams = 271;
   double range_max = 20.0;
-  double noise_sigma = 0.0;            // metres, Gaussian range noise
+  double noise_sigma = 0.0;  // metres, Gaussian range noise
 };
 
 // The scan a laser at `sensor` (robot frame) sees from `robot`; beams with no hit read range_max.
-ScanData simulateScan(const std::vector<Segment>& walls, const std::vector<Disc>& discs,
-                      const Pose2& robot, const Pose2& sensor, const LaserModel& laser, TimeMs stamp,
-                      std::mt19937* rng = nullptr);
+ScanData simulateScan(const std::vector<Segment>& walls, const std::vector<Disc>& discs, const Pose2& robot,
+                      const Pose2& sensor, const LaserModel& laser, TimeMs stamp, std::mt19937* rng = nullptr);
 
 // A 12 x 8 m room with a wall stub, an alcove and a pillar: no symmetry, so one true pose.
 Map oddRoom();
