@@ -15,12 +15,14 @@
 #include "robot/core/robot_runner.h"
 #include "robot/dds/robot_inputs.h"
 #include "robot/dds/robot_node.h"
+#include "robot/dialog/corpus.h"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -87,6 +89,10 @@ int main(int argc, char** argv) {
   app.add_option("--id", ids, "the robot's id; a comma-separated list hosts several robots in this process")
       ->required();
   app.add_option("--map", map_file, "building map (default: the shipped office floor)");
+  std::string intent_model = cobot::dialog::defaultIntentModelPath().string();
+  app.add_option("--intent-model", intent_model,
+                 "the dialog's intent model, trained by the build from robot/dialog/corpus; 'none': the grammar alone")
+      ->capture_default_str();
   app.add_option("--config", config_file,
                  "the robot's settings (YAML; deploy/robot.yaml lists every key); the flags below override it")
       ->check(CLI::ExistingFile);
@@ -166,6 +172,21 @@ int main(int argc, char** argv) {
       return 2;
     }
 
+    if (intent_model != "none") {
+      std::ifstream model_file(intent_model);
+      if (!model_file) {
+        std::cerr << "cobot-robot: no intent model at " << intent_model
+                  << " (the build trains it: cmake --build BUILD; or --intent-model none)\n";
+        return 2;
+      }
+      try {
+        settings.intent_model =
+            std::make_shared<const cobot::dialog::IntentModel>(cobot::dialog::IntentModel::load(model_file));
+      } catch (const std::runtime_error& e) {
+        std::cerr << "cobot-robot: " << intent_model << ": " << e.what() << "\n";
+        return 2;
+      }
+    }
     const cobot::TravelOracle oracle(map);
     cobot::navigation::seedPlanners(seed);
     cobot::navigation::GlobalPlanner planner(map);

@@ -82,6 +82,7 @@ void readDialog(const ConfigNode& n, RobotConfig& c) {
   d.rest_after_cap = n.get<TimeMs>("rest_after_cap_ms", d.rest_after_cap);
   d.reprompts = n.get("reprompts", d.reprompts);
   d.max_misunderstood = n.get("max_misunderstood", d.max_misunderstood);
+  d.model_threshold = n.get("model_threshold", d.model_threshold);
   c.speak.per_speaker = n.get<TimeMs>("speak_per_speaker_ms", c.speak.per_speaker);
   c.speak.overall = n.get<TimeMs>("speak_overall_ms", c.speak.overall);
   c.handler.window = n.atLeast<TimeMs>("task_window_ms", c.handler.window, 1);

@@ -54,6 +54,7 @@ struct RobotController::Impl final : dialog::SchedulingAgent {
             kb, handler, [this] { return exchangeContext(); }, config.dialog) {
     context.robot = config.id;
     context.here = nearestPlace(map, config.start.position());
+    if (config.intent_model) manager.useIntentModel(config.intent_model);
   }
 
   // ---- control ----

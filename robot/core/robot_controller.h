@@ -67,6 +67,9 @@ struct RobotConfig {
   executive::NavigatorOptions navigator;
   localization::LocalizerOptions localizer;  // PoseSourceKind::Localization
   dialog::DialogOptions dialog;
+  // The dialog's intent model (robot/dialog/intent_model.h), shared by a process's robots; none:
+  // the grammar alone.
+  std::shared_ptr<const dialog::IntentModel> intent_model;
   dialog::SpeakPolicy speak;
   dialog::HandlerOptions handler;
   TimeMs status_period = 200;  // ms of fleet time between status samples (and on every change)

@@ -1,5 +1,6 @@
 #include "robot/dialog/dialog_manager.h"
 
+#include "robot/dialog/corpus.h"
 #include "robot/dialog/text.h"
 
 #include <algorithm>
@@ -76,6 +77,7 @@ void DialogOptions::validate() const {
   require(anything_else_timeout > 0, "anything_else_timeout", "must be positive");
   require(max_dialog > 0, "max_dialog", "must be positive");
   require(session_gap >= 0, "session_gap", "must not be negative");
+  require(model_threshold >= 0 && model_threshold <= 1, "model_threshold", "must be in [0, 1]");
   require(rest_after_cap >= 0, "rest_after_cap", "must not be negative");
   require(reprompts >= 0 && reprompts <= 5, "reprompts", "must be in [0, 5]");
   require(max_misunderstood >= 0 && max_misunderstood <= 10, "max_misunderstood", "must be in [0, 10]");
@@ -86,6 +88,30 @@ DialogManager::DialogManager(KnowledgeBase& kb, RequestHandler& handler, StatusS
   options_.validate();
   if (!status_) throw std::invalid_argument("DialogManager: no status source");
   lexicon_.person_words = kb_.personWords();
+}
+
+void DialogManager::useIntentModel(std::shared_ptr<const IntentModel> model) {
+  model_ = std::move(model);
+  classes_ = wordClassesOf(handler_.map());
+}
+
+Parse DialogManager::understand(const std::vector<Hypothesis>& nbest) const {
+  Parse p = parseBest(nbest, lexicon_);
+  // An answer to a question for a slot (a name, a message, an object, a PIN) is that value,
+  // which the model, trained on requests, would read as one.
+  if (!model_ || state_ == DialogState::AskingSlot) return p;
+  const auto [intent, probability] = model_->best(intentFeatures(p.raw, classes_));
+  if (intent == p.intent || (p.intent != Intent::Unknown && probability < options_.model_threshold)) return p;
+  if ((intent == Intent::NewTaskNow || intent == Intent::NewTaskLater) && !p.task.type) {
+    const std::string phrase = slotPhrase(p);
+    const Decision d = phrase.empty() ? Decision::Unknown : kb_.groundPlace(phrase).decision;
+    if (d != Decision::Accept && d != Decision::Confirm) return p;  // no task the words make
+    p.task.type = TaskType::GoToLocation;
+    p.task.destination = phrase;
+  }
+  if (intent == Intent::Name && p.name.empty()) return p;
+  p.intent = intent;
+  return p;
 }
 
 TimeMs DialogManager::timeoutOf(DialogState state) const {
@@ -160,7 +186,7 @@ DialogStep DialogManager::hear(const std::vector<Hypothesis>& nbest, TimeMs now)
     endAtCap(step);
     return step;
   }
-  const Parse p = parseBest(nbest, lexicon_);
+  const Parse p = understand(nbest);
   if (!p.name.empty()) user_ = p.name;
   const DialogState waiting = state_;
   enter(DialogState::Understanding, step);

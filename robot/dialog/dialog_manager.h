@@ -24,11 +24,13 @@
 #pragma once
 
 #include "common/time.h"
+#include "robot/dialog/intent_model.h"
 #include "robot/dialog/knowledge_base.h"
 #include "robot/dialog/parser.h"
 #include "robot/dialog/request_handler.h"
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -64,6 +66,9 @@ struct DialogOptions {
   TimeMs rest_after_cap = 5 * kMinuteMs;          // no dialog for this long after a session reached the cap
   int reprompts = 1;                              // times a silent user is asked again before the dialog ends
   int max_misunderstood = 2;                      // unusable answers in a row that are tolerated
+  // With an intent model (useIntentModel): its intent replaces the grammar's when the grammar
+  // found none, or when the model is at least this sure of another one.
+  double model_threshold = 0.9;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -87,6 +92,9 @@ class DialogManager {
   using StatusSource = std::function<RobotContext()>;  // GetTaskStatus()
   // All references must outlive the manager.
   DialogManager(KnowledgeBase& kb, RequestHandler& handler, StatusSource status, DialogOptions options = {});
+  // Understands intents with `model` as well as with the grammar (DialogOptions::model_threshold);
+  // without one, with the grammar alone.
+  void useIntentModel(std::shared_ptr<const IntentModel> model);
 
   // The "Speak" button: greet and listen (starts over if a dialog is going on, in the same
   // session). While the robot rests after a capped session, it only says it must go on.
@@ -119,6 +127,10 @@ class DialogManager {
     bool places_listed = false;
   };
 
+  // The grammar's parse of the best hypothesis, its intent judged with the model's (not for an
+  // answer to a slot question): a task the model hears where the grammar found none is taken
+  // when its words name a place (a bare "seventy four twelve" is a trip there).
+  Parse understand(const std::vector<Hypothesis>& nbest) const;
   DialogStep begin(TimeMs now);
   bool resting(TimeMs now) const { return !active() && now < rest_until_; }
   DialogStep declineWhileResting() const;
@@ -153,6 +165,8 @@ class DialogManager {
   StatusSource status_;
   DialogOptions options_;
   Lexicon lexicon_;
+  std::shared_ptr<const IntentModel> model_;
+  WordClasses classes_;  // of the map, for the model
 
   DialogState state_ = DialogState::Idle;
   Question question_;
