@@ -3,7 +3,7 @@
 #   deploy/format.sh           rewrites every file that does not follow the style
 #   deploy/format.sh --check   changes nothing; lists each file that does not follow it and
 #                              exits 1 if there is one (the test format_check runs this)
-# The files: the C++ sources git tracks, or, outside a git checkout, every .h/.cc under the
+# The files: the C++ sources git tracks or would (not ignored), or, outside a git checkout, every .h/.cc under the
 # project's folders.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -16,7 +16,7 @@ if [[ -z $formatter ]]; then
 fi
 cd "$here"
 if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-  mapfile -t files < <(git ls-files -- '*.h' '*.cc')
+  mapfile -t files < <(git ls-files --cached --others --exclude-standard -- '*.h' '*.cc')
 else
   mapfile -t files < <(find benchmarks common deploy idl robot server sim tests -name '*.h' -o -name '*.cc' | sort)
 fi

@@ -103,16 +103,16 @@ void writeConfusion(const std::filesystem::path& file, const std::string& title,
     const std::string name(toString(static_cast<Intent>(k)));
     svg << "<text x='" << left - 6 << "' y='" << top + k * cell + cell / 2 + 4 << "' text-anchor='end'>" << name
         << "</text>\n";
-    svg << "<text transform='translate(" << left + k * cell + cell / 2 + 4 << "," << top - 6
-        << ") rotate(-60)'>" << name << "</text>\n";
+    svg << "<text transform='translate(" << left + k * cell + cell / 2 + 4 << "," << top - 6 << ") rotate(-60)'>"
+        << name << "</text>\n";
   }
   for (std::size_t r = 0; r < kIntentCount; ++r)
     for (std::size_t c = 0; c < kIntentCount; ++c) {
       const double share = rows[r] ? static_cast<double>(m[r][c]) / rows[r] : 0.0;
       const int shade = static_cast<int>(255 - 200 * share);
-      const std::string fill = r == c ? "rgb(" + std::to_string(shade) + "," + std::to_string(255) + "," +
-                                            std::to_string(shade) + ")"
-                                      : "rgb(255," + std::to_string(shade) + "," + std::to_string(shade) + ")";
+      const std::string fill =
+          r == c ? "rgb(" + std::to_string(shade) + "," + std::to_string(255) + "," + std::to_string(shade) + ")"
+                 : "rgb(255," + std::to_string(shade) + "," + std::to_string(shade) + ")";
       svg << "<rect x='" << left + c * cell << "' y='" << top + r * cell << "' width='" << cell << "' height='" << cell
           << "' fill='" << fill << "' stroke='#ccc'/>\n";
       if (m[r][c])
@@ -177,8 +177,8 @@ int run(const std::string& data, const std::string& corpus_file, const std::stri
     std::filesystem::create_directories(svg_dir);
     writeConfusion(std::filesystem::path(svg_dir) / "intent_confusion_cv.svg",
                    "Intent model, 5-fold cross-validation on the corpus", cv, [](auto& j) { return j.model; });
-    writeConfusion(std::filesystem::path(svg_dir) / "intent_confusion_heldout.svg",
-                   "Intent model, held-out phrasings", held, [](auto& j) { return j.model; });
+    writeConfusion(std::filesystem::path(svg_dir) / "intent_confusion_heldout.svg", "Intent model, held-out phrasings",
+                   held, [](auto& j) { return j.model; });
     writeConfusion(std::filesystem::path(svg_dir) / "intent_confusion_heldout_grammar.svg",
                    "Grammar, held-out phrasings", held, [](auto& j) { return j.rules; });
     std::printf("figures: %s/intent_confusion_{cv,heldout,heldout_grammar}.svg\n", svg_dir.c_str());

@@ -14,14 +14,15 @@ constexpr std::array<std::string_view, 10> kDigits{"zero", "one", "two",   "thre
                                                    "five", "six", "seven", "eight", "nine"};
 constexpr std::array<std::string_view, 10> kTeens{"ten",     "eleven",  "twelve",    "thirteen", "fourteen",
                                                   "fifteen", "sixteen", "seventeen", "eighteen", "nineteen"};
-constexpr std::array<std::string_view, 10> kTens{"", "", "twenty", "thirty", "forty", "fifty",
-                                                 "sixty", "seventy", "eighty", "ninety"};
+constexpr std::array<std::string_view, 10> kTens{"",      "",      "twenty",  "thirty", "forty",
+                                                 "fifty", "sixty", "seventy", "eighty", "ninety"};
 
-const std::vector<std::string> kObjects{"a coffee",    "the stapler", "my laptop",  "these papers", "the mail",
-                                        "a package",   "the keys",    "some water", "the charger",  "a book",
-                                        "the printout", "a box",      "my badge",   "the tea",      "two cups"};
-const std::vector<std::string> kMessages{"the meeting moved to three", "lunch is ready", "the visitors are here",
-                                         "call me back", "the printer is fixed", "the seminar starts at noon"};
+const std::vector<std::string> kObjects{"a coffee",     "the stapler", "my laptop",  "these papers", "the mail",
+                                        "a package",    "the keys",    "some water", "the charger",  "a book",
+                                        "the printout", "a box",       "my badge",   "the tea",      "two cups"};
+const std::vector<std::string> kMessages{"the meeting moved to three", "lunch is ready",
+                                         "the visitors are here",      "call me back",
+                                         "the printer is fixed",       "the seminar starts at noon"};
 
 std::string pair(int n) {  // 0..99 as said in a room number: "twelve", "seventy four", "oh five"
   if (n < 10) return "oh " + std::string(kDigits[n]);
@@ -81,13 +82,15 @@ std::vector<Phrasing> loadPhrasings(const std::filesystem::path& path) {
     std::vector<std::string> cols;
     std::istringstream fields(line);
     for (std::string c; std::getline(fields, c, '\t');) cols.push_back(c);
-    if (cols.size() != 4) throw std::runtime_error(where + "expected 4 tab-separated columns, not " + std::to_string(cols.size()));
+    if (cols.size() != 4)
+      throw std::runtime_error(where + "expected 4 tab-separated columns, not " + std::to_string(cols.size()));
     const auto intent = parseIntent(cols[1]);
     if (!intent) throw std::runtime_error(where + "unknown intent '" + cols[1] + "'");
     for (std::size_t at = cols[0].find('{'); at != std::string::npos; at = cols[0].find('{', at + 1)) {
       const auto close = cols[0].find('}', at);
       const std::string name = close == std::string::npos ? "" : cols[0].substr(at + 1, close - at - 1);
-      static const std::array<std::string_view, 7> kKnown{"place", "place2", "start", "person", "object", "object2", "message"};
+      static const std::array<std::string_view, 7> kKnown{"place",  "place2",  "start",  "person",
+                                                          "object", "object2", "message"};
       if (std::find(kKnown.begin(), kKnown.end(), name) == kKnown.end())
         throw std::runtime_error(where + "unknown placeholder '{" + name + "}'");
     }
@@ -106,10 +109,14 @@ std::string fillIn(const Phrasing& phrasing, const Map& map, std::mt19937& rng) 
     }
     const auto close = t.find('}', i);
     const std::string name = t.substr(i + 1, close - i - 1);
-    if (name == "place" || name == "place2" || name == "start") out += placePhrase(map, rng);
-    else if (name == "person") out += personPhrase(map, rng);
-    else if (name == "object" || name == "object2") out += pick(kObjects, rng);
-    else out += pick(kMessages, rng);
+    if (name == "place" || name == "place2" || name == "start")
+      out += placePhrase(map, rng);
+    else if (name == "person")
+      out += personPhrase(map, rng);
+    else if (name == "object" || name == "object2")
+      out += pick(kObjects, rng);
+    else
+      out += pick(kMessages, rng);
     i = close + 1;
   }
   return out;

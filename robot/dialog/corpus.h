@@ -19,9 +19,9 @@ namespace cobot::dialog {
 struct Phrasing {
   std::string text;  // with placeholders: {place} {place2} {start} {person} {object} {object2} {message}
   Intent intent = Intent::Unknown;
-  std::string type;      // task type name, or "-"
+  std::string type;       // task type name, or "-"
   std::string register_;  // polite, terse, casual, nonnative, disfluent, asr, typo, or a template's name
-  std::size_t line = 0;  // in its file
+  std::size_t line = 0;   // in its file
 };
 
 // Throws std::runtime_error naming the file, the line and what is wrong (a wrong column count,
@@ -41,7 +41,7 @@ WordClasses wordClassesOf(const Map& map);
 std::vector<IntentExample> examplesOf(const std::vector<Phrasing>& phrasings, const Map& map, int copies,
                                       unsigned seed);
 
-std::filesystem::path defaultCorpusPath();      // the corpus the project ships
+std::filesystem::path defaultCorpusPath();       // the corpus the project ships
 std::filesystem::path defaultIntentModelPath();  // the model the build trains from it
 
 }  // namespace cobot::dialog

@@ -19,9 +19,9 @@
 #include <array>
 #include <cstddef>
 #include <iosfwd>
-#include <string_view>
 #include <set>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -48,7 +48,7 @@ struct IntentExample {
 struct TrainOptions {
   int epochs = 300;
   double learning_rate = 0.5;
-  double l2 = 1e-4;          // per example
+  double l2 = 1e-4;           // per example
   std::size_t min_count = 1;  // features seen fewer times than this are left out
 };
 

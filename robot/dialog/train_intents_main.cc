@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
   int copies = 4;
   app.add_option("--corpus", corpus, "phrasings (TSV)")->capture_default_str();
   app.add_option("--map", map_file, "the map whose places and people fill the placeholders")->capture_default_str();
-  app.add_option("--copies", copies, "fills per phrasing with placeholders")->capture_default_str()->check(CLI::Range(1, 50));
+  app.add_option("--copies", copies, "fills per phrasing with placeholders")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 50));
   app.add_option("--out", out, "where to write the model")->required();
   CLI11_PARSE(app, argc, argv);
   try {

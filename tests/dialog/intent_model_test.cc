@@ -1,8 +1,8 @@
 // The intent model and its corpus: features with the building's words as classes, training that
 // learns a small corpus and gives the same model every time, the model's text form, the corpus
 // file's errors, and placeholders filled from a map.
-#include "robot/dialog/corpus.h"
 #include "robot/dialog/intent_model.h"
+#include "robot/dialog/corpus.h"
 
 #include "dialog_world.h"
 
@@ -74,7 +74,9 @@ TEST(IntentModel, TrainingIsDeterministicAndTheTextFormReadsBack) {
 
 TEST(IntentModel, ABrokenModelFileIsRefusedByLine) {
   for (const auto& [text, line] : std::vector<std::pair<std::string, std::string>>{
-           {"", "line 1"}, {"cobot-intent-model 9 10\n", "line 1"}, {"cobot-intent-model 1 10\nbias 1 2\n", "line 2"},
+           {"", "line 1"},
+           {"cobot-intent-model 9 10\n", "line 1"},
+           {"cobot-intent-model 1 10\nbias 1 2\n", "line 2"},
            {"cobot-intent-model 1 10\nbias 0 0 0 0 0 0 0 0 0 0\nno tab here\n", "line 3"},
            {"cobot-intent-model 1 10\nbias 0 0 0 0 0 0 0 0 0 0\nf\t1 2 nan 0 0 0 0 0 0 0\n", "line 3"}}) {
     std::istringstream in(text);
@@ -91,7 +93,8 @@ TEST(Corpus, PlaceholdersAreFilledFromTheMapAndBadLinesNamed) {
   const Map map = testMap();
   std::mt19937 rng(3);
   for (int i = 0; i < 20; ++i) {
-    const std::string filled = fillIn({"bring {object} to {place} for {person}", Intent::NewTaskNow, "", "", 1}, map, rng);
+    const std::string filled =
+        fillIn({"bring {object} to {place} for {person}", Intent::NewTaskNow, "", "", 1}, map, rng);
     EXPECT_EQ(filled.find('{'), std::string::npos) << filled;
   }
   EXPECT_EQ(roomNumberInWords("7412", false), "seventy four twelve");
