@@ -42,6 +42,7 @@ std::string_view toString(DialogState state) {
     case DialogState::Understanding: return "understanding";
     case DialogState::Confirming: return "confirming";
     case DialogState::Choosing: return "choosing";
+    case DialogState::Clarifying: return "clarifying";
     case DialogState::AskingSlot: return "asking";
     case DialogState::Acting: return "acting";
     case DialogState::Replying: return "replying";
@@ -62,6 +63,8 @@ std::string_view toString(Slot slot) {
     case Slot::UserName: return "user_name";
     case Slot::Pin: return "pin";
     case Slot::PlaceOf: return "place_of";
+    case Slot::Timing: return "timing";
+    case Slot::Cancel: return "cancel";
   }
   return "none";
 }
@@ -78,6 +81,7 @@ void DialogOptions::validate() const {
   require(max_dialog > 0, "max_dialog", "must be positive");
   require(session_gap >= 0, "session_gap", "must not be negative");
   require(model_threshold >= 0 && model_threshold <= 1, "model_threshold", "must be in [0, 1]");
+  require(clarify_below >= 0 && clarify_below <= 1, "clarify_below", "must be in [0, 1]");
   require(rest_after_cap >= 0, "rest_after_cap", "must not be negative");
   require(reprompts >= 0 && reprompts <= 5, "reprompts", "must be in [0, 5]");
   require(max_misunderstood >= 0 && max_misunderstood <= 10, "max_misunderstood", "must be in [0, 10]");
@@ -95,12 +99,16 @@ void DialogManager::useIntentModel(std::shared_ptr<const IntentModel> model) {
   classes_ = wordClassesOf(handler_.map());
 }
 
-Parse DialogManager::understand(const std::vector<Hypothesis>& nbest) const {
+Parse DialogManager::understand(const std::vector<Hypothesis>& nbest) {
   Parse p = parseBest(nbest, lexicon_);
+  heard_.reset();
   // An answer to a question for a slot (a name, a message, an object, a PIN) is that value,
   // which the model, trained on requests, would read as one.
   if (!model_ || state_ == DialogState::AskingSlot) return p;
-  const auto [intent, probability] = model_->best(intentFeatures(p.raw, classes_));
+  heard_ = model_->predict(intentFeatures(p.raw, classes_));
+  const auto top = std::max_element(heard_->begin(), heard_->end());
+  const auto intent = static_cast<Intent>(top - heard_->begin());
+  const double probability = *top;
   if (intent == p.intent || (p.intent != Intent::Unknown && probability < options_.model_threshold)) return p;
   if ((intent == Intent::NewTaskNow || intent == Intent::NewTaskLater) && !p.task.type) {
     const std::string phrase = slotPhrase(p);
@@ -116,7 +124,8 @@ Parse DialogManager::understand(const std::vector<Hypothesis>& nbest) const {
 
 TimeMs DialogManager::timeoutOf(DialogState state) const {
   switch (state) {
-    case DialogState::Confirming: return options_.confirm_timeout;
+    case DialogState::Confirming:
+    case DialogState::Clarifying: return options_.confirm_timeout;
     case DialogState::Choosing: return options_.choose_timeout;
     case DialogState::AskingSlot: return options_.ask_timeout;
     case DialogState::AnythingElse: return options_.anything_else_timeout;
@@ -193,6 +202,7 @@ DialogStep DialogManager::hear(const std::vector<Hypothesis>& nbest, TimeMs now)
   state_ = waiting;  // understanding passes within this step; answers may stay where they were
   switch (waiting) {
     case DialogState::Confirming: answerConfirming(p, step); break;
+    case DialogState::Clarifying: answerClarifying(p, step); break;
     case DialogState::Choosing: answerChoosing(p, step); break;
     case DialogState::AskingSlot: answerSlot(p, step); break;
     default: answerListening(p, step); break;
@@ -301,6 +311,57 @@ void DialogManager::startRequest(const Parse& p, DialogStep& step) {
     pending.action = p.intent;
   }
   pending_ = std::move(pending);
+  if (clarify(p, step)) return;
+  advance(step);
+}
+
+bool DialogManager::clarify(const Parse& p, DialogStep& step) {
+  if (!heard_ || !context_.current) return false;
+  const auto& pr = *heard_;
+  const auto at = [&](Intent i) { return pr[static_cast<std::size_t>(i)]; };
+  if (p.intent == Intent::NewTaskNow || p.intent == Intent::NewTaskLater) {
+    const double both = at(Intent::NewTaskNow) + at(Intent::NewTaskLater);
+    if (both <= 0 || at(p.intent) / both >= options_.clarify_below) return false;
+    ask(DialogState::Clarifying, asking(Slot::Timing), "Do you want me to do that now, or after my current task?",
+        step);
+    return true;
+  }
+  if (p.intent == Intent::CancelTask && at(Intent::CancelTask) < options_.clarify_below) {
+    ask(DialogState::Clarifying, asking(Slot::Cancel), "Should I cancel my current task?", step);
+    return true;
+  }
+  return false;
+}
+
+void DialogManager::answerClarifying(const Parse& p, DialogStep& step) {
+  if (!pending_) {
+    answerListening(p, step);
+    return;
+  }
+  if (question_.slot == Slot::Cancel) {
+    if (p.intent == Intent::Yes || p.intent == Intent::CancelTask) return advance(step);
+    if (p.intent == Intent::No) {
+      step.say.push_back("OK, I will go on with it.");
+      return anythingElse(step);
+    }
+    if (isNewRequest(p)) return startRequest(p, step);
+    return misunderstood("", step);
+  }
+  // Timing: "now", "right away" or "after", "later", "when you are done" (said alone or as the
+  // whole request again).
+  const auto said = [&](std::initializer_list<std::string_view> words) {
+    for (const auto& w : tokenize(p.raw))
+      if (std::find(words.begin(), words.end(), w.text) != words.end()) return true;
+    return false;
+  };
+  if (said({"after", "later", "afterwards", "done", "finish", "finished", "next"}) || p.intent == Intent::NewTaskLater)
+    pending_->action = Intent::NewTaskLater;
+  else if (said({"now", "immediately", "away", "first", "asap"}) || p.intent == Intent::NewTaskNow)
+    pending_->action = Intent::NewTaskNow;
+  else if (p.intent == Intent::No)
+    return anythingElse(step);
+  else
+    return misunderstood("", step);
   advance(step);
 }
 

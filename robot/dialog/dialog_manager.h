@@ -44,6 +44,7 @@ enum class DialogState {
   Understanding,
   Confirming,
   Choosing,
+  Clarifying,
   AskingSlot,
   Acting,
   Replying,
@@ -52,7 +53,9 @@ enum class DialogState {
 };
 std::string_view toString(DialogState state);  // "listening", ...
 
-enum class Slot { None, Destination, Start, Object, Recipient, Message, UserName, Pin, PlaceOf };
+// What is asked: a slot of the request (AskingSlot), or what the request is (Clarifying: Timing,
+// "now, or after my current task?"; Cancel, "should I cancel my current task?").
+enum class Slot { None, Destination, Start, Object, Recipient, Message, UserName, Pin, PlaceOf, Timing, Cancel };
 std::string_view toString(Slot slot);
 
 struct DialogOptions {
@@ -69,6 +72,10 @@ struct DialogOptions {
   // With an intent model (useIntentModel): its intent replaces the grammar's when the grammar
   // found none, or when the model is at least this sure of another one.
   double model_threshold = 0.9;
+  // With an intent model: a task said while the robot has one, of which the model is less sure
+  // than this that it is for now (or for later) against the other, is asked about ("now, or
+  // after my current task?"); so is a cancel the model is less sure of than this.
+  double clarify_below = 0.75;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -130,7 +137,11 @@ class DialogManager {
   // The grammar's parse of the best hypothesis, its intent judged with the model's (not for an
   // answer to a slot question): a task the model hears where the grammar found none is taken
   // when its words name a place (a bare "seventy four twelve" is a trip there).
-  Parse understand(const std::vector<Hypothesis>& nbest) const;
+  // Sets heard_ to the model's probabilities (none without a model or for a slot answer).
+  Parse understand(const std::vector<Hypothesis>& nbest);
+  // Asks what the request `p` is when the model is unsure of it (DialogOptions::clarify_below).
+  bool clarify(const Parse& p, DialogStep& step);
+  void answerClarifying(const Parse& p, DialogStep& step);
   DialogStep begin(TimeMs now);
   bool resting(TimeMs now) const { return !active() && now < rest_until_; }
   DialogStep declineWhileResting() const;
@@ -166,7 +177,8 @@ class DialogManager {
   DialogOptions options_;
   Lexicon lexicon_;
   std::shared_ptr<const IntentModel> model_;
-  WordClasses classes_;  // of the map, for the model
+  WordClasses classes_;                       // of the map, for the model
+  std::optional<IntentProbabilities> heard_;  // the model's, for the utterance being understood
 
   DialogState state_ = DialogState::Idle;
   Question question_;

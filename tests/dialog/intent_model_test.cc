@@ -119,6 +119,71 @@ TEST(Corpus, PlaceholdersAreFilledFromTheMapAndBadLinesNamed) {
   std::filesystem::remove(file);
 }
 
+// A model that cannot tell whether "go to <number>" is for now or for later, and is only half sure
+// that "scrap the job" is a cancel: the dialog asks instead of guessing.
+std::shared_ptr<const IntentModel> unsureModel() {
+  const WordClasses c = wordClassesOf(testMap());
+  std::vector<IntentExample> examples;
+  const auto add = [&](const char* text, Intent intent, int times) {
+    for (int i = 0; i < times; ++i) examples.push_back({intentFeatures(text, c), intent});
+  };
+  add("go to 7412", Intent::NewTaskNow, 5);
+  add("go to 7412", Intent::NewTaskLater, 5);
+  add("scrap the job", Intent::CancelTask, 6);
+  add("scrap the job", Intent::Unknown, 4);
+  add("yes", Intent::Yes, 5);
+  add("no", Intent::No, 5);
+  add("after you are done", Intent::NewTaskLater, 5);
+  add("now", Intent::NewTaskNow, 5);
+  return std::make_shared<const IntentModel>(IntentModel::train(examples));
+}
+
+class UnsureModel : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    w.dialog.useIntentModel(unsureModel());
+    w.agent.robot.current = testing::goTo("7405", "Manuela Veloso", kT0 + 5 * kMinuteMs);
+    w.meet(kT0);
+  }
+  testing::World w;
+  static constexpr TimeMs kT0 = 1'800'000'000'000;
+};
+
+TEST_F(UnsureModel, AskNowOrAfterTheCurrentTaskAndBookWhatIsAnswered) {
+  DialogStep s = w.dialog.hear("go to 7412", kT0 + 1);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"Do you want me to do that now, or after my current task?"}));
+  EXPECT_EQ(s.state, DialogState::Clarifying);
+  EXPECT_EQ(w.dialog.question().slot, Slot::Timing);
+  EXPECT_TRUE(w.agent.bookings.empty());
+  s = w.dialog.hear("after you are done", kT0 + 2);
+  ASSERT_EQ(w.agent.bookings.size(), 1u);
+  EXPECT_EQ(w.agent.bookings[0].mode, BookingMode::AfterCurrent);
+  EXPECT_EQ(w.agent.bookings[0].task.destination, "7412");
+
+  w.dialog.hear("go to 7412", kT0 + 3);
+  w.dialog.hear("now please", kT0 + 4);
+  ASSERT_EQ(w.agent.bookings.size(), 2u);
+  EXPECT_EQ(w.agent.bookings[1].mode, BookingMode::Now);
+}
+
+TEST_F(UnsureModel, AskWhetherToCancelAndDoWhatIsAnswered) {
+  DialogStep s = w.dialog.hear("scrap the job", kT0 + 1);
+  EXPECT_EQ(s.say, (std::vector<std::string>{"Should I cancel my current task?"}));
+  s = w.dialog.hear("no", kT0 + 2);
+  EXPECT_EQ(s.say.front(), "OK, I will go on with it.");
+  EXPECT_TRUE(w.agent.cancel_requests.empty());
+  w.dialog.hear("scrap the job", kT0 + 3);
+  s = w.dialog.hear("yes", kT0 + 4);
+  EXPECT_EQ(w.agent.cancel_requests, (std::vector<std::string>{"Alex"}));
+}
+
+TEST_F(UnsureModel, AnIdleRobotDoesNotAskWhen) {
+  w.agent.robot.current.reset();
+  w.dialog.hear("go to 7412", kT0 + 1);
+  ASSERT_EQ(w.agent.bookings.size(), 1u);
+  EXPECT_EQ(w.agent.bookings[0].mode, BookingMode::Now);
+}
+
 // The model the build trains from the shipped corpus, in the dialog: the families the grammar
 // alone missed (issue 15) are understood, and what the grammar got right stays right.
 class ShippedModel : public ::testing::Test {
