@@ -1,7 +1,7 @@
 # The fleet's image, in two stages from Debian 12: `build` installs the -dev packages with
 # deploy/setup.sh and builds the executables; `runtime` holds only those executables, the
-# shared libraries they link (found with ldd, installed as Debian packages), the map and the
-# DDS profiles. deploy/compose.yaml runs it; build it from the repository root:
+# shared libraries they link (found with ldd, installed as Debian packages), the map, the
+# dialog's intent model and the DDS profiles. deploy/compose.yaml runs it; build it from the repository root:
 #   docker build -f deploy/Dockerfile -t cobot-fleet .
 
 FROM debian:bookworm AS build
@@ -37,6 +37,8 @@ RUN apt-get update -qq \
  && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages
 COPY --from=build /out/bin/ /usr/local/bin/
 COPY --from=build /cobot/deploy/maps /cobot/deploy/maps
+# The dialog's intent model, trained by the build, at its compiled-in default path.
+COPY --from=build /cobot/build/share /cobot/build/share
 COPY --from=build /cobot/deploy/dds /cobot/deploy/dds
 COPY --from=build /cobot/deploy/fleet /cobot/deploy/fleet
 COPY --from=build /cobot/server/web/static /cobot/server/web/static
