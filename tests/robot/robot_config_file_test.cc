@@ -56,6 +56,8 @@ TEST(RobotConfigFile, TheExampleFileHoldsEveryDefault) {
   EXPECT_EQ(c.dialog.max_dialog, d.dialog.max_dialog);
   EXPECT_EQ(c.dialog.rest_after_cap, d.dialog.rest_after_cap);
   EXPECT_EQ(c.dialog.max_misunderstood, d.dialog.max_misunderstood);
+  EXPECT_EQ(c.dialog.model_threshold, d.dialog.model_threshold);
+  EXPECT_EQ(c.dialog.clarify_below, d.dialog.clarify_below);
   EXPECT_EQ(c.speak.per_speaker, d.speak.per_speaker);
   EXPECT_EQ(c.speak.overall, d.speak.overall);
   EXPECT_EQ(c.handler.window, d.handler.window);
@@ -102,6 +104,8 @@ TEST(RobotConfigFile, TyposAndValuesThatCannotWorkAreRefusedByName) {
   EXPECT_NE(e.find("window_size"), std::string::npos) << e;
   e = errorOf("robot:\n  dialog: {listen_timeout_ms: many}\n");
   EXPECT_NE(e.find("listen_timeout_ms"), std::string::npos) << e;
+  e = errorOf("robot:\n  dialog: {model_threshold: 1.5}\n");
+  EXPECT_NE(e.find("model_threshold"), std::string::npos) << e;
   e = errorOf("robot:\n  dialog: {task_window_ms: 0}\n");
   EXPECT_NE(e.find("task_window_ms"), std::string::npos) << e;
 }
