@@ -55,6 +55,7 @@ robot:
     max_misunderstood: 2             # unusable answers in a row tolerated
     model_threshold: 0.9             # the intent model overrides the grammar when this sure
     clarify_below: 0.75              # a busy robot asks "now, or after?" (or "cancel?") below this
+    model_floor: 0.5                 # words the grammar did not understand: the model's intent from this sure
     speak_per_speaker_ms: 3000       # a Speak press taken from one person at most this often,
     speak_overall_ms: 1000           #   and from anybody at most this often
     task_window_ms: 1800000          # a task booked by dialog must be done this long after its start

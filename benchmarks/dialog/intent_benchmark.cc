@@ -14,6 +14,7 @@
 //   intent_benchmark [--data DIR] [--svg DIR] [--corpus FILE]
 #include "benchmarks/dialog/bench_data.h"
 #include "robot/dialog/corpus.h"
+#include "robot/dialog/dialog_manager.h"
 #include "robot/dialog/intent_model.h"
 
 #include <CLI/CLI.hpp>
@@ -35,9 +36,12 @@ struct Judged {
   std::string text;
 };
 
-// The grammar's intent unless it found none or the model is at least `threshold` sure of another.
+// As the dialog combines them (DialogOptions): the grammar's intent unless the model is at
+// least `threshold` sure of another, or the grammar found none and the model is at least
+// kFloor sure.
+constexpr double kFloor = DialogOptions{}.model_floor;
 Intent combined(const Judged& j, double threshold) {
-  return j.rules == Intent::Unknown || j.p >= threshold ? j.model : j.rules;
+  return j.p >= (j.rules == Intent::Unknown ? kFloor : threshold) ? j.model : j.rules;
 }
 
 double accuracy(const std::vector<Judged>& all, auto pick) {

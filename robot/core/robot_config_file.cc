@@ -84,6 +84,7 @@ void readDialog(const ConfigNode& n, RobotConfig& c) {
   d.max_misunderstood = n.get("max_misunderstood", d.max_misunderstood);
   d.model_threshold = n.get("model_threshold", d.model_threshold);
   d.clarify_below = n.get("clarify_below", d.clarify_below);
+  d.model_floor = n.get("model_floor", d.model_floor);
   c.speak.per_speaker = n.get<TimeMs>("speak_per_speaker_ms", c.speak.per_speaker);
   c.speak.overall = n.get<TimeMs>("speak_overall_ms", c.speak.overall);
   c.handler.window = n.atLeast<TimeMs>("task_window_ms", c.handler.window, 1);

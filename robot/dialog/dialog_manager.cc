@@ -82,6 +82,7 @@ void DialogOptions::validate() const {
   require(session_gap >= 0, "session_gap", "must not be negative");
   require(model_threshold >= 0 && model_threshold <= 1, "model_threshold", "must be in [0, 1]");
   require(clarify_below >= 0 && clarify_below <= 1, "clarify_below", "must be in [0, 1]");
+  require(model_floor >= 0 && model_floor <= 1, "model_floor", "must be in [0, 1]");
   require(rest_after_cap >= 0, "rest_after_cap", "must not be negative");
   require(reprompts >= 0 && reprompts <= 5, "reprompts", "must be in [0, 5]");
   require(max_misunderstood >= 0 && max_misunderstood <= 10, "max_misunderstood", "must be in [0, 10]");
@@ -104,12 +105,13 @@ Parse DialogManager::understand(const std::vector<Hypothesis>& nbest) {
   heard_.reset();
   // An answer to a question for a slot (a name, a message, an object, a PIN) is that value,
   // which the model, trained on requests, would read as one.
-  if (!model_ || state_ == DialogState::AskingSlot) return p;
+  if (!model_ || state_ == DialogState::AskingSlot || p.raw.empty()) return p;
   heard_ = model_->predict(intentFeatures(p.raw, classes_));
   const auto top = std::max_element(heard_->begin(), heard_->end());
   const auto intent = static_cast<Intent>(top - heard_->begin());
   const double probability = *top;
-  if (intent == p.intent || (p.intent != Intent::Unknown && probability < options_.model_threshold)) return p;
+  const double needed = p.intent == Intent::Unknown ? options_.model_floor : options_.model_threshold;
+  if (intent == p.intent || probability < needed) return p;
   if ((intent == Intent::NewTaskNow || intent == Intent::NewTaskLater) && !p.task.type) {
     const std::string phrase = slotPhrase(p);
     const Decision d = phrase.empty() ? Decision::Unknown : kb_.groundPlace(phrase).decision;

@@ -69,9 +69,11 @@ struct DialogOptions {
   TimeMs rest_after_cap = 5 * kMinuteMs;          // no dialog for this long after a session reached the cap
   int reprompts = 1;                              // times a silent user is asked again before the dialog ends
   int max_misunderstood = 2;                      // unusable answers in a row that are tolerated
-  // With an intent model (useIntentModel): its intent replaces the grammar's when the grammar
-  // found none, or when the model is at least this sure of another one.
+  // With an intent model (useIntentModel): its intent replaces the grammar's when the model is
+  // at least this sure of another one, or when the grammar found none and the model is at least
+  // model_floor sure (below it the words stay not understood).
   double model_threshold = 0.9;
+  double model_floor = 0.5;
   // With an intent model: a task said while the robot has one, of which the model is less sure
   // than this that it is for now (or for later) against the other, is asked about ("now, or
   // after my current task?"); so is a cancel the model is less sure of than this.

@@ -221,6 +221,18 @@ TEST_F(ShippedModel, ABarePlaceIsATripThere) {
   EXPECT_EQ(w.agent.bookings[0].task.destination, "7412");
 }
 
+// Words neither the grammar nor the model is sure of are not understood (the model's guess for an
+// unknown word is its prior, "maybe" -> YES at 0.39), and neither is a lone filler.
+TEST_F(ShippedModel, WhatNeitherIsSureOfIsNotUnderstood) {
+  for (const char* unsure : {"maybe", "well", "uh", "blorp zzz qux", "%%%###"}) {
+    w.dialog.start(kT0);
+    const DialogStep s = w.dialog.hear(unsure, kT0 + 1);
+    ASSERT_FALSE(s.say.empty()) << unsure;
+    EXPECT_NE(s.say.front().find("Sorry, I did not understand"), std::string::npos) << unsure << ": " << s.say.front();
+    EXPECT_TRUE(w.agent.bookings.empty()) << unsure;
+  }
+}
+
 TEST_F(ShippedModel, TheGrammarsDemonstrationsStand) {
   w.dialog.start(kT0);
   EXPECT_EQ(w.dialog.hear("Go to the meeting room.", kT0 + 1).state, DialogState::Confirming);

@@ -58,6 +58,7 @@ TEST(RobotConfigFile, TheExampleFileHoldsEveryDefault) {
   EXPECT_EQ(c.dialog.max_misunderstood, d.dialog.max_misunderstood);
   EXPECT_EQ(c.dialog.model_threshold, d.dialog.model_threshold);
   EXPECT_EQ(c.dialog.clarify_below, d.dialog.clarify_below);
+  EXPECT_EQ(c.dialog.model_floor, d.dialog.model_floor);
   EXPECT_EQ(c.speak.per_speaker, d.speak.per_speaker);
   EXPECT_EQ(c.speak.overall, d.speak.overall);
   EXPECT_EQ(c.handler.window, d.handler.window);
