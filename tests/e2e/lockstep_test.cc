@@ -24,15 +24,17 @@ actions:
   - at: 0
     book: {label: trip, type: GoToLocation, destination: "7431", owner: Ana Lima, mode: after_current,
            robot: cobot2, window: {end: "+8m"}}
-  - at: +1s
-    book: {label: notice, type: DeliverMessage, destination: "7441", message: The visitors are here.,
-           owner: Brian Coltin, mode: after_current, robot: cobot2, window: {end: "+10m"}}
   - at: 20s
     press_speak: {robot: cobot2, person: ana}
   - at: +2s
     say: {robot: cobot2, person: ana, text: "What are you doing?"}
   - at: +3s
     say: {robot: cobot2, person: ana, text: "No, thank you."}
+  # Once the trip is under way (its schedule reaches the robot in wall time, which the lockstep
+  # does not pace: booked one second after it, as before, the notice was sometimes planned first).
+  - at: 30s
+    book: {label: notice, type: DeliverMessage, destination: "7441", message: The visitors are here.,
+           owner: Brian Coltin, mode: after_current, robot: cobot2, window: {end: "+10m"}}
 expect:
   - task_completes: {label: trip, by: 4m}
   - task_completes: {label: notice, by: 5m}
