@@ -23,9 +23,24 @@ class Conversation : public ::testing::Test {
     delete fleet_;
     fleet_ = nullptr;
   }
-  void SetUp() override { ASSERT_TRUE(ready_) << fleet_->logs(); }
+  // Each test starts with the robot out of dialog and past its speak gate's pause (a press or
+  // words that would start a dialog are taken at most once a second, RobotConfig::speak): the
+  // previous test's last words may be a moment ago.
+  void SetUp() override {
+    ASSERT_TRUE(ready_) << fleet_->logs();
+    ASSERT_TRUE(fleet().until([&] {
+      const auto s = fleet().latestStatus(kRobot);
+      return s && s->mode != RobotMode::InDialog;
+    }, fleet().simNow() + kMinuteMs)) << fleet().logs();
+    pause(4 * kSecondMs);
+  }
 
   Fleet& fleet() { return *fleet_; }
+  // Lets `ms` of fleet time pass: past the speak gate (1 s for anybody, 3 s per speaker).
+  void pause(TimeMs ms) {
+    const TimeMs until = fleet().simNow() + ms;
+    fleet().until([&] { return fleet().simNow() > until; }, until + kSecondMs);
+  }
 
   // `cobotctl say ROBOT TEXT --as SPEAKER [--new]`: exit 0 and what it printed.
   std::string say(const std::string& speaker, const std::string& text, bool fresh = false) {
@@ -99,6 +114,7 @@ TEST_F(Conversation, TwoSpeakersTakeTurns) {
   EXPECT_FALSE(has(waiting, "I am free")) << waiting;
   // Ann's conversation goes on undisturbed, and ends.
   EXPECT_TRUE(has(say("ann", "no thanks"), "Goodbye"));
+  pause(2 * kSecondMs);
   const std::string heard = say("bob", "what are you doing");
   EXPECT_TRUE(has(heard, "cobot1: I am free.")) << heard;
   EXPECT_TRUE(has(say("bob", "no thanks"), "Goodbye"));
@@ -127,6 +143,7 @@ TEST_F(Conversation, ATaskBookedByDialogIsCancelledByItsBooker) {
   EXPECT_EQ(booked->owner_name, "Dana Scully");
   ASSERT_TRUE(runningOn(booked->id)) << fleet().logs();
   // Later, a new conversation: she asks the robot to cancel it.
+  pause(4 * kSecondMs);
   const std::string asked = say("dana", "cancel your task", true);
   EXPECT_TRUE(has(asked, "cobot1: Hello, what can I do for you?")) << asked;
   EXPECT_TRUE(has(asked, "cobot1: May I have your name?")) << asked;
