@@ -28,10 +28,13 @@ class Conversation : public ::testing::Test {
   // previous test's last words may be a moment ago.
   void SetUp() override {
     ASSERT_TRUE(ready_) << fleet_->logs();
-    ASSERT_TRUE(fleet().until([&] {
-      const auto s = fleet().latestStatus(kRobot);
-      return s && s->mode != RobotMode::InDialog;
-    }, fleet().simNow() + kMinuteMs)) << fleet().logs();
+    ASSERT_TRUE(fleet().until(
+        [&] {
+          const auto s = fleet().latestStatus(kRobot);
+          return s && s->mode != RobotMode::InDialog;
+        },
+        fleet().simNow() + kMinuteMs))
+        << fleet().logs();
     pause(4 * kSecondMs);
   }
 
