@@ -36,12 +36,9 @@ struct Judged {
   std::string text;
 };
 
-// As the dialog combines them (DialogOptions): the grammar's intent unless the model is at
-// least `threshold` sure of another, or the grammar found none and the model is at least
-// kFloor sure.
-constexpr double kFloor = DialogOptions{}.model_floor;
+// As the dialog joins them (modelOverrides), at `threshold` and the dialog's floor.
 Intent combined(const Judged& j, double threshold) {
-  return j.p >= (j.rules == Intent::Unknown ? kFloor : threshold) ? j.model : j.rules;
+  return modelOverrides(j.rules, j.model, j.p, threshold, DialogOptions{}.model_floor) ? j.model : j.rules;
 }
 
 double accuracy(const std::vector<Judged>& all, auto pick) {

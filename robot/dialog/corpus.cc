@@ -10,25 +10,12 @@
 namespace cobot::dialog {
 namespace {
 
-constexpr std::array<std::string_view, 10> kDigits{"zero", "one", "two",   "three", "four",
-                                                   "five", "six", "seven", "eight", "nine"};
-constexpr std::array<std::string_view, 10> kTeens{"ten",     "eleven",  "twelve",    "thirteen", "fourteen",
-                                                  "fifteen", "sixteen", "seventeen", "eighteen", "nineteen"};
-constexpr std::array<std::string_view, 10> kTens{"",      "",      "twenty",  "thirty", "forty",
-                                                 "fifty", "sixty", "seventy", "eighty", "ninety"};
-
 const std::vector<std::string> kObjects{"a coffee",     "the stapler", "my laptop",  "these papers", "the mail",
                                         "a package",    "the keys",    "some water", "the charger",  "a book",
                                         "the printout", "a box",       "my badge",   "the tea",      "two cups"};
 const std::vector<std::string> kMessages{"the meeting moved to three", "lunch is ready",
                                          "the visitors are here",      "call me back",
                                          "the printer is fixed",       "the seminar starts at noon"};
-
-std::string pair(int n) {  // 0..99 as said in a room number: "twelve", "seventy four", "oh five"
-  if (n < 10) return "oh " + std::string(kDigits[n]);
-  if (n < 20) return std::string(kTeens[n - 10]);
-  return std::string(kTens[n / 10]) + (n % 10 ? " " + std::string(kDigits[n % 10]) : "");
-}
 
 template <typename T>
 const T& pick(const std::vector<T>& from, std::mt19937& rng) {
@@ -43,7 +30,7 @@ std::string placePhrase(const Map& map, std::mt19937& rng) {
     forms.push_back(roomNumberInWords(p.id, true));
     forms.push_back("room " + roomNumberInWords(p.id, false));
   }
-  for (const auto& a : p.aliases) forms.push_back(a), forms.push_back(a);
+  forms.insert(forms.end(), p.aliases.begin(), p.aliases.end());
   if (!p.occupant.empty()) {
     const std::string first = p.occupant.substr(0, p.occupant.find(' '));
     forms.push_back(p.occupant + "'s office");
@@ -60,16 +47,6 @@ std::string personPhrase(const Map& map, std::mt19937& rng) {
 }
 
 }  // namespace
-
-std::string roomNumberInWords(const std::string& id, bool digit_by_digit) {
-  if (!isNumber(id)) return id;
-  std::string out;
-  if (digit_by_digit || id.size() != 4) {
-    for (char c : id) out += (out.empty() ? "" : " ") + std::string(kDigits[c - '0']);
-    return out;
-  }
-  return pair(std::stoi(id.substr(0, 2))) + " " + pair(std::stoi(id.substr(2, 2)));
-}
 
 std::vector<Phrasing> loadPhrasings(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -123,17 +100,16 @@ std::string fillIn(const Phrasing& phrasing, const Map& map, std::mt19937& rng) 
 }
 
 WordClasses wordClassesOf(const Map& map) {
-  WordClasses c;
   static const std::set<std::string> kCommon{"the", "a", "room", "office", "of", "and", "s"};
+  WordClasses c;
+  const auto add = [&](std::set<std::string>& into, const std::string& text) {
+    for (const auto& w : tokenize(text))
+      if (!kCommon.count(w.text) && !isNumber(w.text)) into.insert(w.text);
+  };
   for (const auto& p : map.places()) {
-    for (const std::string* text : {&p.name}) {
-      for (const auto& w : tokenize(*text))
-        if (!kCommon.count(w.text) && !isNumber(w.text)) c.place_words.insert(w.text);
-    }
-    for (const auto& a : p.aliases)
-      for (const auto& w : tokenize(a))
-        if (!kCommon.count(w.text)) c.place_words.insert(w.text);
-    for (const auto& w : tokenize(p.occupant)) c.person_words.insert(w.text);
+    add(c.place_words, p.name);
+    for (const auto& a : p.aliases) add(c.place_words, a);
+    add(c.person_words, p.occupant);
   }
   return c;
 }

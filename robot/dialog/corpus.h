@@ -31,10 +31,6 @@ std::vector<Phrasing> loadPhrasings(const std::filesystem::path& path);
 // `phrasing` with each placeholder filled from `map` at random (`rng`).
 std::string fillIn(const Phrasing& phrasing, const Map& map, std::mt19937& rng);
 
-// A room number as people say it: "7412" -> "seventy four twelve" (pairs) or "seven four one two"
-// (digits); "7405" -> "seventy four oh five". Not a number: as it is.
-std::string roomNumberInWords(const std::string& id, bool digit_by_digit);
-
 WordClasses wordClassesOf(const Map& map);
 
 // Training examples: every phrasing filled in `copies` times (different fills), as features.

@@ -107,11 +107,8 @@ Parse DialogManager::understand(const std::vector<Hypothesis>& nbest) {
   // which the model, trained on requests, would read as one.
   if (!model_ || state_ == DialogState::AskingSlot || p.raw.empty()) return p;
   heard_ = model_->predict(intentFeatures(p.raw, classes_));
-  const auto top = std::max_element(heard_->begin(), heard_->end());
-  const auto intent = static_cast<Intent>(top - heard_->begin());
-  const double probability = *top;
-  const double needed = p.intent == Intent::Unknown ? options_.model_floor : options_.model_threshold;
-  if (intent == p.intent || probability < needed) return p;
+  const auto [intent, probability] = mostProbable(*heard_);
+  if (!modelOverrides(p.intent, intent, probability, options_.model_threshold, options_.model_floor)) return p;
   if ((intent == Intent::NewTaskNow || intent == Intent::NewTaskLater) && !p.task.type) {
     const std::string phrase = slotPhrase(p);
     const Decision d = phrase.empty() ? Decision::Unknown : kb_.groundPlace(phrase).decision;

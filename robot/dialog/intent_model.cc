@@ -48,6 +48,15 @@ std::vector<std::string> intentFeatures(std::string_view utterance, const WordCl
   return out;
 }
 
+std::pair<Intent, double> mostProbable(const IntentProbabilities& probabilities) {
+  const auto top = std::max_element(probabilities.begin(), probabilities.end());
+  return {static_cast<Intent>(top - probabilities.begin()), *top};
+}
+
+bool modelOverrides(Intent grammar, Intent model, double probability, double threshold, double floor) {
+  return model != grammar && probability >= (grammar == Intent::Unknown ? floor : threshold);
+}
+
 IntentModel IntentModel::train(const std::vector<IntentExample>& examples, const TrainOptions& options) {
   std::map<std::string, std::size_t> counts;
   for (const auto& e : examples)
@@ -99,12 +108,6 @@ IntentProbabilities IntentModel::predict(const std::vector<std::string>& feature
       for (std::size_t k = 0; k < kIntentCount; ++k) p[k] += it->second[k];
   softmax(p);
   return p;
-}
-
-std::pair<Intent, double> IntentModel::best(const std::vector<std::string>& features) const {
-  const auto p = predict(features);
-  const auto top = std::max_element(p.begin(), p.end());
-  return {static_cast<Intent>(top - p.begin()), *top};
 }
 
 // The text form: a first line "cobot-intent-model 1 <intents>", the bias line "bias w0 w1 ...",

@@ -7,8 +7,9 @@
 // WordClasses say) replaced by their class (<place>, <person>) and room numbers by <number>; plus
 // the first and last word. The model is a weight per (feature, intent) and a bias per intent;
 // predict() gives every intent's probability (softmax). train() minimizes the cross-entropy
-// with L2 regularization by full-batch gradient descent with a fixed number of epochs, so a
-// corpus gives the same model every time. save()/load() write it as text.
+// with L2 regularization (on the weights an example touches) by stochastic gradient descent over
+// a fixed number of epochs in a seeded order, so a corpus gives the same model every time. save()/load() write it as
+// text.
 //
 // Pure: no clock, no files but the stream given.
 #pragma once
@@ -23,6 +24,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace cobot::dialog {
@@ -52,13 +54,22 @@ struct TrainOptions {
   std::size_t min_count = 1;  // features seen fewer times than this are left out
 };
 
+// The most probable intent and its probability.
+std::pair<Intent, double> mostProbable(const IntentProbabilities& probabilities);
+
+// How the dialog joins the two: the model's intent replaces the grammar's when the model is at
+// least `threshold` sure of another one, or when the grammar found none and the model is at least
+// `floor` sure.
+bool modelOverrides(Intent grammar, Intent model, double probability, double threshold, double floor);
+
 class IntentModel {
  public:
   static IntentModel train(const std::vector<IntentExample>& examples, const TrainOptions& options = {});
 
   IntentProbabilities predict(const std::vector<std::string>& features) const;
-  // The most probable intent and its probability.
-  std::pair<Intent, double> best(const std::vector<std::string>& features) const;
+  std::pair<Intent, double> best(const std::vector<std::string>& features) const {
+    return mostProbable(predict(features));
+  }
 
   void save(std::ostream& out) const;
   // Throws std::runtime_error naming the line that is not a model's.

@@ -217,6 +217,29 @@ std::vector<Word> readSpokenNumbers(std::vector<Word> words, std::size_t min_dig
   return out;
 }
 
+std::string roomNumberInWords(const std::string& id, bool digit_by_digit) {
+  if (!isNumber(id)) return id;
+  std::string out;
+  const auto add = [&](std::string_view word) { out += (out.empty() ? "" : " ") + std::string(word); };
+  if (digit_by_digit || id.size() != 4) {
+    for (char c : id) add(kDigitWords[c - '0']);
+    return out;
+  }
+  for (const std::string pair : {id.substr(0, 2), id.substr(2, 2)}) {
+    const int tens = pair[0] - '0', unit = pair[1] - '0';
+    if (tens == 0) {
+      add("oh");
+      add(kDigitWords[unit]);
+    } else if (tens == 1) {
+      add(kTeenWords[unit]);
+    } else {
+      add(kTensWords[tens - 2]);
+      if (unit) add(kDigitWords[unit]);
+    }
+  }
+  return out;
+}
+
 std::string spokenDigits(std::string_view text) {
   std::string digits;
   for (const auto& token : tokenize(text)) {

@@ -38,6 +38,11 @@ bool isNumber(std::string_view word);
 // as said.
 std::vector<Word> readSpokenNumbers(std::vector<Word> words, std::size_t min_digits = 3);
 
+// The other way: a room number as people say it, "7412" -> "seventy four twelve" (pairs of a
+// four-digit number) or "seven four one two" (digit by digit); "7405" -> "seventy four oh five".
+// Not a number: as it is.
+std::string roomNumberInWords(const std::string& id, bool digit_by_digit);
+
 // Every digit said, in order, words or figures: "1 2 3 4", "one two three four", "my PIN is oh
 // seven 1 1" -> "0711" (a PIN is digits, not a number: "twelve" is not two of them).
 std::string spokenDigits(std::string_view text);

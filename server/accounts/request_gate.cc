@@ -124,23 +124,16 @@ CancelReply RequestGate::cancel(const CancelRequest& request, TimeMs now) {
     verdict = accounts_.mayCancel(caller, request, task, now);
     return *verdict;
   });
-  if (verdict) {
-    const std::string who_name = caller.via_robot.empty() ? caller.name : request.requester;
+  // The audit log hears of every decided cancel: one done, or one refused.
+  if (verdict && (!verdict->allowed || reply.status == ReplyStatus::Success)) {
     const std::string task = "task " + std::to_string(reply.task_id) + " of '" + reply.owner_name + "'";
-    if (verdict->allowed && reply.status == ReplyStatus::Success)
-      accounts_.record({.kind = "cancel",
-                        .who = who_name,
-                        .identity = request.identity,
-                        .robot = caller.via_robot,
-                        .detail = task + " cancelled by " + verdict->by},
-                       now);
-    else if (!verdict->allowed)
-      accounts_.record({.kind = "cancel-refused",
-                        .who = who_name,
-                        .identity = request.identity,
-                        .robot = caller.via_robot,
-                        .detail = task + ": " + verdict->reason},
-                       now);
+    accounts_.record(
+        {.kind = verdict->allowed ? "cancel" : "cancel-refused",
+         .who = caller.via_robot.empty() ? caller.name : request.requester,
+         .identity = request.identity,
+         .robot = caller.via_robot,
+         .detail = verdict->allowed ? task + " cancelled by " + verdict->by : task + ": " + verdict->reason},
+        now);
   }
   return reply;
 }

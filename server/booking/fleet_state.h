@@ -1,5 +1,6 @@
 // What the server knows about each robot: where it is, what it does and carries (from its
-// status), whether it is alive (DDS liveliness), and the schedule revision it was last sent.
+// status) and whether it is alive (DDS liveliness), as FleetTracker keeps it; and how a booking
+// tied a task to a robot.
 #pragma once
 
 #include "common/fleet.h"
@@ -23,8 +24,8 @@ struct RobotState {
   TimeMs eta = 0;
 };
 
-// How a booking tied a task to a robot; kept for the task's life (and rebuilt from the event
-// log after a restart).
+// How a booking tied a task to a robot; kept for the task's life (stored with the task, so a
+// restart restores it).
 enum class Pin {
   None,        // any robot
   Robot,       // this robot, anywhere in its order (after-current, a preempted task)

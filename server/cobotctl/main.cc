@@ -475,18 +475,16 @@ class Conversation {
     const auto deadline = std::chrono::steady_clock::now() + at_most;
     std::size_t printed = 0;
     std::unique_lock lock(mutex_);
+    const Reply& reply = replies_[utterance];  // std::map: the reference stays valid as others come
     for (;;) {
-      const Reply& reply = replies_[utterance];
       for (; printed < reply.lines.size(); ++printed)
         std::cout << robot_ << ": " << reply.lines[printed] << "\n" << std::flush;
-      if (reply.complete) {
-        replies_.erase(utterance);
-        return true;
-      }
-      if (changed_.wait_until(lock, deadline) == std::cv_status::timeout && !replies_[utterance].complete &&
-          replies_[utterance].lines.size() == printed)
+      if (reply.complete) break;
+      if (!changed_.wait_until(lock, deadline, [&] { return reply.complete || reply.lines.size() > printed; }))
         return false;
     }
+    replies_.erase(utterance);
+    return true;
   }
 
  private:
